@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "meshcolors/core/error.hpp"
@@ -11,6 +13,16 @@ namespace meshcolors {
 const char* to_string(Filter f) noexcept { return f == Filter::nearest ? "nearest" : "linear"; }
 
 namespace {
+
+// An invariant of evaluation failed (evaluate.hpp, kMaxColorWeights): a bug, not bad
+// input. Hot loops do not throw, so this stops with a message.
+[[noreturn]] void too_many_weights(uint64_t index) {
+    std::fprintf(stderr,
+                 "meshcolors: internal error: more than %u colors weigh on one point (color %llu); "
+                 "please report this\n",
+                 kMaxColorWeights, static_cast<unsigned long long>(index));
+    std::abort();
+}
 
 // Collects (index, weight) pairs, merging repeated colors and dropping zero weights, in
 // first-insertion order (so the weighted sum is always formed in the same order).
@@ -24,11 +36,10 @@ struct Acc {
                 return;
             }
         }
-        if (w.count < kMaxColorWeights) {
-            w.index[w.count] = index;
-            w.weight[w.count] = weight;
-            ++w.count;
-        }
+        if (w.count == kMaxColorWeights) too_many_weights(index);
+        w.index[w.count] = index;
+        w.weight[w.count] = weight;
+        ++w.count;
     }
 };
 
@@ -40,18 +51,23 @@ uint64_t edge_lattice_index(const ColorLayout& l, uint32_t e, uint64_t q) {
     return l.edge_color_index(e, uint32_t(q - 1));
 }
 
-// The edge's own function at canonical parameter t in [0, 1].
+// The edge's own function at canonical parameter t in [0, 1]. x = t * Re is exact in
+// double (24 + 13 bits); the canonical parameter nearest to a lattice point k / Re (within
+// half a grid step, 2^-25) is that lattice point, so lattice colors are read exactly at
+// every resolution, not only where k / Re is a dyadic fraction.
 void edge_weights(const ColorLayout& l, uint32_t e, float t, Filter filter, float scale, Acc& acc) {
     const uint32_t Re = l.edge_resolution(e);
-    float x = t * float(Re);
-    x = x < 0.0f ? 0.0f : (x > float(Re) ? float(Re) : x);
+    double x = double(t) * double(Re);
+    x = x < 0.0 ? 0.0 : (x > double(Re) ? double(Re) : x);
+    const double k = std::rint(x);
+    if (std::abs(x - k) <= double(Re) * 0.5 * double(kEdgeParameterStep)) x = k;
     if (filter == Filter::nearest) {
-        const uint64_t q = std::min<uint64_t>(uint64_t(std::floor(x + 0.5f)), Re);
+        const uint64_t q = std::min<uint64_t>(uint64_t(std::floor(x + 0.5)), Re);
         acc.add(edge_lattice_index(l, e, q), scale);
         return;
     }
     const uint32_t q = std::min<uint32_t>(uint32_t(x), Re - 1);
-    const float f = x - float(q);
+    const float f = float(x - double(q));
     acc.add(edge_lattice_index(l, e, q), scale * (1.0f - f));
     acc.add(edge_lattice_index(l, e, q + 1), scale * f);
 }
@@ -94,16 +110,18 @@ struct QuadLattice {
         return kInvalidIndex;
     }
     // Canonical edge parameter of the side point whose raw coordinate (u for sides 0 and 2,
-    // v for sides 1 and 3) is x. Computed with one rounding at most, from the raw value, so
-    // that both faces of an edge get the same t for the same point.
+    // v for sides 1 and 3) is x: snapped to the canonical grid before it is turned round,
+    // so 1 - x is exact and both faces of an edge get the same t for the same point
+    // (layout.hpp, "Canonical edge parameters").
     float side_t(uint32_t sd, float x) const {
         const uint32_t k = side_edge_corner(sd);
         const bool reversed = l.topology().face_edge_reversed(f, k);
         if (!ngon) {
             const bool flipped = (sd >= 2) != reversed;
-            return flipped ? 1.0f - x : x;
+            const float s = canonical_edge_parameter(x);
+            return flipped ? 1.0f - s : s;
         }
-        const float half = 0.5f * x;
+        const float half = canonical_edge_parameter(0.5f * x);  // 0.5 * x is exact
         const bool flipped = (sd == 3) != reversed;
         return flipped ? 1.0f - half : half;
     }
@@ -236,10 +254,12 @@ struct TriLattice {
     LatticeValue value(uint32_t i, uint32_t j) const { return l.lattice_value(f, 0, i, j); }
 
     // Edge 0: v = 0, s = u. Edge 1: u + v = 1, s = v. Edge 2: u = 0, s = 1 - v.
+    // Snapped before it is turned round, as QuadLattice::side_t.
     float edge_t(uint32_t k, float x) const {
         const bool reversed = l.topology().face_edge_reversed(f, k);
         const bool flipped = (k == 2) != reversed;
-        return flipped ? 1.0f - x : x;
+        const float s = canonical_edge_parameter(x);
+        return flipped ? 1.0f - s : s;
     }
     bool uniform(uint32_t k) const { return l.edge_resolution(l.topology().face_edge(f, k)) == R; }
 
@@ -253,10 +273,8 @@ struct TriLattice {
 
     void eval(float u, float v, Filter filter, Acc& acc) const {
         const Topology& t = l.topology();
-        if (v == 0.0f)
-            return edge_weights(l, t.face_edge(f, 0), edge_t(0, u), filter, 1.0f, acc);
-        if (u == 0.0f)
-            return edge_weights(l, t.face_edge(f, 2), edge_t(2, v), filter, 1.0f, acc);
+        if (v == 0.0f) return edge_weights(l, t.face_edge(f, 0), edge_t(0, u), filter, 1.0f, acc);
+        if (u == 0.0f) return edge_weights(l, t.face_edge(f, 2), edge_t(2, v), filter, 1.0f, acc);
         if (u + v >= 1.0f) {
             const float s = v > 1.0f ? 1.0f : v;
             return edge_weights(l, t.face_edge(f, 1), edge_t(1, s), filter, 1.0f, acc);
@@ -275,14 +293,28 @@ struct TriLattice {
             uint32_t i, j;
             if (upright) {
                 const float w0 = 1.0f - fu - fv;
-                if (w0 >= fu && w0 >= fv) { i = ci; j = cj; }
-                else if (fu >= fv) { i = ci + 1; j = cj; }
-                else { i = ci; j = cj + 1; }
+                if (w0 >= fu && w0 >= fv) {
+                    i = ci;
+                    j = cj;
+                } else if (fu >= fv) {
+                    i = ci + 1;
+                    j = cj;
+                } else {
+                    i = ci;
+                    j = cj + 1;
+                }
             } else {
                 const float w11 = fu + fv - 1.0f, w10 = 1.0f - fv, w01 = 1.0f - fu;
-                if (w11 >= w10 && w11 >= w01) { i = ci + 1; j = cj + 1; }
-                else if (w10 >= w01) { i = ci + 1; j = cj; }
-                else { i = ci; j = cj + 1; }
+                if (w11 >= w10 && w11 >= w01) {
+                    i = ci + 1;
+                    j = cj + 1;
+                } else if (w10 >= w01) {
+                    i = ci + 1;
+                    j = cj;
+                } else {
+                    i = ci;
+                    j = cj + 1;
+                }
             }
             lattice_weights(l, value(i, j), filter, 1.0f, acc);
             return;
@@ -349,7 +381,8 @@ void color_weights(const ColorLayout& layout, const FacePoint& p, Filter filter,
         return;
     }
     const bool divided = shape == FaceShape::divided;
-    QuadLattice q{layout, p.face, divided ? p.sub : 0u, n, layout.lattice_resolution(p.face), divided};
+    QuadLattice q{layout, p.face, divided ? p.sub : 0u, n, layout.lattice_resolution(p.face),
+                  divided};
     q.eval(u, v, filter, layout.positioning(), acc);
 }
 
@@ -376,8 +409,9 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
     ColorWeights w;
     for (size_t i = 0; i < points.size(); ++i) {
         color_weights(layout, points[i], filter, w);
-        accumulate(w, channels, [&](uint64_t index, uint32_t c) { return buf.get(index, c); },
-                   out + i * out_stride);
+        accumulate(
+            w, channels, [&](uint64_t index, uint32_t c) { return buf.get(index, c); },
+            out + i * out_stride);
     }
 }
 

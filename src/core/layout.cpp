@@ -32,6 +32,30 @@ uint64_t tri_row_offset(uint64_t R, uint64_t r) { return r * (R - 1) - r * (r + 
 
 }  // namespace
 
+float canonical_edge_parameter(float t) noexcept {
+    if (!(t > 0.0f)) return 0.0f;  // NaN and t <= 0
+    if (t >= 1.0f) return 1.0f;
+    // t * 2^24 and the division are exact (powers of two); rint rounds ties to even, and
+    // the grid is symmetric about 1/2 with 2^24 even, so snapping commutes with 1 - t.
+    return std::rint(t * 16777216.0f) * kEdgeParameterStep;
+}
+
+float canonical_edge_parameter(uint64_t num, uint64_t den) noexcept {
+    if (den == 0 || num == 0) return 0.0f;
+    if (num >= den) return 1.0f;
+    // One rounding to the grid from the exact rational: q = round(num * 2^24 / den), ties
+    // to even, in integers (num * 2^24 fits: num < den <= 2^39 in every use; fall back to
+    // long double beyond).
+    if (den <= (uint64_t(1) << 39)) {
+        const uint64_t scaled = num << 24;
+        uint64_t q = scaled / den;
+        const uint64_t r = scaled - q * den;
+        if (2 * r > den || (2 * r == den && (q & 1))) ++q;
+        return float(q) * kEdgeParameterStep;
+    }
+    return canonical_edge_parameter(float((long double)num / (long double)den));
+}
+
 const char* to_string(Positioning p) noexcept {
     return p == Positioning::quad ? "quad" : "triangle-pair";
 }
@@ -149,9 +173,9 @@ uint64_t ColorLayout::face_color_index(uint32_t f, uint32_t sub, uint32_t i, uin
     if (shape == FaceShape::quad) return base + uint64_t(j - 1) * (R - 1) + (i - 1);
     if (shape == FaceShape::triangle) return base + tri_row_offset(R, j - 1) + (i - 1);
     const uint64_t S = (R + 1) / 2;
-    if (i == S && j == S) return base;  // centroid
-    if (i == S) return base + 1 + sub * (S - 1) + (j - 1);                       // spoke sub
-    if (j == S) return base + 1 + ((sub + n - 1) % n) * (S - 1) + (i - 1);       // spoke sub-1
+    if (i == S && j == S) return base;                                      // centroid
+    if (i == S) return base + 1 + sub * (S - 1) + (j - 1);                  // spoke sub
+    if (j == S) return base + 1 + ((sub + n - 1) % n) * (S - 1) + (i - 1);  // spoke sub-1
     return base + 1 + n * (S - 1) + sub * (S - 1) * (S - 1) + (j - 1) * (S - 1) + (i - 1);
 }
 
@@ -159,8 +183,8 @@ LatticeValue ColorLayout::lattice_value(uint32_t f, uint32_t sub, uint32_t i, ui
     const Topology& t = *topology_;
     const uint32_t n = t.face_size(f);
     const uint32_t R = face_res_[f];
-    uint32_t k = 0;                        // face edge index
-    uint64_t num = 0, den = 1;             // face-direction parameter along edge k
+    uint32_t k = 0;             // face edge index
+    uint64_t num = 0, den = 1;  // face-direction parameter along edge k
     bool on_edge = false;
     const FaceShape shape = face_shape(f);
     if (shape == FaceShape::quad) {
@@ -170,29 +194,50 @@ LatticeValue ColorLayout::lattice_value(uint32_t f, uint32_t sub, uint32_t i, ui
         }
         on_edge = true;
         den = R;
-        if (j == 0) { k = 0; num = i; }
-        else if (i == R) { k = 1; num = j; }
-        else if (j == R) { k = 2; num = R - i; }
-        else if (i == 0) { k = 3; num = R - j; }
-        else on_edge = false;
+        if (j == 0) {
+            k = 0;
+            num = i;
+        } else if (i == R) {
+            k = 1;
+            num = j;
+        } else if (j == R) {
+            k = 2;
+            num = R - i;
+        } else if (i == 0) {
+            k = 3;
+            num = R - j;
+        } else
+            on_edge = false;
     } else if (shape == FaceShape::triangle) {
         if (i == 0 && j == 0) return {true, t.face_vertex(f, 0), 0, 0, 1};
         if (i == R) return {true, t.face_vertex(f, 1), 0, 0, 1};
         if (j == R) return {true, t.face_vertex(f, 2), 0, 0, 1};
         on_edge = true;
         den = R;
-        if (j == 0) { k = 0; num = i; }
-        else if (i + j == R) { k = 1; num = j; }
-        else if (i == 0) { k = 2; num = R - j; }
-        else on_edge = false;
+        if (j == 0) {
+            k = 0;
+            num = i;
+        } else if (i + j == R) {
+            k = 1;
+            num = j;
+        } else if (i == 0) {
+            k = 2;
+            num = R - j;
+        } else
+            on_edge = false;
     } else {
         const uint32_t S = (R + 1) / 2;
         if (i == 0 && j == 0) return {true, t.face_vertex(f, sub), 0, 0, 1};
         on_edge = true;
         den = 2 * uint64_t(S);
-        if (j == 0) { k = sub; num = i; }
-        else if (i == 0) { k = (sub + n - 1) % n; num = 2 * uint64_t(S) - j; }
-        else on_edge = false;
+        if (j == 0) {
+            k = sub;
+            num = i;
+        } else if (i == 0) {
+            k = (sub + n - 1) % n;
+            num = 2 * uint64_t(S) - j;
+        } else
+            on_edge = false;
     }
     if (!on_edge) return {true, face_color_index(f, sub, i, j), 0, 0, 1};
     const uint32_t e = t.face_edge(f, k);
@@ -225,7 +270,10 @@ ColorSite ColorLayout::locate(uint64_t index) const {
                                                    : uint32_t(nonempty_elements_.size());
     while (hi - lo > 1) {
         const uint32_t mid = lo + (hi - lo) / 2;
-        if (start(nonempty_elements_[mid]) <= index) lo = mid; else hi = mid;
+        if (start(nonempty_elements_[mid]) <= index)
+            lo = mid;
+        else
+            hi = mid;
     }
     const uint32_t element = nonempty_elements_[lo];
     if (element < E) {
@@ -312,32 +360,48 @@ FacePoint ColorLayout::corner_point(uint32_t f, uint32_t c) const {
 }
 
 FacePoint ColorLayout::edge_point(uint32_t f, uint32_t k, uint64_t num, uint64_t den) const {
-    const Topology& t = *topology_;
-    const uint32_t n = t.face_size(f);
-    // Face-direction parameter step/den along edge k; sp and sm are s and 1 - s, each
-    // rounded once.
-    const uint64_t step = t.face_edge_reversed(f, k) ? den - num : num;
-    const float sp = float(double(step) / double(den));
-    const float sm = float(double(den - step) / double(den));
+    return edge_point(f, k, canonical_edge_parameter(num, den));
+}
+
+FacePoint ColorLayout::edge_point(uint32_t f, uint32_t k, float t) const {
+    const Topology& topo = *topology_;
+    const uint32_t n = topo.face_size(f);
+    // sp: the face-direction parameter, sm = 1 - sp; both exact on the canonical grid.
+    const float tc = canonical_edge_parameter(t);
+    const float sp = topo.face_edge_reversed(f, k) ? 1.0f - tc : tc;
+    const float sm = 1.0f - sp;
     const FaceShape shape = face_shape(f);
     if (shape == FaceShape::quad) {
         switch (k) {
-            case 0: return {f, 0, sp, 0.0f};
-            case 1: return {f, 0, 1.0f, sp};
-            case 2: return {f, 0, sm, 1.0f};
-            default: return {f, 0, 0.0f, sm};
+            case 0:
+                return {f, 0, sp, 0.0f};
+            case 1:
+                return {f, 0, 1.0f, sp};
+            case 2:
+                return {f, 0, sm, 1.0f};
+            default:
+                return {f, 0, 0.0f, sm};
         }
     }
     if (shape == FaceShape::triangle) {
         switch (k) {
-            case 0: return {f, 0, sp, 0.0f};
-            case 1: return {f, 0, sm, sp};
-            default: return {f, 0, 0.0f, sm};
+            case 0:
+                return {f, 0, sp, 0.0f};
+            case 1:
+                return {f, 0, sm, sp};
+            default:
+                return {f, 0, 0.0f, sm};
         }
     }
-    // N-gon: first half on sub-face k (u = 2s), second half on sub-face k+1 (v = 2(1-s)).
-    if (2 * step <= den) return {f, k, float(double(2 * step) / double(den)), 0.0f};
-    return {f, (k + 1) % n, 0.0f, float(double(2 * (den - step)) / double(den))};
+    // Divided face: first half on sub-face k (u = 2s), second half on sub-face k+1
+    // (v = 2(1-s)); doubling is exact.
+    if (sp <= 0.5f) return {f, k, 2.0f * sp, 0.0f};
+    return {f, (k + 1) % n, 0.0f, 2.0f * sm};
+}
+
+FacePoint ColorLayout::face_point(const EdgePoint& p, uint32_t which) const {
+    const FaceCorner fc = topology_->edge_faces(p.edge)[which];
+    return edge_point(fc.face, fc.corner, p.t);
 }
 
 FacePoint ColorLayout::site_point(const ColorSite& s) const {

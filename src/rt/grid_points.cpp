@@ -5,11 +5,20 @@
 namespace meshcolors::rt {
 
 FacePoint GridPoints::own(uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint32_t n) const {
+    // Coordinates on the canonical edge-parameter grid (layout.hpp): a neighbour that
+    // runs along a shared edge the other way holds exactly 1 - x, so both evaluate the
+    // edge at the same parameter for every n, not only powers of two. A sub-face of a
+    // divided face spans half an edge: 2 * (i / 2n), with the doubling exact.
     FacePoint p;
     p.face = f;
     p.sub = sub;
-    p.u = i == n ? 1.0f : float(i) / float(n);
-    p.v = j == n ? 1.0f : float(j) / float(n);
+    if (layout_.face_shape(f) == FaceShape::divided) {
+        p.u = 2.0f * canonical_edge_parameter(i, 2 * uint64_t(n));
+        p.v = 2.0f * canonical_edge_parameter(j, 2 * uint64_t(n));
+    } else {
+        p.u = canonical_edge_parameter(i, n);
+        p.v = canonical_edge_parameter(j, n);
+    }
     return p;
 }
 

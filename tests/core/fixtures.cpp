@@ -78,34 +78,28 @@ FacePoint point_on_edge(const ColorLayout& l, uint32_t f, uint32_t k, float para
     const float s = t.face_edge_reversed(f, k) ? 1.0f - param : param;  // face direction
     if (n == 4) {
         switch (k) {
-            case 0: return {f, 0, s, 0.0f};
-            case 1: return {f, 0, 1.0f, s};
-            case 2: return {f, 0, 1.0f - s, 1.0f};
-            default: return {f, 0, 0.0f, 1.0f - s};
+            case 0:
+                return {f, 0, s, 0.0f};
+            case 1:
+                return {f, 0, 1.0f, s};
+            case 2:
+                return {f, 0, 1.0f - s, 1.0f};
+            default:
+                return {f, 0, 0.0f, 1.0f - s};
         }
     }
     if (!divided && n == 3) {
         switch (k) {
-            case 0: return {f, 0, s, 0.0f};
-            case 1: return {f, 0, 1.0f - s, s};
-            default: return {f, 0, 0.0f, 1.0f - s};
+            case 0:
+                return {f, 0, s, 0.0f};
+            case 1:
+                return {f, 0, 1.0f - s, s};
+            default:
+                return {f, 0, 0.0f, 1.0f - s};
         }
     }
     if (s <= 0.5f) return {f, k, 2.0f * s, 0.0f};
     return {f, (k + 1) % n, 0.0f, 2.0f * (1.0f - s)};
-}
-
-uint64_t closed_form_count(const Topology& t, uint32_t R, FaceDivision division) {
-    const uint64_t r = R;
-    uint64_t count = t.num_vertices() + uint64_t(t.num_edges()) * (r - 1);
-    const uint64_t S = (r + 1) / 2;
-    for (uint32_t f = 0; f < t.num_faces(); ++f) {
-        const uint64_t n = t.face_size(f);
-        if (n == 3 && division == FaceDivision::natural) count += r >= 2 ? (r - 1) * (r - 2) / 2 : 0;
-        else if (n == 4) count += (r - 1) * (r - 1);
-        else count += 1 + n * (S - 1) + n * (S - 1) * (S - 1);
-    }
-    return count;
 }
 
 }  // namespace meshcolors::testing

@@ -39,10 +39,8 @@ MeshColors random_colors(const ColorLayout& layout, uint32_t channels, ColorType
                          std::mt19937& rng);
 
 /// The point of face f, on its edge k, at canonical parameter t, computed directly from
-/// the face conventions of layout.hpp. Exact when t and 1 - t are multiples of 2^-22.
+/// the face conventions of layout.hpp, with plain float arithmetic (1 - t rounded as a
+/// caller would round it).
 FacePoint point_on_edge(const ColorLayout& l, uint32_t f, uint32_t k, float param);
-
-/// Independent closed-form color count of a cage at uniform resolution R.
-uint64_t closed_form_count(const Topology& t, uint32_t R, FaceDivision division);
 
 }  // namespace meshcolors::testing

@@ -16,11 +16,21 @@
 ///     Embree's convention); lattice point (i, j) is at (i/R, j/R).
 ///   - triangle: point = (1-u-v) v0 + u v1 + v v2; lattice point (i, j) at (i/R, j/R),
 ///     i + j <= R.
-///   - sub-face k (0 <= k < N) of a divided face: a quad with corners (0,0) at vertex k, (1,0) at the
+///   - sub-face k (0 <= k < N) of a divided face: a quad with corners (0,0) at vertex k, (1,0) at
+///   the
 ///     midpoint of edge k (towards vertex k+1), (1,1) at the centroid, (0,1) at the
 ///     midpoint of edge k-1; lattice (i, j) at (i/S, j/S).
 /// Numbering: vertex colors first (index = vertex), then edge colors edge after edge,
 /// then face colors face after face. Index <-> site is O(1) both ways.
+///
+/// Canonical edge parameters (docs/design.md, "Canonical edge parameters"): a point of an
+/// edge is the edge and its parameter t in [0, 1] measured from the edge's lower vertex.
+/// Every edge parameter is snapped to the multiples of 2^-24, on which t and 1 - t are
+/// both exact floats; a face that runs along the edge the other way holds 1 - t, and
+/// turns it back into exactly t. Every evaluation of a border point goes through that
+/// one t, so both faces of an edge agree bit for bit at every parameter, dyadic or not
+/// (k/3, k/5, random floats): canonical_edge_parameter(fl(1 - x)) ==
+/// 1 - canonical_edge_parameter(x) for every float x in [0, 1].
 ///
 /// Positioning only changes how a quad interpolates between the same lattice points:
 /// `quad` is bilinear per lattice cell; `triangle_pair` splits the quad along its 0-2
@@ -67,6 +77,22 @@ struct FacePoint {
     float v = 0.0f;
 };
 
+/// A point of an edge: the edge and its canonical parameter (see the file comment).
+struct EdgePoint {
+    uint32_t edge = 0;
+    float t = 0.0f;  ///< from the edge's lower vertex (0) to its higher vertex (1)
+};
+
+/// Spacing of the grid canonical edge parameters are snapped to: 2^-24.
+constexpr float kEdgeParameterStep = 1.0f / 16777216.0f;
+
+/// The canonical form of edge parameter t: the nearest multiple of 2^-24 in [0, 1]
+/// (ties to even), so that 1 - result is exact. NaN gives 0.
+float canonical_edge_parameter(float t) noexcept;
+/// The canonical form of the exact parameter num / den (den > 0, num <= den), rounded
+/// once: the same value for every face that names the same rational point of an edge.
+float canonical_edge_parameter(uint64_t num, uint64_t den) noexcept;
+
 /// Which kind of element stores a color.
 enum class SiteKind : uint8_t { vertex = 0, edge = 1, face = 2 };
 
@@ -92,7 +118,7 @@ struct ColorSite {
 /// own function at a parameter that is not one of its lattice points (non-uniform
 /// resolution). `t = num / den` is measured along the edge's canonical direction.
 struct LatticeValue {
-    bool stored;        ///< true: `index` is the color; false: sample edge `edge` at num/den
+    bool stored;  ///< true: `index` is the color; false: sample edge `edge` at num/den
     uint64_t index;
     uint32_t edge;
     uint64_t num;
@@ -101,7 +127,7 @@ struct LatticeValue {
 
 /// The color layout of a cage. Cheap to copy (shares the topology).
 class ColorLayout {
-public:
+  public:
     /// All faces at `resolution`, edges at their default resolution.
     static ColorLayout uniform(std::shared_ptr<const Topology> topology, uint32_t resolution,
                                Positioning positioning = Positioning::quad,
@@ -174,10 +200,19 @@ public:
     /// The point of face f at its corner c.
     FacePoint corner_point(uint32_t f, uint32_t c) const;
     /// The point of face f on its edge k at parameter num/den of the edge's canonical
-    /// direction (lower to higher vertex).
+    /// direction (lower to higher vertex): edge_point(f, k, canonical_edge_parameter(num,
+    /// den)), so every face of the edge gets the same canonical parameter.
     FacePoint edge_point(uint32_t f, uint32_t k, uint64_t num, uint64_t den) const;
+    /// The point of face f on its edge k at canonical parameter t (snapped with
+    /// canonical_edge_parameter first). Its face coordinates are t or exactly 1 - t (2t or
+    /// exactly 2(1 - t) on the half-edges of a divided face), so evaluating it from any
+    /// face of the edge reads the edge at the same t.
+    FacePoint edge_point(uint32_t f, uint32_t k, float t) const;
+    /// The point of edge `p.edge` at `p.t`, on the edge's `which`-th face (in
+    /// Topology::edge_faces order).
+    FacePoint face_point(const EdgePoint& p, uint32_t which = 0) const;
 
-private:
+  private:
     void finish();  // offsets and the inverse table
 
     std::shared_ptr<const Topology> topology_;
