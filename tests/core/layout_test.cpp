@@ -1,21 +1,119 @@
-// Color layout: exact counts against closed forms, index <-> site bijection, and the
-// placement of every color, over every bundled cage.
+// Color layout: exact counts against brute force over the lattice and the paper's closed
+// forms, index <-> site bijection, and the placement of every color, over every bundled
+// cage.
+
+#include "meshcolors/core/layout.hpp"
 
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
+#include <tuple>
 #include <vector>
 
 #include "fixtures.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/evaluate.hpp"
-#include "meshcolors/core/layout.hpp"
 
 namespace meshcolors {
 namespace {
 
-using testing::closed_form_count;
 using testing::loaded_cages;
+
+// Counts by brute force: every lattice point of every face (borders included) is named
+// by where it lies on the cage — a vertex, an edge with its canonical rational parameter,
+// or a point inside one face (a divided face's spokes and centroid named once) — with no
+// use of the layout's formulas. The distinct named points that hold a color (vertices,
+// interior points, and edge points on the edge's own lattice) are exactly the layout's
+// colors.
+uint64_t brute_force_count(const Topology& t, uint32_t R, FaceDivision division) {
+    std::set<std::tuple<int, uint64_t, uint64_t, uint64_t, uint64_t>> keys;
+    const uint64_t r = R;
+    auto edge_key = [&](uint32_t f, uint32_t k, uint64_t step, uint64_t steps) {
+        // step of steps along face f's edge k from its corner k; the edge has R intervals.
+        const uint64_t canon = t.face_edge_reversed(f, k) ? steps - step : step;
+        if ((canon * r) % steps != 0) return;  // between the edge's lattice points
+        keys.insert({1, t.face_edge(f, k), canon * r / steps, 0, 0});
+    };
+    for (uint32_t f = 0; f < t.num_faces(); ++f) {
+        const uint32_t n = t.face_size(f);
+        const bool tri = n == 3 && division == FaceDivision::natural;
+        if (n == 4 || tri) {
+            for (uint64_t j = 0; j <= r; ++j)
+                for (uint64_t i = 0; i <= r; ++i) {
+                    if (tri && i + j > r) continue;
+                    const bool corner = tri ? (j == 0 && (i == 0 || i == r)) || j == r
+                                            : (i == 0 || i == r) && (j == 0 || j == r);
+                    if (corner) {
+                        const uint32_t c = tri ? (j == r   ? 2
+                                                  : i == r ? 1
+                                                           : 0)
+                                               : (j == 0 ? (i == 0 ? 0 : 1) : (i == r ? 2 : 3));
+                        keys.insert({0, t.face_vertex(f, c), 0, 0, 0});
+                    } else if (j == 0)
+                        edge_key(f, 0, i, r);
+                    else if (tri && i + j == r)
+                        edge_key(f, 1, j, r);
+                    else if (tri && i == 0)
+                        edge_key(f, 2, r - j, r);
+                    else if (!tri && i == r)
+                        edge_key(f, 1, j, r);
+                    else if (!tri && j == r)
+                        edge_key(f, 2, r - i, r);
+                    else if (!tri && i == 0)
+                        edge_key(f, 3, r - j, r);
+                    else
+                        keys.insert({2, f, 0, i, j});
+                }
+            continue;
+        }
+        // Divided: sub-face k has corners vertex k, mid of edge k, centroid, mid of edge k-1.
+        const uint64_t S = (r + 1) / 2;
+        for (uint32_t k = 0; k < n; ++k)
+            for (uint64_t j = 0; j <= S; ++j)
+                for (uint64_t i = 0; i <= S; ++i) {
+                    if (i == 0 && j == 0)
+                        keys.insert({0, t.face_vertex(f, k), 0, 0, 0});
+                    else if (j == 0)
+                        edge_key(f, k, i, 2 * S);
+                    else if (i == 0)
+                        edge_key(f, (k + n - 1) % n, 2 * S - j, 2 * S);
+                    else if (i == S && j == S)
+                        keys.insert({2, f, n, 0, 0});  // centroid
+                    else if (i == S)
+                        keys.insert({2, f, k, S, j});  // spoke k
+                    else if (j == S)
+                        keys.insert({2, f, (k + n - 1) % n, S, i});  // spoke k-1
+                    else
+                        keys.insert({2, f, k, i, j});
+                }
+    }
+    // Isolated vertices hold a color too.
+    for (uint32_t v = 0; v < t.num_vertices(); ++v) keys.insert({0, v, 0, 0, 0});
+    return keys.size();
+}
+
+TEST(Layout, CountsEqualDistinctLatticePointsOnEveryCage) {
+    for (const auto& c : loaded_cages()) {
+        SCOPED_TRACE(c.name);
+        const Topology& t = *c.topology;
+        for (FaceDivision div : {FaceDivision::natural, FaceDivision::quads}) {
+            bool divided = false;
+            for (uint32_t f = 0; f < t.num_faces(); ++f) {
+                const uint32_t n = t.face_size(f);
+                divided |= n != 4 && (n != 3 || div == FaceDivision::quads);
+            }
+            for (uint32_t R : {1u, 2u, 3u, 4u, 5u, 6u, 8u}) {
+                // Odd R on divided faces: their half-edge lattice points fall between the
+                // edge's colors, which only the edge's own lattice names.
+                if (divided && R % 2 == 1 && R > 1) continue;
+                SCOPED_TRACE(R);
+                const auto l = ColorLayout::uniform(c.topology, R, Positioning::quad, div);
+                EXPECT_EQ(l.num_colors(), brute_force_count(t, R, div));
+            }
+        }
+    }
+}
 
 TEST(Layout, CountsEqualClosedFormsOnEveryCage) {
     for (const auto& c : loaded_cages()) {
@@ -30,12 +128,10 @@ TEST(Layout, CountsEqualClosedFormsOnEveryCage) {
             SCOPED_TRACE(R);
             const auto l = ColorLayout::uniform(c.topology, R);
             const uint64_t V = t.num_vertices(), E = t.num_edges(), F = t.num_faces(), r = R;
-            EXPECT_EQ(l.num_colors(), closed_form_count(t, R, FaceDivision::natural));
-            EXPECT_EQ(ColorLayout::uniform(c.topology, R, Positioning::quad, FaceDivision::quads).num_colors(),
-                      closed_form_count(t, R, FaceDivision::quads));
             EXPECT_EQ(l.num_vertex_colors(), V);
             EXPECT_EQ(l.num_edge_colors(), E * (r - 1));
-            EXPECT_EQ(l.num_colors(), l.num_vertex_colors() + l.num_edge_colors() + l.num_face_colors());
+            EXPECT_EQ(l.num_colors(),
+                      l.num_vertex_colors() + l.num_edge_colors() + l.num_face_colors());
             if (all_quads) EXPECT_EQ(l.num_colors(), V + E * (r - 1) + F * (r - 1) * (r - 1));
             if (all_tris) EXPECT_EQ(l.num_colors(), V + E * (r - 1) + F * (r - 1) * (r - 2) / 2);
         }
@@ -62,11 +158,11 @@ TEST(Layout, IndexSiteBijectionOnEveryCage) {
     for (const auto& c : loaded_cages()) {
         SCOPED_TRACE(c.name);
         for (int trial = 0; trial < 3; ++trial) {
-            const auto l = trial == 0 ? ColorLayout::uniform(c.topology, 6)
-                                      : testing::random_layout(c.topology, rng, 9, false, true,
-                                                               Positioning::quad,
-                                                               trial == 2 ? FaceDivision::quads
-                                                                          : FaceDivision::natural);
+            const auto l = trial == 0
+                               ? ColorLayout::uniform(c.topology, 6)
+                               : testing::random_layout(
+                                     c.topology, rng, 9, false, true, Positioning::quad,
+                                     trial == 2 ? FaceDivision::quads : FaceDivision::natural);
             std::vector<uint8_t> seen(l.num_colors(), 0);
             for (uint64_t i = 0; i < l.num_colors(); ++i) {
                 const ColorSite s = l.locate(i);
@@ -80,7 +176,8 @@ TEST(Layout, IndexSiteBijectionOnEveryCage) {
                 ASSERT_EQ(seen[i], 0) << "index " << i << " named twice";
                 seen[i] = 1;
             };
-            for (uint32_t v = 0; v < t.num_vertices(); ++v) mark(l.index_of({SiteKind::vertex, v, 0, 0, 0}));
+            for (uint32_t v = 0; v < t.num_vertices(); ++v)
+                mark(l.index_of({SiteKind::vertex, v, 0, 0, 0}));
             for (uint32_t e = 0; e < t.num_edges(); ++e)
                 for (uint32_t k = 1; k < l.edge_resolution(e); ++k)
                     mark(l.index_of({SiteKind::edge, e, 0, k, 0}));
@@ -88,21 +185,26 @@ TEST(Layout, IndexSiteBijectionOnEveryCage) {
                 const uint32_t n = t.face_size(f), R = l.face_resolution(f);
                 if (l.face_shape(f) == FaceShape::quad) {
                     for (uint32_t j = 1; j < R; ++j)
-                        for (uint32_t i = 1; i < R; ++i) mark(l.index_of({SiteKind::face, f, 0, i, j}));
+                        for (uint32_t i = 1; i < R; ++i)
+                            mark(l.index_of({SiteKind::face, f, 0, i, j}));
                 } else if (l.face_shape(f) == FaceShape::triangle) {
                     for (uint32_t j = 1; j < R; ++j)
-                        for (uint32_t i = 1; i + j < R; ++i) mark(l.index_of({SiteKind::face, f, 0, i, j}));
+                        for (uint32_t i = 1; i + j < R; ++i)
+                            mark(l.index_of({SiteKind::face, f, 0, i, j}));
                 } else {
                     const uint32_t S = (R + 1) / 2;
                     mark(l.index_of({SiteKind::face, f, 0, S, S}));
                     for (uint32_t k = 0; k < n; ++k) {
-                        for (uint32_t m = 1; m < S; ++m) mark(l.index_of({SiteKind::face, f, k, S, m}));
+                        for (uint32_t m = 1; m < S; ++m)
+                            mark(l.index_of({SiteKind::face, f, k, S, m}));
                         for (uint32_t j = 1; j < S; ++j)
-                            for (uint32_t i = 1; i < S; ++i) mark(l.index_of({SiteKind::face, f, k, i, j}));
+                            for (uint32_t i = 1; i < S; ++i)
+                                mark(l.index_of({SiteKind::face, f, k, i, j}));
                     }
                 }
             }
-            for (uint64_t i = 0; i < seen.size(); ++i) ASSERT_EQ(seen[i], 1) << "index " << i << " never named";
+            for (uint64_t i = 0; i < seen.size(); ++i)
+                ASSERT_EQ(seen[i], 1) << "index " << i << " never named";
         }
     }
 }
@@ -113,9 +215,9 @@ TEST(Layout, ColorsSitAtTheirSites) {
     for (const auto& c : loaded_cages()) {
         SCOPED_TRACE(c.name);
         for (Positioning pos : {Positioning::quad, Positioning::triangle_pair}) {
-            const auto l = testing::random_layout(c.topology, rng, 8, false, true, pos,
-                                                  pos == Positioning::quad ? FaceDivision::quads
-                                                                           : FaceDivision::natural);
+            const auto l = testing::random_layout(
+                c.topology, rng, 8, false, true, pos,
+                pos == Positioning::quad ? FaceDivision::quads : FaceDivision::natural);
             const MeshColors mc = testing::random_colors(l, 2, ColorType::f32, rng);
             ColorWeights w;
             for (uint64_t i = 0; i < l.num_colors(); ++i) {
@@ -124,7 +226,8 @@ TEST(Layout, ColorsSitAtTheirSites) {
                 for (Filter filter : {Filter::nearest, Filter::linear}) {
                     color_weights(l, p, filter, w);
                     float value = 0.0f;
-                    for (uint32_t k = 0; k < w.count; ++k) value += w.weight[k] * mc.colors().get(w.index[k], 0);
+                    for (uint32_t k = 0; k < w.count; ++k)
+                        value += w.weight[k] * mc.colors().get(w.index[k], 0);
                     ASSERT_NEAR(value, mc.colors().get(i, 0), 2e-5f)
                         << "color " << i << " filter " << to_string(filter);
                 }

@@ -26,8 +26,14 @@ enum class Filter : uint8_t {
 };
 const char* to_string(Filter f) noexcept;
 
-/// At most this many colors contribute to one evaluated point.
-constexpr uint32_t kMaxColorWeights = 24;
+/// At most this many colors contribute to one evaluated point. By construction no point
+/// needs more than 12: a lattice cell has at most 4 lattice values (each a stored color
+/// or two colors of one edge, 8 in all), and each outer side it touches on a non-uniform
+/// edge adds the edge's two colors around the point (a cell of a 1 x 1 lattice touches
+/// 4 sides, whose corners are then vertices: 4 + 4 * 2 = 12; larger lattices touch at
+/// most 2: 8 + 2 * 2). A point that would need more is a bug: evaluation stops the
+/// process with a message (never drops a weight).
+constexpr uint32_t kMaxColorWeights = 16;
 
 /// The colors (and their weights, summing to 1) whose weighted sum is the color at a
 /// point. Weights are listed in a deterministic order, so Σ weight * color is computed
