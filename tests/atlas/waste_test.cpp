@@ -5,7 +5,8 @@
 // one resolution, that has no divided faces, and whose floor (1 - unique / texels of
 // endless strips on perfect shelves: B (B + 1) per node, B + 4 columns for twins) is at most
 // 12%, which leaves 3 points for strip ends and shelves. The others cannot reach it with
-// blocks of this shape, and get a regression limit of floor + 25 points instead
+// blocks of this shape, and get a regression limit over their floor instead (8 points
+// from 48 faces on, 15 from 8 faces, 18 below)
 // (docs/atlas.md, "Waste"): sub-faces of divided faces (B = 4 at R = 8: every strip of
 // (B + 1)-row blocks stores B unique rows, floor 1/(B+1) = 20%, and the sub-face mesh has no
 // regular region larger than 2 x 2 to stack strips with), and small cages whose few strips
@@ -63,7 +64,13 @@ TEST(AtlasWaste, EveryModelAtResolution8) {
             // matching (checked with a maximum matching), so 6 twins (3 extra columns each)
             // and 10 strip ends leave it at 15.8%.
             const bool known_miss = c.name == "loop_triangle_edgecorner";
-            const double limit = reachable ? (known_miss ? 0.16 : 0.15) : floor + 0.25;
+            // Not targeted: strip ends and shelf remainders cost a few columns per strip,
+            // a share that shrinks as the cage grows; measured at most 6.4 points over the
+            // floor from 48 faces on (loop_pole360), 13.8 from 8 (bilinear_nonquads1) and
+            // 17.3 below (bilinear_nonquads0, 2 faces).
+            const uint32_t faces = c.topology->num_faces();
+            const double over = faces >= 48 ? 0.08 : faces >= 8 ? 0.15 : 0.18;
+            const double limit = reachable ? (known_miss ? 0.16 : 0.15) : floor + over;
             std::printf("waste %-26s %-7s faces %5u blocks %5zu lone %3zu strips %4u floor %4.1f%%",
                         c.name.c_str(), to_string(division), c.topology->num_faces(),
                         atlas.blocks.size(), lone, atlas.strips, 100.0 * floor);
