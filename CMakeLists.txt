@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
 project(meshcolors VERSION 0.1.0 LANGUAGES C CXX
-        DESCRIPTION "Mesh colors and mesh color textures for subdivision, polygon and NURBS surfaces")
+        DESCRIPTION "Mesh colors and mesh color textures for subdivision and polygon surfaces")
 
 if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
     set(MESHCOLORS_TOP_LEVEL ON)

@@ -46,7 +46,7 @@ build_args=()
 if [[ $quiet == 1 ]]; then build_args=(--quiet); fi
 scripts/build.sh "${build_args[@]}"
 
-cli=build/src/cli/meshcolors
+cli=build/bin/meshcolors
 if [[ ! -x $cli ]]; then
     echo "main.sh: $cli was not built (is MESHCOLORS_BUILD_CLI off?)" >&2
     exit 1

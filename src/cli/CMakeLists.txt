@@ -1,4 +1,4 @@
-# The `meshcolors` command (DESIGN.md section 6: the cli layer may use every layer).
+# The `meshcolors` command (docs/design.md, "Layers": the cli layer may use every layer).
 # Install rules live with the packaging (cmake/MeshcolorsInstall.cmake).
 add_executable(meshcolors
     main.cpp
@@ -20,3 +20,6 @@ target_link_libraries(meshcolors PRIVATE meshcolors::core meshcolors::io meshcol
                       meshcolors::bake meshcolors::rt meshcolors::atlas meshcolors::gl)
 target_compile_options(meshcolors PRIVATE ${MESHCOLORS_WARNINGS})
 target_compile_definitions(meshcolors PRIVATE MESHCOLORS_VERSION="${PROJECT_VERSION}")
+# A stable place for the command, whatever the generator: build/bin/meshcolors (README,
+# docs/, scripts/main.sh and the docs test all use it).
+set_target_properties(meshcolors PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
