@@ -1,4 +1,4 @@
-# Finds every third-party dependency of meshcolors (DESIGN.md section 7) and papers over the
+# Finds every third-party dependency of meshcolors (docs/design.md section 12) and papers over the
 # known Debian 12 packaging problems. Included by the top-level CMakeLists.txt and, in a
 # reduced form, by the installed meshcolorsConfig.cmake.
 #

@@ -1,5 +1,5 @@
 # meshcolors_add_layer(NAME SOURCES ... DEPENDS ...): one library target per layer of
-# DESIGN.md section 6, named meshcolors_<layer>, aliased meshcolors::<layer>, exported as
+# docs/design.md section 11, named meshcolors_<layer>, aliased meshcolors::<layer>, exported as
 # meshcolors::<layer>. Public headers live in include/meshcolors/<layer>/.
 set(MESHCOLORS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(MESHCOLORS_WERROR)

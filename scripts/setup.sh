@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages meshcolors needs to build and test (DESIGN.md section 7).
+# Installs the Debian 12 packages meshcolors needs to build and test (docs/design.md section 12).
 # Idempotent: asks dpkg what is already there and runs apt only for what is missing (one
 # `apt-get update`, then one install). Runs as root, or through sudo when available.
 #

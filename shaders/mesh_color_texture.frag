@@ -3,7 +3,7 @@
 // layer as large as level 0 with level l's texels in its lower-left corner. The texel
 // coordinate of level l is ts / 2^l + td (in texels, texel centres at +0.5), normalised by
 // the layer size. No sampler arrays: indexing one with a non-constant index returns wrong
-// texels on Mesa's llvmpipe (DESIGN.md section 4); the level is a texture coordinate here.
+// texels on Mesa's llvmpipe (docs/design.md section 9); the level is a texture coordinate here.
 
 in vec3 v_position;
 in vec3 v_normal;

@@ -1,4 +1,4 @@
-# The atlas layer: mesh color textures (DESIGN.md section 4, docs/atlas.md). Core only:
+# The atlas layer: mesh color textures (docs/design.md section 8, docs/atlas.md). Core only:
 # images are written by callers (meshcolors::io).
 meshcolors_add_layer(atlas
     SOURCES

@@ -1,4 +1,4 @@
-# The gl layer (DESIGN.md sections 4-5): headless EGL, the GLSL of shaders/, the render
+# The gl layer (docs/design.md sections 8-9): headless EGL, the GLSL of shaders/, the render
 # mesh and GPU renders. The shaders are compiled into the library as strings
 # (embed_shaders.cmake writes shader_sources.cpp at build time), so an installed library
 # needs no path to find them; the .vert/.frag files stay the single source.

@@ -1,5 +1,5 @@
 # The rt layer: Embree 3 reference renders, displacement and the crack test
-# (DESIGN.md sections 5 and 6). Depends on core and subdiv; Embree and TBB stay private.
+# (docs/design.md sections 9 and 10). Depends on core and subdiv; Embree and TBB stay private.
 meshcolors_add_layer(rt
     SOURCES
         crack_check.cpp

@@ -232,7 +232,7 @@ RoundTrip cow_round_trip(const UvMap& uvs, FaceDivision division, const char* la
 }
 
 // Measured (docs/bake.md): 42.10 dB with cage UVs, 42.11 dB with Loop limit UVs, over
-// 49.1% / 49.0% of the texels (DESIGN.md: the atlas covers about 49%). The thresholds are
+// 49.1% / 49.0% of the texels (docs/performance.md: the UV charts cover 49%). The thresholds are
 // the measurements minus 0.5 dB; a bake or unbake that is off by one texel (t not flipped,
 // texel centres at integers) loses several dB.
 TEST(Unbake, CowRoundTripWithCageUvs) {

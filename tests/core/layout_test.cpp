@@ -44,7 +44,7 @@ TEST(Layout, CountsEqualClosedFormsOnEveryCage) {
 
 TEST(Layout, SlidesSequence) {
     // R = 1: vertex colors only; R = 2: one color per edge; R = 4: three per edge and
-    // interior colors (DESIGN.md section 2) -- on a single quad and a single triangle.
+    // interior colors (docs/design.md section 1) -- on a single quad and a single triangle.
     auto quad = std::make_shared<const Topology>(
         Topology::build(4, std::vector<uint32_t>{4}, std::vector<uint32_t>{0, 1, 2, 3}));
     auto tri = std::make_shared<const Topology>(

@@ -61,7 +61,7 @@ TEST(Shaders, EmbeddedFromShadersDirectory) {
 }
 
 TEST(Shaders, NoSamplerArrays) {
-    // DESIGN.md section 4: sampler arrays indexed by a variable return wrong texels on
+    // docs/design.md section 9: sampler arrays indexed by a variable return wrong texels on
     // llvmpipe; the mesh color shader must use one sampler2DArray instead.
     const std::string text = shader_source("mesh_color_texture.frag");
     EXPECT_NE(text.find("sampler2DArray u_atlas;"), std::string::npos);

@@ -1,6 +1,6 @@
 #pragma once
 /// \file atlas.hpp
-/// Mesh color textures (Yuksel, HPG 2017; DESIGN.md section 4; docs/atlas.md): mesh colors
+/// Mesh color textures (Yuksel, HPG 2017; docs/design.md section 8; docs/atlas.md): mesh colors
 /// copied into ordinary 2D textures, one per mip level, so that a GPU's own bilinear
 /// filtering reproduces mesh color interpolation, with 4D texture coordinates that serve
 /// every level.

@@ -1,6 +1,6 @@
 #pragma once
 /// \file layout.hpp
-/// Where the colors of a cage are and how they are numbered (DESIGN.md section 2).
+/// Where the colors of a cage are and how they are numbered (docs/design.md sections 2-5).
 ///
 /// Every face f has a resolution R_f >= 1 and every edge e a resolution R_e >= 1 (by
 /// default the largest of what its faces ask for). Colors sit on a lattice:
@@ -44,8 +44,8 @@ constexpr uint64_t kMaxColors = uint64_t(1) << 32;
 enum class Positioning : uint8_t { quad = 0, triangle_pair = 1 };
 const char* to_string(Positioning p) noexcept;
 
-/// Which faces are divided into quad sub-faces ("dividing faces only", DESIGN.md
-/// section 2): the way the subdivision scheme divides them at its first level.
+/// Which faces are divided into quad sub-faces ("dividing faces only", docs/design.md
+/// section 6): the way the subdivision scheme divides them at its first level.
 enum class FaceDivision : uint8_t {
     natural = 0,  ///< polygon cages and Loop: triangles and quads kept, N >= 5 divided
     quads = 1,    ///< Catmull-Clark and bilinear: every non-quad (triangles too) divided

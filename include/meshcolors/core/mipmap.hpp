@@ -1,6 +1,6 @@
 #pragma once
 /// \file mipmap.hpp
-/// Mip-maps of mesh colors, filtered on the mesh itself (DESIGN.md section 2).
+/// Mip-maps of mesh colors, filtered on the mesh itself (docs/design.md section 7).
 ///
 /// Level l+1 halves every face and edge resolution of level l (down to 1: vertex colors,
 /// plus one centroid color per N-gon). A coarse color is the normalised weighted sum of

@@ -7,7 +7,7 @@
 /// Mesh color textures: every atlas level is one layer of a sampler2DArray (each layer as
 /// large as level 0, level l's texels in its lower-left corner), sampled at
 /// (ts / 2^l + td) / size_0 with the coordinate clamped to level l's own texel centres
-/// (DESIGN.md section 4: sampler arrays indexed by a non-constant index return wrong
+/// (docs/design.md section 9: sampler arrays indexed by a non-constant index return wrong
 /// texels on llvmpipe, so there are none). Trilinear picks
 /// lambda = log2(max(|dFdx(ts)|, |dFdy(ts)|)), clamped to [0, min(levels - 1, log2 B)],
 /// and blends levels floor(lambda) and floor(lambda) + 1. Ordinary 2D textures use the

@@ -1,6 +1,6 @@
 #pragma once
 /// \file tessellation.hpp
-/// The render mesh (DESIGN.md section 3): triangles that follow every face's color
+/// The render mesh (docs/design.md section 1): triangles that follow every face's color
 /// lattice. Each face (each sub-face of a divided face) of block resolution B (its atlas
 /// block's, or its lattice resolution without an atlas) becomes a grid of (B * k) x (B * k)
 /// cells, k >= 1 per lattice cell: a quad grid split into triangles for quads and

@@ -1,6 +1,6 @@
 #pragma once
 /// \file crack_check.hpp
-/// The displacement crack test (DESIGN.md section 5), measured twice.
+/// The displacement crack test (docs/design.md section 10), measured twice.
 ///
 /// (a) Geometric: every interior edge of the cage is sampled at samples_per_edge + 1
 ///     points (t = k / samples_per_edge in the edge's canonical direction, both vertices
