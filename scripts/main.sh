@@ -21,9 +21,13 @@
 #   out/cow-loop*.{mcol,json,png}        the same through the Loop limit surface's UVs
 #   out/cow-atlas/, out/cow-pack.json     mesh color texture levels and statistics
 #   out/cow-gl-{meshcolors,texture}-{close,far}.png  GL renders, mesh colors vs 2D texture
+#   out/cow-height.{mcol,exr}           the cow's height field: noise mesh colors, unbaked
+#   out/righthanded-height.{exr,mcol}   catmark_righthanded's: a noise texture, baked
 #   out/cracks-{cow,righthanded}-{meshcolors,texture}.{json,png}  crack reports and images
+#                                        (crackcheck exit 1 on mesh colors fails the job)
 #   out/cow-embree-displaced.png         Embree render, displaced by mesh colors
-#   out/report.md            all of the above, with the commands and timings
+#   out/report.md            all of the above, with the commands and timings, and the
+#                            command that made each picture
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -178,20 +182,25 @@ for view in close:30,20,1.3 far:30,20,8; do
         --out "$out/cow-gl-texture-$label.png" --quiet
 done
 
-# Displacement and cracks (rt layer): the same height map as mesh colors and as a 2D
-# texture on the spot cow (Loop): mesh colors filled from 3D noise, and those colors
-# baked into a 1024x1024 texture through the limit UVs. On catmark_righthanded (Catmull-
-# Clark, real UV seams), mesh colors from 3D noise against a smooth noise texture over its
-# UVs. crackcheck exits 0 when watertight and 1 when it finds cracks; both are expected.
-crack_step() {  # crack_step FILE COMMAND...: like step, but exit status 1 is a result
-    local file=$1 status=0 start ms
-    shift
+# Displacement and cracks (rt layer): one height field, once as mesh colors and once as a
+# 2D texture, on each model. The spot cow (Loop): mesh colors filled from 3D noise, and
+# those colors unbaked into a 1024x1024 texture through the limit UVs. catmark_righthanded
+# (Catmull-Clark, real UV seams): a smooth noise texture over its UVs, and that texture
+# baked into mesh colors (`bake`). crackcheck exits 0 when watertight and 1 when it finds
+# cracks: mesh colors must give 0 (exit 1 fails the main job); a texture may crack (1).
+crack_step() {  # crack_step ALLOWED FILE COMMAND...: like step; ALLOWED: accepted exit statuses
+    local allowed=$1 file=$2 status=0 start ms
+    shift 2
     say "$* > $file"
     start=$(date +%s%N)
     "$@" >"$file" || status=$?
-    if [[ $status -gt 1 ]]; then
-        echo "main.sh: '$*' failed (exit $status)" >&2
-        exit "$status"
+    if [[ " $allowed " != *" $status "* ]]; then
+        if [[ $status == 1 ]]; then
+            echo "main.sh: '$*' found cracks (exit 1) where there must be none; see $file" >&2
+        else
+            echo "main.sh: '$*' failed (exit $status)" >&2
+        fi
+        exit 1
     fi
     ms=$((($(date +%s%N) - start) / 1000000))
     steps+=("$(printf '%s\t%d.%03d\t%s' "$file" $((ms / 1000)) $((ms % 1000)) "$*")")
@@ -203,20 +212,21 @@ step "$out/cow-height-new.txt" "$cli" new "$cow" --scheme loop --resolution 8 --
     --channels 1 --type f32 --out "$out/cow-height.mcol"
 step "$out/cow-height-unbake.txt" "$cli" unbake "$out/cow-height.mcol" --cage "$cow" \
     --scheme loop --size 1024 --out "$out/cow-height.exr" --quiet
-crack_step "$out/cracks-cow-meshcolors.json" "$cli" crackcheck "$cow" --scheme loop \
+crack_step 0 "$out/cracks-cow-meshcolors.json" "$cli" crackcheck "$cow" --scheme loop \
     --displacement "$out/cow-height.mcol" --scale 0.05 --views 4 --size 256 --json \
     --image "$out/cracks-cow-meshcolors.png" --quiet
-crack_step "$out/cracks-cow-texture.json" "$cli" crackcheck "$cow" --scheme loop \
+crack_step "0 1" "$out/cracks-cow-texture.json" "$cli" crackcheck "$cow" --scheme loop \
     --displacement-texture "$out/cow-height.exr" --scale 0.05 --views 4 --size 256 --json \
     --image "$out/cracks-cow-texture.png" --quiet
-step "$out/rh-height-new.txt" "$cli" new "$rh" --scheme catmark --resolution 8 --fill noise \
-    --channels 1 --type f32 --out "$out/righthanded-height.mcol"
-oiiotool --pattern "noise:type=uniform:min=0:max=1" 8x8 1 --resize:filter=catmull-rom 256x256 \
-    -d float -o "$out/righthanded-height.exr"
-crack_step "$out/cracks-righthanded-meshcolors.json" "$cli" crackcheck "$rh" --scheme catmark \
+step "$out/rh-height-oiiotool.txt" oiiotool --pattern "noise:type=uniform:min=0:max=1" 8x8 1 \
+    --resize:filter=catmull-rom 256x256 -d float -o "$out/righthanded-height.exr"
+step "$out/rh-height-bake.json" "$cli" bake "$rh" --texture "$out/righthanded-height.exr" \
+    --scheme catmark --resolution 8 --channels 1 --type f32 --out "$out/righthanded-height.mcol" \
+    --json --quiet
+crack_step 0 "$out/cracks-righthanded-meshcolors.json" "$cli" crackcheck "$rh" --scheme catmark \
     --displacement "$out/righthanded-height.mcol" --scale 0.02 --views 4 --size 256 --json \
     --image "$out/cracks-righthanded-meshcolors.png" --quiet
-crack_step "$out/cracks-righthanded-texture.json" "$cli" crackcheck "$rh" --scheme catmark \
+crack_step "0 1" "$out/cracks-righthanded-texture.json" "$cli" crackcheck "$rh" --scheme catmark \
     --displacement-texture "$out/righthanded-height.exr" --scale 0.02 --views 4 --size 256 \
     --json --image "$out/cracks-righthanded-texture.png" --quiet
 step "$out/cow-embree.txt" "$cli" render "$cow" --scheme loop --backend embree \
@@ -304,20 +314,38 @@ fence() {  # fence LANG FILE
     echo
     echo "## Displacement crack test (\`crackcheck\`)"
     echo
-    echo "Exit status per run (0 watertight, 1 cracks found):"
+    echo "One height field per model, once as mesh colors and once as a 2D texture: the cow's"
+    echo "noise mesh colors and their unbaked 1024x1024 texture (\`$out/cow-height.{mcol,exr}\`);"
+    echo "catmark_righthanded's 256x256 noise texture over its UVs and that texture baked into"
+    echo "mesh colors at resolution 8 (\`$out/righthanded-height.{exr,mcol}\`)."
+    echo
+    echo "Exit status per run (0 watertight, 1 cracks found; 1 on mesh colors fails the job):"
     echo
     for entry in "${crack_status[@]}"; do echo "- \`$entry\`"; done
     echo
-    echo "| run | max gap (relative) | max displacement mismatch | crack pixels | pixels on surface |"
-    echo "| --- | ---: | ---: | ---: | ---: |"
+    echo "| run | max gap (relative) | max displacement mismatch | crack pixels | self-intersection pixels | pixels on surface |"
+    echo "| --- | ---: | ---: | ---: | ---: | ---: |"
     for run in cow-meshcolors cow-texture righthanded-meshcolors righthanded-texture; do
         json="$out/cracks-$run.json"
         field() { grep -m1 "\"$1\"" "$json" | sed 's/.*: *//; s/,$//'; }
-        echo "| $run | $(field max_gap_relative) | $(field max_displacement_mismatch) | $(field crack_pixels) | $(field pixels_on_surface) |"
+        echo "| $run | $(field max_gap_relative) | $(field max_displacement_mismatch) | $(field crack_pixels) | $(field self_intersection_pixels) | $(field pixels_on_surface) |"
     done
     echo
     echo "Images with the cracks marked: \`$out/cracks-*.png\`; an Embree render of the cow"
     echo "displaced by its mesh color height map: \`$out/cow-embree-displaced.png\`."
+    echo
+    echo "## Pictures and the commands that made them"
+    echo
+    echo "Each image under \`$out/\`, with the command (verbatim, from the repository root) that"
+    echo "wrote it; the inputs they read were made by the commands above."
+    echo
+    for entry in "${steps[@]}"; do
+        IFS=$'\t' read -r file seconds command <<<"$entry"
+        for picture in $(grep -o "$out/[^ ]*\.\(png\|exr\)" <<<"$command" | sort -u); do
+            case " $command " in *" --compare $picture "*|*" --texture $picture "*|*" --displacement-texture $picture "*) continue ;; esac
+            echo "- \`$picture\`: \`$command\`"
+        done
+    done
 } >"$out/report.md"
 say "wrote $out/report.md"
 if [[ $edge_mismatches != 0 ]]; then

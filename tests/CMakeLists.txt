@@ -1,14 +1,17 @@
 find_package(GTest REQUIRED)
 
 # meshcolors_add_test_binary(LAYER LIBS...): one GoogleTest binary per layer, built from
-# tests/<layer>/*_test.cpp, each test registered with CTest and labelled with the layer.
+# tests/<layer>/*_test.cpp and the layer's test-only support sources (every other .cpp in
+# tests/<layer>/: fixtures, measurements), each test registered with CTest and labelled
+# with the layer.
 function(meshcolors_add_test_binary layer)
     file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
     if(NOT sources)
         return()
     endif()
     set(target ${layer}_tests)
-    file(GLOB extra CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/fixtures.cpp)
+    file(GLOB extra CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+    list(FILTER extra EXCLUDE REGEX "_test\\.cpp$")
     add_executable(${target} ${sources} ${extra} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_data.cpp)
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
@@ -30,6 +33,7 @@ meshcolors_add_test_binary(rt meshcolors::rt meshcolors::io meshcolors::subdiv)
 meshcolors_add_test_binary(gl meshcolors::gl meshcolors::io meshcolors::subdiv meshcolors::atlas)
 if(MESHCOLORS_BUILD_CLI)
     add_subdirectory(cli)
+    add_subdirectory(docs)
 endif()
 add_subdirectory(fuzz)
 add_subdirectory(package)

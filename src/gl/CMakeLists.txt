@@ -17,7 +17,6 @@ meshcolors_add_layer(gl
     SOURCES
         camera.cpp
         context.cpp
-        edge_jumps.cpp
         renderer.cpp
         shader.cpp
         tessellation.cpp

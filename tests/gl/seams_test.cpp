@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "edge_jumps.hpp"
 #include "fixtures.hpp"
 #include "meshcolors/core/fill.hpp"
-#include "meshcolors/gl/edge_jumps.hpp"
 #include "meshcolors/io/image.hpp"
 #include "test_data.hpp"
 

@@ -1,6 +1,6 @@
 // Color jumps across face borders and UV seams, measured in a render and its ID pass.
 
-#include "meshcolors/gl/edge_jumps.hpp"
+#include "edge_jumps.hpp"
 
 #include <algorithm>
 #include <cmath>

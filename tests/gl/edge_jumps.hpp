@@ -2,6 +2,7 @@
 /// \file edge_jumps.hpp
 /// How much a render's color jumps across face borders and UV seams: the measurement
 /// behind the seam comparison of mesh color textures and 2D textures (docs/rendering.md).
+/// Test-only code (tests/gl/seams_test.cpp), so it is not part of the installed gl layer.
 
 #include <cstdint>
 #include <functional>

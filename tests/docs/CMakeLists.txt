@@ -1,0 +1,36 @@
+# The docs test (label `docs`): every ```sh / ```bash block of README.md and docs/*.md runs
+# verbatim, in order, in a scratch directory per file (run_doc_blocks.sh says what that
+# directory holds and how a block is marked to be skipped). One CTest test per file, named
+# docs.<file>, so a failure names the page; the runner's own behaviour is tested on the
+# fixtures beside it.
+find_program(MESHCOLORS_BASH bash REQUIRED)
+set(_mc_runner ${CMAKE_CURRENT_SOURCE_DIR}/run_doc_blocks.sh)
+set(_mc_bin $<TARGET_FILE_DIR:meshcolors>)
+
+file(GLOB _mc_doc_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+foreach(page ${PROJECT_SOURCE_DIR}/README.md ${_mc_doc_pages})
+    get_filename_component(_mc_page_name ${page} NAME_WE)
+    add_test(NAME docs.${_mc_page_name}
+             COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${page} --bin ${_mc_bin}
+                     --source ${PROJECT_SOURCE_DIR})
+    set_tests_properties(docs.${_mc_page_name} PROPERTIES LABELS docs TIMEOUT 300)
+endforeach()
+
+# The runner itself: it passes what should pass, fails a failing block naming the file,
+# the block's line and its first line, and refuses a misspelt docs-test comment.
+set(_mc_fixtures ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+add_test(NAME docs.runner.passes
+         COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/pass.md --bin ${_mc_bin}
+                 --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.runner.passes PROPERTIES LABELS docs
+    PASS_REGULAR_EXPRESSION "pass.md: 4 blocks run, 1 skipped")
+add_test(NAME docs.runner.reports_a_failing_block
+         COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/fail.md --bin ${_mc_bin}
+                 --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.runner.reports_a_failing_block PROPERTIES LABELS docs
+    PASS_REGULAR_EXPRESSION "fail.md:10: block failed \\(exit 1, expected 0\\): echo first-line-of-the-failing-block")
+add_test(NAME docs.runner.refuses_unknown_comments
+         COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/typo.md --bin ${_mc_bin}
+                 --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.runner.refuses_unknown_comments PROPERTIES LABELS docs
+    PASS_REGULAR_EXPRESSION "typo.md:4: unknown docs-test comment")
