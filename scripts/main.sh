@@ -21,9 +21,11 @@
 #   out/cow-loop*.{mcol,json,png}        the same through the Loop limit surface's UVs
 #   out/cow-atlas/, out/cow-pack.json     mesh color texture levels and statistics
 #   out/cow-gl-{meshcolors,texture}-{close,far}.png  GL renders, mesh colors vs 2D texture
-#   out/cow-height.{mcol,exr}           the cow's height field: noise mesh colors, unbaked
-#   out/righthanded-height.{exr,mcol}   catmark_righthanded's: a noise texture, baked
-#   out/cracks-{cow,righthanded}-{meshcolors,texture}.{json,png}  crack reports and images
+#   out/cow-height.{mcol,exr}           a height field: noise mesh colors, and unbaked
+#   out/cow-noise-height.{exr,mcol}     another: a noise texture, and baked
+#   out/righthanded-height.mcol         noise mesh colors on catmark_righthanded
+#   out/cracks-{cow,cow-noise}-{meshcolors,texture}.{json,png},
+#   out/cracks-righthanded-meshcolors.{json,png}  crack reports and images
 #                                        (crackcheck exit 1 on mesh colors fails the job)
 #   out/cow-embree-displaced.png         Embree render, displaced by mesh colors
 #   out/report.md            all of the above, with the commands and timings, and the
@@ -183,11 +185,15 @@ for view in close:30,20,1.3 far:30,20,8; do
 done
 
 # Displacement and cracks (rt layer): one height field, once as mesh colors and once as a
-# 2D texture, on each model. The spot cow (Loop): mesh colors filled from 3D noise, and
-# those colors unbaked into a 1024x1024 texture through the limit UVs. catmark_righthanded
-# (Catmull-Clark, real UV seams): a smooth noise texture over its UVs, and that texture
-# baked into mesh colors (`bake`). crackcheck exits 0 when watertight and 1 when it finds
-# cracks: mesh colors must give 0 (exit 1 fails the main job); a texture may crack (1).
+# 2D texture, both ways round, on the spot cow (Loop limit surface, real UV seams):
+#   cow-*:       mesh colors filled from 3D noise, and those colors unbaked into a
+#                1024x1024 texture through the limit UVs;
+#   cow-noise-*: a smooth noise texture over the UV square (oiiotool), and that texture
+#                baked into mesh colors (`bake`): the README's pictures.
+# catmark_righthanded (Catmull-Clark, UV seams) with noise mesh colors: watertight too (its
+# UVs have a zero-area face, which bake and unbake refuse, so it has no texture twin).
+# crackcheck exits 0 when watertight and 1 when it finds cracks: mesh colors must give 0
+# (exit 1 fails the main job); a texture may crack (1).
 crack_step() {  # crack_step ALLOWED FILE COMMAND...: like step; ALLOWED: accepted exit statuses
     local allowed=$1 file=$2 status=0 start ms
     shift 2
@@ -218,17 +224,22 @@ crack_step 0 "$out/cracks-cow-meshcolors.json" "$cli" crackcheck "$cow" --scheme
 crack_step "0 1" "$out/cracks-cow-texture.json" "$cli" crackcheck "$cow" --scheme loop \
     --displacement-texture "$out/cow-height.exr" --scale 0.05 --views 4 --size 256 --json \
     --image "$out/cracks-cow-texture.png" --quiet
-step "$out/rh-height-oiiotool.txt" oiiotool --pattern "noise:type=uniform:min=0:max=1" 8x8 1 \
-    --resize:filter=catmull-rom 256x256 -d float -o "$out/righthanded-height.exr"
-step "$out/rh-height-bake.json" "$cli" bake "$rh" --texture "$out/righthanded-height.exr" \
-    --scheme catmark --resolution 8 --channels 1 --type f32 --out "$out/righthanded-height.mcol" \
+step "$out/cow-noise-oiiotool.txt" oiiotool --pattern "noise:type=uniform:min=0:max=1" 8x8 1 \
+    --resize:filter=catmull-rom 1024x1024 -d float -o "$out/cow-noise-height.exr"
+step "$out/cow-noise-bake.json" "$cli" bake "$cow" --texture "$out/cow-noise-height.exr" \
+    --scheme loop --resolution 8 --channels 1 --type f32 --out "$out/cow-noise-height.mcol" \
     --json --quiet
+crack_step 0 "$out/cracks-cow-noise-meshcolors.json" "$cli" crackcheck "$cow" --scheme loop \
+    --displacement "$out/cow-noise-height.mcol" --scale 0.03 --views 4 --size 256 --json \
+    --image "$out/cracks-cow-noise-meshcolors.png" --quiet
+crack_step "0 1" "$out/cracks-cow-noise-texture.json" "$cli" crackcheck "$cow" --scheme loop \
+    --displacement-texture "$out/cow-noise-height.exr" --scale 0.03 --views 4 --size 256 \
+    --json --image "$out/cracks-cow-noise-texture.png" --quiet
+step "$out/rh-height-new.txt" "$cli" new "$rh" --scheme catmark --resolution 8 --fill noise \
+    --channels 1 --type f32 --out "$out/righthanded-height.mcol"
 crack_step 0 "$out/cracks-righthanded-meshcolors.json" "$cli" crackcheck "$rh" --scheme catmark \
     --displacement "$out/righthanded-height.mcol" --scale 0.02 --views 4 --size 256 --json \
     --image "$out/cracks-righthanded-meshcolors.png" --quiet
-crack_step "0 1" "$out/cracks-righthanded-texture.json" "$cli" crackcheck "$rh" --scheme catmark \
-    --displacement-texture "$out/righthanded-height.exr" --scale 0.02 --views 4 --size 256 \
-    --json --image "$out/cracks-righthanded-texture.png" --quiet
 step "$out/cow-embree.txt" "$cli" render "$cow" --scheme loop --backend embree \
     --colors "$out/cow-loop16.mcol" --displacement "$out/cow-height.mcol" --scale 0.03 \
     --size 512x512 --view 30,20,1.6 --filter bilinear --out "$out/cow-embree-displaced.png" --quiet
@@ -314,10 +325,13 @@ fence() {  # fence LANG FILE
     echo
     echo "## Displacement crack test (\`crackcheck\`)"
     echo
-    echo "One height field per model, once as mesh colors and once as a 2D texture: the cow's"
-    echo "noise mesh colors and their unbaked 1024x1024 texture (\`$out/cow-height.{mcol,exr}\`);"
-    echo "catmark_righthanded's 256x256 noise texture over its UVs and that texture baked into"
-    echo "mesh colors at resolution 8 (\`$out/righthanded-height.{exr,mcol}\`)."
+    echo "Each height field once as mesh colors and once as a 2D texture, on the spot cow's Loop"
+    echo "limit surface: \`cow\`: noise mesh colors (R = 8) and their unbaked 1024x1024 texture"
+    echo "(\`$out/cow-height.{mcol,exr}\`, scale 0.05); \`cow-noise\`: a smooth 1024x1024 noise"
+    echo "texture over the UV square and that texture baked into mesh colors at R = 8"
+    echo "(\`$out/cow-noise-height.{exr,mcol}\`, scale 0.03). \`righthanded\`: noise mesh colors"
+    echo "on catmark_righthanded (Catmull-Clark, scale 0.02; its UVs have a zero-area face, which"
+    echo "\`bake\` refuses, so it has no texture twin)."
     echo
     echo "Exit status per run (0 watertight, 1 cracks found; 1 on mesh colors fails the job):"
     echo
@@ -325,7 +339,7 @@ fence() {  # fence LANG FILE
     echo
     echo "| run | max gap (relative) | max displacement mismatch | crack pixels | self-intersection pixels | pixels on surface |"
     echo "| --- | ---: | ---: | ---: | ---: | ---: |"
-    for run in cow-meshcolors cow-texture righthanded-meshcolors righthanded-texture; do
+    for run in cow-meshcolors cow-texture cow-noise-meshcolors cow-noise-texture righthanded-meshcolors; do
         json="$out/cracks-$run.json"
         field() { grep -m1 "\"$1\"" "$json" | sed 's/.*: *//; s/,$//'; }
         echo "| $run | $(field max_gap_relative) | $(field max_displacement_mismatch) | $(field crack_pixels) | $(field self_intersection_pixels) | $(field pixels_on_surface) |"

@@ -17,7 +17,8 @@ foreach(page ${PROJECT_SOURCE_DIR}/README.md ${_mc_doc_pages})
 endforeach()
 
 # The runner itself: it passes what should pass, fails a failing block naming the file,
-# the block's line and its first line, and refuses a misspelt docs-test comment.
+# the block's line and its first line, and refuses a misspelt docs-test comment and a
+# prompt line hidden in a block that does not run.
 set(_mc_fixtures ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 add_test(NAME docs.runner.passes
          COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/pass.md --bin ${_mc_bin}
@@ -34,3 +35,8 @@ add_test(NAME docs.runner.refuses_unknown_comments
                  --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs.runner.refuses_unknown_comments PROPERTIES LABELS docs
     PASS_REGULAR_EXPRESSION "typo.md:4: unknown docs-test comment")
+add_test(NAME docs.runner.refuses_prompts_in_other_blocks
+         COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/prompt.md --bin ${_mc_bin}
+                 --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.runner.refuses_prompts_in_other_blocks PROPERTIES LABELS docs
+    PASS_REGULAR_EXPRESSION "prompt.md:4: a shell prompt in a block that is not sh/bash")

@@ -17,7 +17,8 @@
 # A comment on the line just before a block's opening fence changes what is expected:
 #   <!-- docs-test: skip (REASON) -->       the block is not run (REASON is required)
 #   <!-- docs-test: expect-exit N -->       the block must end with exit status N
-# Any other `docs-test:` comment is an error, so a typo cannot skip a block silently.
+# Any other `docs-test:` comment is an error, so a typo cannot skip a block silently, and
+# so is a `$ ` prompt line in a block of another language (a command that would not run).
 set -uo pipefail
 
 usage() { sed -n '2,/^set /{/^set /d;s/^# \{0,1\}//;p}' "$0"; }
@@ -79,6 +80,9 @@ awk -v dir="$scratch" -v name="$name" '
         printf "" > out
         printf "%d\t%d\t%s\n", n, NR, directive > (dir "/manifest")
         next
+    }
+    inside && other && /^[ \t]*\$ / {
+        fail("a shell prompt in a block that is not sh/bash: make it a sh block of commands")
     }
     inside { if (!other) print > out; next }
     /^[ \t]*$/ { next }
