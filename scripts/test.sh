@@ -10,8 +10,8 @@
 #     -- ARGS     passed to ctest, e.g. `scripts/test.sh --normal -- -L core`
 # Environment: JOBS (parallel tests and compile jobs; default: all cores),
 # MESHCOLORS_ASAN_LABELS (ctest -L regex limiting the sanitizer suite; default: every
-# label but cli and gl, whose time goes into process start-up and llvmpipe, which the
-# sanitizers slow down several times; "." runs them all).
+# label but cli, docs and gl, whose time goes into process start-up and llvmpipe, which
+# the sanitizers slow down several times; "." runs them all).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
