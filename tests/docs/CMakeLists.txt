@@ -24,7 +24,7 @@ add_test(NAME docs.runner.passes
          COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/pass.md --bin ${_mc_bin}
                  --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs.runner.passes PROPERTIES LABELS docs
-    PASS_REGULAR_EXPRESSION "pass.md: 4 blocks run, 1 skipped")
+    PASS_REGULAR_EXPRESSION "pass.md: 5 blocks run, 1 skipped")
 add_test(NAME docs.runner.reports_a_failing_block
          COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/fail.md --bin ${_mc_bin}
                  --source ${PROJECT_SOURCE_DIR})
@@ -40,3 +40,8 @@ add_test(NAME docs.runner.refuses_prompts_in_other_blocks
                  --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs.runner.refuses_prompts_in_other_blocks PROPERTIES LABELS docs
     PASS_REGULAR_EXPRESSION "prompt.md:4: a shell prompt in a block that is not sh/bash")
+add_test(NAME docs.runner.reports_wrong_output
+         COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/output.md --bin ${_mc_bin}
+                 --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.runner.reports_wrong_output PROPERTIES LABELS docs
+    PASS_REGULAR_EXPRESSION "output.md:3: block's stdout differs from the output block after it")

@@ -17,6 +17,10 @@
 # A comment on the line just before a block's opening fence changes what is expected:
 #   <!-- docs-test: skip (REASON) -->       the block is not run (REASON is required)
 #   <!-- docs-test: expect-exit N -->       the block must end with exit status N
+# and on the line before a block of another language (```text, ```json) that follows a
+# sh/bash block:
+#   <!-- docs-test: output -->              the sh/bash block's stdout must be exactly
+#                                           this block's text
 # Any other `docs-test:` comment is an error, so a typo cannot skip a block silently, and
 # so is a `$ ` prompt line in a block of another language (a command that would not run).
 set -uo pipefail
@@ -57,12 +61,21 @@ ln -s "$bin" "$scratch/build/bin"
 awk -v dir="$scratch" -v name="$name" '
     function fail(msg) { printf "%s:%d: %s\n", name, NR, msg > "/dev/stderr"; bad = 1; exit 2 }
     /^[ \t]*```/ {
-        if (inside) { inside = 0; other = 0; next }
+        if (inside) { inside = 0; other = 0; capture = ""; next }
         lang = $0; sub(/^[ \t]*```/, "", lang); sub(/[ \t].*$/, "", lang)
         inside = 1
         if (lang != "sh" && lang != "bash") {
-            if (marker != "") fail("a docs-test comment before a block that is not sh/bash")
-            other = 1; next
+            other = 1
+            if (marker ~ /^<!-- *docs-test: *output *-->$/) {
+                if (n == 0 || (n in expected)) fail("an output block needs a sh/bash block of its own before it")
+                expected[n] = 1
+                capture = dir "/block-" n ".expected"
+                printf "" > capture
+            } else if (marker != "") {
+                fail("a docs-test comment other than output before a block that is not sh/bash")
+            }
+            marker = ""
+            next
         }
         n++
         directive = "run"
@@ -84,7 +97,7 @@ awk -v dir="$scratch" -v name="$name" '
     inside && other && /^[ \t]*\$ / {
         fail("a shell prompt in a block that is not sh/bash: make it a sh block of commands")
     }
-    inside { if (!other) print > out; next }
+    inside { if (!other) print > out; else if (capture != "") print > capture; next }
     /^[ \t]*$/ { next }
     {
         if (marker != "") fail("a docs-test comment must come just before a sh/bash block")
@@ -110,15 +123,25 @@ while IFS=$'\t' read -r n line directive; do
     esac
     start=$(date +%s)
     (cd "$scratch" && PATH="$scratch/build/bin:$PATH" bash -e -o pipefail "$block") \
-        >"$scratch/block-$n.log" 2>&1 </dev/null
+        >"$scratch/block-$n.out" 2>"$scratch/block-$n.err" </dev/null
     status=$?
     seconds=$(($(date +%s) - start))
     ran=$((ran + 1))
     if [[ $status != "$expected" ]]; then
         echo "$name:$line: block failed (exit $status, expected $expected): $first"
-        echo "---- output of the block at $name:$line"
-        cat "$scratch/block-$n.log"
+        echo "---- stdout of the block at $name:$line"
+        cat "$scratch/block-$n.out"
+        echo "---- stderr"
+        cat "$scratch/block-$n.err"
         echo "----"
+        failures=1
+        break
+    fi
+    if [[ -f $scratch/block-$n.expected ]] &&
+        ! diff -u --label "documented output" --label "stdout" "$scratch/block-$n.expected" \
+            "$scratch/block-$n.out" >"$scratch/block-$n.diff"; then
+        echo "$name:$line: block's stdout differs from the output block after it: $first"
+        cat "$scratch/block-$n.diff"
         failures=1
         break
     fi
