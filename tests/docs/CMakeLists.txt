@@ -45,3 +45,10 @@ add_test(NAME docs.runner.reports_wrong_output
                  --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs.runner.reports_wrong_output PROPERTIES LABELS docs
     PASS_REGULAR_EXPRESSION "output.md:3: block's stdout differs from the output block after it")
+
+# Links and images of README.md and docs/*.md resolve, and nothing cites a design document
+# outside the repository (check_references.sh).
+add_test(NAME docs.references
+         COMMAND ${MESHCOLORS_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/check_references.sh
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.references PROPERTIES LABELS docs)
