@@ -109,9 +109,15 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout, const LimitSu
                     FacePoint p;
                     p.face = f;
                     p.sub = s;
-                    p.u = i == n ? 1.0f : float(i) / float(n);
-                    p.v = j == n ? 1.0f : float(j) / float(n);
-                    if (triangle && i + j == n) p.u = 1.0f - p.v;  // exactly on the diagonal
+                    // On the canonical edge-parameter grid (layout.hpp), as the tracer's
+                    // grid points: a neighbour along a shared edge holds exactly 1 - x
+                    // (sub-faces of a divided face span half an edge: 2 * (i / 2n)), and
+                    // u + v is exactly 1 on a triangle's diagonal.
+                    const bool half = layout.face_shape(f) == FaceShape::divided;
+                    const uint64_t steps = half ? 2 * uint64_t(n) : n;
+                    const float scale = half ? 2.0f : 1.0f;
+                    p.u = scale * canonical_edge_parameter(i, steps);
+                    p.v = scale * canonical_edge_parameter(j, steps);
                     points.push_back(p);
                     RenderVertex vertex;
                     vertex.face_uv = {p.u, p.v};
