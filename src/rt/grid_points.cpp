@@ -98,19 +98,18 @@ FacePoint GridPoints::canonical(uint32_t f, uint32_t sub, uint32_t i, uint32_t j
 }
 
 uint32_t GridPoints::shared_points(uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint32_t n,
-                                   FacePoint* out, uint32_t max_out) const {
+                                   std::vector<FacePoint>& out) const {
     const Topology& t = layout_.topology();
     const Site s = classify(f, sub, i, j, n);
-    uint32_t count = 0;
+    const size_t before = out.size();
     if (s.kind == Site::vertex) {
         for (const FaceCorner& fc : t.vertex_faces(s.element))
-            if (count < max_out) out[count++] = layout_.corner_point(fc.face, fc.corner);
+            out.push_back(layout_.corner_point(fc.face, fc.corner));
     } else if (s.kind == Site::edge) {
         for (const FaceCorner& fc : t.edge_faces(s.element))
-            if (count < max_out)
-                out[count++] = layout_.edge_point(fc.face, fc.corner, s.num, s.den);
+            out.push_back(layout_.edge_point(fc.face, fc.corner, s.num, s.den));
     }
-    return count;
+    return uint32_t(out.size() - before);
 }
 
 }  // namespace meshcolors::rt

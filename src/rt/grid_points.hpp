@@ -10,6 +10,7 @@
 // evaluated at canonical points are then bitwise equal from every side.
 
 #include <cstdint>
+#include <vector>
 
 #include "meshcolors/core/layout.hpp"
 #include "meshcolors/core/topology.hpp"
@@ -27,12 +28,13 @@ class GridPoints {
     /// Where that point is evaluated so that every face sharing it agrees.
     FacePoint canonical(uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint32_t n) const;
     /// For a point on the face's outer border (a cage vertex or a point of a cage edge):
-    /// the face points of every face that shares it, in a global order (the vertex's or
-    /// edge's face order), at most `max_out`; 0 for other points. The normalised sum of
-    /// their limit normals is the same from every side, and where the normal jumps (sharp
+    /// appends to `out` the face points of every face that shares it (all of them, any
+    /// valence), in a global order (the vertex's or edge's face order); appends nothing
+    /// for other points and returns how many it appended. The normalised sum of their
+    /// limit normals is the same from every side, and where the normal jumps (sharp
     /// creases and corners) it points between the faces instead of along one of them.
     uint32_t shared_points(uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint32_t n,
-                           FacePoint* out, uint32_t max_out) const;
+                           std::vector<FacePoint>& out) const;
     bool is_triangle(uint32_t f) const { return layout_.face_shape(f) == FaceShape::triangle; }
 
   private:
