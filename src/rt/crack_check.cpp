@@ -55,7 +55,85 @@ bool is_uv_seam(const Cage& cage, const Topology& t, uint32_t e) {
     return false;
 }
 
+// How many crossings one ray may count before it gives up (a ray through a model crosses
+// its surface a few times; folds add a few more).
+constexpr uint32_t kMaxCrossings = 256;
+
+// The signed crossings of `scene`'s surface along origin + t * dir, t > 0: +1 where the
+// ray enters (front face), -1 where it leaves (back face). Hits are taken one after the
+// other, each search starting one float step (Embree traces in float) past the last hit,
+// so that the same hit is not counted twice. Every hit counts, however close to the last:
+// near the curve where a fold passes through itself two sheets are crossed within a few
+// float steps of each other.
+int signed_crossings(const Scene& scene, const glm::dvec3& origin, const glm::dvec3& dir) {
+    int sum = 0;
+    double t_min = 0.0;
+    for (uint32_t k = 0; k < kMaxCrossings; ++k) {
+        const Hit h = scene.intersect(origin, dir, t_min);
+        if (!h.hit) break;
+        sum += h.front_face ? 1 : -1;
+        t_min = double(std::nextafter(float(h.t), std::numeric_limits<float>::infinity()));
+    }
+    return sum;
+}
+
+// Whether the primary ray through pixel (x, y) went through an opening: its signed
+// crossings do not add up to zero, and neither do those of one of four rays a hundredth
+// of a pixel away (diagonally). A ray may slip between two tessellation triangles where a
+// fold distorts them (an odd count on a closed surface: 2 of the 62,455 fold pixels of
+// catmark_lefthanded at --scale 0.05, one of them through a slit about 1/500 pixel
+// wide); rays a little off that spot do not, while an opening a hundredth of a pixel wide
+// or more lets a neighbour through as well. Narrower openings are left to the geometric
+// test, which measures the map exactly.
+bool through_opening(const Scene& scene, const Camera& camera, uint32_t x, uint32_t y) {
+    if (signed_crossings(scene, camera.eye, camera.ray_direction(x + 0.5, y + 0.5)) == 0)
+        return false;
+    constexpr double d = 1e-2;
+    const double offsets[4][2] = {{d, d}, {-d, d}, {d, -d}, {-d, -d}};
+    for (const auto& o : offsets)
+        if (signed_crossings(scene, camera.eye,
+                             camera.ray_direction(x + 0.5 + o[0], y + 0.5 + o[1])) != 0)
+            return true;
+    return false;
+}
+
+// Whether `point` lies inside `scene`'s closed surface: the signed crossings from it
+// outwards are non-zero in most of seven directions (`normal` and the six axes), so that
+// one direction that leaves through an opening does not decide it.
+bool is_inside(const Scene& scene, const glm::dvec3& point, const glm::dvec3& normal) {
+    const glm::dvec3 directions[7] = {normal,     {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                      {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+    int inside = 0;
+    for (const glm::dvec3& d : directions) inside += signed_crossings(scene, point, d) != 0 ? 1 : 0;
+    return inside >= 4;
+}
+
 }  // namespace
+
+const char* to_string(DisplacementDirection direction) noexcept {
+    switch (direction) {
+        case DisplacementDirection::none:
+            return "none";
+        case DisplacementDirection::outward:
+            return "outward";
+        case DisplacementDirection::inward:
+            return "inward";
+        default:
+            return "both";
+    }
+}
+
+DisplacementDirection displacement_direction(const DisplacementMap& displacement, double scale,
+                                             double orientation) {
+    // Offsets along the limit normal, turned into offsets along the outward normal.
+    const double a = orientation * scale * double(displacement.min_value());
+    const double b = orientation * scale * double(displacement.max_value());
+    const double lo = std::min(a, b), hi = std::max(a, b);
+    if (lo == 0.0 && hi == 0.0) return DisplacementDirection::none;
+    if (lo >= 0.0) return DisplacementDirection::outward;
+    if (hi <= 0.0) return DisplacementDirection::inward;
+    return DisplacementDirection::both;
+}
 
 EdgeCrackReport check_edges(const Cage& cage, const LimitSurface& surface,
                             const DisplacementMap& displacement, double scale,
@@ -64,6 +142,8 @@ EdgeCrackReport check_edges(const Cage& cage, const LimitSurface& surface,
     if (options.samples_per_edge < 1 || options.samples_per_edge > 65536)
         throw Error(ErrorCode::invalid_argument, "samples per edge must be in [1, 65536]");
     if (!std::isfinite(scale)) throw Error(ErrorCode::invalid_argument, "scale is not finite");
+    if (!(options.sharp_angle_degrees >= 0.0))
+        throw Error(ErrorCode::invalid_argument, "sharp angle must be >= 0 degrees");
     const Topology& t = *surface.topology();
     if (t.num_faces() != cage.num_faces())
         throw Error(ErrorCode::invalid_argument, "check_edges: the surface is not the cage's");
@@ -135,6 +215,14 @@ EdgeCrackReport check_edges(const Cage& cage, const LimitSurface& surface,
                 }
             }
             c.uv_seam = is_uv_seam(cage, t, e);
+            c.sharp = c.normal_angle_degrees > options.sharp_angle_degrees;
+            if (c.sharp) {
+                ++report.sharp_edges;
+                if (report.sharp_edge_ids.size() < options.listed_sharp_edges)
+                    report.sharp_edge_ids.push_back(e);  // edges go in ascending order
+            } else {
+                report.max_smooth_gap = std::max(report.max_smooth_gap, c.gap);
+            }
             report.uv_seam_edges += c.uv_seam ? 1 : 0;
             report.mismatched_edges += c.displacement_mismatch > 0.0 ? 1 : 0;
             report.max_gap = std::max(report.max_gap, c.gap);
@@ -147,6 +235,8 @@ EdgeCrackReport check_edges(const Cage& cage, const LimitSurface& surface,
     }
     report.max_gap_relative =
         report.bbox_diagonal > 0.0 ? report.max_gap / report.bbox_diagonal : 0.0;
+    report.max_smooth_gap_relative =
+        report.bbox_diagonal > 0.0 ? report.max_smooth_gap / report.bbox_diagonal : 0.0;
     const size_t keep = std::min<size_t>(options.worst_edges, cracks.size());
     std::partial_sort(cracks.begin(), cracks.begin() + keep, cracks.end(),
                       [](const EdgeCrack& a, const EdgeCrack& b) {
@@ -181,6 +271,7 @@ ImageCrackReport check_images(const Cage& cage, const LimitSurface& surface,
     so.tessellation_level = options.tessellation_level;
     so.displacement = displacement;
     so.displacement_scale = scale;
+    so.canonical_borders = options.canonical_borders;
     const Scene displaced = Scene::build(cage, surface, so);
     const double lo = scale * double(displacement->min_value());
     const double hi = scale * double(displacement->max_value());
@@ -195,12 +286,14 @@ ImageCrackReport check_images(const Cage& cage, const LimitSurface& surface,
     const double inner = displaced.orientation() > 0.0 ? std::min(0.0, std::min(lo, hi)) - margin
                                                        : std::max(0.0, std::max(lo, hi)) + margin;
     SceneOptions ro = so;
+    ro.canonical_borders = true;
     ro.displacement =
         std::make_shared<const DisplacementMap>(DisplacementMap::constant(float(inner)));
     ro.displacement_scale = 1.0;
     const Scene reference = Scene::build(cage, surface, ro);
     ImageCrackReport report;
     report.size = options.size;
+    report.orientation = displaced.orientation();
     report.build_seconds = seconds_since(build_start);
 
     const auto trace_start = std::chrono::steady_clock::now();
@@ -209,11 +302,11 @@ ImageCrackReport check_images(const Cage& cage, const LimitSurface& surface,
         const Camera camera = make_camera(displaced.box_min(), displaced.box_max(), view, n, n);
         ViewCracks vc;
         vc.view = view;
-        std::atomic<uint64_t> back{0}, holes{0}, on{0};
+        std::atomic<uint64_t> back{0}, holes{0}, folds{0}, on{0};
         std::vector<float> overlay(options.overlays ? size_t(n) * n * 4 : 0, 0.0f);
         tbb::parallel_for(
             tbb::blocked_range<uint32_t>(0, n, 4), [&](const tbb::blocked_range<uint32_t>& rows) {
-                uint64_t b = 0, h = 0, o = 0;
+                uint64_t b = 0, h = 0, s = 0, o = 0;
                 for (uint32_t y = rows.begin(); y != rows.end(); ++y)
                     for (uint32_t x = 0; x < n; ++x) {
                         const glm::dvec3 dir = camera.ray_direction(x + 0.5, y + 0.5);
@@ -224,8 +317,13 @@ ImageCrackReport check_images(const Cage& cage, const LimitSurface& surface,
                             counted_on = true;
                             const double c = std::abs(glm::dot(hd.normal, dir));
                             if (!hd.front_face && c >= options.grazing_cosine) {
-                                ++b;
-                                rgba[0] = 1.0f;
+                                if (through_opening(displaced, camera, x, y)) {
+                                    ++b;  // through an opening
+                                    rgba[0] = 1.0f;
+                                } else {
+                                    ++s;  // the surface is closed along the ray: a fold
+                                    rgba[0] = rgba[2] = 1.0f;
+                                }
                             } else {
                                 const float g = 0.15f + 0.7f * float(c);
                                 rgba[0] = rgba[1] = rgba[2] = g;
@@ -236,8 +334,13 @@ ImageCrackReport check_images(const Cage& cage, const LimitSurface& surface,
                                 counted_on = true;
                                 const double c = std::abs(glm::dot(hr.normal, dir));
                                 if (hr.front_face && c >= options.grazing_cosine) {
-                                    ++h;
-                                    rgba[0] = rgba[1] = 1.0f;
+                                    if (is_inside(displaced, hr.position, hr.normal)) {
+                                        ++h;  // inside the displaced surface: an opening
+                                        rgba[0] = rgba[1] = 1.0f;
+                                    } else {
+                                        ++s;  // the displaced surface folded inside it
+                                        rgba[0] = rgba[2] = 1.0f;
+                                    }
                                 }
                             }
                         }
@@ -247,14 +350,17 @@ ImageCrackReport check_images(const Cage& cage, const LimitSurface& surface,
                     }
                 back += b;
                 holes += h;
+                folds += s;
                 on += o;
             });
         vc.back_face_pixels = back;
         vc.hole_pixels = holes;
+        vc.self_intersection_pixels = folds;
         vc.crack_pixels = vc.back_face_pixels + vc.hole_pixels;
         vc.pixels_on_surface = on;
         report.back_face_pixels += vc.back_face_pixels;
         report.hole_pixels += vc.hole_pixels;
+        report.self_intersection_pixels += vc.self_intersection_pixels;
         report.crack_pixels += vc.crack_pixels;
         report.pixels_on_surface += vc.pixels_on_surface;
         report.views.push_back(vc);

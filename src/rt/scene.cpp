@@ -127,10 +127,13 @@ struct Scene::Impl {
             return;
         }
         b.canonical.push_back(grid->canonical(f, sub, i, j, n));
-        FacePoint around[64];
-        const uint32_t count = grid->shared_points(f, sub, i, j, n, around, 64);
-        for (uint32_t k = 0; k < count; ++k)
-            if (!surface->is_hole(around[k].face)) b.shared.push_back(around[k]);
+        // Every face around the point, whatever the valence (the batch's vectors are reused,
+        // so this allocates only while they grow); holes take no part in the normal.
+        const size_t first = b.shared.size();
+        grid->shared_points(f, sub, i, j, n, b.shared);
+        b.shared.erase(std::remove_if(b.shared.begin() + first, b.shared.end(),
+                                      [this](const FacePoint& p) { return surface->is_hole(p.face); }),
+                       b.shared.end());
         b.shared_begin.push_back(uint32_t(b.shared.size()));
     }
 
@@ -197,6 +200,15 @@ void displacement_callback(const RTCDisplacementFunctionNArguments* args) {
     m->displaced.fetch_add(count, std::memory_order_relaxed);
 }
 
+template <typename T>
+T* new_buffer(RTCGeometry g, RTCBufferType type, unsigned slot, RTCFormat format, size_t count) {
+    return static_cast<T*>(rtcSetNewGeometryBuffer(g, type, slot, format, sizeof(T), count));
+}
+
+}  // namespace
+
+namespace {
+
 double signed_volume(const Cage& cage) {
     double volume = 0.0;
     uint32_t offset = 0;
@@ -213,12 +225,9 @@ double signed_volume(const Cage& cage) {
     return volume;
 }
 
-template <typename T>
-T* new_buffer(RTCGeometry g, RTCBufferType type, unsigned slot, RTCFormat format, size_t count) {
-    return static_cast<T*>(rtcSetNewGeometryBuffer(g, type, slot, format, sizeof(T), count));
-}
-
 }  // namespace
+
+double cage_orientation(const Cage& cage) { return signed_volume(cage) < 0.0 ? -1.0 : 1.0; }
 
 Scene::Scene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Scene::Scene(Scene&&) noexcept = default;
@@ -248,7 +257,7 @@ Scene Scene::build(const Cage& cage, const LimitSurface& surface, const SceneOpt
     m->level = options.tessellation_level + (options.tessellation_level & 1u);
     m->layout = ColorLayout::uniform(m->topology, 1, Positioning::quad, surface.division());
     m->grid = std::make_unique<GridPoints>(m->layout);
-    m->orientation = signed_volume(cage) < 0.0 ? -1.0 : 1.0;
+    m->orientation = cage_orientation(cage);
     const Topology& topo = *m->topology;
     if (cage.num_vertices() != topo.num_vertices() || cage.num_faces() != topo.num_faces())
         throw Error(ErrorCode::invalid_argument,

@@ -136,18 +136,29 @@ TEST(CrackTest, TextureDisplacementCracksAtTheSeamsOfTheSpotCow) {
     expect_seam_cracks(*testing::load_surface(testing::spot_cow()));
 }
 
-TEST(CrackTest, WithoutCanonicalBordersEvenMeshColorsMayLeak) {
-    // What the canonical evaluation buys: the geometric test does not depend on it (it
-    // measures the map), and with it the image test is exactly zero (above). Here only the
-    // options are exercised: a scene without canonical borders still builds and renders.
-    const auto s = testing::load_surface(testing::data_path("opensubdiv-shapes/catmark_cube.obj"));
-    rt::SceneOptions o;
-    o.canonical_borders = false;
-    o.displacement = std::make_shared<const rt::DisplacementMap>(
+TEST(CrackTest, WithoutCanonicalBordersEvenMeshColorsLeak) {
+    // What the canonical evaluation buys: the same crack-free map, each border point
+    // evaluated from its own face (its own position and normal), lets rays through; with
+    // it (the default) the image test finds nothing.
+    // catmark_cube_creases2 has infinitely sharp creases, where the faces' own normals
+    // differ and border points move apart unless every side uses the shared normal.
+    const auto s =
+        testing::load_surface(testing::data_path("opensubdiv-shapes/catmark_cube_creases2.obj"));
+    const auto map = std::make_shared<const rt::DisplacementMap>(
         rt::DisplacementMap::from_mesh_colors(testing::noise_colors(*s, kResolution)));
-    o.displacement_scale = scale_for(*s);
-    const rt::Scene scene = rt::Scene::build(s->cage, *s->surface, o);
-    EXPECT_GT(scene.stats().displaced_points, 0u);
+    rt::ImageCrackOptions o = fast_images(4);
+    o.size = 256;
+    const rt::ImageCrackReport with = rt::check_images(s->cage, *s->surface, map, scale_for(*s), o);
+    o.canonical_borders = false;
+    const rt::ImageCrackReport without =
+        rt::check_images(s->cage, *s->surface, map, scale_for(*s), o);
+    std::printf("catmark_cube_creases2 without canonical borders: %llu crack, %llu self-intersection pixels\n",
+                (unsigned long long)without.crack_pixels,
+                (unsigned long long)without.self_intersection_pixels);
+    EXPECT_EQ(with.crack_pixels, 0u);
+    EXPECT_EQ(with.self_intersection_pixels, 0u);
+    EXPECT_GT(without.crack_pixels, 100u);
+    EXPECT_GT(without.crack_pixels, 10 * without.self_intersection_pixels);
 }
 
 TEST(CrackTest, OpenCagesAreRefusedByTheImageTest) {

@@ -6,6 +6,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/fill.hpp"
 #include "meshcolors/io/mesh_file.hpp"
+#include "meshcolors/rt/scene.hpp"
 #include "test_data.hpp"
 
 namespace meshcolors::testing {
@@ -41,19 +42,7 @@ double diagonal(const Cage& cage) {
     return double(glm::length(hi - lo));
 }
 
-double outward_sign(const Cage& cage) {
-    double volume = 0.0;
-    uint32_t offset = 0;
-    for (uint32_t f = 0; f < cage.num_faces(); ++f) {
-        const glm::dvec3 a(cage.positions[cage.face_vertices[offset]]);
-        for (uint32_t k = 1; k + 1 < cage.face_sizes[f]; ++k)
-            volume += glm::dot(
-                a, glm::cross(glm::dvec3(cage.positions[cage.face_vertices[offset + k]]),
-                              glm::dvec3(cage.positions[cage.face_vertices[offset + k + 1]])));
-        offset += cage.face_sizes[f];
-    }
-    return volume < 0.0 ? -1.0 : 1.0;
-}
+double outward_sign(const Cage& cage) { return rt::cage_orientation(cage); }
 
 std::shared_ptr<const MeshColors> noise_colors(const LoadedSurface& s, uint32_t resolution) {
     const ColorLayout layout = ColorLayout::uniform(s.surface->topology(), resolution,

@@ -13,17 +13,32 @@
 ///     every UV seam of a texture), and the worst edges.
 /// (b) Images: the closed displaced model is ray-traced from several views (orbit_views),
 ///     one primary ray per pixel, with Scene's canonical evaluation (so the tracer itself
-///     adds no cracks). A pixel is a crack pixel when its ray
-///       - first meets the displaced surface from behind (a back-face hit: it entered the
-///         model through an opening), or
-///       - misses the displaced surface but meets the closed reference surface — the limit
-///         surface moved by the innermost displacement everywhere, min(0, min(scale * d))
-///         along the outward normal (the limit normal points in on clockwise cages), less
-///         reference_margin —
-///         which the displaced surface encloses (every point lies further out along the
-///         same normal), so a ray reaching it must have gone through a gap.
-///     Hits whose |cos| between ray and normal is below grazing_cosine are not counted
+///     adds no cracks). A pixel is flagged when its ray
+///       - first meets the displaced surface from behind (a back-face hit), or
+///       - misses the displaced surface but meets the front of the closed reference
+///         surface — the limit surface moved by the innermost displacement everywhere,
+///         min(0, min(scale * d)) along the outward normal (the limit normal points in on
+///         clockwise cages), less reference_margin — which a displaced surface without
+///         folds encloses (every point lies further out along the same normal).
+///     Hits whose |cos| between ray and normal is below grazing_cosine are not flagged
 ///     (a ray skimming the surface may slip between two tessellation triangles).
+///     Every flagged pixel is then classified by the one property that tells an opening
+///     from a fold: a closed surface, however it passes through itself, is crossed as
+///     often inwards as outwards by a ray that starts and ends outside it.
+///       - Back-face hit: the signed crossings of the displaced surface along the whole
+///         ray (+1 front face, -1 back face) add up to 0: the surface is closed along this
+///         ray, the ray met a fold — a self-intersection pixel. Any other sum, for this ray
+///         and for one of four rays 1/100 pixel away (so that a single ray slipping
+///         between two fold-distorted tessellation triangles does not decide it): the ray
+///         entered through an opening — a back-face crack pixel. Openings narrower than
+///         about 1/100 pixel are left to the geometric test (a).
+///       - Reference hit: the reference point is inside the displaced surface (the signed
+///         crossings from it outwards are non-zero for most of seven directions: its
+///         normal and the six axis directions) — the ray got in through an opening, a hole
+///         crack pixel; otherwise the displaced surface folded inside the reference (it is
+///         outside the displaced surface) — a self-intersection pixel.
+///     Where an opening lies is not needed for this: the back-face point of a ray that went
+///     through a crack is wherever the ray meets the inside, often far from the edge.
 ///     pixels_on_surface counts pixels whose ray meets either surface. The test needs a
 ///     closed cage (no boundary edges, no holes).
 
@@ -46,6 +61,12 @@ struct EdgeCrackOptions {
     uint32_t samples_per_edge = 16;
     /// How many of the worst edges to report.
     uint32_t worst_edges = 10;
+    /// An edge whose faces' limit normals differ by more than this (degrees) somewhere is
+    /// a sharp edge: displacing along a normal that jumps opens a gap there even for a
+    /// continuous map, so its gap is reported apart (EdgeCrackReport::sharp_edges).
+    double sharp_angle_degrees = 1e-4;
+    /// How many sharp edge ids to list.
+    uint32_t listed_sharp_edges = 32;
 };
 
 /// One edge's worst sample.
@@ -56,6 +77,7 @@ struct EdgeCrack {
     double displacement_mismatch = 0.0;  ///< largest |d_a - d_b| (before scaling)
     double normal_angle_degrees = 0.0;   ///< largest angle between its faces' limit normals
     bool uv_seam = false;                ///< its faces use different UV indices at a vertex
+    bool sharp = false;  ///< normal_angle_degrees > EdgeCrackOptions::sharp_angle_degrees
 };
 
 struct EdgeCrackReport {
@@ -70,6 +92,14 @@ struct EdgeCrackReport {
     /// only across infinitely sharp creases and corners, where displacing along the normal
     /// opens the surface even for a continuous map (gap ~ scale * d * angle).
     double max_normal_angle_degrees = 0.0;
+    /// The same gaps over the smooth edges only (every checked edge that is not sharp):
+    /// the gap criterion of a continuous map, which no crease elsewhere switches off.
+    double max_smooth_gap = 0.0;
+    double max_smooth_gap_relative = 0.0;
+    /// Checked edges whose limit normal jumps (EdgeCrackOptions::sharp_angle_degrees), and
+    /// the first EdgeCrackOptions::listed_sharp_edges of their ids, ascending.
+    uint64_t sharp_edges = 0;
+    std::vector<uint32_t> sharp_edge_ids;
     double bbox_diagonal = 0.0;          ///< of the cage's vertex positions
     std::vector<EdgeCrack> worst_edges;  ///< largest gap first
     double seconds = 0.0;
@@ -91,13 +121,17 @@ struct ImageCrackOptions {
     /// the bounding-box diagonal (so that it never touches the displaced surface).
     double reference_margin = 1e-3;
     bool overlays = true;  ///< make ImageCrackReport::overlays
+    /// SceneOptions::canonical_borders of the displaced scene. Only to measure what the
+    /// canonical evaluation buys: without it even crack-free maps leak.
+    bool canonical_borders = true;
 };
 
 struct ViewCracks {
     View view;
-    uint64_t crack_pixels = 0;  ///< back_face_pixels + hole_pixels
-    uint64_t back_face_pixels = 0;
-    uint64_t hole_pixels = 0;  ///< misses inside the reference surface
+    uint64_t crack_pixels = 0;      ///< back_face_pixels + hole_pixels
+    uint64_t back_face_pixels = 0;  ///< back-face hits through an opening
+    uint64_t hole_pixels = 0;       ///< reference hits inside the displaced surface
+    uint64_t self_intersection_pixels = 0;  ///< flagged pixels explained by a fold
     uint64_t pixels_on_surface = 0;
 };
 
@@ -106,14 +140,26 @@ struct ImageCrackReport {
     uint64_t crack_pixels = 0;
     uint64_t back_face_pixels = 0;
     uint64_t hole_pixels = 0;
+    uint64_t self_intersection_pixels = 0;
     uint64_t pixels_on_surface = 0;
+    /// Scene::orientation of the displaced scene (-1: a clockwise, left-handed cage).
+    double orientation = 1.0;
     std::vector<ViewCracks> views;
     /// Per view, size * size RGBA floats: the displaced model in grey, back-face crack
-    /// pixels red (1, 0, 0), hole crack pixels yellow (1, 1, 0), background black.
+    /// pixels red (1, 0, 0), hole crack pixels yellow (1, 1, 0), self-intersection pixels
+    /// magenta (1, 0, 1), background black.
     std::vector<std::vector<float>> overlays;
     double build_seconds = 0.0;
     double trace_seconds = 0.0;
 };
+
+/// Which way scale * d moves the surface relative to the cage's outside, over the range
+/// [min_value, max_value] of the map: none (all zero), outward, inward or both.
+enum class DisplacementDirection : uint8_t { none = 0, outward = 1, inward = 2, both = 3 };
+const char* to_string(DisplacementDirection direction) noexcept;
+/// `orientation` is cage_orientation(cage) (scene.hpp).
+DisplacementDirection displacement_direction(const DisplacementMap& displacement, double scale,
+                                             double orientation);
 
 /// The image test. Throws Error(invalid_argument) for an open cage (boundary edges or
 /// holes) and invalid options.

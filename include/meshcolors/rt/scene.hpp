@@ -123,6 +123,11 @@ class Scene {
     std::unique_ptr<Impl> impl_;
 };
 
+/// +1 when the cage's faces wind counter-clockwise seen from outside (its signed volume
+/// is not negative), so that the limit normal points out of the model; -1 for clockwise
+/// (left-handed) cages such as catmark_lefthanded, whose limit normals point in.
+double cage_orientation(const Cage& cage);
+
 /// The face point of an Embree subdivision hit or displacement-callback point (primID =
 /// face, Embree's u, v). Quads: (u, v) as given. Other faces: Embree 3 encodes sub-patch
 /// i = 4 * floor(V / 2) + floor(U / 2) with local (U - 2 floor(U / 2) - 0.5,
