@@ -173,7 +173,9 @@ TEST(CrackTest, OpenCagesAreRefusedByTheImageTest) {
 }
 
 TEST(CrackTest, AJumpingFunctionIsFoundByBothTests) {
-    // A map that differs per face: every edge cracks. Guards against a test that cannot fail.
+    // A map that differs per face: every edge cracks, and the image test calls what it
+    // sees through the openings cracks, not self-intersections. Guards against a test
+    // that cannot fail.
     const auto s = testing::load_surface(testing::data_path("opensubdiv-shapes/catmark_cube.obj"));
     const auto map = std::make_shared<const rt::DisplacementMap>(rt::DisplacementMap::from_function(
         [](Span<const FacePoint> points, float* out) {
@@ -184,7 +186,171 @@ TEST(CrackTest, AJumpingFunctionIsFoundByBothTests) {
     const rt::EdgeCrackReport edges = rt::check_edges(s->cage, *s->surface, *map, scale);
     EXPECT_EQ(edges.max_displacement_mismatch, 1.0);
     EXPECT_NEAR(edges.max_gap, std::abs(scale), 1e-6 * std::abs(scale) + 1e-12);
-    EXPECT_GT(rt::check_images(s->cage, *s->surface, map, scale, fast_images()).crack_pixels, 100u);
+    const rt::ImageCrackReport images =
+        rt::check_images(s->cage, *s->surface, map, scale, fast_images());
+    EXPECT_GT(images.crack_pixels, 100u);
+    EXPECT_EQ(images.self_intersection_pixels, 0u);
+}
+
+// The displaced surface of a thin cage passing through itself is a fold, not a crack:
+// catmark_lefthanded (clockwise, so a positive scale goes inwards) and catmark_righthanded
+// displaced by mesh colors, as `crackcheck --scale 0.05` does with its default views.
+rt::ImageCrackReport handed(const std::string& name, double scale) {
+    const auto s = testing::load_surface(testing::data_path("opensubdiv-shapes/" + name + ".obj"));
+    const auto map = std::make_shared<const rt::DisplacementMap>(
+        rt::DisplacementMap::from_mesh_colors(testing::noise_colors(*s, kResolution)));
+    EXPECT_EQ(rt::check_edges(s->cage, *s->surface, *map, scale).max_displacement_mismatch, 0.0);
+    rt::ImageCrackOptions o;
+    o.overlays = false;
+    const rt::ImageCrackReport r = rt::check_images(s->cage, *s->surface, map, scale, o);
+    std::printf("%s at scale %g: %llu crack, %llu self-intersection pixels of %llu\n",
+                name.c_str(), scale, (unsigned long long)r.crack_pixels,
+                (unsigned long long)r.self_intersection_pixels,
+                (unsigned long long)r.pixels_on_surface);
+    uint64_t sum = 0;
+    for (const rt::ViewCracks& v : r.views) sum += v.self_intersection_pixels;
+    EXPECT_EQ(sum, r.self_intersection_pixels);
+    return r;
+}
+
+TEST(CrackTest, TheLeftHandedCageFoldsWithoutCracking) {
+    const rt::ImageCrackReport r = handed("catmark_lefthanded", 0.05);
+    EXPECT_EQ(r.orientation, -1.0);
+    EXPECT_EQ(r.crack_pixels, 0u);
+    EXPECT_GT(r.self_intersection_pixels, 10000u);  // 62,455 measured
+}
+
+TEST(CrackTest, TheRightHandedCageFoldsWithoutCracking) {
+    const rt::ImageCrackReport r = handed("catmark_righthanded", 0.05);
+    EXPECT_EQ(r.orientation, 1.0);
+    EXPECT_EQ(r.crack_pixels, 0u);
+    EXPECT_GT(r.self_intersection_pixels, 0u);  // 8 measured
+}
+
+TEST(CrackTest, AStronglyDisplacedCubeFoldsThroughItselfWithoutCracks) {
+    // Mesh colors (exactly continuous) pushing the sphere-like limit of catmark_cube
+    // inwards by up to about its diameter: where they push furthest the surface passes
+    // through the centre and out of the other side, folding through itself, and nothing
+    // is a crack.
+    const auto s = testing::load_surface(testing::data_path("opensubdiv-shapes/catmark_cube.obj"));
+    const auto map = std::make_shared<const rt::DisplacementMap>(
+        rt::DisplacementMap::from_mesh_colors(testing::noise_colors(*s, kResolution)));
+    ASSERT_GE(map->min_value(), 0.0f);
+    // Inwards by up to half the diagonal (measured: 6,068 of 18,100 pixels fold).
+    const double scale =
+        -0.5 * testing::diagonal(s->cage) * testing::outward_sign(s->cage) / map->max_value();
+    EXPECT_EQ(rt::displacement_direction(*map, scale, rt::cage_orientation(s->cage)),
+              rt::DisplacementDirection::inward);
+    EXPECT_EQ(rt::check_edges(s->cage, *s->surface, *map, scale).max_displacement_mismatch, 0.0);
+    const rt::ImageCrackReport r =
+        rt::check_images(s->cage, *s->surface, map, scale, fast_images(4));
+    std::printf("folded cube: %llu crack, %llu self-intersection pixels of %llu\n",
+                (unsigned long long)r.crack_pixels, (unsigned long long)r.self_intersection_pixels,
+                (unsigned long long)r.pixels_on_surface);
+    EXPECT_EQ(r.crack_pixels, 0u);
+    EXPECT_GT(r.self_intersection_pixels, 1000u);
+}
+
+TEST(CrackTest, DisplacementDirectionFollowsTheCagesOrientation) {
+    const auto one = rt::DisplacementMap::constant(1.0f);
+    const auto none = rt::DisplacementMap::constant(0.0f);
+    const auto mixed =
+        rt::DisplacementMap::from_function([](Span<const FacePoint>, float*) {}, -1.0f, 1.0f);
+    using D = rt::DisplacementDirection;
+    EXPECT_EQ(rt::displacement_direction(one, 0.1, 1.0), D::outward);
+    EXPECT_EQ(rt::displacement_direction(one, -0.1, 1.0), D::inward);
+    EXPECT_EQ(rt::displacement_direction(one, 0.1, -1.0), D::inward);
+    EXPECT_EQ(rt::displacement_direction(one, -0.1, -1.0), D::outward);
+    EXPECT_EQ(rt::displacement_direction(none, 0.1, 1.0), D::none);
+    EXPECT_EQ(rt::displacement_direction(mixed, 0.1, 1.0), D::both);
+    EXPECT_STREQ(rt::to_string(D::inward), "inward");
+    const auto left =
+        testing::load_surface(testing::data_path("opensubdiv-shapes/catmark_lefthanded.obj"));
+    const auto right =
+        testing::load_surface(testing::data_path("opensubdiv-shapes/catmark_righthanded.obj"));
+    EXPECT_EQ(rt::cage_orientation(left->cage), -1.0);
+    EXPECT_EQ(rt::cage_orientation(right->cage), 1.0);
+}
+
+TEST(CrackTest, OnlySharpEdgesAreExemptFromTheGapCriterion) {
+    // catmark_cube_creases2 has infinitely sharp creases. A continuous map opens gaps
+    // there only (the normal jumps); the smooth edges stay closed. A map that jumps
+    // across the smooth edges still opens them, crease or not elsewhere.
+    const auto s =
+        testing::load_surface(testing::data_path("opensubdiv-shapes/catmark_cube_creases2.obj"));
+    const double scale = scale_for(*s);
+    rt::EdgeCrackOptions eo;
+    eo.worst_edges = 1000;
+    const rt::DisplacementMap smooth =
+        rt::DisplacementMap::from_mesh_colors(testing::noise_colors(*s, kResolution));
+    const rt::EdgeCrackReport a = rt::check_edges(s->cage, *s->surface, smooth, scale, eo);
+    EXPECT_GT(a.sharp_edges, 0u);
+    EXPECT_LT(a.sharp_edges, a.edges_checked);
+    EXPECT_EQ(a.sharp_edge_ids.size(), std::min<uint64_t>(a.sharp_edges, eo.listed_sharp_edges));
+    EXPECT_GT(a.max_gap_relative, 1e-4);         // at the creases
+    EXPECT_LT(a.max_smooth_gap_relative, 1e-9);  // nowhere else
+    for (const rt::EdgeCrack& e : a.worst_edges) {
+        EXPECT_EQ(e.sharp, e.normal_angle_degrees > eo.sharp_angle_degrees);
+        if (e.gap > 1e-9 * a.bbox_diagonal) EXPECT_TRUE(e.sharp) << "edge " << e.edge;
+    }
+    const rt::DisplacementMap jump = rt::DisplacementMap::from_function(
+        [](Span<const FacePoint> points, float* out) {
+            for (size_t i = 0; i < points.size(); ++i) out[i] = float(points[i].face % 2);
+        },
+        0.0f, 1.0f);
+    const rt::EdgeCrackReport b = rt::check_edges(s->cage, *s->surface, jump, scale, eo);
+    EXPECT_EQ(b.sharp_edges, a.sharp_edges);
+    EXPECT_GT(b.max_smooth_gap_relative, 1e-3);
+}
+
+TEST(CrackTest, TextureSeamsOnTheBorderCloseUnderRepeatAndOpenUnderClamp) {
+    // A torus whose UV seams lie on the texture's border, displaced by a periodic texture:
+    // under repeat both sides of a seam read the same texels (u = 0 and u = 1 name the
+    // same place), under clamp each side reads its own border column.
+    const auto s = testing::seamed_torus(16, 8);
+    const double scale = 0.05 * testing::diagonal(s->cage);
+    rt::EdgeCrackReport edges[2];
+    rt::ImageCrackReport images[2];
+    int k = 0;
+    for (WrapMode wrap : {WrapMode::repeat, WrapMode::clamp}) {
+        const auto map = std::make_shared<const rt::DisplacementMap>(
+            rt::DisplacementMap::from_texture(testing::periodic_texture(64, wrap), *s->surface));
+        rt::EdgeCrackOptions eo;
+        eo.worst_edges = 100;
+        edges[k] = rt::check_edges(s->cage, *s->surface, *map, scale, eo);
+        images[k] = rt::check_images(s->cage, *s->surface, map, scale, fast_images(4));
+        std::printf("seamed torus, %s: mismatch %.3g on %llu edges (%llu seam edges), %llu crack "
+                    "pixels\n",
+                    to_string(wrap), edges[k].max_displacement_mismatch,
+                    (unsigned long long)edges[k].mismatched_edges,
+                    (unsigned long long)edges[k].uv_seam_edges,
+                    (unsigned long long)images[k].crack_pixels);
+        EXPECT_EQ(edges[k].uv_seam_edges, 16u + 8u) << to_string(wrap);
+        ++k;
+    }
+    EXPECT_LT(edges[0].max_displacement_mismatch, 1e-5);
+    EXPECT_EQ(images[0].crack_pixels, 0u);
+    EXPECT_GT(edges[1].max_displacement_mismatch, 0.01);
+    EXPECT_GT(images[1].crack_pixels, 0u);
+    for (const rt::EdgeCrack& e : edges[1].worst_edges)
+        if (e.displacement_mismatch > 1e-5) EXPECT_TRUE(e.uv_seam) << "edge " << e.edge;
+}
+
+TEST(CrackTest, AVertexOfValence360IsWatertight) {
+    // Every face around a vertex takes part in its normal (no fixed-size array).
+    const auto s = testing::load_surface(testing::data_path("opensubdiv-shapes/catmark_pole360.obj"));
+    ASSERT_TRUE(s);
+    const auto map = std::make_shared<const rt::DisplacementMap>(
+        rt::DisplacementMap::from_mesh_colors(testing::noise_colors(*s, 4)));
+    const double scale = scale_for(*s);
+    const rt::EdgeCrackReport edges = rt::check_edges(s->cage, *s->surface, *map, scale);
+    EXPECT_EQ(edges.max_displacement_mismatch, 0.0);
+    EXPECT_LT(edges.max_smooth_gap_relative, 1e-9);
+    if (testing::is_closed(*s)) {
+        const rt::ImageCrackReport images =
+            rt::check_images(s->cage, *s->surface, map, scale, fast_images(4));
+        EXPECT_EQ(images.crack_pixels, 0u);
+    }
 }
 
 }  // namespace

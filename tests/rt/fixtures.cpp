@@ -1,5 +1,6 @@
 #include "fixtures.hpp"
 
+#include <cmath>
 #include <glm/geometric.hpp>
 #include <limits>
 
@@ -71,6 +72,53 @@ std::shared_ptr<const rt::Texture> noise_texture(const LoadedSurface&, uint32_t 
             noise(uv, &image.pixels[size_t(y) * size + x]);
         }
     return std::make_shared<const rt::Texture>(std::move(image));
+}
+
+std::unique_ptr<LoadedSurface> seamed_torus(uint32_t n, uint32_t m) {
+    auto s = std::make_unique<LoadedSurface>();
+    s->name = "seamed torus";
+    Cage& c = s->cage;
+    c.name = s->name;
+    const double pi = 3.14159265358979323846;
+    for (uint32_t i = 0; i < n; ++i)
+        for (uint32_t j = 0; j < m; ++j) {
+            const double a = 2 * pi * i / n, b = 2 * pi * j / m;
+            const double r = 1.0 + 0.35 * std::cos(b);
+            c.positions.emplace_back(float(r * std::cos(a)), float(0.35 * std::sin(b)),
+                                     float(r * std::sin(a)));
+        }
+    for (uint32_t i = 0; i <= n; ++i)
+        for (uint32_t j = 0; j <= m; ++j) c.uvs.emplace_back(float(i) / n, float(j) / m);
+    for (uint32_t i = 0; i < n; ++i)
+        for (uint32_t j = 0; j < m; ++j) {
+            const uint32_t i1 = (i + 1) % n, j1 = (j + 1) % m;
+            c.face_sizes.push_back(4);
+            c.face_vertices.insert(c.face_vertices.end(),
+                                   {i * m + j, i * m + j1, i1 * m + j1, i1 * m + j});
+            const uint32_t w = m + 1;  // UV grid row length
+            c.uv_indices.insert(c.uv_indices.end(), {i * w + j, i * w + j + 1,
+                                                     (i + 1) * w + j + 1, (i + 1) * w + j});
+        }
+    SurfaceOptions options;
+    options.scheme = Scheme::catmark;
+    s->surface = std::make_unique<LimitSurface>(LimitSurface::build(c, options));
+    return s;
+}
+
+std::shared_ptr<const rt::Texture> periodic_texture(uint32_t size, WrapMode wrap) {
+    rt::TextureImage image;
+    image.width = image.height = size;
+    image.channels = 1;
+    image.pixels.resize(size_t(size) * size);
+    const double pi = 3.14159265358979323846;
+    for (uint32_t y = 0; y < size; ++y)
+        for (uint32_t x = 0; x < size; ++x) {
+            const double u = (x + 0.5) / size, v = 1.0 - (y + 0.5) / size;
+            image.pixels[size_t(y) * size + x] =
+                float(0.5 * std::sin(2 * pi * u) + 0.3 * std::cos(4 * pi * v + 1.0) +
+                      0.2 * std::sin(2 * pi * (u + 2 * v)));
+        }
+    return std::make_shared<const rt::Texture>(std::move(image), wrap);
 }
 
 }  // namespace meshcolors::testing

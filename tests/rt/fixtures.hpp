@@ -35,6 +35,15 @@ std::shared_ptr<const MeshColors> noise_colors(const LoadedSurface& s, uint32_t 
 /// UV chart and jumps across UV seams, where the two sides read different texels.
 std::shared_ptr<const rt::Texture> noise_texture(const LoadedSurface& s, uint32_t size);
 
+/// A closed Catmull-Clark torus of n x m quads (ring radius 1, tube radius 0.35) whose UVs
+/// cover the square once: vertex (i, j) at uv (i / n, j / m), so that its two seams lie on
+/// the texture's border (u = 0 meets u = 1, v = 0 meets v = 1).
+std::unique_ptr<LoadedSurface> seamed_torus(uint32_t n, uint32_t m);
+
+/// A 1-channel size x size texture of a function periodic over the UV square (the same
+/// values at u = 0 and u = 1, at v = 0 and v = 1): a sum of sines of whole periods.
+std::shared_ptr<const rt::Texture> periodic_texture(uint32_t size, WrapMode wrap);
+
 /// Bounding-box diagonal of the cage.
 double diagonal(const Cage& cage);
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "fixtures.hpp"
 #include "meshcolors/core/error.hpp"
@@ -45,7 +46,23 @@ TEST(RenderTest, IdPassMatchesTheImageAndTheColors) {
     EXPECT_EQ(checked, r.hits);
 }
 
+// Pixel values of channel 0 at the pixels whose ray hits, and their variance.
+double hit_variance(const rt::RenderResult& r) {
+    double sum = 0.0, sum2 = 0.0;
+    uint64_t n = 0;
+    for (size_t i = 0; i + 3 < r.rgba.size(); i += 4) {
+        if (r.rgba[i + 3] != 1.0f) continue;
+        sum += r.rgba[i];
+        sum2 += double(r.rgba[i]) * r.rgba[i];
+        ++n;
+    }
+    return n > 1 ? (sum2 - sum * sum / double(n)) / double(n - 1) : 0.0;
+}
+
 TEST(RenderTest, TrilinearBlendsCoarserLevelsFarAway) {
+    // A tiny image of R = 16 noise: each pixel covers several lattice intervals, so
+    // trilinear reads the coarser, box-filtered levels and the image loses the contrast
+    // that bilinear (level 0 at one point per pixel) aliases into it.
     const auto s = shape("catmark_torus");
     const rt::Scene scene = rt::Scene::build(s->cage, *s->surface, {});
     const auto source = rt::ColorSource::from_mesh_colors(testing::noise_colors(*s, 16));
@@ -53,25 +70,47 @@ TEST(RenderTest, TrilinearBlendsCoarserLevelsFarAway) {
     EXPECT_EQ(source.num_levels(), 5u);
     rt::RenderOptions o;
     o.width = o.height = 32;  // tiny image: many lattice intervals per pixel
+    o.lighting.ambient = 1.0f;  // albedo only
+    o.lighting.diffuse = 0.0f;
     const rt::RenderResult bi = rt::render(scene, source, o);
     o.filter = rt::ShadingFilter::trilinear;
     const rt::RenderResult tri = rt::render(scene, source, o);
-    double diff = 0.0;
-    for (size_t i = 0; i < bi.rgba.size(); ++i) diff += std::abs(bi.rgba[i] - tri.rgba[i]);
-    EXPECT_GT(diff, 0.1);
+    ASSERT_EQ(bi.hits, tri.hits);
+    const double vb = hit_variance(bi), vt = hit_variance(tri);
+    std::printf("variance over the hits: bilinear %.4g, trilinear %.4g\n", vb, vt);
+    EXPECT_LT(vt, 0.7 * vb);
 }
 
 TEST(RenderTest, TextureShadingThroughUvs) {
+    // Albedo only: every hit pixel is the texture sampled at the limit UV of its hit point
+    // (the ID pass names it), with the filter asked for.
     const auto s = shape("catmark_righthanded");
     const rt::Scene scene = rt::Scene::build(s->cage, *s->surface, {});
-    const auto source = rt::ColorSource::from_texture(testing::noise_texture(*s, 64), *s->surface);
+    const auto texture = testing::noise_texture(*s, 64);
+    const auto source = rt::ColorSource::from_texture(texture, *s->surface);
     rt::RenderOptions o;
     o.width = o.height = 48;
-    for (auto f :
-         {rt::ShadingFilter::nearest, rt::ShadingFilter::bilinear, rt::ShadingFilter::trilinear}) {
+    o.id_pass = true;
+    o.lighting.ambient = 1.0f;
+    o.lighting.diffuse = 0.0f;
+    for (auto f : {rt::ShadingFilter::nearest, rt::ShadingFilter::bilinear}) {
         o.filter = f;
         const rt::RenderResult r = rt::render(scene, source, o);
         EXPECT_GT(r.hits, 100u);
+        const rt::TextureFilter tf =
+            f == rt::ShadingFilter::nearest ? rt::TextureFilter::nearest : rt::TextureFilter::bilinear;
+        uint64_t checked = 0;
+        for (size_t i = 0; i < size_t(48) * 48; ++i) {
+            if (!r.id.hit[i]) continue;
+            const FacePoint p{r.id.face[i], r.id.sub[i], r.id.u[i], r.id.v[i]};
+            glm::dvec2 uv;
+            s->surface->evaluate_uv({&p, 1}, &uv);
+            const float expected = texture->sample_channel(uv, tf, 0.0, 0);
+            ASSERT_FLOAT_EQ(r.rgba[4 * i], expected) << "pixel " << i;
+            ASSERT_FLOAT_EQ(r.rgba[4 * i + 1], expected) << "pixel " << i;
+            ++checked;
+        }
+        EXPECT_EQ(checked, r.hits);
     }
 }
 
