@@ -185,7 +185,11 @@ MeshColors bake_texture(const ColorLayout& layout, const UvMap& uvs, const std::
     PerthreadPool threads(*ts);
 
     OIIO::TextureOpt base;
-    base.swrap = base.twrap = OIIO::TextureOpt::WrapClamp;
+    // OpenImageIO's names: periodic = repeat, clamp = clamp to the border texels (not
+    // "black", which reads zero outside), mirror = mirror.
+    base.swrap = base.twrap = options.wrap == WrapMode::clamp    ? OIIO::TextureOpt::WrapClamp
+                              : options.wrap == WrapMode::mirror ? OIIO::TextureOpt::WrapMirror
+                                                                 : OIIO::TextureOpt::WrapPeriodic;
     base.firstchannel = 0;
 
     const uint64_t total = layout.num_colors();

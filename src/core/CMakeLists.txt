@@ -14,4 +14,5 @@ meshcolors_add_layer(core
         resample.cpp
         topology.cpp
         view.cpp
+        wrap.cpp
     PUBLIC_DEPENDS glm::glm)

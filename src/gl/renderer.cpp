@@ -359,7 +359,7 @@ void Renderer::set_atlas(const MeshColorAtlas& atlas, TexelFormat format) {
 }
 
 void Renderer::set_texture(uint32_t width, uint32_t height, uint32_t channels, const float* pixels,
-                           TexelFormat format) {
+                           TexelFormat format, WrapMode wrap) {
     Impl& m = *impl_;
     m.context->make_current();
     const GLint max_size = get_integer(GL_MAX_TEXTURE_SIZE);
@@ -383,8 +383,11 @@ void Renderer::set_texture(uint32_t width, uint32_t height, uint32_t channels, c
     glTextureSubImage2D(m.texture, 0, 0, 0, GLsizei(width), GLsizei(height), GL_RGBA, GL_FLOAT,
                         rgba.data());
     glGenerateTextureMipmap(m.texture);
-    glTextureParameteri(m.texture, GL_TEXTURE_WRAP_S, GL_REPEAT);
-    glTextureParameteri(m.texture, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    const GLint gl_wrap = wrap == WrapMode::clamp    ? GL_CLAMP_TO_EDGE
+                          : wrap == WrapMode::mirror ? GL_MIRRORED_REPEAT
+                                                     : GL_REPEAT;
+    glTextureParameteri(m.texture, GL_TEXTURE_WRAP_S, gl_wrap);
+    glTextureParameteri(m.texture, GL_TEXTURE_WRAP_T, gl_wrap);
     check_gl("set_texture");
 }
 

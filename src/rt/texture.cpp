@@ -35,7 +35,7 @@ TextureImage half_size(const TextureImage& a) {
 
 }  // namespace
 
-Texture::Texture(TextureImage base, TextureWrap wrap) : wrap_(wrap) {
+Texture::Texture(TextureImage base, WrapMode wrap) : wrap_(wrap) {
     if (base.width == 0 || base.height == 0 || base.channels == 0)
         throw Error(ErrorCode::invalid_argument, "texture is empty");
     if (base.channels > kMaxTextureChannels)
@@ -66,11 +66,7 @@ void Texture::sample_level(uint32_t l, const glm::dvec2& uv, bool nearest, float
     const TextureImage& t = levels_[l];
     const double fx = uv.x * double(t.width) - 0.5;
     const double fy = (1.0 - uv.y) * double(t.height) - 0.5;
-    auto wrap = [this](int64_t i, uint32_t n) -> uint32_t {
-        if (wrap_ == TextureWrap::clamp) return uint32_t(std::clamp<int64_t>(i, 0, int64_t(n) - 1));
-        const int64_t m = i % int64_t(n);
-        return uint32_t(m < 0 ? m + n : m);
-    };
+    auto wrap = [this](int64_t i, uint32_t n) { return wrap_texel(i, n, wrap_); };
     const uint32_t ch = t.channels;
     if (nearest || !std::isfinite(fx) || !std::isfinite(fy)) {
         const double rx = std::isfinite(fx) ? std::floor(fx + 0.5) : 0.0;

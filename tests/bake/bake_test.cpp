@@ -20,15 +20,21 @@ namespace {
 
 using testing::cow;
 
-/// Texture coordinates clamped to the centres of the 512^2 texture's border texels: the
-/// cow has a few UVs outside [0, 1], where bake's clamp wrap mode repeats the border.
-double clamped(double s) { return std::clamp(s, 0.5 / 512.0, 1.0 - 0.5 / 512.0); }
+/// Where a texture coordinate reads the 512^2 texture under `wrap`: the cow has a few
+/// UVs outside [0, 1]. Under repeat (bake's default) the periodic smooth function reads
+/// itself everywhere, across the border too; under clamp the border texels' centres
+/// extend outwards.
+double wrapped(double s, WrapMode wrap = WrapMode::repeat) {
+    if (wrap == WrapMode::clamp) return std::clamp(s, 0.5 / 512.0, 1.0 - 0.5 / 512.0);
+    return wrap_coordinate(s, wrap);
+}
 
 /// The expected value of color i: the mean of f over the UVs of its face points (every
 /// face around a vertex or edge color, as bake.hpp's seam rule says), computed here from
 /// the topology without bake's own gathering code.
 double expected_color(const ColorLayout& layout, const UvMap& uvs, uint64_t i,
-                      const std::function<double(double, double)>& f) {
+                      const std::function<double(double, double)>& f,
+                      WrapMode wrap = WrapMode::repeat) {
     const Topology& t = layout.topology();
     const ColorSite site = layout.locate(i);
     std::vector<FacePoint> points;
@@ -43,7 +49,7 @@ double expected_color(const ColorLayout& layout, const UvMap& uvs, uint64_t i,
                                                layout.edge_resolution(site.element)));
     }
     double sum = 0.0;
-    for (const UvSample& s : uvs.sample(points)) sum += f(clamped(s.uv.x), clamped(1.0 - s.uv.y));
+    for (const UvSample& s : uvs.sample(points)) sum += f(wrapped(s.uv.x, wrap), wrapped(1.0 - s.uv.y, wrap));
     return points.empty() ? 0.0 : sum / double(points.size());
 }
 
@@ -53,13 +59,14 @@ struct Deviation {
 };
 
 /// Largest and mean deviation of every channel of `colors` from smooth_function.
-Deviation deviation(const MeshColors& colors, const UvMap& uvs) {
+Deviation deviation(const MeshColors& colors, const UvMap& uvs,
+                    WrapMode wrap = WrapMode::repeat) {
     Deviation d;
     for (uint32_t c = 0; c < colors.channels(); ++c) {
         const auto f = [c](double s, double t) { return testing::smooth_function(s, t, c); };
         for (uint64_t i = 0; i < colors.num_colors(); ++i) {
             const double e = std::abs(double(colors.colors().get(i, c)) -
-                                      expected_color(colors.layout(), uvs, i, f));
+                                      expected_color(colors.layout(), uvs, i, f, wrap));
             d.max = std::max(d.max, e);
             d.mean += e;
         }
@@ -72,8 +79,9 @@ Deviation deviation(const MeshColors& colors, const UvMap& uvs) {
 // smooth function differs from the point value by the filter's blur (~ (2 pi w)^2 f / 2
 // for a footprint of w in texture units: w <= 0.003 on the cow at R = 8, so ~1e-4) plus
 // bilinear/bicubic interpolation between texels (~ (2 pi / 512)^2 / 8 * 0.4 ~ 1e-5) and
-// the MIP levels OpenImageIO builds. Measured on the cow at R = 8: max 0.0031, mean 9e-6
-// (both channels, f32 colors). The thresholds leave a factor of 1.6 on the max and 10 on
+// the MIP levels OpenImageIO builds. Measured on the cow at R = 8: max 0.00008, mean 9e-6
+// (both channels, f32 colors, repeat wrap; 0.0031 with clamp, whose border texels
+// differ from the function beyond the square). The thresholds leave a factor of 1.6 on the max and 10 on
 // the mean; a flipped t (channel 1) or a dropped seam face gives errors of 0.1 and more.
 TEST(Bake, SmoothTextureIsReproducedAtEveryColor) {
     const ColorLayout layout = ColorLayout::uniform(cow().topology, 8);
@@ -87,6 +95,32 @@ TEST(Bake, SmoothTextureIsReproducedAtEveryColor) {
     std::printf("smooth texture on the cow, R = 8: max error %.5f, mean %.6f\n", d.max, d.mean);
     EXPECT_LT(d.max, 0.005);
     EXPECT_LT(d.mean, 1e-4);
+}
+
+TEST(Bake, WrapModesReadOutsideTheSquareAsTheySay) {
+    // The cow has UVs outside [0, 1]. Baked with clamp, the colors there follow the border
+    // texels; with repeat (the default) the periodic function itself; with mirror its
+    // reflection. Each matches its own expectation, and clamp and repeat differ there.
+    const ColorLayout layout = ColorLayout::uniform(cow().topology, 8);
+    const UvMap uvs = UvMap::from_cage(cow().cage, FaceDivision::natural);
+    BakeOptions options;
+    options.type = ColorType::f32;
+    std::vector<MeshColors> baked;
+    for (WrapMode wrap : {WrapMode::repeat, WrapMode::clamp, WrapMode::mirror}) {
+        options.wrap = wrap;
+        baked.push_back(bake_texture(layout, uvs, testing::smooth_texture(), options));
+        const Deviation d = deviation(baked.back(), uvs, wrap);
+        std::printf("wrap %s: max error %.5f, mean %.6f\n", to_string(wrap), d.max, d.mean);
+        // Measured: repeat 0.00008, clamp 0.0031, mirror 0.0066 (a bilinear tap in the
+        // outer half texel reads the border texel twice, as GL_MIRRORED_REPEAT does).
+        EXPECT_LT(d.max, wrap == WrapMode::mirror ? 0.01 : 0.005) << to_string(wrap);
+    }
+    double largest = 0.0;
+    for (uint64_t i = 0; i < layout.num_colors(); ++i)
+        for (uint32_t c = 0; c < 2; ++c)
+            largest = std::max(largest, std::abs(double(baked[0].colors().get(i, c)) -
+                                                 double(baked[1].colors().get(i, c))));
+    EXPECT_GT(largest, 0.05);
 }
 
 TEST(Bake, SmoothTextureOnTheLoopLimitUvs) {

@@ -16,6 +16,7 @@
 #include "meshcolors/bake/uv_map.hpp"
 #include "meshcolors/core/color_buffer.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/core/wrap.hpp"
 
 namespace meshcolors {
 
@@ -39,6 +40,9 @@ struct BakeOptions {
     uint32_t channels = 0;
     /// Multiplies the filter footprint (1 = one lattice step; larger blurs more).
     float filter_width = 1.0f;
+    /// What the texture reads outside [0, 1]^2 (core wrap.hpp), for UVs beyond the square
+    /// and for filter footprints that cross its border.
+    WrapMode wrap = WrapMode::repeat;
     ProgressFunction progress;  ///< optional
 };
 

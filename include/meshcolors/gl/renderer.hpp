@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "meshcolors/atlas/atlas.hpp"
+#include "meshcolors/core/wrap.hpp"
 #include "meshcolors/gl/camera.hpp"
 #include "meshcolors/gl/context.hpp"
 #include "meshcolors/gl/tessellation.hpp"
@@ -106,9 +107,10 @@ class Renderer {
     void set_atlas(const MeshColorAtlas& atlas, TexelFormat format = TexelFormat::rgba8);
     /// Uploads a 2D texture of width x height x channels (1 to 4) floats, rows top-down as
     /// io's read_image gives them (v = 0 is the bottom row, as in OBJ files), and builds
-    /// its mip-maps. Throws invalid_argument for a bad size.
+    /// its mip-maps. `wrap` is what it reads outside [0, 1]^2 (core wrap.hpp: GL_REPEAT,
+    /// GL_CLAMP_TO_EDGE or GL_MIRRORED_REPEAT). Throws invalid_argument for a bad size.
     void set_texture(uint32_t width, uint32_t height, uint32_t channels, const float* pixels,
-                     TexelFormat format = TexelFormat::rgba8);
+                     TexelFormat format = TexelFormat::rgba8, WrapMode wrap = WrapMode::repeat);
 
     /// Renders and reads back. Throws invalid_argument when the mesh or the texture the
     /// options ask for is missing, or for an image size beyond the GPU's limits.

@@ -12,6 +12,8 @@
 #include <glm/vec2.hpp>
 #include <vector>
 
+#include "meshcolors/core/wrap.hpp"
+
 namespace meshcolors::rt {
 
 /// Largest number of channels a Texture may have.
@@ -25,9 +27,6 @@ struct TextureImage {
     std::vector<float> pixels;  ///< width * height * channels
 };
 
-/// What happens outside [0, 1]^2.
-enum class TextureWrap : uint8_t { repeat = 0, clamp = 1 };
-
 /// How a texture is filtered.
 enum class TextureFilter : uint8_t {
     nearest = 0,    ///< the texel under uv, level 0
@@ -36,18 +35,21 @@ enum class TextureFilter : uint8_t {
 };
 
 /// A texture with its mip pyramid (each level a 2x2 box filter of the one above, odd sizes
-/// rounded down, down to 1x1). Immutable; sampling is thread-safe and allocation-free.
+/// rounded down, down to 1x1) and its wrap mode (core wrap.hpp: what it reads outside
+/// [0, 1]^2, texel by texel, on every level). Immutable; sampling is thread-safe and
+/// allocation-free.
 class Texture {
   public:
     /// Throws Error(invalid_argument) for an empty image, more than kMaxTextureChannels
     /// channels, a pixel count that does not match
     /// width * height * channels, or a non-finite pixel.
-    explicit Texture(TextureImage base, TextureWrap wrap = TextureWrap::repeat);
+    explicit Texture(TextureImage base, WrapMode wrap = WrapMode::repeat);
 
     uint32_t channels() const { return levels_[0].channels; }
     uint32_t width() const { return levels_[0].width; }
     uint32_t height() const { return levels_[0].height; }
     uint32_t num_levels() const { return static_cast<uint32_t>(levels_.size()); }
+    WrapMode wrap() const { return wrap_; }
     const TextureImage& level(uint32_t l) const { return levels_[l]; }
     /// Smallest and largest value of channel c over level 0.
     float min_value(uint32_t c) const { return min_[c]; }
@@ -65,7 +67,7 @@ class Texture {
 
     std::vector<TextureImage> levels_;
     std::vector<float> min_, max_;
-    TextureWrap wrap_;
+    WrapMode wrap_;
 };
 
 }  // namespace meshcolors::rt
