@@ -1,6 +1,7 @@
 // `meshcolors crackcheck`: does a displacement map open cracks in the displaced limit
 // surface? The geometric test on every edge and the image test on several views
-// (include/meshcolors/rt/crack_check.hpp). Exit status 0: watertight; 1: cracks; 2: error.
+// (include/meshcolors/rt/crack_check.hpp). Exit status 0: watertight; 1: cracks; 3: no
+// cracks but self-intersections, with --fail-on-self-intersection; 2: invalid input.
 
 #include <cstdio>
 #include <memory>
@@ -11,12 +12,14 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/io/image.hpp"
 #include "meshcolors/rt/crack_check.hpp"
+#include "meshcolors/rt/scene.hpp"
 #include "rt_inputs.hpp"
 
 namespace meshcolors::cli {
 namespace {
 
 constexpr int kExitCracks = 1;
+constexpr int kExitSelfIntersections = 3;
 
 void note(bool quiet, const std::string& text) {
     if (!quiet) std::fputs(("crackcheck: " + text + "\n").c_str(), stderr);
@@ -48,6 +51,8 @@ int run_crackcheck(const Args& args) {
         parse_double("--gap-tolerance", args.value_or("gap-tolerance", "1e-7"));
     const std::string* image_path = args.value("image");
     io.overlays = image_path != nullptr;
+    const bool fail_on_folds = args.has("fail-on-self-intersection");
+    const uint32_t channel = parse_displacement_channel(args);
 
     const LoadedCage cage = load_cage(cage_path, topology_options(args));
     const Scheme scheme = rt_scheme(args, cage_path);
@@ -64,7 +69,19 @@ int run_crackcheck(const Args& args) {
         throw UsageError(
             "crackcheck: --displacement takes mesh colors (.mcol); use "
             "--displacement-texture for images");
-    const auto map = load_displacement(map_path, cage, surface, scheme);
+    const auto map = load_displacement(map_path, cage, surface, scheme, channel, parse_wrap(args),
+                                       [quiet](const std::string& text) { note(quiet, text); });
+    const double orientation = rt::cage_orientation(cage.cage);
+    const rt::DisplacementDirection direction =
+        rt::displacement_direction(*map, scale, orientation);
+    std::string orientation_warning;
+    if (orientation < 0.0) {
+        orientation_warning =
+            cage_path +
+            " is left-handed (its faces wind clockwise seen from outside): its limit normals "
+            "point inwards, so a positive --scale displaces inwards";
+        note(quiet, "warning: " + orientation_warning);
+    }
 
     note(quiet, "checking " + std::to_string(cage.topology->num_edges()) + " edges at " +
                     std::to_string(eo.samples_per_edge + 1) + " points");
@@ -86,10 +103,14 @@ int run_crackcheck(const Args& args) {
         images = rt::check_images(cage.cage, surface, map, scale, io);
     }
     // The map is continuous when both faces of every edge read the same value; then a gap
-    // can only come from the limit normal jumping across an infinitely sharp crease.
-    const bool sharp_normals = edges.max_normal_angle_degrees > 1e-4;
-    const bool watertight = images.crack_pixels == 0 && edges.max_displacement_mismatch == 0.0 &&
-                            (edges.max_gap_relative <= gap_tolerance || sharp_normals);
+    // can only come from the limit normal jumping across an infinitely sharp crease, and
+    // only those edges (listed in the report) are exempt from the gap criterion.
+    const bool sharp_normals = edges.sharp_edges > 0;
+    const bool cracks = images.crack_pixels > 0 || edges.max_displacement_mismatch > 0.0 ||
+                        edges.max_smooth_gap_relative > gap_tolerance;
+    const bool folds = images.self_intersection_pixels > 0;
+    const bool watertight = !cracks;
+    const int status = cracks ? kExitCracks : folds && fail_on_folds ? kExitSelfIntersections : 0;
 
     if (image_path && !images.overlays.empty()) {
         // The views side by side.
@@ -116,12 +137,25 @@ int run_crackcheck(const Args& args) {
         w.field("displacement", to_string(map->kind()));
         w.field("displacement_file", map_path);
         w.field("scale", scale);
+        w.field("displacement_channel", channel);
+        w.field("wrap", to_string(parse_wrap(args)));
+        w.field("orientation", orientation > 0.0 ? "right-handed" : "left-handed");
+        w.field("displacement_direction", rt::to_string(direction));
+        w.key("warnings").begin_array();
+        if (!orientation_warning.empty()) w.value(orientation_warning);
+        w.end_array();
         w.field("edges_checked", edges.edges_checked);
         w.field("points_checked", edges.points_checked);
         w.field("max_gap", edges.max_gap);
         w.field("max_gap_relative", edges.max_gap_relative);
         w.field("max_displacement_mismatch", edges.max_displacement_mismatch);
         w.field("max_normal_angle_degrees", edges.max_normal_angle_degrees);
+        w.field("max_smooth_gap", edges.max_smooth_gap);
+        w.field("max_smooth_gap_relative", edges.max_smooth_gap_relative);
+        w.field("sharp_edges", edges.sharp_edges);
+        w.key("sharp_edge_ids").begin_array();
+        for (const uint32_t e : edges.sharp_edge_ids) w.value(e);
+        w.end_array();
         w.field("mismatched_edges", edges.mismatched_edges);
         w.field("uv_seam_edges", edges.uv_seam_edges);
         w.field("bbox_diagonal", edges.bbox_diagonal);
@@ -133,7 +167,9 @@ int run_crackcheck(const Args& args) {
             w.field("v1", e.v1);
             w.field("gap", e.gap);
             w.field("displacement_mismatch", e.displacement_mismatch);
+            w.field("normal_angle_degrees", e.normal_angle_degrees);
             w.field("uv_seam", e.uv_seam);
+            w.field("sharp", e.sharp);
             w.end_object();
         }
         w.end_array();
@@ -141,6 +177,7 @@ int run_crackcheck(const Args& args) {
         w.field("crack_pixels", images.crack_pixels);
         w.field("back_face_pixels", images.back_face_pixels);
         w.field("hole_pixels", images.hole_pixels);
+        w.field("self_intersection_pixels", images.self_intersection_pixels);
         w.field("pixels_on_surface", images.pixels_on_surface);
         w.field("image_size", images.size);
         w.key("views").begin_array();
@@ -149,39 +186,62 @@ int run_crackcheck(const Args& args) {
             w.field("azimuth", v.view.azimuth_degrees);
             w.field("elevation", v.view.elevation_degrees);
             w.field("crack_pixels", v.crack_pixels);
+            w.field("back_face_pixels", v.back_face_pixels);
+            w.field("hole_pixels", v.hole_pixels);
+            w.field("self_intersection_pixels", v.self_intersection_pixels);
             w.field("pixels_on_surface", v.pixels_on_surface);
             w.end_object();
         }
         w.end_array();
         w.field("gap_tolerance", gap_tolerance);
         w.field("watertight", watertight);
+        w.field("self_intersections", folds);
+        w.field("exit_status", int64_t(status));
         w.end_object();
         print(w.str());
     } else {
         std::string text;
+        text += "displacement:              " + std::string(rt::to_string(direction)) +
+                " (relative to the cage's outside; the cage is " +
+                (orientation > 0.0 ? "right-handed" : "left-handed") + ")\n";
         text += "edges checked:             " + std::to_string(edges.edges_checked) + "\n";
         text += "max gap:                   " + fixed(edges.max_gap) + " (" +
                 fixed(edges.max_gap_relative) + " of the bbox diagonal)\n";
-        if (sharp_normals)
-            text += "max normal angle:          " + fixed(edges.max_normal_angle_degrees) +
-                    " degrees (sharp creases: the normal, not the map, opens the gap)\n";
+        if (sharp_normals) {
+            text += "max gap on smooth edges:   " + fixed(edges.max_smooth_gap) + " (" +
+                    fixed(edges.max_smooth_gap_relative) + " of the bbox diagonal)\n";
+            text += "sharp edges:               " + std::to_string(edges.sharp_edges) +
+                    " (normal angle up to " + fixed(edges.max_normal_angle_degrees) +
+                    " degrees: the normal, not the map, opens their gap; exempt from the gap "
+                    "criterion):";
+            for (const uint32_t e : edges.sharp_edge_ids) text += " " + std::to_string(e);
+            if (edges.sharp_edges > edges.sharp_edge_ids.size()) text += " ...";
+            text += "\n";
+        }
         text += "max displacement mismatch: " + fixed(edges.max_displacement_mismatch) + " on " +
                 std::to_string(edges.mismatched_edges) + " edges (" +
                 std::to_string(edges.uv_seam_edges) + " UV seam edges)\n";
-        if (image_test == "done")
+        if (image_test == "done") {
             text += "crack pixels:              " + std::to_string(images.crack_pixels) + " of " +
                     std::to_string(images.pixels_on_surface) + " on the surface (" +
                     std::to_string(images.views.size()) + " views)\n";
-        else
+            text += "self-intersection pixels:  " +
+                    std::to_string(images.self_intersection_pixels) +
+                    " (the displaced surface passes through itself; not cracks)\n";
+        } else {
             text += "image test:                " + image_test + "\n";
+        }
         for (const rt::EdgeCrack& e : edges.worst_edges)
             text += "  edge " + std::to_string(e.edge) + " (" + std::to_string(e.v0) + "-" +
                     std::to_string(e.v1) + "): gap " + fixed(e.gap) + ", mismatch " +
-                    fixed(e.displacement_mismatch) + (e.uv_seam ? ", UV seam" : "") + "\n";
-        text += watertight ? "watertight\n" : "CRACKS FOUND\n";
+                    fixed(e.displacement_mismatch) + (e.uv_seam ? ", UV seam" : "") +
+                    (e.sharp ? ", sharp" : "") + "\n";
+        text += cracks ? "CRACKS FOUND\n"
+                : folds ? "watertight, but the displaced surface intersects itself\n"
+                        : "watertight\n";
         print(text);
     }
-    return watertight ? 0 : kExitCracks;
+    return status;
 }
 
 }  // namespace
@@ -196,10 +256,15 @@ Command crackcheck_command() {
         "for cracks: (a) every edge is sampled from each of its faces independently and the "
         "largest gap and displacement mismatch are reported; (b) the closed displaced model "
         "is ray-traced from several views and the pixels that see through it are counted. "
-        "Exit status 0: watertight; 1: cracks found; 2: error.";
+        "Flagged pixels are told apart: a ray that got in through an opening is a crack, a "
+        "ray that met the displaced surface passing through itself (a fold) is a "
+        "self-intersection. Exit status 0: watertight; 1: cracks found; 3: no cracks but "
+        "self-intersections, with --fail-on-self-intersection; 2: invalid input.";
     spec.options = {
-        {"displacement", "FILE", "1-channel mesh colors (.mcol, channel 0) made for CAGE"},
-        {"displacement-texture", "TEX", "a displacement image (channel 0) through the UVs"},
+        {"displacement", "FILE", "mesh colors (.mcol) made for CAGE, channel --channel"},
+        {"displacement-texture", "TEX", "a displacement image through the UVs, channel --channel"},
+        displacement_channel_option(),
+        wrap_option(),
         {"scale", "S", "world units per displacement unit"},
         scheme_option(),
         {"views", "N", "views of the image test (default 4; 0: skip it)"},
@@ -210,8 +275,11 @@ Command crackcheck_command() {
         {"gap-tolerance", "T",
          "largest gap, relative to the bbox diagonal, still called watertight (default 1e-7; "
          "double-precision limit evaluation differs by ~1e-13 between faces; gaps across "
-         "infinitely sharp creases, where the normal jumps, are not held against the map)"},
+         "infinitely sharp creases, where the normal jumps, are not held against the map: "
+         "per edge, and the report lists those edges)"},
         {"image", "OUT", "write the views side by side with crack pixels marked"},
+        {"fail-on-self-intersection", "",
+         "exit 3 when there are no cracks but the displaced surface intersects itself"},
         {"json", "", "print a JSON report"},
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),
@@ -219,10 +287,14 @@ Command crackcheck_command() {
     };
     spec.details =
         "Watertight: no crack pixels, the same displacement value from every face of every\n"
-        "edge, and no gap beyond --gap-tolerance except where the limit normal jumps.\n"
-        "The image test needs a closed cage; on open cages it is skipped. Crack pixels in\n"
-        "--image: red where a ray meets the surface from behind, yellow where it passes\n"
-        "through it. See docs/crack-test.md.\n\n"
+        "edge, and no gap beyond --gap-tolerance on any edge where the limit normal is\n"
+        "continuous (sharp edges, where it jumps, are listed and exempt one by one).\n"
+        "The image test needs a closed cage; on open cages it is skipped. In --image:\n"
+        "red where a ray meets the surface from behind through an opening, yellow where\n"
+        "it passes through an opening to the reference surface, magenta where the\n"
+        "displaced surface passes through itself (self-intersection, not a crack).\n"
+        "The report says whether the displacement goes outward or inward and warns when\n"
+        "the cage is left-handed (its normals point in). See docs/crack-test.md.\n\n"
         "Example:\n"
         "  meshcolors new data/spot/cow.obj --scheme loop --resolution 8 --fill noise \\\n"
         "      --channels 1 --type f32 --out cow_d.mcol\n"

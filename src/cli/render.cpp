@@ -108,6 +108,7 @@ RenderOutput render_gl_backend(const RenderJob& job) {
         in.texture_height = level0.height;
         in.texture_channels = level0.channels;
         in.texture_pixels = level0.pixels.data();
+        in.texture_wrap = job.texture->wrap();
     }
     if (job.displacement) throw UsageError("render: --backend gl has no --displacement");
     in.width = job.width;
@@ -154,6 +155,8 @@ int run_render(const Args& args) {
     if (args.has("scale") && !args.has("displacement"))
         throw UsageError("render: --scale needs --displacement");
     if (args.has("scale")) job.scale = parse_double("--scale", args.required("scale"));
+    if (args.has("channel") && !args.has("displacement"))
+        throw UsageError("render: --channel needs --displacement");
 
     job.cage = load_cage(cage_path, topology_options(args));
     const Scheme scheme = rt_scheme(args, cage_path);
@@ -162,11 +165,15 @@ int run_render(const Args& args) {
         job.colors = std::make_shared<const MeshColors>(read_mesh_colors(*path, job.cage.topology));
         check_division(*path, *job.colors, scheme);
     } else {
-        job.texture =
-            std::make_shared<const rt::Texture>(to_texture(read_image(args.required("texture"))));
+        job.texture = std::make_shared<const rt::Texture>(
+            to_texture(read_image(args.required("texture")), parse_wrap(args)));
     }
     if (const std::string* path = args.value("displacement"))
-        job.displacement = load_displacement(*path, job.cage, *job.surface, scheme);
+        job.displacement = load_displacement(
+            *path, job.cage, *job.surface, scheme, parse_displacement_channel(args),
+            parse_wrap(args), [&job](const std::string& text) {
+                if (!job.quiet) std::fputs(("render: " + text + "\n").c_str(), stderr);
+            });
 
     const RenderOutput out = backend(job);
     write_image(job.out_path, out.image, pixel_format_for(job.out_path));
@@ -208,8 +215,10 @@ Command render_command() {
         {"filter", "F", "nearest, bilinear (default) or trilinear (mip-maps)"},
         scheme_option(),
         {"displacement", "FILE|TEX",
-         "displace along the limit normal by 1-channel mesh colors (.mcol) or a texture "
-         "(channel 0, through the UVs)"},
+         "displace along the limit normal by mesh colors (.mcol) or a texture (through the "
+         "UVs), channel --channel"},
+        displacement_channel_option(),
+        wrap_option(),
         {"scale", "S", "world units per displacement unit (default 1)"},
         {"tessellation", "L", "segments per cage edge, 1 to 256 (default 16; made even)"},
         {"id-pass", "OUT.exr",

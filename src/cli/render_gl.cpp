@@ -49,7 +49,7 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
                         cage.name + " has no UVs: a texture needs a UV-mapped cage");
         }
         renderer.set_texture(input.texture_width, input.texture_height, input.texture_channels,
-                             input.texture_pixels);
+                             input.texture_pixels, TexelFormat::rgba8, input.texture_wrap);
         options.texture = TextureKind::texture_2d;
     }
     renderer.set_mesh(mesh);

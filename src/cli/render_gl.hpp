@@ -9,6 +9,7 @@
 
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/core/wrap.hpp"
 #include "meshcolors/io/image.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
@@ -22,6 +23,7 @@ struct GlRenderInput {
     /// A 2D texture (rows top-down, v = 0 at the bottom), drawn through the cage's UVs.
     uint32_t texture_width = 0, texture_height = 0, texture_channels = 0;
     const float* texture_pixels = nullptr;
+    WrapMode texture_wrap = WrapMode::repeat;  ///< the 2D texture outside [0, 1]^2
     uint32_t width = 512, height = 512;
     double azimuth = 30.0, elevation = 20.0, distance = 0.0;  ///< rt/camera.hpp's View
     int filter = 1;   ///< 0 nearest, 1 bilinear, 2 trilinear

@@ -96,7 +96,7 @@ void check_division(const std::string& path, const MeshColors& colors, Scheme sc
                         to_string(scheme) + ")");
 }
 
-rt::Texture to_texture(Image image) {
+rt::Texture to_texture(Image image, WrapMode wrap) {
     rt::TextureImage t;
     t.width = image.width;
     t.height = image.height;
@@ -109,25 +109,58 @@ rt::Texture to_texture(Image image) {
             for (uint32_t c = 0; c < t.channels; ++c)
                 t.pixels[i * t.channels + c] = image.pixels[i * image.channels + c];
     }
-    return rt::Texture(std::move(t));
+    return rt::Texture(std::move(t), wrap);
 }
 
-std::shared_ptr<const rt::DisplacementMap> load_displacement(const std::string& path,
-                                                             const LoadedCage& cage,
-                                                             const LimitSurface& surface,
-                                                             Scheme scheme) {
+OptionSpec displacement_channel_option() {
+    return {"channel", "N",
+            "displacement channel to use (default 0; a file with several channels says which "
+            "one is used)"};
+}
+
+uint32_t parse_displacement_channel(const Args& args) {
+    return parse_uint32("--channel", args.value_or("channel", "0"), 0, 65535);
+}
+
+namespace {
+
+void check_channel(const std::string& path, uint32_t channels, uint32_t channel,
+                   const std::function<void(const std::string&)>& note) {
+    if (channel >= channels)
+        throw Error(ErrorCode::invalid_argument,
+                    path + " has " + std::to_string(channels) +
+                        (channels == 1 ? " channel" : " channels") + "; --channel " +
+                        std::to_string(channel) + " is out of range (0 .. " +
+                        std::to_string(channels - 1) + ")");
+    if (channels > 1 && note)
+        note("displacement: " + path + " has " + std::to_string(channels) +
+             " channels; using channel " + std::to_string(channel) + " (--channel N)");
+}
+
+}  // namespace
+
+std::shared_ptr<const rt::DisplacementMap> load_displacement(
+    const std::string& path, const LoadedCage& cage, const LimitSurface& surface, Scheme scheme,
+    uint32_t channel, WrapMode wrap, const std::function<void(const std::string&)>& note) {
     if (lower_extension(path) == "mcol") {
         auto colors = std::make_shared<const MeshColors>(read_mesh_colors(path, cage.topology));
         check_division(path, *colors, scheme);
+        check_channel(path, colors->channels(), channel, note);
         return std::make_shared<const rt::DisplacementMap>(
-            rt::DisplacementMap::from_mesh_colors(std::move(colors)));
+            rt::DisplacementMap::from_mesh_colors(std::move(colors), Filter::linear, channel));
     }
     if (!surface.has_uvs())
         throw Error(ErrorCode::invalid_argument, path + ": a displacement texture needs UVs, and " +
                                                      cage.cage.name + " has none");
-    auto texture = std::make_shared<const rt::Texture>(to_texture(read_image(path)));
+    Image image = read_image(path);
+    check_channel(path, image.channels, channel, note);
+    if (channel >= rt::kMaxTextureChannels)
+        throw Error(ErrorCode::invalid_argument,
+                    path + ": --channel " + std::to_string(channel) + " is beyond the " +
+                        std::to_string(rt::kMaxTextureChannels) + " channels a texture may have");
+    auto texture = std::make_shared<const rt::Texture>(to_texture(std::move(image), wrap));
     return std::make_shared<const rt::DisplacementMap>(
-        rt::DisplacementMap::from_texture(std::move(texture), surface));
+        rt::DisplacementMap::from_texture(std::move(texture), surface, channel));
 }
 
 PixelFormat pixel_format_for(const std::string& path) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "meshcolors/core/error.hpp"
@@ -25,15 +26,20 @@ const char* to_string(DisplacementKind kind) noexcept {
 }
 
 DisplacementMap DisplacementMap::from_mesh_colors(std::shared_ptr<const MeshColors> colors,
-                                                  Filter filter) {
+                                                  Filter filter, uint32_t channel) {
     if (!colors) throw Error(ErrorCode::invalid_argument, "displacement: no mesh colors");
+    if (channel >= colors->channels())
+        throw Error(ErrorCode::invalid_argument,
+                    "displacement: the mesh colors have " + std::to_string(colors->channels()) +
+                        " channels, no channel " + std::to_string(channel));
     DisplacementMap m;
     m.kind_ = DisplacementKind::mesh_colors;
     m.name_ = "mesh colors";
     m.filter_ = filter;
+    m.channel_ = channel;
     float lo = INFINITY, hi = -INFINITY;
     for (uint64_t i = 0; i < colors->num_colors(); ++i) {
-        const float x = colors->colors().get(i, 0);
+        const float x = colors->colors().get(i, channel);
         lo = std::min(lo, x);
         hi = std::max(hi, x);
     }
@@ -108,7 +114,8 @@ void DisplacementMap::evaluate(Span<const FacePoint> points, float* out) const {
             for (size_t i = 0; i < points.size(); ++i) {
                 color_weights(layout, points[i], filter_, w);
                 float d = 0.0f;
-                for (uint32_t k = 0; k < w.count; ++k) d += w.weight[k] * buffer.get(w.index[k], 0);
+                for (uint32_t k = 0; k < w.count; ++k)
+                    d += w.weight[k] * buffer.get(w.index[k], channel_);
                 out[i] = d;
             }
             return;

@@ -1,6 +1,6 @@
 // Tests of `meshcolors render --backend embree` and `meshcolors crackcheck`: images and ID
-// passes written, JSON reports, the exit status contract (0 watertight, 1 cracks, 2 error)
-// and one-line errors.
+// passes written, JSON reports, the exit status contract (0 watertight, 1 cracks, 2 error,
+// 3 self-intersections with --fail-on-self-intersection) and one-line errors.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -156,6 +156,131 @@ TEST_F(RtCliTest, CrackcheckErrors) {
         EXPECT_EQ(r.status, 2) << r.out;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     }
+}
+
+const std::string kLefthanded = data_path("opensubdiv-shapes/catmark_lefthanded.obj");
+
+TEST_F(RtCliTest, CrackcheckTellsFoldsFromCracksOnTheLeftHandedCage) {
+    // The reproduction: noise at R = 8, --scale 0.05 (inwards on this clockwise
+    // cage) folds the thin model through itself; it used to be called 62,455 crack pixels.
+    const std::string disp = noise_mcol(kLefthanded, "catmark", "d.mcol");
+    const std::vector<std::string> args = {"crackcheck", kLefthanded, "--scheme",     "catmark",
+                                           "--displacement", disp,   "--scale",      "0.05",
+                                           "--json",         "--image", path("f.png")};
+    const RunResult r = run(args);
+    EXPECT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_EQ(json_number(r.out, "crack_pixels"), 0);
+    EXPECT_GT(json_number(r.out, "self_intersection_pixels"), 10000);
+    EXPECT_EQ(json_string(r.out, "orientation"), "left-handed");
+    EXPECT_EQ(json_string(r.out, "displacement_direction"), "inward");
+    EXPECT_NE(r.out.find("\"self_intersections\": true"), std::string::npos);
+    EXPECT_NE(r.out.find("\"watertight\": true"), std::string::npos);
+    EXPECT_NE(r.err.find("warning: " + kLefthanded + " is left-handed"), std::string::npos)
+        << r.err;
+    // Magenta marks the folds in the overlay; no red or yellow crack pixel.
+    const meshcolors::Image overlay = meshcolors::read_image(path("f.png"));
+    size_t magenta = 0, crack = 0;
+    for (uint32_t y = 0; y < overlay.height; ++y)
+        for (uint32_t x = 0; x < overlay.width; ++x) {
+            const float red = overlay.at(x, y, 0), green = overlay.at(x, y, 1),
+                        blue = overlay.at(x, y, 2);
+            magenta += red == 1.0f && green == 0.0f && blue == 1.0f;
+            crack += red == 1.0f && blue == 0.0f;
+        }
+    EXPECT_GT(magenta, 10000u);
+    EXPECT_EQ(crack, 0u);
+    // Folds fail the check only when asked to.
+    std::vector<std::string> strict = args;
+    strict.push_back("--fail-on-self-intersection");
+    EXPECT_EQ(run(strict).status, 3);
+    // Outwards (a negative scale on this cage) the model does not fold.
+    const RunResult out = run({"crackcheck", kLefthanded, "--displacement", disp, "--scale",
+                               "-0.05", "--json", "--quiet", "--fail-on-self-intersection"});
+    EXPECT_EQ(json_string(out.out, "displacement_direction"), "outward");
+    EXPECT_EQ(json_number(out.out, "crack_pixels"), 0);
+    EXPECT_LE(json_number(out.out, "self_intersection_pixels"), 1);
+}
+
+TEST_F(RtCliTest, CrackcheckOnTheRightHandedCageFindsNoCracks) {
+    const std::string disp = noise_mcol(kRighthanded, "catmark", "d.mcol");
+    const RunResult r = run({"crackcheck", kRighthanded, "--displacement", disp, "--scale",
+                             "0.05", "--fail-on-self-intersection"});
+    // 8 fold pixels (the "8 crack pixels"), no crack: exit 3 only because asked.
+    EXPECT_EQ(r.status, 3) << r.out << r.err;
+    EXPECT_NE(r.out.find("crack pixels:              0 of"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("self-intersection pixels:"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("displacement:              outward"), std::string::npos) << r.out;
+    EXPECT_EQ(r.err.find("left-handed"), std::string::npos) << r.err;
+}
+
+TEST_F(RtCliTest, CracksStillExitOneWithSelfIntersectionsAllowed) {
+    const RunResult r = run({"crackcheck", kRighthanded, "--displacement-texture",
+                             data_path("spot/cow_texture.png"), "--scale", "0.05", "--views", "2",
+                             "--size", "96", "--json", "--quiet", "--fail-on-self-intersection"});
+    EXPECT_EQ(r.status, 1) << r.out << r.err;
+    EXPECT_GT(json_number(r.out, "crack_pixels"), 0);
+}
+
+TEST_F(RtCliTest, SharpEdgesAreListedAndExemptOneByOne) {
+    // catmark_cube_creases2: infinitely sharp creases open gaps for any map displaced
+    // along the normal; they are listed, and the check stays watertight.
+    const std::string cage = data_path("opensubdiv-shapes/catmark_cube_creases2.obj");
+    const std::string disp = noise_mcol(cage, "catmark", "d.mcol");
+    const RunResult r = run({"crackcheck", cage, "--displacement", disp, "--scale", "0.05",
+                             "--views", "2", "--size", "64", "--json", "--quiet"});
+    EXPECT_EQ(r.status, 0) << r.out << r.err;
+    const long long sharp = json_number(r.out, "sharp_edges");
+    EXPECT_GT(sharp, 0);
+    EXPECT_LT(sharp, json_number(r.out, "edges_checked"));
+    EXPECT_GT(json_real(r.out, "max_gap_relative"), 1e-4);
+    EXPECT_LT(json_real(r.out, "max_smooth_gap_relative"), 1e-9);
+    EXPECT_NE(r.out.find("\"sharp_edge_ids\": ["), std::string::npos);
+}
+
+TEST_F(RtCliTest, DisplacementChannelsAreChosenNotIgnored) {
+    const std::string rgb = path("rgb.mcol");
+    ASSERT_EQ(run({"new", kTorus, "--scheme", "catmark", "--resolution", "4", "--fill", "noise",
+                   "--channels", "3", "--type", "f32", "--out", rgb, "--quiet"})
+                  .status,
+              0);
+    // Several channels: the note says which one is used.
+    const RunResult r = run({"crackcheck", kTorus, "--displacement", rgb, "--scale", "0.01",
+                             "--views", "1", "--size", "32", "--channel", "2", "--json"});
+    EXPECT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_EQ(json_number(r.out, "displacement_channel"), 2);
+    EXPECT_NE(r.err.find(rgb + " has 3 channels; using channel 2"), std::string::npos) << r.err;
+    // Out of range: one line naming the file and its channel count, exit 2, for both
+    // commands that take a displacement.
+    for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+             {"crackcheck", kTorus, "--displacement", rgb, "--scale", "0.01", "--channel", "3"},
+             {"render", kTorus, "--colors", rgb, "--out", path("x.png"), "--displacement", rgb,
+              "--channel", "3"}}) {
+        const RunResult bad = run(args);
+        EXPECT_EQ(bad.status, 2) << args[0];
+        EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+        EXPECT_NE(bad.err.find(rgb + " has 3 channels; --channel 3 is out of range"),
+                  std::string::npos)
+            << bad.err;
+        EXPECT_FALSE(fs::exists(path("x.png")));
+    }
+}
+
+TEST_F(RtCliTest, WrapIsAnOptionOfEveryTextureReader) {
+    const RunResult r = run({"crackcheck", kRighthanded, "--displacement-texture",
+                             data_path("spot/cow_texture.png"), "--scale", "0.01", "--views", "0",
+                             "--wrap", "clamp", "--json", "--quiet"});
+    EXPECT_EQ(json_string(r.out, "wrap"), "clamp");
+    for (const std::string command : {"crackcheck", "render", "bake"}) {
+        const RunResult bad = run({command, kRighthanded, "--wrap", "black", "--texture",
+                                   data_path("spot/cow_texture.png"), "--displacement-texture",
+                                   data_path("spot/cow_texture.png"), "--scale", "1", "--out",
+                                   path("w.out")});
+        EXPECT_EQ(bad.status, 2) << command << bad.err;
+    }
+    const RunResult help = run({"crackcheck", "--help"});
+    EXPECT_NE(help.out.find("--wrap"), std::string::npos);
+    EXPECT_NE(help.out.find("--fail-on-self-intersection"), std::string::npos);
+    EXPECT_NE(help.out.find("--channel"), std::string::npos);
 }
 
 }  // namespace

@@ -32,10 +32,11 @@ class DisplacementMap {
     /// User function: writes d for every point (points are valid face points).
     using Function = std::function<void(Span<const FacePoint> points, float* out)>;
 
-    /// Channel 0 of `colors` (any type; a 1-channel f32 map is the usual one), evaluated
-    /// with `filter`. Throws invalid_argument for null colors.
+    /// Channel `channel` of `colors` (any type; a 1-channel f32 map is the usual one),
+    /// evaluated with `filter`. Throws invalid_argument for null colors or a channel they
+    /// do not have.
     static DisplacementMap from_mesh_colors(std::shared_ptr<const MeshColors> colors,
-                                            Filter filter = Filter::linear);
+                                            Filter filter = Filter::linear, uint32_t channel = 0);
     /// Channel `channel` of `texture` at the face-varying limit UVs of `surface` (which
     /// must have UVs, outlive the map and stay where it is). Throws invalid_argument
     /// naming what is missing.
