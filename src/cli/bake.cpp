@@ -75,6 +75,7 @@ int run_bake(const Args& args) {
         {{"u8", ColorType::u8}, {"f16", ColorType::f16}, {"f32", ColorType::f32}});
     options.channels = parse_uint32("--channels", args.value_or("channels", "0"), 0, kMaxChannels);
     options.filter_width = parse_filter_width(args.value_or("filter-width", "1"));
+    options.wrap = parse_wrap(args);
     const Positioning positioning = parse_positioning(args.value_or("positioning", "quad"));
     const bool quiet = args.has("quiet");
 
@@ -124,6 +125,7 @@ int run_bake(const Args& args) {
         w.field("texture_channels", info.channels);
         w.field("texture_texels", info.texels());
         w.field("texture_bytes", info.bytes);
+        w.field("wrap", to_string(options.wrap));
         w.field("seconds", seconds);
         w.end_object();
         print(w.str());
@@ -168,6 +170,7 @@ Command bake_command() {
         {"type", "T", "stored type: u8 (default), f16 or f32"},
         {"channels", "N", "channels to bake (default: the texture's, at most 4)"},
         {"filter-width", "W", "filter footprint in lattice steps (default 1)"},
+        wrap_option(),
         positioning_option(),
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),

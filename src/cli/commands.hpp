@@ -16,6 +16,7 @@
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/layout.hpp"
 #include "meshcolors/core/topology.hpp"
+#include "meshcolors/core/wrap.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
 namespace meshcolors::cli {
@@ -79,5 +80,11 @@ LimitSurface build_surface(const LoadedCage& cage, Scheme scheme, const Args& ar
 
 /// Writes `text` to stdout.
 void print(const std::string& text);
+
+// --- texture wrap (core wrap.hpp) ----------------------------------------------------
+
+OptionSpec wrap_option();  ///< --wrap repeat|clamp|mirror
+/// --wrap's value (default repeat). Throws UsageError for another word.
+WrapMode parse_wrap(const Args& args);
 
 }  // namespace meshcolors::cli

@@ -108,4 +108,18 @@ LoadedCage load_cage(const std::string& path, const TopologyOptions& options) {
 
 void print(const std::string& text) { std::fwrite(text.data(), 1, text.size(), stdout); }
 
+// --- texture wrap ----------------------------------------------------------------------
+
+OptionSpec wrap_option() {
+    return {"wrap", "W",
+            "what a 2D texture reads outside [0, 1]: repeat (default, as renderers do), clamp "
+            "(the border texels extend) or mirror"};
+}
+
+WrapMode parse_wrap(const Args& args) {
+    const std::string text = args.value_or("wrap", "repeat");
+    if (const std::optional<WrapMode> mode = parse_wrap_mode(text)) return *mode;
+    throw UsageError(args.command() + ": --wrap takes repeat, clamp or mirror, not '" + text + "'");
+}
+
 }  // namespace meshcolors::cli
