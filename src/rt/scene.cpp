@@ -103,8 +103,9 @@ struct Scene::Impl {
         if (!error.empty()) throw Error(ErrorCode::unsupported, std::string(what) + ": " + error);
     }
 
-    // Grid points to displace: each point's own face point (for d), canonical point (for
-    // the position) and, on cage vertices and edges, the points of every face sharing it
+    // Grid points to displace: each point's own face point (for d; on cage edges at the
+    // edge's canonical parameter, GridPoints::own_exact), canonical point (for the position)
+    // and, on cage vertices and edges, the points of every face sharing it
     // (for the normal).
     struct Batch {
         std::vector<FacePoint> own, canonical, shared;
@@ -120,12 +121,13 @@ struct Scene::Impl {
     };
 
     void add_point(Batch& b, uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint32_t n) const {
-        b.own.push_back(grid->own(f, sub, i, j, n));
         if (!options.canonical_borders) {
+            b.own.push_back(grid->own(f, sub, i, j, n));
             b.canonical.push_back(b.own.back());
             b.shared_begin.push_back(uint32_t(b.shared.size()));
             return;
         }
+        b.own.push_back(grid->own_exact(f, sub, i, j, n));
         b.canonical.push_back(grid->canonical(f, sub, i, j, n));
         // Every face around the point, whatever the valence (the batch's vectors are reused,
         // so this allocates only while they grow); holes take no part in the normal.

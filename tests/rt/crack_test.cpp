@@ -89,6 +89,28 @@ TEST(CrackTest, MeshColorsAreWatertightOnEveryClosedCatmarkShape) {
     }
 }
 
+TEST(CrackTest, MeshColorsAreWatertightAtNonDyadicTessellationLevels) {
+    // Levels 6 and 10 put grid points at k/6, k/3, k/10, k/5 of the edges: both faces of an
+    // edge must get their displacement value at the same parameter there too.
+    for (const char* name : {"catmark_cube", "catmark_pyramid", "catmark_nonquads", "catmark_torus",
+                             "loop_cube", "loop_icosahedron"}) {
+        const auto s = testing::load_surface(testing::data_path(std::string("opensubdiv-shapes/") +
+                                                                name + ".obj"));
+        ASSERT_TRUE(s) << name;
+        if (!testing::is_closed(*s)) continue;
+        const auto map = std::make_shared<const rt::DisplacementMap>(
+            rt::DisplacementMap::from_mesh_colors(testing::noise_colors(*s, kResolution)));
+        for (uint32_t level : {6u, 10u}) {
+            rt::ImageCrackOptions o = fast_images(4);
+            o.tessellation_level = level;
+            const rt::ImageCrackReport r =
+                rt::check_images(s->cage, *s->surface, map, scale_for(*s), o);
+            EXPECT_GT(r.pixels_on_surface, 1000u) << name;
+            EXPECT_EQ(r.crack_pixels, 0u) << name << " at level " << level;
+        }
+    }
+}
+
 TEST(CrackTest, MeshColorsAreWatertightOnTheSpotCow) {
     const auto s = testing::load_surface(testing::spot_cow());
     ASSERT_TRUE(s);

@@ -30,7 +30,8 @@
 /// normal in double, evaluating every point on a face border from one canonical face (the
 /// lowest-index face of the edge, or around the vertex; the lowest sub-face around a
 /// spoke) so that both sides produce the same bits, and moves it by scale * d along the
-/// normal, d evaluated at the point's own face. Crack-free maps (mesh colors) therefore
+/// normal, d evaluated at the point's own face (on a cage edge at the edge's canonical
+/// parameter, the same number from both faces at any level). Crack-free maps (mesh colors) therefore
 /// give a watertight surface; maps that jump across an edge (UV seams) open it.
 
 #include <cstdint>
