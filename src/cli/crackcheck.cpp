@@ -277,7 +277,9 @@ Command crackcheck_command() {
          "double-precision limit evaluation differs by ~1e-13 between faces; gaps across "
          "infinitely sharp creases, where the normal jumps, are not held against the map: "
          "per edge, and the report lists those edges)"},
-        {"image", "OUT", "write the views side by side with crack pixels marked"},
+        {"image", "OUT",
+         "write the views side by side, crack pixels red and yellow, self-intersection pixels "
+         "magenta"},
         {"fail-on-self-intersection", "",
          "exit 3 when there are no cracks but the displaced surface intersects itself"},
         {"json", "", "print a JSON report"},
