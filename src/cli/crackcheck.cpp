@@ -71,9 +71,21 @@ int run_crackcheck(const Args& args) {
             "--displacement-texture for images");
     const auto map = load_displacement(map_path, cage, surface, scheme, channel, parse_wrap(args),
                                        [quiet](const std::string& text) { note(quiet, text); });
-    const double orientation = rt::cage_orientation(cage.cage);
+    const Topology& t = *cage.topology;
+    bool closed = t.is_closed();
+    for (uint32_t f = 0; f < t.num_faces() && closed; ++f) closed = !surface.is_hole(f);
+    // Only a closed cage has an outside; on an open one the direction is told relative to
+    // the limit normal (as if right-handed), and no handedness is claimed.
+    const double orientation = closed ? rt::cage_orientation(cage.cage) : 1.0;
+    const char* handedness = !closed ? "open" : orientation > 0.0 ? "right-handed" : "left-handed";
     const rt::DisplacementDirection direction =
         rt::displacement_direction(*map, scale, orientation);
+    const std::string direction_name =
+        closed || direction == rt::DisplacementDirection::none ||
+                direction == rt::DisplacementDirection::both
+            ? rt::to_string(direction)
+        : direction == rt::DisplacementDirection::outward ? "along the normal"
+                                                          : "against the normal";
     std::string orientation_warning;
     if (orientation < 0.0) {
         orientation_warning =
@@ -87,9 +99,6 @@ int run_crackcheck(const Args& args) {
                     std::to_string(eo.samples_per_edge + 1) + " points");
     const rt::EdgeCrackReport edges = rt::check_edges(cage.cage, surface, *map, scale, eo);
 
-    const Topology& t = *cage.topology;
-    bool closed = t.is_closed();
-    for (uint32_t f = 0; f < t.num_faces() && closed; ++f) closed = !surface.is_hole(f);
     rt::ImageCrackReport images;
     std::string image_test = "done";
     if (!closed) {
@@ -139,8 +148,8 @@ int run_crackcheck(const Args& args) {
         w.field("scale", scale);
         w.field("displacement_channel", channel);
         w.field("wrap", to_string(parse_wrap(args)));
-        w.field("orientation", orientation > 0.0 ? "right-handed" : "left-handed");
-        w.field("displacement_direction", rt::to_string(direction));
+        w.field("orientation", handedness);
+        w.field("displacement_direction", direction_name);
         w.key("warnings").begin_array();
         if (!orientation_warning.empty()) w.value(orientation_warning);
         w.end_array();
@@ -201,9 +210,8 @@ int run_crackcheck(const Args& args) {
         print(w.str());
     } else {
         std::string text;
-        text += "displacement:              " + std::string(rt::to_string(direction)) +
-                " (relative to the cage's outside; the cage is " +
-                (orientation > 0.0 ? "right-handed" : "left-handed") + ")\n";
+        text += "displacement:              " + direction_name + " (the cage is " + handedness +
+                ")\n";
         text += "edges checked:             " + std::to_string(edges.edges_checked) + "\n";
         text += "max gap:                   " + fixed(edges.max_gap) + " (" +
                 fixed(edges.max_gap_relative) + " of the bbox diagonal)\n";

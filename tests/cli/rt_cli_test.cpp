@@ -140,6 +140,10 @@ TEST_F(RtCliTest, CrackcheckOnAnOpenCageSkipsTheImageTest) {
         run({"crackcheck", cage, "--displacement", disp, "--scale", "0.01", "--json", "--quiet"});
     EXPECT_EQ(r.status, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("skipped"), std::string::npos);
+    // No outside, so no handedness and no left-handed warning.
+    EXPECT_EQ(json_string(r.out, "orientation"), "open");
+    const std::string direction = json_string(r.out, "displacement_direction");
+    EXPECT_TRUE(direction == "along the normal" || direction == "both") << direction;
 }
 
 TEST_F(RtCliTest, CrackcheckErrors) {
