@@ -88,7 +88,7 @@ std::unique_ptr<LoadedSurface> seamed_torus(uint32_t n, uint32_t m) {
                                      float(r * std::sin(a)));
         }
     for (uint32_t i = 0; i <= n; ++i)
-        for (uint32_t j = 0; j <= m; ++j) c.uvs.emplace_back(float(i) / n, float(j) / m);
+        for (uint32_t j = 0; j <= m; ++j) c.uvs.emplace_back(float(i) / float(n), float(j) / float(m));
     for (uint32_t i = 0; i < n; ++i)
         for (uint32_t j = 0; j < m; ++j) {
             const uint32_t i1 = (i + 1) % n, j1 = (j + 1) % m;
