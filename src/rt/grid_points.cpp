@@ -23,20 +23,20 @@ FacePoint GridPoints::own(uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint
 }
 
 GridPoints::Site GridPoints::vertex_site(uint32_t f, uint32_t corner) const {
-    return {Site::vertex, layout_.topology().face_vertex(f, corner), 0, 1};
+    return {Site::vertex, layout_.topology().face_vertex(f, corner), 0, 1, corner};
 }
 
 GridPoints::Site GridPoints::edge_site(uint32_t f, uint32_t k, uint32_t step,
                                        uint32_t steps) const {
     const Topology& t = layout_.topology();
     const uint64_t num = t.face_edge_reversed(f, k) ? steps - step : step;
-    return {Site::edge, t.face_edge(f, k), num, steps};
+    return {Site::edge, t.face_edge(f, k), num, steps, k};
 }
 
 GridPoints::Site GridPoints::classify(uint32_t f, uint32_t sub, uint32_t i, uint32_t j,
                                       uint32_t n) const {
     const uint32_t size = layout_.topology().face_size(f);
-    const Site inside{Site::inside, 0, 0, 1};
+    const Site inside{Site::inside, 0, 0, 1, 0};
     switch (layout_.face_shape(f)) {
         case FaceShape::triangle:
             if (j == 0) {
@@ -106,20 +106,32 @@ FacePoint GridPoints::canonical(uint32_t f, uint32_t sub, uint32_t i, uint32_t j
     }
 }
 
+FacePoint GridPoints::own_exact(uint32_t f, uint32_t sub, uint32_t i, uint32_t j,
+                                uint32_t n) const {
+    const Site s = classify(f, sub, i, j, n);
+    switch (s.kind) {
+        case Site::vertex:
+            return layout_.corner_point(f, s.local);
+        case Site::edge:
+            return layout_.edge_point(f, s.local, s.num, s.den);
+        default:
+            return inside_point(f, sub, i, j, n);
+    }
+}
+
 uint32_t GridPoints::shared_points(uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint32_t n,
-                                   FacePoint* out, uint32_t max_out) const {
+                                   std::vector<FacePoint>& out) const {
     const Topology& t = layout_.topology();
     const Site s = classify(f, sub, i, j, n);
-    uint32_t count = 0;
+    const size_t before = out.size();
     if (s.kind == Site::vertex) {
         for (const FaceCorner& fc : t.vertex_faces(s.element))
-            if (count < max_out) out[count++] = layout_.corner_point(fc.face, fc.corner);
+            out.push_back(layout_.corner_point(fc.face, fc.corner));
     } else if (s.kind == Site::edge) {
         for (const FaceCorner& fc : t.edge_faces(s.element))
-            if (count < max_out)
-                out[count++] = layout_.edge_point(fc.face, fc.corner, s.num, s.den);
+            out.push_back(layout_.edge_point(fc.face, fc.corner, s.num, s.den));
     }
-    return count;
+    return uint32_t(out.size() - before);
 }
 
 }  // namespace meshcolors::rt

@@ -30,7 +30,8 @@
 /// normal in double, evaluating every point on a face border from one canonical face (the
 /// lowest-index face of the edge, or around the vertex; the lowest sub-face around a
 /// spoke) so that both sides produce the same bits, and moves it by scale * d along the
-/// normal, d evaluated at the point's own face. Crack-free maps (mesh colors) therefore
+/// normal, d evaluated at the point's own face (on a cage edge at the edge's canonical
+/// parameter, the same number from both faces at any level). Crack-free maps (mesh colors) therefore
 /// give a watertight surface; maps that jump across an edge (UV seams) open it.
 
 #include <cstdint>
@@ -122,6 +123,11 @@ class Scene {
     explicit Scene(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
 };
+
+/// +1 when the cage's faces wind counter-clockwise seen from outside (its signed volume
+/// is not negative), so that the limit normal points out of the model; -1 for clockwise
+/// (left-handed) cages such as catmark_lefthanded, whose limit normals point in.
+double cage_orientation(const Cage& cage);
 
 /// The face point of an Embree subdivision hit or displacement-callback point (primID =
 /// face, Embree's u, v). Quads: (u, v) as given. Other faces: Embree 3 encodes sub-patch
