@@ -23,20 +23,20 @@ FacePoint GridPoints::own(uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint
 }
 
 GridPoints::Site GridPoints::vertex_site(uint32_t f, uint32_t corner) const {
-    return {Site::vertex, layout_.topology().face_vertex(f, corner), 0, 1, corner};
+    return {Site::vertex, layout_.topology().face_vertex(f, corner), 0, 1};
 }
 
 GridPoints::Site GridPoints::edge_site(uint32_t f, uint32_t k, uint32_t step,
                                        uint32_t steps) const {
     const Topology& t = layout_.topology();
     const uint64_t num = t.face_edge_reversed(f, k) ? steps - step : step;
-    return {Site::edge, t.face_edge(f, k), num, steps, k};
+    return {Site::edge, t.face_edge(f, k), num, steps};
 }
 
 GridPoints::Site GridPoints::classify(uint32_t f, uint32_t sub, uint32_t i, uint32_t j,
                                       uint32_t n) const {
     const uint32_t size = layout_.topology().face_size(f);
-    const Site inside{Site::inside, 0, 0, 1, 0};
+    const Site inside{Site::inside, 0, 0, 1};
     switch (layout_.face_shape(f)) {
         case FaceShape::triangle:
             if (j == 0) {
@@ -101,19 +101,6 @@ FacePoint GridPoints::canonical(uint32_t f, uint32_t sub, uint32_t i, uint32_t j
             const FaceCorner first = t.edge_faces(s.element)[0];
             return layout_.edge_point(first.face, first.corner, s.num, s.den);
         }
-        default:
-            return inside_point(f, sub, i, j, n);
-    }
-}
-
-FacePoint GridPoints::own_exact(uint32_t f, uint32_t sub, uint32_t i, uint32_t j,
-                                uint32_t n) const {
-    const Site s = classify(f, sub, i, j, n);
-    switch (s.kind) {
-        case Site::vertex:
-            return layout_.corner_point(f, s.local);
-        case Site::edge:
-            return layout_.edge_point(f, s.local, s.num, s.den);
         default:
             return inside_point(f, sub, i, j, n);
     }

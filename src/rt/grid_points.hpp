@@ -23,17 +23,13 @@ class GridPoints {
     /// be the surface's).
     explicit GridPoints(const ColorLayout& layout) : layout_(layout) {}
 
-    /// The point (i, j) of the level-n grid of face f / sub-face `sub`.
+    /// The point (i, j) of the level-n grid of face f / sub-face `sub`, on the canonical
+    /// edge-parameter grid (layout.hpp): a point of a cage edge gets the same edge
+    /// parameter from every face of the edge, at every level (the displacement value each
+    /// face evaluates on its own is then the same).
     FacePoint own(uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint32_t n) const;
     /// Where that point is evaluated so that every face sharing it agrees.
     FacePoint canonical(uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint32_t n) const;
-    /// The same place as a point of face f itself, for what each face evaluates on its own
-    /// (the displacement value): on a cage edge the face's point at the edge's canonical
-    /// parameter num / den (ColorLayout::edge_point, so that every face of the edge is
-    /// handed the one parameter, not its own i / n, whose rounding differs between the two
-    /// directions at non-dyadic levels), on a cage vertex the face's corner, inside the
-    /// face the canonical point (spokes of divided faces from their lower sub-face).
-    FacePoint own_exact(uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint32_t n) const;
     /// For a point on the face's outer border (a cage vertex or a point of a cage edge):
     /// appends to `out` the face points of every face that shares it (all of them, any
     /// valence), in a global order (the vertex's or edge's face order); appends nothing
@@ -51,7 +47,6 @@ class GridPoints {
         enum Kind { vertex, edge, inside } kind;
         uint32_t element;  // vertex or edge
         uint64_t num, den;
-        uint32_t local;  // the face's corner (vertex) or edge index (edge)
     };
     Site classify(uint32_t f, uint32_t sub, uint32_t i, uint32_t j, uint32_t n) const;
     Site vertex_site(uint32_t f, uint32_t corner) const;

@@ -103,8 +103,8 @@ struct Scene::Impl {
         if (!error.empty()) throw Error(ErrorCode::unsupported, std::string(what) + ": " + error);
     }
 
-    // Grid points to displace: each point's own face point (for d; on cage edges at the
-    // edge's canonical parameter, GridPoints::own_exact), canonical point (for the position)
+    // Grid points to displace: each point's own face point (for d; on the canonical
+    // edge-parameter grid, GridPoints::own), canonical point (for the position)
     // and, on cage vertices and edges, the points of every face sharing it
     // (for the normal).
     struct Batch {
@@ -127,15 +127,16 @@ struct Scene::Impl {
             b.shared_begin.push_back(uint32_t(b.shared.size()));
             return;
         }
-        b.own.push_back(grid->own_exact(f, sub, i, j, n));
+        b.own.push_back(grid->own(f, sub, i, j, n));
         b.canonical.push_back(grid->canonical(f, sub, i, j, n));
         // Every face around the point, whatever the valence (the batch's vectors are reused,
         // so this allocates only while they grow); holes take no part in the normal.
         const size_t first = b.shared.size();
         grid->shared_points(f, sub, i, j, n, b.shared);
-        b.shared.erase(std::remove_if(b.shared.begin() + first, b.shared.end(),
-                                      [this](const FacePoint& p) { return surface->is_hole(p.face); }),
-                       b.shared.end());
+        b.shared.erase(
+            std::remove_if(b.shared.begin() + first, b.shared.end(),
+                           [this](const FacePoint& p) { return surface->is_hole(p.face); }),
+            b.shared.end());
         b.shared_begin.push_back(uint32_t(b.shared.size()));
     }
 
