@@ -54,7 +54,8 @@ int run_bake(const Args& args) {
     // Check every option value before reading anything.
     const std::string& texture = args.required("texture");
     const std::string& out_path = args.required("out");
-    const std::optional<Scheme> scheme = parse_scheme_option(args);
+    const SchemeChoice choice = choose_scheme(args, cage_path);
+    const std::optional<Scheme>& scheme = choice.scheme;
     if (args.has("resolution") && args.has("match-texels")) {
         throw UsageError("bake: --resolution and --match-texels cannot be combined");
     }
@@ -78,7 +79,7 @@ int run_bake(const Args& args) {
     const Positioning positioning = parse_positioning(args.value_or("positioning", "quad"));
     const bool quiet = args.has("quiet");
 
-    const LoadedCage loaded = load_cage(cage_path, topology_options(args));
+    const LoadedCage loaded = load_cage(cage_path, args);
     const FaceDivision division = division_for(scheme);
     std::optional<LimitSurface> surface;
     if (scheme) surface.emplace(build_surface(loaded, *scheme, args));
@@ -112,7 +113,8 @@ int run_bake(const Args& args) {
         w.field("cage", loaded.cage.name);
         w.field("texture", texture);
         w.field("out", out_path);
-        w.field("scheme", scheme ? to_string(*scheme) : "none");
+        w.field("scheme", choice.name());
+        w.field("scheme_source", choice.source);
         w.field("faces", layout.topology().num_faces());
         w.field("colors", layout.num_colors());
         w.field("channels", colors.channels());
@@ -136,7 +138,7 @@ int run_bake(const Args& args) {
               " (" + std::to_string(info.width) + "x" + std::to_string(info.height) + ", " +
               std::to_string(info.bytes) + " bytes)" +
               (scheme ? std::string(" through the ") + to_string(*scheme) + " limit UVs" : "") +
-              "\n");
+              "; " + choice.describe() + "\n");
     }
     return 0;
 }
@@ -171,10 +173,12 @@ Command bake_command() {
         positioning_option(),
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),
+        strict_option(),
         {"json", "", "print a JSON report instead of a line of text"},
         quiet_option(),
     };
     spec.details =
+        scheme_rule_help() + "\n" +
         "Progress goes to stderr (one updating line on a terminal), unless --quiet.\n\n"
         "Example:\n"
         "  meshcolors bake data/spot/cow.obj --texture data/spot/cow_texture.png --out cow.mcol\n";

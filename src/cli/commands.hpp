@@ -14,15 +14,24 @@
 
 #include "args.hpp"
 #include "meshcolors/core/cage.hpp"
+#include "meshcolors/core/error.hpp"
 #include "meshcolors/core/layout.hpp"
 #include "meshcolors/core/topology.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
 namespace meshcolors::cli {
 
-/// Exit status of every error (usage and input alike). 1 is reserved for "the check
-/// found problems" (crackcheck).
-constexpr int kExitError = 2;
+/// Exit statuses (docs/cli.md, "Exit codes"). 1 is "the check found problems"
+/// (crackcheck's cracks, a failed comparison); 3 is crackcheck's self-intersections under
+/// --fail-on-self-intersection. exit_status_for() maps every ErrorCode to one of the others.
+constexpr int kExitError = 2;  ///< invalid usage or input
+constexpr int kExitIo = 4;         ///< a file cannot be read or written
+constexpr int kExitBackend = 5;    ///< EGL/OpenGL/Embree runtime failure
+constexpr int kExitInternal = 6;   ///< an invariant failed: a bug
+constexpr int kExitCancelled = 130;
+
+/// The exit status of a failure with `code`: the one table from error kinds to statuses.
+int exit_status_for(ErrorCode code);
 
 /// One subcommand: its options and help text, and how to run it.
 struct Command {
@@ -49,6 +58,7 @@ OptionSpec positioning_option();                     ///< --positioning quad|tri
 OptionSpec allow_non_manifold_option();              ///< --allow-non-manifold
 OptionSpec allow_inconsistent_orientation_option();  ///< --allow-inconsistent-orientation
 OptionSpec quiet_option();                           ///< --quiet
+OptionSpec strict_option();                          ///< --strict
 OptionSpec scheme_option();                          ///< --scheme catmark|loop|bilinear|none
 
 /// --resolution's value in [1, kMaxResolution].
@@ -65,13 +75,35 @@ struct LoadedCage {
     Cage cage;
     std::shared_ptr<const Topology> topology;
 };
-/// Reads the cage at `path` and builds its topology; errors name the file (and suggest
-/// the option that accepts a rejected irregularity).
-LoadedCage load_cage(const std::string& path, const TopologyOptions& options);
+/// Reads the cage at `path` and builds its topology with the command's topology options;
+/// errors name the file (and suggest the option that accepts a rejected irregularity).
+/// Reader warnings (unknown OBJ statements) go to stderr unless --quiet; --strict makes
+/// them errors.
+LoadedCage load_cage(const std::string& path, const Args& args);
 
-/// --scheme's value: a subdivision scheme, or none (the cage's own polygons) when the
-/// option is absent or "none".
-std::optional<Scheme> parse_scheme_option(const Args& args);
+/// Prints "meshcolors: warning: <text>" on stderr unless the command has --quiet.
+void warn(const Args& args, const std::string& text);
+
+/// The scheme a command works with, and why (docs/cli.md, "Scheme").
+struct SchemeChoice {
+    std::optional<Scheme> scheme;  ///< none: the cage's own polygons
+    std::string source;            ///< "the --scheme option", "the file name prefix 'loop_'", ...
+    /// "catmark", "loop", "bilinear" or "none".
+    std::string name() const;
+    /// "scheme: loop (the file name prefix 'loop_')", for text output.
+    std::string describe() const;
+};
+
+/// The one default rule of every command: --scheme when given ("none": the cage's own
+/// polygons); else the prefix of the cage's file name as OpenSubdiv's shapes are named
+/// (catmark_, loop_, bilinear_); else none. Throws UsageError for an unknown --scheme.
+SchemeChoice choose_scheme(const Args& args, const std::string& cage_path);
+/// The rule's text for --help (the `details` of the commands that take --scheme).
+std::string scheme_rule_help();
+/// True when the file at `path` starts with the .mcol magic (its header, not its name,
+/// says what it is); false when it does not or cannot be read.
+bool is_mesh_colors_file(const std::string& path);
+
 /// The face division of layouts for `scheme` (natural without a scheme).
 FaceDivision division_for(const std::optional<Scheme>& scheme);
 /// The limit surface of a loaded cage under `scheme`, with the command's topology options.

@@ -3,6 +3,7 @@
 // (include/meshcolors/rt/crack_check.hpp). Exit status 0: watertight; 1: cracks; 2: error.
 
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <string>
 
@@ -49,21 +50,24 @@ int run_crackcheck(const Args& args) {
     const std::string* image_path = args.value("image");
     io.overlays = image_path != nullptr;
 
-    const LoadedCage cage = load_cage(cage_path, topology_options(args));
-    const Scheme scheme = rt_scheme(args, cage_path);
+    const LoadedCage cage = load_cage(cage_path, args);
+    const SchemeChoice choice = rt_scheme(args, cage, args.value("displacement"));
+    const Scheme scheme = *choice.scheme;
+    note(quiet, choice.describe());
     const LimitSurface surface = build_surface(cage, scheme, args);
     const std::string map_path = args.has("displacement") ? args.required("displacement")
                                                           : args.required("displacement-texture");
-    if (args.has("displacement-texture") && map_path.size() > 5 &&
-        map_path.substr(map_path.size() - 5) == ".mcol")
-        throw UsageError(
-            "crackcheck: --displacement-texture takes an image; use --displacement "
-            "for .mcol files");
-    if (args.has("displacement") &&
-        !(map_path.size() > 5 && map_path.substr(map_path.size() - 5) == ".mcol"))
-        throw UsageError(
-            "crackcheck: --displacement takes mesh colors (.mcol); use "
-            "--displacement-texture for images");
+    // The file's header, not its name, says what it is.
+    if (args.has("displacement-texture") && is_mesh_colors_file(map_path))
+        throw UsageError("crackcheck: --displacement-texture takes an image, and " + map_path +
+                         " holds mesh colors; use --displacement");
+    if (args.has("displacement") && !is_mesh_colors_file(map_path)) {
+        if (!std::ifstream(map_path))
+            throw Error(ErrorCode::io, "cannot read " + map_path);
+        throw UsageError("crackcheck: --displacement takes mesh colors, and " + map_path +
+                         " is not a .mcol file (no MCOLORS header); use --displacement-texture "
+                         "for images");
+    }
     const auto map = load_displacement(map_path, cage, surface, scheme);
 
     note(quiet, "checking " + std::to_string(cage.topology->num_edges()) + " edges at " +
@@ -113,6 +117,7 @@ int run_crackcheck(const Args& args) {
         w.begin_object();
         w.field("cage", cage_path);
         w.field("scheme", to_string(scheme));
+        w.field("scheme_source", choice.source);
         w.field("displacement", to_string(map->kind()));
         w.field("displacement_file", map_path);
         w.field("scale", scale);
@@ -215,6 +220,7 @@ Command crackcheck_command() {
         {"json", "", "print a JSON report"},
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),
+        strict_option(),
         quiet_option(),
     };
     spec.details =

@@ -37,6 +37,7 @@ struct InfoReport {
     bool power_of_two = false;
     uint64_t colors_total = 0, colors_vertex = 0, colors_edge = 0, colors_face = 0;
     std::optional<ColorsFileReport> file;
+    std::string scheme, scheme_source;  // empty with --colors (the file has its division)
 };
 
 /// The name of a face division in the command's output.
@@ -94,6 +95,7 @@ std::string format_json(const InfoReport& r) {
     w.field("tags", r.tags);
     w.field("positioning", positioning_name(r.positioning));
     w.field("division", division_name(r.division));
+    if (!r.scheme.empty()) w.field("scheme", r.scheme).field("scheme_source", r.scheme_source);
     w.field("divided_faces", r.divided_faces);
     w.key("resolution").begin_object();
     w.field("min", r.resolution_min).field("max", r.resolution_max);
@@ -136,6 +138,7 @@ std::string format_text(const InfoReport& r) {
     add("uvs", r.has_uvs ? "yes (" + std::to_string(r.uv_count) + " values)" : "no");
     add("tags", std::to_string(r.tags));
     add("positioning", positioning_name(r.positioning));
+    if (!r.scheme.empty()) add("scheme", r.scheme + " (" + r.scheme_source + ")");
     add("division", division_name(r.division));
     add("divided faces", std::to_string(r.divided_faces));
     add("resolution min", std::to_string(r.resolution_min));
@@ -182,9 +185,10 @@ int run_info(const Args& args) {
             "info: --scheme and --colors cannot be combined (the colors file has its own face "
             "division)");
     }
-    const FaceDivision division = division_for(parse_scheme_option(args));
+    const SchemeChoice choice = choose_scheme(args, cage_path);
+    const FaceDivision division = division_for(choice.scheme);
 
-    const LoadedCage loaded = load_cage(cage_path, topology_options(args));
+    const LoadedCage loaded = load_cage(cage_path, args);
     InfoReport report;
     if (colors_path) {
         const MeshColors colors = read_mesh_colors(*colors_path, loaded.topology);
@@ -201,6 +205,8 @@ int run_info(const Args& args) {
     } else {
         report =
             make_report(loaded, ColorLayout::uniform(loaded.topology, resolution, positioning, division));
+        report.scheme = choice.name();
+        report.scheme_source = choice.source;
     }
     print(args.has("json") ? format_json(report) : format_text(report));
     return 0;
@@ -224,10 +230,12 @@ Command info_command() {
         scheme_option(),
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),
+        strict_option(),
         {"json", "", "print a JSON object instead of key: value lines"},
         quiet_option(),
     };
     spec.details =
+        scheme_rule_help() + "\n" +
         "Example:\n"
         "  meshcolors info data/opensubdiv-shapes/catmark_cube.obj --resolution 4 --json\n";
     return {spec, run_info};

@@ -1,10 +1,11 @@
 // The `meshcolors` command: dispatches to a subcommand and turns every exception into one
-// line on stderr and exit status 2.
+// line on stderr and the exit status of its kind (exit_status_for).
 
 #include <cstdio>
 #include <exception>
 #include <new>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "commands.hpp"
@@ -79,6 +80,25 @@ int dispatch(const std::vector<std::string>& argv) {
     throw UsageError("unknown command '" + name + "' (commands: " + names + ")");
 }
 
+}  // namespace
+
+int exit_status_for(ErrorCode code) {
+    switch (code) {
+        case ErrorCode::invalid_argument:
+        case ErrorCode::invalid_topology:
+        case ErrorCode::parse:
+        case ErrorCode::corrupt_file:
+        case ErrorCode::unsupported: return kExitError;
+        case ErrorCode::io: return kExitIo;
+        case ErrorCode::backend: return kExitBackend;
+        case ErrorCode::internal: return kExitInternal;
+        case ErrorCode::cancelled: return kExitCancelled;
+    }
+    return kExitInternal;
+}
+
+namespace {
+
 /// One line: newlines inside a message would break "one line per error".
 std::string one_line(std::string message) {
     for (char& c : message) {
@@ -94,23 +114,34 @@ int main(int argc, char** argv) {
     using namespace meshcolors::cli;
     int status = kExitError;
     std::string error;
+    int error_status = kExitError;
     try {
         status = dispatch(std::vector<std::string>(argv + 1, argv + argc));
     } catch (const std::bad_alloc&) {
-        error = "out of memory";
+        error = "out of memory";  // most often an input too large for this machine
     } catch (const meshcolors::Error& e) {
         error = e.what();
-    } catch (const std::exception& e) {
+        error_status = exit_status_for(e.code());
+    } catch (const UsageError& e) {
         error = e.what();
+    } catch (const std::system_error& e) {  // std::filesystem and friends: the OS refused
+        error = e.what();
+        error_status = kExitIo;
+    } catch (const std::exception& e) {
+        // Neither bad input nor a known failure: something broke inside.
+        error = std::string("internal error: ") + e.what();
+        error_status = kExitInternal;
     } catch (...) {
-        error = "unknown error";
+        error = "internal error: unknown exception";
+        error_status = kExitInternal;
     }
     if (error.empty() && (std::fflush(stdout) != 0 || std::ferror(stdout))) {
         error = "cannot write to standard output";
+        error_status = kExitIo;
     }
     if (!error.empty()) {
         std::fprintf(stderr, "meshcolors: %s\n", one_line(error).c_str());
-        return kExitError;
+        return error_status;
     }
     return status;
 }

@@ -38,9 +38,10 @@ int run_new(const Args& args) {
         "--type", args.value_or("type", "u8"),
         {{"u8", ColorType::u8}, {"f16", ColorType::f16}, {"f32", ColorType::f32}});
     const Positioning positioning = parse_positioning(args.value_or("positioning", "quad"));
-    const std::optional<Scheme> scheme = parse_scheme_option(args);
+    const SchemeChoice choice = choose_scheme(args, cage_path);
+    const std::optional<Scheme>& scheme = choice.scheme;
 
-    const LoadedCage loaded = load_cage(cage_path, topology_options(args));
+    const LoadedCage loaded = load_cage(cage_path, args);
     const Cage& cage = loaded.cage;
     glm::vec3 box_min(0.0f), box_max(0.0f);
     if (!cage.positions.empty()) {
@@ -67,7 +68,8 @@ int run_new(const Args& args) {
               std::to_string(colors.colors().size_bytes()) + " bytes), resolution " +
               std::to_string(resolution) + ", " + positioning_name(positioning) +
               " positioning, fill " + fill_name +
-              (scheme ? std::string(" on the ") + to_string(*scheme) + " limit surface" : "") + "\n");
+              (scheme ? std::string(" on the ") + to_string(*scheme) + " limit surface" : "") +
+              "; " + choice.describe() + "\n");
     }
     return 0;
 }
@@ -95,9 +97,11 @@ Command new_command() {
         scheme_option(),
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),
+        strict_option(),
         quiet_option(),
     };
     spec.details =
+        scheme_rule_help() + "\n" +
         "Fills: 'position' maps the bounding box to RGB, 'constant:V' sets every channel to V,\n"
         "'linear' is x + 2y + 3z scaled to the box.\n\n"
         "Example:\n"

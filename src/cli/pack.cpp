@@ -59,7 +59,7 @@ int run_pack(const Args& args) {
     const bool as_float = args.has("float");
     const std::string extension = as_float ? ".exr" : ".png";
 
-    const LoadedCage loaded = load_cage(cage_path, topology_options(args));
+    const LoadedCage loaded = load_cage(cage_path, args);
     const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
     const MeshColorAtlas atlas = pack_atlas(colors, options);
 
@@ -116,6 +116,7 @@ Command pack_command() {
         {"json", "", "print atlas.json to stdout"},
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),
+        strict_option(),
         quiet_option(),
     };
     spec.details =

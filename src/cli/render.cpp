@@ -155,8 +155,10 @@ int run_render(const Args& args) {
         throw UsageError("render: --scale needs --displacement");
     if (args.has("scale")) job.scale = parse_double("--scale", args.required("scale"));
 
-    job.cage = load_cage(cage_path, topology_options(args));
-    const Scheme scheme = rt_scheme(args, cage_path);
+    job.cage = load_cage(cage_path, args);
+    const std::string* mcol = args.value("colors") ? args.value("colors") : args.value("displacement");
+    const SchemeChoice choice = rt_scheme(args, job.cage, mcol);
+    const Scheme scheme = *choice.scheme;
     job.surface = std::make_unique<LimitSurface>(build_surface(job.cage, scheme, args));
     if (const std::string* path = args.value("colors")) {
         job.colors = std::make_shared<const MeshColors>(read_mesh_colors(*path, job.cage.topology));
@@ -173,10 +175,10 @@ int run_render(const Args& args) {
     if (out.id_pass) write_image(job.id_pass_path, *out.id_pass, PixelFormat::f32);
     if (!job.quiet) {
         char line[256];
-        std::snprintf(line, sizeof line, "render: wrote %s (%ux%u, %.3f s, %.2f Mrays/s)\n",
+        std::snprintf(line, sizeof line, "render: wrote %s (%ux%u, %.3f s, %.2f Mrays/s); ",
                       job.out_path.c_str(), job.width, job.height, out.seconds,
                       out.seconds > 0.0 ? double(out.rays) / out.seconds * 1e-6 : 0.0);
-        std::fputs(line, stderr);
+        std::fputs((line + choice.describe() + "\n").c_str(), stderr);
     }
     return 0;
 }
@@ -217,11 +219,15 @@ Command render_command() {
          "where the ray misses)"},
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),
+        strict_option(),
         quiet_option(),
     };
     spec.details =
         "Without --scheme the scheme follows the cage's file name (catmark_*, loop_*,\n"
-        "bilinear_*), else catmark. Colors are linear and not premultiplied; the background\n"
+        "bilinear_*). Else, as render needs a limit surface, the face division of the .mcol\n"
+        "given (--colors, else --displacement) picks it: quads: catmark; natural on an\n"
+        "all-triangle cage: loop; otherwise loop on triangle cages, catmark on the rest.\n"
+        "The summary line says which scheme was chosen and why. Colors are linear and not premultiplied; the background\n"
         "is transparent. Lighting: a headlight, Lambert, plus ambient.\n\n"
         "Example:\n"
         "  meshcolors new data/opensubdiv-shapes/catmark_torus.obj --scheme catmark \\\n"

@@ -15,7 +15,7 @@ namespace meshcolors::cli {
 
 GlRenderOutput render_gl(const GlRenderInput& input) {
     if (input.cage == nullptr || (input.colors == nullptr) == (input.texture_pixels == nullptr)) {
-        throw Error(ErrorCode::invalid_argument, "render_gl: a cage and one color source");
+        throw Error(ErrorCode::internal, "render_gl: a cage and one color source");
     }
     const Cage& cage = *input.cage;
     RenderOptions options;

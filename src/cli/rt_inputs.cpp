@@ -72,28 +72,49 @@ rt::View parse_view(const std::string& text) {
     return v;
 }
 
-Scheme rt_scheme(const Args& args, const std::string& cage_path) {
-    if (const std::string* s = args.value("scheme")) {
-        if (*s == "none")
-            throw UsageError(args.command() +
-                             ": --scheme none has no limit surface to ray-trace (use catmark, "
-                             "loop or bilinear)");
-        return *parse_scheme_option(args);
+SchemeChoice rt_scheme(const Args& args, const LoadedCage& cage, const std::string* mcol_path) {
+    SchemeChoice choice = choose_scheme(args, cage.cage.name);
+    if (choice.scheme) return choice;
+    const Topology& topology = *cage.topology;
+    bool triangles = topology.num_faces() > 0;
+    for (uint32_t f = 0; f < topology.num_faces() && triangles; ++f)
+        triangles = topology.face_size(f) == 3;
+    const char* fits = triangles ? "loop" : "catmark";
+    if (args.has("scheme"))
+        throw UsageError(args.command() +
+                         ": --scheme none has no limit surface to ray-trace (use --scheme " + fits +
+                         (triangles ? "" : " or bilinear") + ")");
+    if (mcol_path && is_mesh_colors_file(*mcol_path)) {
+        const MeshColorsFileInfo info = read_mesh_colors_info(*mcol_path);
+        if (info.division == FaceDivision::quads) {
+            choice.scheme = Scheme::catmark;
+            choice.source = "the quad face division of " + *mcol_path + ", as catmark divides faces";
+            return choice;
+        }
+        if (triangles) {
+            choice.scheme = Scheme::loop;
+            choice.source = "the natural face division of " + *mcol_path +
+                            " on an all-triangle cage, as loop divides faces";
+            return choice;
+        }
     }
-    try {
-        return scheme_from_file_name(cage_path);
-    } catch (const Error&) {
-        return Scheme::catmark;
-    }
+    choice.scheme = triangles ? Scheme::loop : Scheme::catmark;
+    choice.source = std::string("default for ray tracing: ") + fits + " (the cage's own polygons " +
+                    "have no limit surface; " + (triangles ? "all faces are triangles" : "not all faces are triangles") + ")";
+    return choice;
 }
 
 void check_division(const std::string& path, const MeshColors& colors, Scheme scheme) {
-    if (colors.layout().division() != face_division(scheme))
-        throw Error(ErrorCode::invalid_argument,
-                    path + " divides faces as '" + to_string(colors.layout().division()) +
-                        "' but the " + to_string(scheme) + " surface needs '" +
-                        to_string(face_division(scheme)) + "' (make it with --scheme " +
-                        to_string(scheme) + ")");
+    const FaceDivision division = colors.layout().division();
+    if (division == face_division(scheme)) return;
+    // The fix that fits: the scheme that divides faces as the file does, or a new file.
+    const std::string other = division == FaceDivision::natural ? "--scheme loop (triangle cages)"
+                                                                : "--scheme catmark or bilinear";
+    throw Error(ErrorCode::invalid_argument,
+                path + " divides faces as '" + to_string(division) + "' but the " +
+                    to_string(scheme) + " surface needs '" + to_string(face_division(scheme)) +
+                    "': render it with " + other + ", or make it again with --scheme " +
+                    to_string(scheme));
 }
 
 rt::Texture to_texture(Image image) {
@@ -116,7 +137,7 @@ std::shared_ptr<const rt::DisplacementMap> load_displacement(const std::string& 
                                                              const LoadedCage& cage,
                                                              const LimitSurface& surface,
                                                              Scheme scheme) {
-    if (lower_extension(path) == "mcol") {
+    if (is_mesh_colors_file(path)) {
         auto colors = std::make_shared<const MeshColors>(read_mesh_colors(path, cage.topology));
         check_division(path, *colors, scheme);
         return std::make_shared<const rt::DisplacementMap>(

@@ -24,9 +24,11 @@ std::pair<uint32_t, uint32_t> parse_size(const std::string& what, const std::str
 rt::View parse_view(const std::string& text);
 /// A finite decimal number.
 double parse_double(const std::string& what, const std::string& text);
-/// --scheme, or the scheme the cage's file name implies, or catmark. "none" is refused:
-/// the rt commands need a limit surface.
-Scheme rt_scheme(const Args& args, const std::string& cage_path);
+/// choose_scheme's rule, for commands that need a limit surface: "--scheme none" is
+/// refused; where the rule says none by default, the scheme whose face division the
+/// mesh colors file `mcol_path` has (natural on an all-triangle cage: loop; quads:
+/// catmark), else catmark. The result always holds a scheme.
+SchemeChoice rt_scheme(const Args& args, const LoadedCage& cage, const std::string* mcol_path);
 /// Throws Error naming `path` when the colors' face division is not the scheme's.
 void check_division(const std::string& path, const MeshColors& colors, Scheme scheme);
 /// io's image as an rt texture.

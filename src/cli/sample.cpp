@@ -134,9 +134,10 @@ int run_sample(const Args& args) {
         parse_choice<Filter>("--filter", args.value_or("filter", "linear"),
                              {{"nearest", Filter::nearest}, {"linear", Filter::linear}});
 
-    const std::optional<Scheme> scheme = parse_scheme_option(args);
+    const SchemeChoice choice = choose_scheme(args, cage_path);
+    const std::optional<Scheme>& scheme = choice.scheme;
 
-    const LoadedCage loaded = load_cage(cage_path, topology_options(args));
+    const LoadedCage loaded = load_cage(cage_path, args);
     const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
     std::optional<LimitSurface> surface;
     if (scheme) {
@@ -221,9 +222,11 @@ Command sample_command() {
          "closest lattice color)"},
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),
+        strict_option(),
         quiet_option(),
     };
     spec.details =
+        scheme_rule_help() + "\n" +
         "Points file: one point per line, 'face u v', or 'face sub u v' where sub picks the\n"
         "sub-face of a divided face (N-gons; every non-quad with --scheme catmark or\n"
         "bilinear; 0 otherwise). u and v lie in [0, 1]; on a triangle u + v <= 1. Blank lines\n"

@@ -1,6 +1,8 @@
 // Options and input steps that several subcommands share.
 
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 
 #include "commands.hpp"
 #include "meshcolors/core/error.hpp"
@@ -34,20 +36,58 @@ OptionSpec allow_inconsistent_orientation_option() {
 
 OptionSpec quiet_option() { return {"quiet", "", "print nothing but the requested output"}; }
 
-OptionSpec scheme_option() {
-    return {"scheme", "S",
-            "subdivision scheme: catmark, loop, bilinear, or none (default: the cage's own "
-            "polygons)"};
+OptionSpec strict_option() {
+    return {"strict", "",
+            "refuse cage files with statements meshcolors does not read (default: a warning)"};
 }
 
-std::optional<Scheme> parse_scheme_option(const Args& args) {
-    const std::string text = args.value_or("scheme", "none");
-    if (text == "none") return std::nullopt;
-    try {
-        return parse_scheme(text);
-    } catch (const Error&) {
-        throw UsageError("--scheme: '" + text + "' is not catmark, loop, bilinear or none");
+void warn(const Args& args, const std::string& text) {
+    if (!args.has("quiet")) std::fprintf(stderr, "meshcolors: warning: %s\n", text.c_str());
+}
+
+OptionSpec scheme_option() {
+    return {"scheme", "S",
+            "subdivision scheme: catmark, loop, bilinear, or none (the cage's own polygons); "
+            "default: the cage's file name prefix (catmark_, loop_, bilinear_), else none"};
+}
+
+std::string SchemeChoice::name() const { return scheme ? to_string(*scheme) : "none"; }
+
+std::string SchemeChoice::describe() const { return "scheme: " + name() + " (" + source + ")"; }
+
+SchemeChoice choose_scheme(const Args& args, const std::string& cage_path) {
+    SchemeChoice choice;
+    if (const std::string* text = args.value("scheme")) {
+        choice.source = "the --scheme option";
+        if (*text == "none") return choice;
+        try {
+            choice.scheme = parse_scheme(*text);
+        } catch (const Error&) {
+            throw UsageError("--scheme: '" + *text + "' is not catmark, loop, bilinear or none");
+        }
+        return choice;
     }
+    try {
+        choice.scheme = scheme_from_file_name(cage_path);
+        choice.source = std::string("from the file name prefix '") + to_string(*choice.scheme) + "_'";
+    } catch (const Error&) {
+        choice.source = "default: the cage's own polygons";
+    }
+    return choice;
+}
+
+std::string scheme_rule_help() {
+    return "Without --scheme the scheme follows the cage's file name, as OpenSubdiv's shapes\n"
+           "are named (catmark_*, loop_*, bilinear_*), else none: the cage's own polygons.\n"
+           "The output says which scheme was chosen and why.\n";
+}
+
+bool is_mesh_colors_file(const std::string& path) {
+    // docs/file-format.md: every .mcol file starts with these 8 bytes.
+    static constexpr char kMagic[8] = {'M', 'C', 'O', 'L', 'O', 'R', 'S', '\0'};
+    std::ifstream file(path, std::ios::binary);
+    char head[8] = {};
+    return file.read(head, sizeof head) && std::memcmp(head, kMagic, sizeof head) == 0;
 }
 
 FaceDivision division_for(const std::optional<Scheme>& scheme) {
@@ -82,9 +122,13 @@ TopologyOptions topology_options(const Args& args) {
     return options;
 }
 
-LoadedCage load_cage(const std::string& path, const TopologyOptions& options) {
+LoadedCage load_cage(const std::string& path, const Args& args) {
+    const TopologyOptions options = topology_options(args);
+    CageReadOptions read_options;
+    read_options.strict = args.has("strict");
+    read_options.warn = [&args](const std::string& text) { warn(args, text); };
     LoadedCage loaded;
-    loaded.cage = read_cage(path);
+    loaded.cage = read_cage(path, read_options);
     if (loaded.cage.name.empty()) loaded.cage.name = path;
     try {
         loaded.topology = std::make_shared<const Topology>(loaded.cage.topology(options));

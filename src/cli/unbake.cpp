@@ -55,13 +55,14 @@ int run_unbake(const Args& args) {
     options.filter =
         parse_choice<Filter>("--filter", args.value_or("filter", "linear"),
                              {{"nearest", Filter::nearest}, {"linear", Filter::linear}});
-    const std::optional<Scheme> scheme = parse_scheme_option(args);
+    const SchemeChoice choice = choose_scheme(args, cage_path);
+    const std::optional<Scheme>& scheme = choice.scheme;
     const bool quiet = args.has("quiet");
     const std::string* compare_path = args.value("compare");
     const std::string* diff_path = args.value("diff");
     if (diff_path && !compare_path) throw UsageError("unbake: --diff needs --compare TEX");
 
-    const LoadedCage loaded = load_cage(cage_path, topology_options(args));
+    const LoadedCage loaded = load_cage(cage_path, args);
     const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
     const FaceDivision division = colors.layout().division();
     if (scheme && face_division(*scheme) != division) {
@@ -115,7 +116,8 @@ int run_unbake(const Args& args) {
         }
         if (args.has("json"))
             print("{\"psnr_db\": " + comparison + ", \"covered_texels\": " +
-                  std::to_string(result.covered_texels) + "}\n");
+                  std::to_string(result.covered_texels) + ", \"scheme\": \"" + choice.name() +
+                  "\", \"scheme_source\": \"" + choice.source + "\"}\n");
     }
     if (!quiet && !args.has("json")) {
         const uint64_t texels = uint64_t(options.width) * options.height;
@@ -130,7 +132,7 @@ int run_unbake(const Args& args) {
               (comparison.empty() ? std::string()
                                   : ", PSNR " + comparison + " dB against " + *compare_path +
                                         " on the covered texels") +
-              "\n");
+              "; " + choice.describe() + "\n");
     }
     return 0;
 }
@@ -162,9 +164,11 @@ Command unbake_command() {
         {"json", "", "with --compare: print {\"psnr_db\", \"covered_texels\"} as JSON"},
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),
+        strict_option(),
         quiet_option(),
     };
     spec.details =
+        scheme_rule_help() + "\n" +
         "Example:\n"
         "  meshcolors unbake cow.mcol --cage data/spot/cow.obj --size 1024 --out cow.png\n";
     return {spec, run_unbake};

@@ -10,6 +10,9 @@ const char* to_string(ErrorCode code) noexcept {
         case ErrorCode::corrupt_file: return "corrupt file";
         case ErrorCode::io: return "i/o error";
         case ErrorCode::unsupported: return "unsupported";
+        case ErrorCode::cancelled: return "cancelled";
+        case ErrorCode::backend: return "backend failure";
+        case ErrorCode::internal: return "internal error";
     }
     return "error";
 }

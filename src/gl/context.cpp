@@ -196,7 +196,7 @@ std::unique_ptr<GlContext> GlContext::create(const GlContextOptions& options) {
         }
     }
     if (log.empty()) log = "no EGL platform enabled in GlContextOptions";
-    throw Error(ErrorCode::unsupported,
+    throw Error(ErrorCode::backend,
                 "cannot create a headless OpenGL 4.5 core context through EGL: " + log +
                     " (on Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)");
 }
@@ -212,7 +212,7 @@ GlContext::~GlContext() {
 
 void GlContext::make_current() {
     if (eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) != EGL_TRUE) {
-        throw Error(ErrorCode::unsupported, "eglMakeCurrent failed (" + last_egl_error() + ")");
+        throw Error(ErrorCode::backend, "eglMakeCurrent failed (" + last_egl_error() + ")");
     }
 }
 

@@ -43,7 +43,7 @@ void check_gl(const char* what) {
     if (error != GL_NO_ERROR) {
         char code[16];
         std::snprintf(code, sizeof code, "0x%04x", unsigned(error));
-        throw Error(ErrorCode::unsupported, std::string("OpenGL error ") + code + " in " + what);
+        throw Error(ErrorCode::backend, std::string("OpenGL error ") + code + " in " + what);
     }
 }
 
@@ -133,7 +133,7 @@ struct Renderer::Impl {
         glNamedFramebufferRenderbuffer(fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
         const GLenum status = glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER);
         if (status != GL_FRAMEBUFFER_COMPLETE) {
-            throw Error(ErrorCode::unsupported,
+            throw Error(ErrorCode::backend,
                         "offscreen framebuffer incomplete (status " + std::to_string(status) + ")");
         }
         check_gl("framebuffer setup");

@@ -46,7 +46,7 @@ GLuint compile(GLenum stage, const std::string& name) {
         std::string log(size_t(std::max(length, 1)), '\0');
         glGetShaderInfoLog(shader, length, nullptr, log.data());
         glDeleteShader(shader);
-        throw Error(ErrorCode::unsupported,
+        throw Error(ErrorCode::backend,
                     "shaders/" + name + " does not compile: " + std::string(log.c_str()));
     }
     return shader;
@@ -77,7 +77,7 @@ ShaderProgram::ShaderProgram(const std::string& vertex_name, const std::string& 
         std::string log(size_t(std::max(length, 1)), '\0');
         glGetProgramInfoLog(program_, length, nullptr, log.data());
         glDeleteProgram(program_);
-        throw Error(ErrorCode::unsupported, "shaders/" + vertex_name + " + shaders/" +
+        throw Error(ErrorCode::backend, "shaders/" + vertex_name + " + shaders/" +
                                                 fragment_name +
                                                 " do not link: " + std::string(log.c_str()));
     }

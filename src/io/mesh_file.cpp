@@ -71,10 +71,15 @@ std::string lower_extension(const std::string& path) {
 
 }  // namespace io_internal
 
-Cage read_cage(const std::string& path) {
+Cage read_cage(const std::string& path, const CageReadOptions& options) {
     const std::string ext = io_internal::lower_extension(path);
-    if (ext == ".obj") return read_obj(path);
-    if (ext == ".ply" || ext == ".off") return read_openmesh(path);
+    if (ext == ".obj") return read_obj(path, options);
+    if (ext == ".ply" || ext == ".off") {
+        Cage cage = read_openmesh(path);
+        if (cage.face_sizes.empty())
+            throw Error(ErrorCode::parse, path + ": a cage needs faces, and this file has none");
+        return cage;
+    }
     throw Error(ErrorCode::unsupported, "cannot read " + path + ": unknown cage file extension '" +
                                             ext + "' (expected .obj, .ply or .off)");
 }

@@ -8,6 +8,7 @@
 #include <cfloat>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -94,15 +95,72 @@ NumberStatus parse_real(std::string_view token, T& value) {
     return NumberStatus::out_of_range;
 }
 
+/// Length of the UTF-8 sequence at `p` (2 to 4), or 0 when it is not valid UTF-8 (overlong
+/// forms, surrogates and code points past U+10FFFF included).
+size_t utf8_sequence_length(const unsigned char* p, const unsigned char* end) {
+    const unsigned char c = *p;
+    size_t n = 0;
+    uint32_t code = 0;
+    if (c >= 0xc2 && c <= 0xdf) {
+        n = 2;
+        code = c & 0x1fu;
+    } else if (c >= 0xe0 && c <= 0xef) {
+        n = 3;
+        code = c & 0x0fu;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+        n = 4;
+        code = c & 0x07u;
+    } else {
+        return 0;
+    }
+    if (size_t(end - p) < n) return 0;
+    for (size_t k = 1; k < n; ++k) {
+        if ((p[k] & 0xc0u) != 0x80u) return 0;
+        code = (code << 6) | (p[k] & 0x3fu);
+    }
+    if ((n == 3 && code < 0x800) || (n == 4 && code < 0x10000) || code > 0x10ffff ||
+        (code >= 0xd800 && code <= 0xdfff))
+        return 0;
+    return n;
+}
+
+/// OBJ statements that carry nothing a cage needs (display and grouping attributes).
+bool is_ignored_statement(std::string_view keyword) {
+    static constexpr std::string_view kIgnored[] = {
+        "vn",        "g",         "o",      "s",     "usemtl", "mtllib", "l",
+        "p",         "mg",        "lod",    "bevel", "c_interp", "d_interp", "usemap",
+        "maplib",    "shadow_obj", "trace_obj", "ctech", "stech"};
+    for (const std::string_view k : kIgnored)
+        if (keyword == k) return true;
+    return false;
+}
+
+/// OBJ's free-form geometry (curves and surfaces: NURBS, Bezier, ...), not supported yet.
+bool is_free_form_statement(std::string_view keyword) {
+    static constexpr std::string_view kFreeForm[] = {
+        "vp",  "cstype", "deg",  "bmat", "step", "curv", "curv2", "surf",
+        "parm", "trim",  "hole", "scrv", "sp",   "end",  "con"};
+    for (const std::string_view k : kFreeForm)
+        if (keyword == k) return true;
+    return false;
+}
+
 class ObjParser {
   public:
-    ObjParser(const char* data, size_t size, const std::string& name)
-        : p_(data), end_(data + size), name_(name) {}
+    ObjParser(const char* data, size_t size, const std::string& name,
+              const CageReadOptions& options)
+        : p_(data), end_(data + size), name_(name), options_(options) {}
 
     Cage parse() {
         cage_.name = name_;
+        check_text();
         while (p_ < end_) parse_statement();
         check_forward_references();
+        if (cage_.face_sizes.empty()) fail_no_faces();
+        if (options_.warn && warnings_ > kMaxObjWarnings)
+            options_.warn(name_ + ": " + std::to_string(warnings_ - kMaxObjWarnings) +
+                          " more statement" + (warnings_ - kMaxObjWarnings == 1 ? "" : "s") +
+                          " ignored");
         return std::move(cage_);
     }
 
@@ -111,8 +169,65 @@ class ObjParser {
         throw Error(ErrorCode::parse, name_ + ":" + std::to_string(statement_line_) + ": " + what);
     }
 
+    /// Text or not: every byte is printable, blank, a line break or part of valid UTF-8.
+    void check_text() {
+        const auto* p = reinterpret_cast<const unsigned char*>(p_);
+        const auto* end = reinterpret_cast<const unsigned char*>(end_);
+        uint64_t line = 1;
+        while (p < end) {
+            const unsigned char c = *p;
+            size_t n = 1;
+            if (c == '\n') {
+                ++line;
+            } else if ((c < 0x20 && c != '\t' && c != '\r' && c != '\v' && c != '\f') ||
+                       c == 0x7f || (c >= 0x80 && (n = utf8_sequence_length(p, end)) == 0)) {
+                char byte[8];
+                std::snprintf(byte, sizeof byte, "0x%02x", unsigned(c));
+                throw Error(ErrorCode::parse,
+                            name_ + ":" + std::to_string(line) + ": byte " + byte +
+                                " is not text (" + (c >= 0x80 ? "invalid UTF-8" : "a control character") +
+                                "): not an OBJ file");
+            }
+            p += n;
+        }
+    }
+
+    [[noreturn]] void fail_no_faces() const {
+        if (free_form_line_ != 0)
+            throw Error(ErrorCode::parse, name_ + ":" + std::to_string(free_form_line_) +
+                                              ": free-form geometry (NURBS) is not supported yet: "
+                                              "line " + std::to_string(free_form_line_) + " " +
+                                              quote(free_form_text_) + "; the file has no faces");
+        std::string why;
+        if (first_unknown_line_ != 0)
+            why = "line " + std::to_string(first_unknown_line_) + " " + quote(first_unknown_text_) +
+                  " is not an OBJ statement: is it an OBJ file?";
+        else if (!cage_.positions.empty())
+            why = std::to_string(cage_.positions.size()) + " vertices but no 'f' statements";
+        else
+            why = "no 'f' statements";
+        throw Error(ErrorCode::parse,
+                    name_ + ": a cage needs faces, and this file has none (" + why + ")");
+    }
+
+    /// The rest of the current statement's line (for messages), without moving the cursor.
+    std::string_view statement_text(const char* start) const {
+        const char* q = start;
+        while (q < end_ && *q != '\n' && *q != '\r') ++q;
+        return {start, size_t(q - start)};
+    }
+
+    /// A statement meshcolors does not read: a warning (first ones one by one), or an
+    /// error under strict.
+    void ignored(const std::string& what) {
+        if (options_.strict) fail(what + " (strict: every statement must be understood)");
+        ++warnings_;
+        if (options_.warn && warnings_ <= kMaxObjWarnings)
+            options_.warn(name_ + ":" + std::to_string(statement_line_) + ": " + what);
+    }
+
     static bool is_blank(char c) {
-        return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f' || c == '\0';
+        return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
     }
 
     /// True when a backslash at `q` continues the line: it is followed by an optional '\r'
@@ -182,9 +297,23 @@ class ObjParser {
             parse_face();
         } else if (keyword == "t") {
             parse_tag();
+        } else if (keyword.empty() || is_ignored_statement(keyword)) {
+            // Blank lines, comments, normals, groups, materials, lines and points carry
+            // nothing a cage needs.
+        } else if (is_free_form_statement(keyword)) {
+            if (free_form_line_ == 0) {
+                free_form_line_ = statement_line_;
+                free_form_text_ = std::string(statement_text(keyword.data()));
+                ignored("free-form geometry (NURBS) is not supported yet; ignored: " +
+                        quote(free_form_text_));
+            }
+        } else {
+            if (first_unknown_line_ == 0) {
+                first_unknown_line_ = statement_line_;
+                first_unknown_text_ = std::string(statement_text(keyword.data()));
+            }
+            ignored("unknown OBJ statement " + quote(keyword) + " ignored");
         }
-        // vn, vp, g, o, s, usemtl, mtllib, l, p, comments, blank lines and statements this
-        // parser does not know carry nothing a cage needs.
         finish_statement();
     }
 
@@ -397,6 +526,12 @@ class ObjParser {
     const char* p_;
     const char* end_;
     const std::string& name_;
+    const CageReadOptions& options_;
+    size_t warnings_ = 0;
+    uint64_t free_form_line_ = 0;  ///< line of the first free-form statement, 0: none
+    std::string free_form_text_;
+    uint64_t first_unknown_line_ = 0;  ///< line of the first unknown statement, 0: none
+    std::string first_unknown_text_;
     uint64_t line_ = 1;            ///< physical line of the cursor
     uint64_t statement_line_ = 1;  ///< line where the current statement starts
     Cage cage_;
@@ -480,18 +615,16 @@ void check_writable(const Cage& cage) {
 
 }  // namespace
 
-Cage parse_obj(const char* data, size_t size, const std::string& name) {
-    if (size == 0) {
-        Cage cage;
-        cage.name = name;
-        return cage;
-    }
-    return ObjParser(data, size, name).parse();
+Cage parse_obj(const char* data, size_t size, const std::string& name,
+               const CageReadOptions& options) {
+    if (size == 0)
+        throw Error(ErrorCode::parse, name + ": the file is empty (a cage needs faces)");
+    return ObjParser(data, size, name, options).parse();
 }
 
-Cage read_obj(const std::string& path) {
+Cage read_obj(const std::string& path, const CageReadOptions& options) {
     const std::string text = io_internal::read_file_contents(path);
-    return parse_obj(text.data(), text.size(), path);
+    return parse_obj(text.data(), text.size(), path, options);
 }
 
 std::string format_obj(const Cage& cage) {

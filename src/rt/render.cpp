@@ -144,7 +144,7 @@ RenderResult render(const Scene& scene, const ColorSource& colors, const RenderO
             hits.fetch_add(n);
             tile_done();
         });
-    if (cancelled) throw Error(ErrorCode::invalid_argument, "render cancelled");
+    if (cancelled) throw Error(ErrorCode::cancelled, "render cancelled");
     result.rays = pixels;
     result.hits = hits.load();
     result.seconds =

@@ -100,7 +100,7 @@ struct Scene::Impl {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (error.empty() && code != RTC_ERROR_NONE)
             error = std::string("Embree error ") + std::to_string(int(code));
-        if (!error.empty()) throw Error(ErrorCode::unsupported, std::string(what) + ": " + error);
+        if (!error.empty()) throw Error(ErrorCode::backend, std::string(what) + ": " + error);
     }
 
     // Grid points to displace: each point's own face point (for d), canonical point (for
@@ -262,7 +262,7 @@ Scene Scene::build(const Cage& cage, const LimitSurface& surface, const SceneOpt
     if (cage.positions.empty()) m->box_min = m->box_max = glm::dvec3(0.0);
 
     m->device = rtcNewDevice(nullptr);
-    if (!m->device) throw Error(ErrorCode::unsupported, "cannot create an Embree device");
+    if (!m->device) throw Error(ErrorCode::backend, "cannot create an Embree device");
     rtcSetDeviceErrorFunction(m->device, embree_error, m.get());
     m->scene = rtcNewScene(m->device);
     rtcSetSceneBuildQuality(m->scene, RTC_BUILD_QUALITY_MEDIUM);

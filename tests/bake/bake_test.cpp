@@ -186,7 +186,7 @@ TEST(Bake, ProgressIsReportedAndCanCancel) {
         bake_texture(layout, uvs, texture, options);
         ADD_FAILURE() << "not cancelled";
     } catch (const Error& e) {
-        EXPECT_EQ(e.code(), ErrorCode::invalid_argument);
+        EXPECT_EQ(e.code(), ErrorCode::cancelled);
         EXPECT_STREQ(e.what(), "cancelled");
     }
     EXPECT_EQ(calls, 2);

@@ -71,12 +71,19 @@ class CliTest : public CliFixture {
         return r.out;
     }
 
-    /// Runs and expects the error contract: exit 2, no stdout, exactly one stderr line
-    /// "meshcolors: ..." that contains every one of `needles`.
+    /// Runs and expects the error contract: exit 2 (invalid usage or input), no stdout,
+    /// exactly one stderr line "meshcolors: ..." that contains every one of `needles`.
     std::string run_error(const std::vector<std::string>& args,
                           const std::vector<std::string>& needles, const std::string& input = "") {
+        return run_failure(2, args, needles, input);
+    }
+
+    /// The error contract with exit status `status` (4: a file cannot be read or written).
+    std::string run_failure(int status, const std::vector<std::string>& args,
+                            const std::vector<std::string>& needles,
+                            const std::string& input = "") {
         const RunResult r = run(args, input);
-        EXPECT_EQ(r.status, 2) << r.out << r.err;
+        EXPECT_EQ(r.status, status) << r.out << r.err;
         EXPECT_EQ(r.out, "");
         EXPECT_EQ(r.err.rfind("meshcolors: ", 0), 0u) << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -406,19 +413,20 @@ TEST_F(CliTest, SampleEmptyPointsFilePrintsNothing) {
 
 // --- errors --------------------------------------------------------------------------
 
+// A file that cannot be read is an I/O failure: exit 4 (docs/cli.md, "Exit codes").
 TEST_F(CliTest, MissingCageFile) {
-    run_error({"info", path("no-such-cage.obj")}, {"no-such-cage.obj"});
-    run_error({"new", path("no-such-cage.obj"), "--resolution", "2", "--fill", "checker", "--out",
-               path("x.mcol")},
-              {"no-such-cage.obj"});
+    run_failure(4, {"info", path("no-such-cage.obj")}, {"no-such-cage.obj"});
+    run_failure(4, {"new", path("no-such-cage.obj"), "--resolution", "2", "--fill", "checker",
+                    "--out", path("x.mcol")},
+                {"no-such-cage.obj"});
     EXPECT_FALSE(fs::exists(path("x.mcol")));
 }
 
 TEST_F(CliTest, MissingColorsAndPointsFiles) {
-    run_error({"info", cube(), "--colors", path("none.mcol")}, {"none.mcol"});
-    run_error({"sample", path("none.mcol"), "--cage", cube(), "--at", "-"}, {"none.mcol"});
+    run_failure(4, {"info", cube(), "--colors", path("none.mcol")}, {"none.mcol"});
+    run_failure(4, {"sample", path("none.mcol"), "--cage", cube(), "--at", "-"}, {"none.mcol"});
     const std::string file = make_colors(cube(), "f.mcol");
-    run_error({"sample", file, "--cage", cube(), "--at", path("none.txt")}, {"none.txt"});
+    run_failure(4, {"sample", file, "--cage", cube(), "--at", path("none.txt")}, {"none.txt"});
 }
 
 TEST_F(CliTest, UnknownSubcommandAndTopLevelOption) {
@@ -527,8 +535,8 @@ TEST_F(CliTest, ColorsFileForAnotherCage) {
 
 TEST_F(CliTest, OutputIntoMissingDirectoryLeavesNothing) {
     const std::string out = path("missing/sub/out.mcol");
-    run_error({"new", cube(), "--resolution", "2", "--fill", "checker", "--out", out},
-              {"out.mcol"});
+    run_failure(4, {"new", cube(), "--resolution", "2", "--fill", "checker", "--out", out},
+                {"out.mcol"});
     EXPECT_FALSE(fs::exists(path("missing")));
     // Nothing but the test's own run/ folder appeared.
     std::vector<std::string> entries;

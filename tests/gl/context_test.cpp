@@ -32,15 +32,15 @@ TEST(GlContext, DevicePlatformAloneWorksToo) {
     EXPECT_EQ(context->version().rfind("4.5", 0), 0u) << context->version();
 }
 
-TEST(GlContext, NoPlatformIsAClearUnsupportedError) {
+TEST(GlContext, NoPlatformIsAClearBackendError) {
     GlContextOptions options;
     options.surfaceless_mesa = false;
     options.device = false;
     try {
         GlContext::create(options);
-        FAIL() << "expected Error(unsupported)";
+        FAIL() << "expected Error(backend)";
     } catch (const Error& e) {
-        EXPECT_EQ(e.code(), ErrorCode::unsupported);
+        EXPECT_EQ(e.code(), ErrorCode::backend);
         EXPECT_NE(std::string(e.what()).find("EGL"), std::string::npos) << e.what();
     }
 }

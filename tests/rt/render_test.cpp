@@ -94,11 +94,16 @@ TEST(RenderTest, DisplacedRendersAndErrors) {
     EXPECT_THROW(rt::render(scene, rt::ColorSource::from_mesh_colors(odd_colors), o), Error);
     o.width = 0;
     EXPECT_THROW(rt::render(scene, rt::ColorSource::constant({1, 1, 1}), o), Error);
-    // A cancelled render is an error.
+    // A cancelled render is an error of its own kind.
     o.width = 64;
     o.filter = rt::ShadingFilter::bilinear;
     o.progress = [](double) { return false; };
-    EXPECT_THROW(rt::render(scene, rt::ColorSource::constant({1, 1, 1}), o), Error);
+    try {
+        rt::render(scene, rt::ColorSource::constant({1, 1, 1}), o);
+        ADD_FAILURE() << "not cancelled";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::cancelled) << e.what();
+    }
 }
 
 }  // namespace

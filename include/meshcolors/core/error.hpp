@@ -17,12 +17,16 @@ enum class ErrorCode {
     corrupt_file,      ///< a binary file is truncated, corrupted, forged or of another cage
     io,                ///< the operating system refused a read or a write
     unsupported,       ///< valid input that this build or this operation cannot handle
+    cancelled,         ///< the caller's progress callback asked to stop
+    backend,           ///< a runtime failure of EGL, OpenGL, Embree or another device backend
+    internal,          ///< an invariant of meshcolors itself failed: a bug
 };
 
 /// Short lower-case name of a code ("invalid topology"), for messages.
 const char* to_string(ErrorCode code) noexcept;
 
-/// The exception thrown by every layer for bad input and I/O.
+/// The exception thrown by every layer for bad input, I/O, cancellation, backend failures and
+/// failed invariants. The code tells them apart (the CLI maps each to its own exit status).
 class Error : public std::runtime_error {
 public:
     Error(ErrorCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
