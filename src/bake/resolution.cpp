@@ -34,6 +34,23 @@ uint64_t count_colors(const std::shared_ptr<const Topology>& topology,
 
 }  // namespace
 
+UvCoverage uv_coverage(const Cage& cage) {
+    bake_detail::check_cage_uvs(cage);
+    const std::vector<uint32_t> offsets = bake_detail::corner_offsets(cage);
+    UvCoverage coverage;
+    for (uint32_t f = 0; f < cage.num_faces(); ++f) {
+        const double area =
+            std::abs(bake_detail::uv_polygon_area(cage, offsets[f], cage.face_sizes[f]));
+        coverage.total_area += area;
+        // Below a millionth of a texel of a 16384^2 texture: no texels at all.
+        if (area < 1e-15) {
+            if (coverage.degenerate_faces == 0) coverage.first_degenerate_face = f;
+            ++coverage.degenerate_faces;
+        }
+    }
+    return coverage;
+}
+
 std::vector<uint32_t> match_texel_density(const Cage& cage, const Topology& topology,
                                           FaceDivision division, uint32_t width, uint32_t height,
                                           const ResolutionOptions& options) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <optional>
 
 #include "commands.hpp"
@@ -48,6 +49,15 @@ float parse_filter_width(const std::string& text) {
     return float(value);
 }
 
+/// Every default layout stays below this many colors unless --max-colors raises it.
+constexpr uint64_t kDefaultMaxColors = uint64_t(1) << 24;
+
+std::string density_text(double density) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", density);
+    return text;
+}
+
 int run_bake(const Args& args) {
     const auto start = std::chrono::steady_clock::now();
     const std::string& cage_path = args.single_positional("CAGE");
@@ -70,6 +80,9 @@ int run_bake(const Args& args) {
         parse_uint32("--max-resolution", args.value_or("max-resolution", "256"), 1, kMaxResolution);
     resolution_options.budget_colors =
         parse_uint64("--budget", args.value_or("budget", "0"), 0, kMaxColors);
+    const uint64_t max_colors = parse_uint64(
+        "--max-colors", args.value_or("max-colors", std::to_string(kDefaultMaxColors)), 1,
+        kMaxColors);
     BakeOptions options;
     options.type = parse_choice<ColorType>(
         "--type", args.value_or("type", "u8"),
@@ -79,13 +92,15 @@ int run_bake(const Args& args) {
     const Positioning positioning = parse_positioning(args.value_or("positioning", "quad"));
     const bool quiet = args.has("quiet");
 
+    check_output_file("--out", out_path);
+    const TextureInfo info = texture_info(texture);  // the texture opens before any work
+
     const LoadedCage loaded = load_cage(cage_path, args);
     const FaceDivision division = division_for(scheme);
     std::optional<LimitSurface> surface;
     if (scheme) surface.emplace(build_surface(loaded, *scheme, args));
     const UvMap uvs = surface ? UvMap::from_surface(loaded.cage, *surface)
                               : UvMap::from_cage(loaded.cage, division);
-    const TextureInfo info = texture_info(texture);
 
     const ColorLayout layout =
         match ? ColorLayout::build(loaded.topology,
@@ -93,6 +108,36 @@ int run_bake(const Args& args) {
                                                        info.width, info.height, resolution_options),
                                    {}, positioning, division)
               : ColorLayout::uniform(loaded.topology, resolution, positioning, division);
+
+    // What texel matching saw, said before the work: the density it came out as, and UVs
+    // that make it meaningless (faces with no UV area, faces overlapping in UV space).
+    const UvCoverage coverage = uv_coverage(loaded.cage);
+    const double covered_texels = coverage.total_area * double(info.width) * double(info.height);
+    const double density = covered_texels > 0.0 ? double(layout.num_colors()) / covered_texels : 0.0;
+    if (coverage.degenerate_faces > 0)
+        warn(args, cage_path + ": " + std::to_string(coverage.degenerate_faces) + " of " +
+                       std::to_string(loaded.cage.num_faces()) +
+                       " faces have no UV area (first: face " +
+                       std::to_string(coverage.first_degenerate_face) + ")" +
+                       (match ? ": texel matching gives them resolution 1" : ""));
+    if (coverage.total_area > 1.0 + 1e-3) {
+        char area[32];
+        std::snprintf(area, sizeof area, "%.3g", coverage.total_area);
+        warn(args, cage_path + ": the faces' UV areas add up to " + area +
+                       " times the texture: the UVs overlap" +
+                       (match ? ", so texel matching counts the shared texels once per face "
+                                "(--resolution R picks resolutions instead)"
+                              : ""));
+    }
+    if (layout.num_colors() > max_colors)
+        throw Error(ErrorCode::invalid_argument,
+                    "bake: the layout needs " + std::to_string(layout.num_colors()) +
+                        " colors (resolution up to " +
+                        std::to_string(*std::max_element(layout.face_resolutions().begin(),
+                                                         layout.face_resolutions().end())) +
+                        "), more than --max-colors " + std::to_string(max_colors) +
+                        ": raise --max-colors, or lower it with --budget, --max-resolution or "
+                        "--resolution");
 
     MeshColors colors;
     {
@@ -126,6 +171,10 @@ int run_bake(const Args& args) {
         w.field("texture_channels", info.channels);
         w.field("texture_texels", info.texels());
         w.field("texture_bytes", info.bytes);
+        w.field("uv_area", coverage.total_area);
+        w.field("covered_texels", covered_texels);
+        w.field("colors_per_texel", density);
+        w.field("degenerate_uv_faces", coverage.degenerate_faces);
         w.field("seconds", seconds);
         w.end_object();
         print(w.str());
@@ -136,7 +185,8 @@ int run_bake(const Args& args) {
               std::to_string(res_min) +
               (res_min == res_max ? "" : " to " + std::to_string(res_max)) + ", from " + texture +
               " (" + std::to_string(info.width) + "x" + std::to_string(info.height) + ", " +
-              std::to_string(info.bytes) + " bytes)" +
+              std::to_string(info.bytes) + " bytes), " + density_text(density) +
+              " colors per covered texel" +
               (scheme ? std::string(" through the ") + to_string(*scheme) + " limit UVs" : "") +
               "; " + choice.describe() + "\n");
     }
@@ -167,6 +217,9 @@ Command bake_command() {
          "per-face powers of two with about as many colors as texels (default)"},
         {"max-resolution", "R", "largest resolution --match-texels picks (default 256)"},
         {"budget", "N", "with --match-texels: at most N colors (largest faces halved first)"},
+        {"max-colors", "N",
+         "refuse layouts of more than N colors (default " + std::to_string(kDefaultMaxColors) +
+             "); --budget fits under a limit instead"},
         {"type", "T", "stored type: u8 (default), f16 or f32"},
         {"channels", "N", "channels to bake (default: the texture's, at most 4)"},
         {"filter-width", "W", "filter footprint in lattice steps (default 1)"},

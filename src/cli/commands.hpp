@@ -109,6 +109,14 @@ FaceDivision division_for(const std::optional<Scheme>& scheme);
 /// The limit surface of a loaded cage under `scheme`, with the command's topology options.
 LimitSurface build_surface(const LoadedCage& cage, Scheme scheme, const Args& args);
 
+/// Checks, before any work, that the file `path` (given by `option`, "--out") can be
+/// written: its directory exists and is writable, and `path` is not a directory. Throws
+/// Error(io) naming the option and the path. Every command calls it for every output.
+void check_output_file(const std::string& option, const std::string& path);
+/// The same for an output directory that the command creates if missing (pack --out):
+/// it is a writable directory, or its nearest existing ancestor is one.
+void check_output_directory(const std::string& option, const std::string& path);
+
 /// Writes `text` to stdout.
 void print(const std::string& text);
 

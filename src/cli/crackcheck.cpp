@@ -50,6 +50,8 @@ int run_crackcheck(const Args& args) {
     const std::string* image_path = args.value("image");
     io.overlays = image_path != nullptr;
 
+    if (image_path) check_output_file("--image", *image_path);
+
     const LoadedCage cage = load_cage(cage_path, args);
     const SchemeChoice choice = rt_scheme(args, cage, args.value("displacement"));
     const Scheme scheme = *choice.scheme;

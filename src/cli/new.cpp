@@ -41,6 +41,8 @@ int run_new(const Args& args) {
     const SchemeChoice choice = choose_scheme(args, cage_path);
     const std::optional<Scheme>& scheme = choice.scheme;
 
+    check_output_file("--out", out_path);
+
     const LoadedCage loaded = load_cage(cage_path, args);
     const Cage& cage = loaded.cage;
     glm::vec3 box_min(0.0f), box_max(0.0f);

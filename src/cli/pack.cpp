@@ -56,39 +56,59 @@ int run_pack(const Args& args) {
         options.max_width = parse_uint32("--max-width", *width, 2, 65536);
     }
     if (args.has("no-share")) options.share_edges = false;
-    const bool as_float = args.has("float");
-    const std::string extension = as_float ? ".exr" : ".png";
+
+    check_output_directory("--out", out_dir);
 
     const LoadedCage loaded = load_cage(cage_path, args);
     const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
+    // The texel format follows the data: float and half colors go to float OpenEXR levels
+    // (8-bit PNG would clip and quantise them), 8-bit colors to PNG unless --float.
+    const bool as_float = args.has("float") || colors.type() != ColorType::u8;
+    const std::string extension = as_float ? ".exr" : ".png";
     const MeshColorAtlas atlas = pack_atlas(colors, options);
 
+    // Every file of the set goes to a temporary name and is renamed only once all were
+    // written; a directory this command created is removed again on failure.
+    const bool existed = std::filesystem::exists(out_dir);
     std::error_code error;
     std::filesystem::create_directories(out_dir, error);
     if (error) {
         throw Error(ErrorCode::io, out_dir + ": cannot create the directory: " + error.message());
     }
+    struct RemoveIfEmpty {
+        std::string dir;
+        bool keep;
+        ~RemoveIfEmpty() {
+            std::error_code ignored;
+            if (!keep) std::filesystem::remove(dir, ignored);  // only removes an empty one
+        }
+    } created{out_dir, existed};
+    AtomicFileSet files;
     for (uint32_t l = 0; l < atlas.levels.size(); ++l) {
         Image image;
         image.width = atlas.levels[l].width;
         image.height = atlas.levels[l].height;
         image.channels = atlas.channels;
         image.pixels = level_top_down(atlas, l);
-        write_image(
-            (std::filesystem::path(out_dir) / ("level" + std::to_string(l) + extension)).string(),
-            image, as_float ? PixelFormat::f32 : PixelFormat::u8);
+        write_image(files.add((std::filesystem::path(out_dir) /
+                               ("level" + std::to_string(l) + extension))
+                                  .string()),
+                    image, as_float ? PixelFormat::f32 : PixelFormat::u8);
     }
     const std::string json = atlas_json(atlas, extension);
-    write_file_atomically((std::filesystem::path(out_dir) / "atlas.json").string(), json.data(),
-                          json.size());
+    write_file_atomically(files.add((std::filesystem::path(out_dir) / "atlas.json").string()),
+                          json.data(), json.size());
+    files.commit();
+    created.keep = true;
     if (args.has("json")) {
         print(json);
     } else if (!args.has("quiet")) {
         const AtlasLevelStats& s = atlas.stats.at(0);
         char line[256];
         std::snprintf(line, sizeof line,
-                      "wrote %s: %u levels, level 0 %ux%u, %llu unique colors, waste %.1f%%\n",
-                      out_dir.c_str(), uint32_t(atlas.levels.size()), s.width, s.height,
+                      "wrote %s: %u %s levels, level 0 %ux%u, %llu unique colors, waste %.1f%%\n",
+                      out_dir.c_str(), uint32_t(atlas.levels.size()),
+                      as_float ? "float OpenEXR" : "8-bit PNG", s.width, s.height,
                       (unsigned long long)s.unique_colors, 100.0 * s.waste);
         print(line);
     }
@@ -104,15 +124,17 @@ Command pack_command() {
     spec.summary = "pack mesh colors into a mesh color texture";
     spec.description =
         "Pack the mesh colors of FILE (.mcol, on CAGE) into a mesh color texture atlas "
-        "(Yuksel, HPG 2017): one image per mip level, DIR/level<N>.png (8-bit; .exr with "
-        "--float), and DIR/atlas.json with its size, texels, unique colors and waste, per "
-        "level too. Every file is written atomically. Resolutions must be powers of two.";
+        "(Yuksel, HPG 2017): one image per mip level, DIR/level<N>.png (8-bit colors) or "
+        "DIR/level<N>.exr (f16 and f32 colors, which 8-bit would clip, or --float), and "
+        "DIR/atlas.json with its size, texels, unique colors and waste, per level too. The "
+        "files are written as one set: all of them or, on any error, none. Resolutions must "
+        "be powers of two.";
     spec.options = {
         {"cage", "CAGE", "the cage the colors belong to (.obj, .ply, .off)"},
         {"out", "DIR", "directory for the level images and atlas.json (created if missing)"},
         {"max-width", "W", "largest level-0 width in texels (default 4096)"},
         {"no-share", "", "give every face its own block (no shared edge texels)"},
-        {"float", "", "write float OpenEXR levels instead of 8-bit PNG"},
+        {"float", "", "write float OpenEXR levels for 8-bit colors too (float colors always are)"},
         {"json", "", "print atlas.json to stdout"},
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
 #include "meshcolors/io/image.hpp"
@@ -155,6 +156,9 @@ int run_render(const Args& args) {
         throw UsageError("render: --scale needs --displacement");
     if (args.has("scale")) job.scale = parse_double("--scale", args.required("scale"));
 
+    check_output_file("--out", job.out_path);
+    if (!job.id_pass_path.empty()) check_output_file("--id-pass", job.id_pass_path);
+
     job.cage = load_cage(cage_path, args);
     const std::string* mcol = args.value("colors") ? args.value("colors") : args.value("displacement");
     const SchemeChoice choice = rt_scheme(args, job.cage, mcol);
@@ -171,8 +175,11 @@ int run_render(const Args& args) {
         job.displacement = load_displacement(*path, job.cage, *job.surface, scheme);
 
     const RenderOutput out = backend(job);
-    write_image(job.out_path, out.image, pixel_format_for(job.out_path));
-    if (out.id_pass) write_image(job.id_pass_path, *out.id_pass, PixelFormat::f32);
+    // The image and its ID pass are one set: both are renamed into place, or neither.
+    AtomicFileSet files;
+    write_image(files.add(job.out_path), out.image, pixel_format_for(job.out_path));
+    if (out.id_pass) write_image(files.add(job.id_pass_path), *out.id_pass, PixelFormat::f32);
+    files.commit();
     if (!job.quiet) {
         char line[256];
         std::snprintf(line, sizeof line, "render: wrote %s (%ux%u, %.3f s, %.2f Mrays/s); ",

@@ -4,6 +4,7 @@
 #include "render_gl.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <utility>
 
 #include "meshcolors/atlas/atlas.hpp"
@@ -33,7 +34,10 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
     if (input.colors != nullptr) {
         const MeshColorAtlas atlas = pack_atlas(*input.colors);
         mesh = tessellate(cage, input.colors->layout(), input.surface, &atlas, tessellation);
-        renderer.set_atlas(atlas);
+        // The texel format follows the data: 8-bit colors in rgba8, float and half colors
+        // in rgba32f (rgba8 would clip them to [0, 1] and quantise them).
+        renderer.set_atlas(atlas, input.colors->type() == ColorType::u8 ? TexelFormat::rgba8
+                                                                         : TexelFormat::rgba32f);
         options.texture = TextureKind::mesh_colors;
     } else {
         // The render mesh of a 2D texture: the lattice of resolution 4 on every face.
@@ -48,8 +52,18 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
             throw Error(ErrorCode::invalid_argument,
                         cage.name + " has no UVs: a texture needs a UV-mapped cage");
         }
+        // 8-bit textures stay rgba8; any sample that 8 bits cannot hold exactly (float
+        // images, values outside [0, 1]) makes the texture rgba32f.
+        const size_t samples =
+            size_t(input.texture_width) * input.texture_height * input.texture_channels;
+        bool eight_bit = true;
+        for (size_t i = 0; i < samples && eight_bit; ++i) {
+            const float scaled = input.texture_pixels[i] * 255.0f;
+            eight_bit = scaled >= 0.0f && scaled <= 255.0f && std::abs(scaled - std::round(scaled)) < 1e-3f;
+        }
         renderer.set_texture(input.texture_width, input.texture_height, input.texture_channels,
-                             input.texture_pixels);
+                             input.texture_pixels,
+                             eight_bit ? TexelFormat::rgba8 : TexelFormat::rgba32f);
         options.texture = TextureKind::texture_2d;
     }
     renderer.set_mesh(mesh);

@@ -3,6 +3,12 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <filesystem>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include "commands.hpp"
 #include "meshcolors/core/error.hpp"
@@ -148,6 +154,54 @@ LoadedCage load_cage(const std::string& path, const Args& args) {
         throw;
     }
     return loaded;
+}
+
+namespace {
+
+/// The directory a path lies in ("." for a bare name).
+std::string parent_of(const std::string& path) {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    return parent.empty() ? std::string(".") : parent.string();
+}
+
+[[noreturn]] void fail_output(const std::string& option, const std::string& path,
+                              const std::string& why) {
+    throw Error(ErrorCode::io, option + ": cannot write " + path + ": " + why);
+}
+
+void check_writable_directory(const std::string& option, const std::string& path,
+                              const std::string& dir) {
+    struct stat info {};
+    if (::stat(dir.c_str(), &info) != 0)
+        fail_output(option, path, "directory " + dir + " does not exist");
+    if (!S_ISDIR(info.st_mode)) fail_output(option, path, dir + " is not a directory");
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+        fail_output(option, path, "directory " + dir + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
+void check_output_file(const std::string& option, const std::string& path) {
+    if (path.empty()) fail_output(option, "''", "empty path");
+    struct stat info {};
+    if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
+        fail_output(option, path, "it is a directory");
+    check_writable_directory(option, path, parent_of(path));
+}
+
+void check_output_directory(const std::string& option, const std::string& path) {
+    if (path.empty()) fail_output(option, "''", "empty path");
+    struct stat info {};
+    if (::stat(path.c_str(), &info) == 0) {
+        if (!S_ISDIR(info.st_mode)) fail_output(option, path, "it is not a directory");
+        check_writable_directory(option, path, path);
+        return;
+    }
+    // Created with its missing parents: the nearest existing ancestor must take them.
+    std::string ancestor = parent_of(path);
+    while (::stat(ancestor.c_str(), &info) != 0 && ancestor != "." && ancestor != "/")
+        ancestor = parent_of(ancestor);
+    check_writable_directory(option, path, ancestor);
 }
 
 void print(const std::string& text) { std::fwrite(text.data(), 1, text.size(), stdout); }

@@ -61,6 +61,19 @@ int run_unbake(const Args& args) {
     const std::string* compare_path = args.value("compare");
     const std::string* diff_path = args.value("diff");
     if (diff_path && !compare_path) throw UsageError("unbake: --diff needs --compare TEX");
+    check_output_file("--out", out_path);
+    if (diff_path) check_output_file("--diff", *diff_path);
+    // Every input opens and parses before any work or any write.
+    std::optional<Image> reference_image;
+    if (compare_path) {
+        reference_image = read_image(*compare_path);
+        const Image& r = *reference_image;
+        if (r.width != options.width || r.height != options.height)
+            throw Error(ErrorCode::invalid_argument,
+                        "--compare: " + *compare_path + " is " + std::to_string(r.width) +
+                            "x" + std::to_string(r.height) + ", the unbaked texture " +
+                            std::to_string(options.width) + "x" + std::to_string(options.height));
+    }
 
     const LoadedCage loaded = load_cage(cage_path, args);
     const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
@@ -88,13 +101,7 @@ int run_unbake(const Args& args) {
         // PSNR against the reference on the texels the faces cover (the gutter and the
         // empty space between charts are not the mesh colors' business), and a difference
         // image |unbaked - reference| x 4 over the covered texels.
-        const Image reference = read_image(*compare_path);
-        if (reference.width != result.image.width || reference.height != result.image.height)
-            throw Error(ErrorCode::invalid_argument,
-                        "--compare: " + *compare_path + " is " + std::to_string(reference.width) +
-                            "x" + std::to_string(reference.height) + ", the unbaked texture " +
-                            std::to_string(result.image.width) + "x" +
-                            std::to_string(result.image.height));
+        const Image& reference = *reference_image;
         const double db = psnr(result.image, reference, result.covered);
         char text[64];
         std::snprintf(text, sizeof text, "%.2f", db);

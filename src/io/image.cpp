@@ -1,6 +1,6 @@
 // Images through OpenImageIO. Writing goes to a temporary file beside the target that keeps
-// the target's extension (OpenImageIO picks the format by extension), renamed over the
-// target only once OpenImageIO has closed it without error.
+// the target's extension (OpenImageIO picks the format by extension; core's AtomicFileSet),
+// renamed over the target only once OpenImageIO has closed it without error.
 
 #include "meshcolors/io/image.hpp"
 
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "file_contents.hpp"
+#include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/error.hpp"
 
 namespace meshcolors {
@@ -61,36 +62,6 @@ const char* name_of(PixelFormat format) {
     return "?";
 }
 
-/// A temporary file beside the target, removed unless released.
-class TemporaryImageFile {
-  public:
-    /// Creates `<path>.tmp-XXXXXX<ext>` with the permissions a plain create would give.
-    TemporaryImageFile(const std::string& path, const std::string& ext) {
-        std::string pattern = path + ".tmp-XXXXXX" + ext;
-        std::vector<char> name(pattern.begin(), pattern.end());
-        name.push_back('\0');
-        const int fd = ::mkstemps(name.data(), static_cast<int>(ext.size()));
-        if (fd < 0)
-            throw Error(ErrorCode::io, "cannot write " + path + ": " + std::strerror(errno));
-        const mode_t mask = ::umask(0);
-        ::umask(mask);
-        ::fchmod(fd, 0666 & ~mask);
-        ::close(fd);
-        path_.assign(name.data());
-    }
-    ~TemporaryImageFile() {
-        if (!path_.empty()) ::unlink(path_.c_str());
-    }
-    TemporaryImageFile(const TemporaryImageFile&) = delete;
-    TemporaryImageFile& operator=(const TemporaryImageFile&) = delete;
-
-    const std::string& path() const { return path_; }
-    void release() { path_.clear(); }
-
-  private:
-    std::string path_;
-};
-
 }  // namespace
 
 Image read_image(const std::string& path) {
@@ -98,9 +69,16 @@ Image read_image(const std::string& path) {
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
     auto input = OIIO::ImageInput::open(path, &config);
-    if (!input)
-        throw Error(ErrorCode::io, "cannot read image " + path + ": " +
-                                       oiio_message(OIIO::geterror(), "unknown error"));
+    if (!input) {
+        // A file that opens but is no image OpenImageIO knows is bad input, not an I/O
+        // failure.
+        struct stat info {};
+        const bool readable = ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode) &&
+                              ::access(path.c_str(), R_OK) == 0;
+        throw Error(readable ? ErrorCode::unsupported : ErrorCode::io,
+                    "cannot read image " + path + ": " +
+                        oiio_message(OIIO::geterror(), "unknown error"));
+    }
     const OIIO::ImageSpec& spec = input->spec();
     if (spec.deep) {
         input->close();
@@ -161,10 +139,10 @@ void write_image(const std::string& path, const Image& image, PixelFormat format
     // colour by alpha on the way out.
     spec.attribute("oiio:UnassociatedAlpha", 1);
 
-    // Keep the original extension, case included, at the end of the temporary name.
-    const std::string real_ext = path.substr(path.size() - ext.size());
-    TemporaryImageFile temp(path, real_ext);
-    if (!output->open(temp.path(), spec))
+    // A temporary beside the target that keeps its extension, renamed once closed.
+    AtomicFileSet files;
+    const std::string temp = files.add(path);
+    if (!output->open(temp, spec))
         throw Error(ErrorCode::io, "cannot write image " + path + ": " +
                                        oiio_message(output->geterror(), "open failed"));
     if (output->spec().format != type) {
@@ -188,10 +166,7 @@ void write_image(const std::string& path, const Image& image, PixelFormat format
     if (!output->close())
         throw Error(ErrorCode::io, "cannot write image " + path + ": " +
                                        oiio_message(output->geterror(), "close failed"));
-    if (std::rename(temp.path().c_str(), path.c_str()) != 0)
-        throw Error(ErrorCode::io,
-                    "cannot rename " + temp.path() + " to " + path + ": " + std::strerror(errno));
-    temp.release();
+    files.commit();
 }
 
 }  // namespace meshcolors

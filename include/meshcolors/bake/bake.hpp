@@ -56,6 +56,18 @@ struct ResolutionOptions {
     uint64_t budget_colors = 0;
 };
 
+/// How a cage's UVs cover the texture: what texel matching sees, for reports and warnings.
+struct UvCoverage {
+    /// Sum over faces of the UV polygon's area, in units of the whole texture: 1 when the
+    /// faces tile the texture once, more when their UVs overlap.
+    double total_area = 0.0;
+    /// Faces whose UV polygon has (near) zero area: texel matching gives them resolution 1.
+    uint32_t degenerate_faces = 0;
+    uint32_t first_degenerate_face = 0;  ///< valid when degenerate_faces > 0
+};
+/// The UV coverage of a cage with UVs (Error(invalid_argument) without).
+UvCoverage uv_coverage(const Cage& cage);
+
 /// Per-face power-of-two resolutions matching the texture's texel density on each face:
 /// a face covering A texels of the texture (its UV area times width * height) gets about
 /// as many colors, R ~ sqrt(A) for quads (sqrt(2A) for triangles, sqrt(A / N) per

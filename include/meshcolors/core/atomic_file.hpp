@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace meshcolors {
 
@@ -36,5 +37,35 @@ private:
 
 /// Writes `size` bytes to `path` atomically.
 void write_file_atomically(const std::string& path, const void* data, size_t size);
+
+/// Several files written as one set (an image and its ID pass, the levels of an atlas and
+/// its atlas.json): add() creates, for each target, an empty temporary file beside it whose
+/// name keeps the target's extension (libraries that choose the format by extension keep
+/// working); the caller writes the temporary, by any means; commit() renames every
+/// temporary onto its target only after all were written. Destroyed without commit() (an
+/// error on the way), it removes every temporary: no target changes.
+class AtomicFileSet {
+public:
+    AtomicFileSet() = default;
+    ~AtomicFileSet();
+    AtomicFileSet(const AtomicFileSet&) = delete;
+    AtomicFileSet& operator=(const AtomicFileSet&) = delete;
+
+    /// The temporary path to write for `target`. Throws Error(io) naming `target`.
+    std::string add(const std::string& target);
+    /// Renames every temporary onto its target, in the order added. Throws Error(io).
+    void commit();
+
+private:
+    struct Entry {
+        std::string target, temporary;
+    };
+    std::vector<Entry> entries_;
+    bool committed_ = false;
+};
+
+/// The permission bits a plain create gives a new file (0666 less the process's umask),
+/// found without changing the umask (which is process-wide: other threads create files).
+unsigned new_file_mode();
 
 }  // namespace meshcolors
