@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <fstream>
 #include <atomic>
 #include <cmath>
 #include <memory>
@@ -139,8 +140,11 @@ void check_same_cage(const ColorLayout& layout, const UvMap& uvs) {
 
 TextureInfo texture_info(const std::string& path) {
     auto input = OIIO::ImageInput::open(path);
+    // A file that opens but is no image is bad input (exit 2), a file that cannot be
+    // opened an I/O failure (exit 4).
     if (!input)
-        throw Error(ErrorCode::io, "cannot read texture " + path + ": " +
+        throw Error(std::ifstream(path) ? ErrorCode::unsupported : ErrorCode::io,
+                    "cannot read texture " + path + ": " +
                                        one_line(OIIO::geterror(), "unknown error"));
     const OIIO::ImageSpec& spec = input->spec();
     TextureInfo info;

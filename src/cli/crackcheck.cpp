@@ -55,7 +55,6 @@ int run_crackcheck(const Args& args) {
     const LoadedCage cage = load_cage(cage_path, args);
     const SchemeChoice choice = rt_scheme(args, cage, args.value("displacement"));
     const Scheme scheme = *choice.scheme;
-    note(quiet, choice.describe());
     const LimitSurface surface = build_surface(cage, scheme, args);
     const std::string map_path = args.has("displacement") ? args.required("displacement")
                                                           : args.required("displacement-texture");
@@ -72,6 +71,7 @@ int run_crackcheck(const Args& args) {
     }
     const auto map = load_displacement(map_path, cage, surface, scheme);
 
+    note(quiet, choice.describe());
     note(quiet, "checking " + std::to_string(cage.topology->num_edges()) + " edges at " +
                     std::to_string(eo.samples_per_edge + 1) + " points");
     const rt::EdgeCrackReport edges = rt::check_edges(cage.cage, surface, *map, scale, eo);
@@ -226,6 +226,8 @@ Command crackcheck_command() {
         quiet_option(),
     };
     spec.details =
+        "Without --scheme the scheme follows the cage's file name (catmark_*, loop_*,\n"
+        "bilinear_*), else the face division of the --displacement file (see render).\n\n"
         "Watertight: no crack pixels, the same displacement value from every face of every\n"
         "edge, and no gap beyond --gap-tolerance except where the limit normal jumps.\n"
         "The image test needs a closed cage; on open cages it is skipped. Crack pixels in\n"

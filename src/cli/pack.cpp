@@ -90,10 +90,9 @@ int run_pack(const Args& args) {
         image.height = atlas.levels[l].height;
         image.channels = atlas.channels;
         image.pixels = level_top_down(atlas, l);
-        write_image(files.add((std::filesystem::path(out_dir) /
-                               ("level" + std::to_string(l) + extension))
-                                  .string()),
-                    image, as_float ? PixelFormat::f32 : PixelFormat::u8);
+        write_image(
+            (std::filesystem::path(out_dir) / ("level" + std::to_string(l) + extension)).string(),
+            image, as_float ? PixelFormat::f32 : PixelFormat::u8, &files);
     }
     const std::string json = atlas_json(atlas, extension);
     write_file_atomically(files.add((std::filesystem::path(out_dir) / "atlas.json").string()),

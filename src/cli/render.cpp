@@ -177,8 +177,8 @@ int run_render(const Args& args) {
     const RenderOutput out = backend(job);
     // The image and its ID pass are one set: both are renamed into place, or neither.
     AtomicFileSet files;
-    write_image(files.add(job.out_path), out.image, pixel_format_for(job.out_path));
-    if (out.id_pass) write_image(files.add(job.id_pass_path), *out.id_pass, PixelFormat::f32);
+    write_image(job.out_path, out.image, pixel_format_for(job.out_path), &files);
+    if (out.id_pass) write_image(job.id_pass_path, *out.id_pass, PixelFormat::f32, &files);
     files.commit();
     if (!job.quiet) {
         char line[256];

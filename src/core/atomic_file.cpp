@@ -62,6 +62,13 @@ std::string AtomicFileSet::add(const std::string& target) {
 
 void AtomicFileSet::commit() {
     if (committed_) throw Error(ErrorCode::io, "AtomicFileSet committed twice");
+    // What would make a rename fail is looked for before the first one: a target that is a
+    // directory.
+    for (const Entry& entry : entries_) {
+        struct stat info {};
+        if (::stat(entry.target.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
+            throw Error(ErrorCode::io, "cannot write " + entry.target + ": it is a directory");
+    }
     for (size_t i = 0; i < entries_.size(); ++i) {
         if (::rename(entries_[i].temporary.c_str(), entries_[i].target.c_str()) != 0) {
             const std::string message = "cannot rename " + entries_[i].temporary + " to " +

@@ -110,7 +110,8 @@ Image read_image(const std::string& path) {
     return image;
 }
 
-void write_image(const std::string& path, const Image& image, PixelFormat format) {
+void write_image(const std::string& path, const Image& image, PixelFormat format,
+                 AtomicFileSet* set) {
     if (image.width == 0 || image.height == 0 || image.channels == 0 ||
         image.width > uint32_t(std::numeric_limits<int>::max()) ||
         image.height > uint32_t(std::numeric_limits<int>::max()) ||
@@ -139,8 +140,14 @@ void write_image(const std::string& path, const Image& image, PixelFormat format
     // colour by alpha on the way out.
     spec.attribute("oiio:UnassociatedAlpha", 1);
 
-    // A temporary beside the target that keeps its extension, renamed once closed.
-    AtomicFileSet files;
+    if (image.channels > 4 && !output->supports("nchannels"))
+        throw Error(ErrorCode::unsupported,
+                    "cannot write image " + path + ": " + std::string(output->format_name()) +
+                        " files hold at most 4 channels, not " + std::to_string(image.channels));
+    // A temporary beside the target that keeps its extension, renamed once closed (here,
+    // or by the caller with the rest of its set).
+    AtomicFileSet own;
+    AtomicFileSet& files = set != nullptr ? *set : own;
     const std::string temp = files.add(path);
     if (!output->open(temp, spec))
         throw Error(ErrorCode::io, "cannot write image " + path + ": " +
@@ -166,7 +173,7 @@ void write_image(const std::string& path, const Image& image, PixelFormat format
     if (!output->close())
         throw Error(ErrorCode::io, "cannot write image " + path + ": " +
                                        oiio_message(output->geterror(), "close failed"));
-    files.commit();
+    if (set == nullptr) own.commit();
 }
 
 }  // namespace meshcolors

@@ -43,10 +43,12 @@ class BakeCliTest : public CliFixture {
         return r.out;
     }
 
-    /// Exit 2, no stdout, one line "meshcolors: ..." containing every needle.
-    void run_error(const std::vector<std::string>& args, const std::vector<std::string>& needles) {
+    /// Exit `status` (2: bad usage or input; 4: a file that cannot be read or written), no
+    /// stdout, one line "meshcolors: ..." containing every needle.
+    void run_error(const std::vector<std::string>& args, const std::vector<std::string>& needles,
+                   int status = 2) {
         const RunResult r = run(args);
-        EXPECT_EQ(r.status, 2) << r.out << r.err;
+        EXPECT_EQ(r.status, status) << r.out << r.err;
         EXPECT_EQ(r.out, "");
         EXPECT_EQ(r.err.rfind("meshcolors: ", 0), 0u) << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -172,7 +174,7 @@ TEST_F(BakeCliTest, UnbakeThroughALimitSurface) {
 TEST_F(BakeCliTest, Errors) {
     const std::string out = path("x.mcol");
     run_error({"bake", cow(), "--out", out}, {"--texture"});
-    run_error({"bake", cow(), "--texture", path("missing.png"), "--out", out}, {"missing.png"});
+    run_error({"bake", cow(), "--texture", path("missing.png"), "--out", out}, {"missing.png"}, 4);
     { std::ofstream(path("garbage.png")) << "not a png"; }
     run_error({"bake", cow(), "--texture", path("garbage.png"), "--out", out}, {"garbage.png"});
     {

@@ -99,7 +99,11 @@ class CliTest : public CliFixture {
     std::string make_colors(const std::string& cage, const std::string& name,
                             const std::vector<std::string>& extra = {"--resolution", "4", "--fill",
                                                                      "position"}) {
+        // The cage's own polygons unless the test asks for a scheme (the bundled cages'
+        // prefixes would otherwise choose one).
         std::vector<std::string> args{"new", cage, "--out", path(name), "--quiet"};
+        if (std::find(extra.begin(), extra.end(), "--scheme") == extra.end())
+            args.insert(args.end(), {"--scheme", "none"});
         args.insert(args.end(), extra.begin(), extra.end());
         run_ok(args);
         EXPECT_TRUE(fs::exists(path(name)));
@@ -205,7 +209,7 @@ TEST_F(CliTest, InfoCountsNgonSubFaces) {
     // has S = 2: one centroid color and one color on each of its N spokes, (S-1)^2 = 1 in
     // each of its N sub-faces.
     const std::string json = run_ok({"info", data_path("opensubdiv-shapes/catmark_nonquads.obj"),
-                                     "--json", "--resolution", "4"});
+                                     "--json", "--resolution", "4", "--scheme", "none"});
     EXPECT_EQ(json_number(json, "ngons"), 3);
     EXPECT_EQ(json_number(json, "divided_faces"), 3);
     EXPECT_EQ(json_string(json, "division"), "natural");
@@ -220,7 +224,7 @@ TEST_F(CliTest, InfoOnEveryBundledCage) {
     size_t accepted = 0;
     for (const std::string& cage : cages) {
         SCOPED_TRACE(cage);
-        const RunResult r = run({"info", cage, "--resolution", "2", "--json",
+        const RunResult r = run({"info", cage, "--resolution", "2", "--json", "--scheme", "none",
                                  "--allow-non-manifold", "--allow-inconsistent-orientation"});
         if (r.status == 2) {
             EXPECT_EQ(r.out, "");
@@ -271,10 +275,10 @@ TEST_F(CliTest, InfoNonManifoldNeedsTheOption) {
     const std::string file = path("edge100.mcol");
     run_ok({"new", edge100, "--allow-non-manifold", "--resolution", "2", "--fill", "noise", "--out",
             file, "--quiet"});
-    run_error({"sample", file, "--cage", edge100, "--at", "-"}, {"--allow-non-manifold"},
+    run_error({"sample", "--scheme", "none", file, "--cage", edge100, "--at", "-"}, {"--allow-non-manifold"},
               "0 0 0\n");
     EXPECT_EQ(
-        lines_of(run_ok({"sample", file, "--cage", edge100, "--at", "-", "--allow-non-manifold"},
+        lines_of(run_ok({"sample", "--scheme", "none", file, "--cage", edge100, "--at", "-", "--allow-non-manifold"},
                         "0 0 0\n99 0.5 0.5\n"))
             .size(),
         2u);
@@ -289,7 +293,8 @@ TEST_F(CliTest, InfoQuietIsAccepted) {
 
 TEST_F(CliTest, NewInfoSampleRoundTrip) {
     const RunResult made =
-        run({"new", cube(), "--resolution", "4", "--fill", "position", "--out", path("cube.mcol")});
+        run({"new", cube(), "--resolution", "4", "--fill", "position", "--out", path("cube.mcol"),
+             "--scheme", "none"});
     ASSERT_EQ(made.status, 0) << made.err;
     EXPECT_EQ(made.err, "");
     ASSERT_EQ(lines_of(made.out).size(), 1u) << made.out;
@@ -319,7 +324,7 @@ TEST_F(CliTest, NewInfoSampleRoundTrip) {
                "   0 0 1\n"
                "0 0.5 0.5\n");
     const std::string out =
-        run_ok({"sample", path("cube.mcol"), "--cage", cube(), "--at", path("points.txt")});
+        run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage", cube(), "--at", path("points.txt")});
     const auto lines = lines_of(out);
     ASSERT_EQ(lines.size(), 5u) << out;
     const double tolerance = 1.0 / 255.0;
@@ -334,10 +339,10 @@ TEST_F(CliTest, NewInfoSampleRoundTrip) {
     expect_near_rgb(lines[4], centre, tolerance);
 
     // The same points from standard input, and nearest = linear on lattice points.
-    EXPECT_EQ(run_ok({"sample", path("cube.mcol"), "--cage", cube(), "--at", "-"},
+    EXPECT_EQ(run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage", cube(), "--at", "-"},
                      read_text(path("points.txt"))),
               out);
-    EXPECT_EQ(run_ok({"sample", path("cube.mcol"), "--cage", cube(), "--at", path("points.txt"),
+    EXPECT_EQ(run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage", cube(), "--at", path("points.txt"),
                       "--filter", "nearest"}),
               out);
 }
@@ -361,7 +366,7 @@ TEST_F(CliTest, NewConstantFloatSingleChannel) {
     EXPECT_EQ(json_number(json, "color_bytes", "\"file\""),
               json_number(json, "total", "\"colors\"") * 4);
     const std::string out =
-        run_ok({"sample", file, "--cage", cube(), "--at", "-"}, "0 0.3 0.7\n5 0.9 0.1\n2 1 1\n");
+        run_ok({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"}, "0 0.3 0.7\n5 0.9 0.1\n2 1 1\n");
     const auto lines = lines_of(out);
     ASSERT_EQ(lines.size(), 3u) << out;
     for (const auto& line : lines) {
@@ -384,7 +389,7 @@ TEST_F(CliTest, NewEveryTypeAndPositioning) {
             EXPECT_EQ(json_string(json, "positioning"), positioning);
             EXPECT_EQ(json_number(json, "channels", "\"file\""), 4);
             const std::string out =
-                run_ok({"sample", path(name), "--cage", cube(), "--at", "-"}, "1 0.25 0.75\n");
+                run_ok({"sample", "--scheme", "none", path(name), "--cage", cube(), "--at", "-"}, "1 0.25 0.75\n");
             EXPECT_EQ(numbers_of(out).size(), 4u) << out;
         }
     }
@@ -393,7 +398,7 @@ TEST_F(CliTest, NewEveryTypeAndPositioning) {
 TEST_F(CliTest, SampleNgonSubFaces) {
     const std::string file = make_colors(pentagon(), "p.mcol");
     // Face 1 is the pentagon `f 4 5 6 7 8`: sub-face k's corner (0,0) is its vertex k.
-    const std::string out = run_ok({"sample", file, "--cage", pentagon(), "--at", "-"},
+    const std::string out = run_ok({"sample", "--scheme", "none", file, "--cage", pentagon(), "--at", "-"},
                                    "1 0 0 0\n1 2 0 0\n1 4 0 0\n1 0 0\n0 0 0 0\n0 1 0\n");
     const auto lines = lines_of(out);
     ASSERT_EQ(lines.size(), 6u) << out;
@@ -408,7 +413,7 @@ TEST_F(CliTest, SampleNgonSubFaces) {
 
 TEST_F(CliTest, SampleEmptyPointsFilePrintsNothing) {
     const std::string file = make_colors(cube(), "e.mcol");
-    EXPECT_EQ(run_ok({"sample", file, "--cage", cube(), "--at", "-"}, "# nothing\n\n"), "");
+    EXPECT_EQ(run_ok({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"}, "# nothing\n\n"), "");
 }
 
 // --- errors --------------------------------------------------------------------------
@@ -424,9 +429,9 @@ TEST_F(CliTest, MissingCageFile) {
 
 TEST_F(CliTest, MissingColorsAndPointsFiles) {
     run_failure(4, {"info", cube(), "--colors", path("none.mcol")}, {"none.mcol"});
-    run_failure(4, {"sample", path("none.mcol"), "--cage", cube(), "--at", "-"}, {"none.mcol"});
+    run_failure(4, {"sample", "--scheme", "none", path("none.mcol"), "--cage", cube(), "--at", "-"}, {"none.mcol"});
     const std::string file = make_colors(cube(), "f.mcol");
-    run_failure(4, {"sample", file, "--cage", cube(), "--at", path("none.txt")}, {"none.txt"});
+    run_failure(4, {"sample", "--scheme", "none", file, "--cage", cube(), "--at", path("none.txt")}, {"none.txt"});
 }
 
 TEST_F(CliTest, UnknownSubcommandAndTopLevelOption) {
@@ -450,8 +455,8 @@ TEST_F(CliTest, UnknownAndMalformedOptions) {
     run_error({"new", cube(), "--resolution", "2", "--fill", "checker"}, {"--out"});
     run_error({"new", cube(), "--fill", "checker", "--out", path("x.mcol")}, {"--resolution"});
     run_error({"new", cube(), "--resolution", "2", "--out", path("x.mcol")}, {"--fill"});
-    run_error({"sample", path("x.mcol"), "--at", "-"}, {"--cage"});
-    run_error({"sample", path("x.mcol"), "--cage", cube()}, {"--at"});
+    run_error({"sample", "--scheme", "none", path("x.mcol"), "--at", "-"}, {"--cage"});
+    run_error({"sample", "--scheme", "none", path("x.mcol"), "--cage", cube()}, {"--at"});
     EXPECT_FALSE(fs::exists(path("x.mcol")));
 }
 
@@ -493,7 +498,7 @@ TEST_F(CliTest, BadPointsFiles) {
     const auto sample_error = [&](const std::string& points, std::vector<std::string> needles) {
         write_text(path("points.txt"), points);
         SCOPED_TRACE(points);
-        run_error({"sample", file, "--cage", cube(), "--at", path("points.txt")}, needles);
+        run_error({"sample", "--scheme", "none", file, "--cage", cube(), "--at", path("points.txt")}, needles);
     };
     sample_error("# header\n\n0 0.5 0.5\n99 0.5 0.5\n",
                  {"points.txt:4: face 99 is out of range (cage has 6 faces)"});
@@ -509,7 +514,7 @@ TEST_F(CliTest, BadPointsFiles) {
     sample_error("0 0.5 -0.25\n", {"points.txt:1:", "-0.25"});
     sample_error("0 1 0.5 0.5\n", {"points.txt:1:", "sub-face 1"});
     // From standard input the name is <stdin>.
-    run_error({"sample", file, "--cage", cube(), "--at", "-"}, {"<stdin>:2:", "face 6"},
+    run_error({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"}, {"<stdin>:2:", "face 6"},
               "0 0 0\n6 0 0\n");
 }
 
@@ -517,7 +522,7 @@ TEST_F(CliTest, BadPointsOnTrianglesAndNgons) {
     const std::string file = make_colors(pentagon(), "h.mcol");
     const auto sample_error = [&](const std::string& points, std::vector<std::string> needles) {
         SCOPED_TRACE(points);
-        run_error({"sample", file, "--cage", pentagon(), "--at", "-"}, needles, points);
+        run_error({"sample", "--scheme", "none", file, "--cage", pentagon(), "--at", "-"}, needles, points);
     };
     sample_error("0 0.7 0.7\n", {"<stdin>:1:", "triangle"});  // face 0 is a triangle
     sample_error("1 5 0 0\n", {"<stdin>:1:", "sub-face 5", "5 sub-faces"});
@@ -528,7 +533,7 @@ TEST_F(CliTest, BadPointsOnTrianglesAndNgons) {
 TEST_F(CliTest, ColorsFileForAnotherCage) {
     const std::string file = make_colors(cube(), "cube.mcol");
     run_error({"info", pyramid(), "--colors", file}, {});
-    run_error({"sample", file, "--cage", pyramid(), "--at", "-"}, {}, "0 0 0\n");
+    run_error({"sample", "--scheme", "none", file, "--cage", pyramid(), "--at", "-"}, {}, "0 0 0\n");
     // A file that is not mesh colors at all.
     run_error({"info", cube(), "--colors", cube()}, {});
 }
@@ -580,7 +585,7 @@ TEST_F(CliTest, HelpForEveryCommand) {
                              "--positioning", "checker", "position", "constant:V"}) {
         EXPECT_NE(help_new.find(text), std::string::npos) << text;
     }
-    const std::string help_sample = run_ok({"sample", "--help"});
+    const std::string help_sample = run_ok({"sample", "--scheme", "none", "--help"});
     for (const char* text : {"--cage", "--at", "--filter", "nearest"}) {
         EXPECT_NE(help_sample.find(text), std::string::npos) << text;
     }

@@ -277,14 +277,154 @@ TEST(ObjSyntax, ContinuationsCrlfAndTrailingLinesWithoutNewline) {
     EXPECT_EQ(cage.tags[0].floats, (std::vector<double>{2.5}));
 }
 
-TEST(ObjSyntax, EmptyTextAndVerticesOnly) {
-    EXPECT_EQ(parse("").num_faces(), 0u);
-    EXPECT_EQ(parse_obj(nullptr, 0).num_vertices(), 0u);
-    EXPECT_EQ(parse("# nothing\n\n").num_faces(), 0u);
-    const Cage points = parse("v 1 2 3\nv 4 5 6\n");
-    EXPECT_EQ(points.num_vertices(), 2u);
-    EXPECT_EQ(points.num_faces(), 0u);
-    EXPECT_EQ(points.name, "test.obj");
+// --- files that hold no cage ---------------------------------------------------------
+
+/// The Error(parse) message of parsing `text` as `name`, or "" when it parsed.
+std::string parse_error(const std::string& text, const CageReadOptions& options = {},
+                        const std::string& name = "bad.obj") {
+    try {
+        (void)parse_obj(text.data(), text.size(), name, options);
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::parse) << e.what();
+        const std::string message = e.what();
+        EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+        EXPECT_EQ(message.rfind(name + ":", 0), 0u) << message;
+        return message;
+    }
+    return "";
+}
+
+TEST(ObjNoCage, FilesWithoutFacesAreErrorsNamingTheFile) {
+    EXPECT_NE(parse_error("").find("empty"), std::string::npos);
+    try {
+        (void)parse_obj(nullptr, 0, "none.obj");
+        ADD_FAILURE() << "an empty buffer gave a cage";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::parse);
+    }
+    for (const char* text : {"# nothing\n\n", "v 1 2 3\nv 4 5 6\n", "\n\n\n", "g group\ns 1\n",
+                             "t crease 2/1/0 0 1 2.0\n"}) {
+        SCOPED_TRACE(text);
+        EXPECT_NE(parse_error(text).find("a cage needs faces"), std::string::npos);
+    }
+    EXPECT_NE(parse_error("v 1 2 3\nv 4 5 6\n").find("2 vertices but no 'f'"), std::string::npos);
+}
+
+TEST(ObjNoCage, ArbitraryTextNamesItsFirstLine) {
+    const std::string message = parse_error("Dear reader,\nthis is a letter.\n");
+    EXPECT_NE(message.find("a cage needs faces"), std::string::npos) << message;
+    EXPECT_NE(message.find("line 1 'Dear reader,'"), std::string::npos) << message;
+}
+
+TEST(ObjNoCage, FreeFormOnlyIsNotSupportedYet) {
+    const std::string text =
+        "# a NURBS patch\n"
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n"
+        "cstype bspline\n"
+        "deg 1 1\n"
+        "surf 0 1 0 1 1 2 3 4\n"
+        "parm u 0 0 1 1\n"
+        "parm v 0 0 1 1\n"
+        "end\n";
+    const std::string message = parse_error(text);
+    EXPECT_NE(message.find("bad.obj:6: free-form geometry (NURBS) is not supported yet: line 6 "
+                           "'cstype bspline'"),
+              std::string::npos)
+        << message;
+}
+
+TEST(ObjNoCage, BytesThatAreNotTextAreErrorsNamingTheLine) {
+    const std::string nul = std::string("v 0 0 0\nv 1 0") + '\0' + " 0\nv 0 1 0\nf 1 2 3\n";
+    EXPECT_NE(parse_error(nul).find("bad.obj:2: byte 0x00 is not text"), std::string::npos);
+    EXPECT_NE(parse_error("v 0 0 0\n\x01\x02\x03").find("bad.obj:2: byte 0x01"), std::string::npos);
+    EXPECT_NE(parse_error("# \xff\xfe\nv 0 0 0\n").find("bad.obj:1: byte 0xff is not text (invalid "
+                                                        "UTF-8)"),
+              std::string::npos);
+    // Truncated, overlong and surrogate sequences are not UTF-8 either.
+    for (const char* bad : {"# \xc3\n", "# \xc0\xaf\n", "# \xed\xa0\x80\n", "# \xf5\x80\x80\x80\n"}) {
+        SCOPED_TRACE(bad);
+        EXPECT_NE(parse_error(std::string(bad) + "v 0 0 0\n").find("invalid UTF-8"),
+                  std::string::npos);
+    }
+    // A deterministic stream of binary bytes (an image, an archive): never a cage.
+    std::string binary;
+    uint32_t state = 7;
+    for (int i = 0; i < 4096; ++i) {
+        state = state * 1664525u + 1013904223u;
+        binary.push_back(char(state >> 24));
+    }
+    EXPECT_NE(parse_error(binary).find("is not text"), std::string::npos);
+    // Valid UTF-8 in comments and names is text.
+    const Cage cage = parse("# caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x90\x84\ng t\xc3\xaate\nv 0 0 0\nv 1 0 0\n"
+                            "v 0 1 0\nf 1 2 3\n");
+    EXPECT_EQ(cage.num_faces(), 1u);
+}
+
+// --- statements meshcolors does not read --------------------------------------------------
+
+struct Warnings {
+    std::vector<std::string> lines;
+    CageReadOptions options(bool strict = false) {
+        CageReadOptions o;
+        o.strict = strict;
+        o.warn = [this](const std::string& line) { lines.push_back(line); };
+        return o;
+    }
+};
+
+const char* const kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+
+TEST(ObjUnknown, UnknownStatementsAreWarningsNamingFileAndLine) {
+    Warnings w;
+    const std::string text = std::string(kTriangle) + "frobnicate 1 2\nvn 0 0 1\n";
+    const Cage cage = parse_obj(text.data(), text.size(), "w.obj", w.options());
+    EXPECT_EQ(cage.num_faces(), 1u);
+    ASSERT_EQ(w.lines.size(), 1u);
+    EXPECT_EQ(w.lines[0], "w.obj:5: unknown OBJ statement 'frobnicate' ignored");
+    // Under strict the same file is an error on that line.
+    const std::string message = parse_error(text, w.options(true), "w.obj");
+    EXPECT_EQ(message.rfind("w.obj:5: unknown OBJ statement 'frobnicate'", 0), 0u) << message;
+}
+
+TEST(ObjUnknown, FreeFormNextToFacesIsAWarningOrUnderStrictAnError) {
+    Warnings w;
+    const std::string text = std::string(kTriangle) + "cstype bezier\ncurv 0 1 1 2\nend\n";
+    EXPECT_EQ(parse_obj(text.data(), text.size(), "ff.obj", w.options()).num_faces(), 1u);
+    ASSERT_EQ(w.lines.size(), 1u);  // once per file, at its first statement
+    EXPECT_NE(w.lines[0].find("ff.obj:5: free-form geometry (NURBS) is not supported yet"),
+              std::string::npos)
+        << w.lines[0];
+    EXPECT_NE(parse_error(text, w.options(true), "ff.obj").find("ff.obj:5: free-form"),
+              std::string::npos);
+}
+
+TEST(ObjUnknown, DisplayStatementsOfTheSpecificationAreSilent) {
+    Warnings w;
+    const std::string text = std::string("mtllib a.mtl\no thing\ng part\ns off\nusemtl red\n") +
+                             kTriangle + "vn 0 0 1\nl 1 2\np 3\nmg 1\nlod 1\nbevel off\n"
+                                         "c_interp off\nd_interp off\nusemap off\nmaplib x\n"
+                                         "shadow_obj s.obj\ntrace_obj t.obj\n";
+    EXPECT_EQ(parse_obj(text.data(), text.size(), "quiet.obj", w.options(true)).num_faces(), 1u);
+    EXPECT_TRUE(w.lines.empty());
+}
+
+TEST(ObjUnknown, ManyWarningsEndInACount) {
+    Warnings w;
+    std::string text = kTriangle;
+    for (int i = 0; i < 20; ++i) text += "junk\n";
+    (void)parse_obj(text.data(), text.size(), "many.obj", w.options());
+    ASSERT_EQ(w.lines.size(), kMaxObjWarnings + 1);
+    EXPECT_EQ(w.lines.back(), "many.obj: " + std::to_string(20 - kMaxObjWarnings) +
+                                  " more statements ignored");
+}
+
+TEST(ObjUnknown, EveryBundledCageReadsWithoutAWarningUnderStrict) {
+    for (const auto& path : testing::all_cages()) {
+        SCOPED_TRACE(path);
+        Warnings w;
+        EXPECT_NO_THROW((void)read_cage(path, w.options(true)));
+        EXPECT_TRUE(w.lines.empty());
+    }
 }
 
 TEST(ObjSyntax, ForwardReferencesAreResolvedAtTheEnd) {
@@ -293,7 +433,7 @@ TEST(ObjSyntax, ForwardReferencesAreResolvedAtTheEnd) {
 }
 
 TEST(ObjSyntax, NumbersParseExactlyAndTinyValuesUnderflow) {
-    const Cage cage = parse("v 0.1 -2.5e-3 +7\nv 1e-50 -0 3.4028234e38\n");
+    const Cage cage = parse("v 0.1 -2.5e-3 +7\nv 1e-50 -0 3.4028234e38\nv 0 0 0\nf 1 2 3\n");
     EXPECT_EQ(cage.positions[0].x, 0.1f);
     EXPECT_EQ(cage.positions[0].y, -2.5e-3f);
     EXPECT_EQ(cage.positions[0].z, 7.0f);

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <string>
+
+#include "meshcolors/core/atomic_file.hpp"
 #include <vector>
 
 namespace meshcolors {
@@ -27,11 +29,16 @@ struct Image {
 enum class PixelFormat : uint8_t { u8, u16, f16, f32 };
 
 /// Reads any format OpenImageIO knows, converted to float. Samples are returned as stored
-/// (alpha is not premultiplied). Throws Error(io) naming the file.
+/// (alpha is not premultiplied). Throws Error(io) naming the file when it cannot be
+/// opened, Error(unsupported) when it opens but is no image OpenImageIO reads.
 Image read_image(const std::string& path);
 /// Writes atomically (temporary file + rename); the format follows the extension. Samples
-/// are stored as given (colour is not divided by alpha).
-/// Throws Error(io) or Error(unsupported) (e.g. float pixels into a PNG).
-void write_image(const std::string& path, const Image& image, PixelFormat format = PixelFormat::u8);
+/// are stored as given (colour is not divided by alpha). With `set`, the file is one of a
+/// set: it is written to a temporary of `set` and appears at `path` only when the caller
+/// commits the set (core/atomic_file.hpp). Messages name `path`.
+/// Throws Error(io) or Error(unsupported) (e.g. float pixels into a PNG, 5 channels into
+/// a format that holds 4).
+void write_image(const std::string& path, const Image& image, PixelFormat format = PixelFormat::u8,
+                 AtomicFileSet* set = nullptr);
 
 }  // namespace meshcolors
