@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -143,6 +144,16 @@ TEST_F(RobustnessCliTest, EveryKindOfFailureHasItsExitStatus) {
                     path("a-directory")},
                    {"--out", "a directory"});
     EXPECT_TRUE(fs::is_empty(path("a-directory")));
+    // 5: the rendering backend failed at run time. With no EGL vendor library, glvnd's EGL
+    // cannot make a context.
+    const std::string colors = new_colors(cow(), "cow.mcol");
+    ::setenv("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent/egl_vendor.json", 1);
+    expect_failure(5,
+                   {"render", cow(), "--colors", colors, "--backend", "gl", "--out",
+                    path("cow.png"), "--size", "16"},
+                   {"EGL"});
+    ::unsetenv("__EGL_VENDOR_LIBRARY_FILENAMES");
+    EXPECT_FALSE(fs::exists(path("cow.png")));
 }
 
 // --- outputs checked before any work, inputs before any write ---------------------------

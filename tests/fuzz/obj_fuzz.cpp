@@ -7,17 +7,26 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <string>
 
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/io/mesh_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     meshcolors::Cage cage;
+    // Warnings are bounded whatever the input: the first kMaxObjWarnings, then one count.
+    size_t warnings = 0;
+    meshcolors::CageReadOptions options;
+    options.warn = [&warnings](const std::string&) { ++warnings; };
     try {
-        cage = meshcolors::parse_obj(reinterpret_cast<const char*>(data), size, "fuzz.obj");
+        cage = meshcolors::parse_obj(reinterpret_cast<const char*>(data), size, "fuzz.obj",
+                                     options);
     } catch (const meshcolors::Error&) {
+        if (warnings > meshcolors::kMaxObjWarnings) std::abort();
         return 0;
     }
+    if (warnings > meshcolors::kMaxObjWarnings + 1) std::abort();
+    if (cage.face_sizes.empty()) std::abort();  // a cage without faces is an error
     // What the parser promises for every cage it returns.
     size_t corners = 0;
     for (const uint32_t n : cage.face_sizes) {
