@@ -10,9 +10,9 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <fstream>
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -143,9 +143,9 @@ TextureInfo texture_info(const std::string& path) {
     // A file that opens but is no image is bad input (exit 2), a file that cannot be
     // opened an I/O failure (exit 4).
     if (!input)
-        throw Error(std::ifstream(path) ? ErrorCode::unsupported : ErrorCode::io,
-                    "cannot read texture " + path + ": " +
-                                       one_line(OIIO::geterror(), "unknown error"));
+        throw Error(
+            std::ifstream(path) ? ErrorCode::unsupported : ErrorCode::io,
+            "cannot read texture " + path + ": " + one_line(OIIO::geterror(), "unknown error"));
     const OIIO::ImageSpec& spec = input->spec();
     TextureInfo info;
     info.width = uint32_t(std::max(spec.width, 0));

@@ -80,9 +80,9 @@ int run_bake(const Args& args) {
         parse_uint32("--max-resolution", args.value_or("max-resolution", "256"), 1, kMaxResolution);
     resolution_options.budget_colors =
         parse_uint64("--budget", args.value_or("budget", "0"), 0, kMaxColors);
-    const uint64_t max_colors = parse_uint64(
-        "--max-colors", args.value_or("max-colors", std::to_string(kDefaultMaxColors)), 1,
-        kMaxColors);
+    const uint64_t max_colors =
+        parse_uint64("--max-colors", args.value_or("max-colors", std::to_string(kDefaultMaxColors)),
+                     1, kMaxColors);
     BakeOptions options;
     options.type = parse_choice<ColorType>(
         "--type", args.value_or("type", "u8"),
@@ -113,7 +113,8 @@ int run_bake(const Args& args) {
     // that make it meaningless (faces with no UV area, faces overlapping in UV space).
     const UvCoverage coverage = uv_coverage(loaded.cage);
     const double covered_texels = coverage.total_area * double(info.width) * double(info.height);
-    const double density = covered_texels > 0.0 ? double(layout.num_colors()) / covered_texels : 0.0;
+    const double density =
+        covered_texels > 0.0 ? double(layout.num_colors()) / covered_texels : 0.0;
     if (coverage.degenerate_faces > 0)
         warn(args, cage_path + ": " + std::to_string(coverage.degenerate_faces) + " of " +
                        std::to_string(loaded.cage.num_faces()) +

@@ -24,10 +24,10 @@ namespace meshcolors::cli {
 /// Exit statuses (docs/cli.md, "Exit codes"). 1 is "the check found problems"
 /// (crackcheck's cracks, a failed comparison); 3 is crackcheck's self-intersections under
 /// --fail-on-self-intersection. exit_status_for() maps every ErrorCode to one of the others.
-constexpr int kExitError = 2;  ///< invalid usage or input
-constexpr int kExitIo = 4;         ///< a file cannot be read or written
-constexpr int kExitBackend = 5;    ///< EGL/OpenGL/Embree runtime failure
-constexpr int kExitInternal = 6;   ///< an invariant failed: a bug
+constexpr int kExitError = 2;     ///< invalid usage or input
+constexpr int kExitIo = 4;        ///< a file cannot be read or written
+constexpr int kExitBackend = 5;   ///< EGL/OpenGL/Embree runtime failure
+constexpr int kExitInternal = 6;  ///< an invariant failed: a bug
 constexpr int kExitCancelled = 130;
 
 /// The exit status of a failure with `code`: the one table from error kinds to statuses.

@@ -63,8 +63,7 @@ int run_crackcheck(const Args& args) {
         throw UsageError("crackcheck: --displacement-texture takes an image, and " + map_path +
                          " holds mesh colors; use --displacement");
     if (args.has("displacement") && !is_mesh_colors_file(map_path)) {
-        if (!std::ifstream(map_path))
-            throw Error(ErrorCode::io, "cannot read " + map_path);
+        if (!std::ifstream(map_path)) throw Error(ErrorCode::io, "cannot read " + map_path);
         throw UsageError("crackcheck: --displacement takes mesh colors, and " + map_path +
                          " is not a .mcol file (no MCOLORS header); use --displacement-texture "
                          "for images");

@@ -88,11 +88,16 @@ int exit_status_for(ErrorCode code) {
         case ErrorCode::invalid_topology:
         case ErrorCode::parse:
         case ErrorCode::corrupt_file:
-        case ErrorCode::unsupported: return kExitError;
-        case ErrorCode::io: return kExitIo;
-        case ErrorCode::backend: return kExitBackend;
-        case ErrorCode::internal: return kExitInternal;
-        case ErrorCode::cancelled: return kExitCancelled;
+        case ErrorCode::unsupported:
+            return kExitError;
+        case ErrorCode::io:
+            return kExitIo;
+        case ErrorCode::backend:
+            return kExitBackend;
+        case ErrorCode::internal:
+            return kExitInternal;
+        case ErrorCode::cancelled:
+            return kExitCancelled;
     }
     return kExitInternal;
 }

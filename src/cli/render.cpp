@@ -160,7 +160,8 @@ int run_render(const Args& args) {
     if (!job.id_pass_path.empty()) check_output_file("--id-pass", job.id_pass_path);
 
     job.cage = load_cage(cage_path, args);
-    const std::string* mcol = args.value("colors") ? args.value("colors") : args.value("displacement");
+    const std::string* mcol =
+        args.value("colors") ? args.value("colors") : args.value("displacement");
     const SchemeChoice choice = rt_scheme(args, job.cage, mcol);
     const Scheme scheme = *choice.scheme;
     job.surface = std::make_unique<LimitSurface>(build_surface(job.cage, scheme, args));
@@ -234,7 +235,8 @@ Command render_command() {
         "bilinear_*). Else, as render needs a limit surface, the face division of the .mcol\n"
         "given (--colors, else --displacement) picks it: quads: catmark; natural on an\n"
         "all-triangle cage: loop; otherwise loop on triangle cages, catmark on the rest.\n"
-        "The summary line says which scheme was chosen and why. Colors are linear and not premultiplied; the background\n"
+        "The summary line says which scheme was chosen and why. Colors are linear and not "
+        "premultiplied; the background\n"
         "is transparent. Lighting: a headlight, Lambert, plus ambient.\n\n"
         "Example:\n"
         "  meshcolors new data/opensubdiv-shapes/catmark_torus.obj --scheme catmark \\\n"

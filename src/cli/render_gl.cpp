@@ -37,7 +37,7 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
         // The texel format follows the data: 8-bit colors in rgba8, float and half colors
         // in rgba32f (rgba8 would clip them to [0, 1] and quantise them).
         renderer.set_atlas(atlas, input.colors->type() == ColorType::u8 ? TexelFormat::rgba8
-                                                                         : TexelFormat::rgba32f);
+                                                                        : TexelFormat::rgba32f);
         options.texture = TextureKind::mesh_colors;
     } else {
         // The render mesh of a 2D texture: the lattice of resolution 4 on every face.
@@ -59,7 +59,8 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
         bool eight_bit = true;
         for (size_t i = 0; i < samples && eight_bit; ++i) {
             const float scaled = input.texture_pixels[i] * 255.0f;
-            eight_bit = scaled >= 0.0f && scaled <= 255.0f && std::abs(scaled - std::round(scaled)) < 1e-3f;
+            eight_bit =
+                scaled >= 0.0f && scaled <= 255.0f && std::abs(scaled - std::round(scaled)) < 1e-3f;
         }
         renderer.set_texture(input.texture_width, input.texture_height, input.texture_channels,
                              input.texture_pixels,

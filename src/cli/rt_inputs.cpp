@@ -88,7 +88,8 @@ SchemeChoice rt_scheme(const Args& args, const LoadedCage& cage, const std::stri
         const MeshColorsFileInfo info = read_mesh_colors_info(*mcol_path);
         if (info.division == FaceDivision::quads) {
             choice.scheme = Scheme::catmark;
-            choice.source = "the quad face division of " + *mcol_path + ", as catmark divides faces";
+            choice.source =
+                "the quad face division of " + *mcol_path + ", as catmark divides faces";
             return choice;
         }
         if (triangles) {
@@ -100,7 +101,8 @@ SchemeChoice rt_scheme(const Args& args, const LoadedCage& cage, const std::stri
     }
     choice.scheme = triangles ? Scheme::loop : Scheme::catmark;
     choice.source = std::string("default for ray tracing: ") + fits + " (the cage's own polygons " +
-                    "have no limit surface; " + (triangles ? "all faces are triangles" : "not all faces are triangles") + ")";
+                    "have no limit surface; " +
+                    (triangles ? "all faces are triangles" : "not all faces are triangles") + ")";
     return choice;
 }
 

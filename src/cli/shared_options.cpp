@@ -1,14 +1,13 @@
 // Options and input steps that several subcommands share.
 
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <filesystem>
-
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "commands.hpp"
 #include "meshcolors/core/error.hpp"
@@ -75,7 +74,8 @@ SchemeChoice choose_scheme(const Args& args, const std::string& cage_path) {
     }
     try {
         choice.scheme = scheme_from_file_name(cage_path);
-        choice.source = std::string("from the file name prefix '") + to_string(*choice.scheme) + "_'";
+        choice.source =
+            std::string("from the file name prefix '") + to_string(*choice.scheme) + "_'";
     } catch (const Error&) {
         choice.source = "default: the cage's own polygons";
     }
@@ -171,7 +171,7 @@ std::string parent_of(const std::string& path) {
 
 void check_writable_directory(const std::string& option, const std::string& path,
                               const std::string& dir) {
-    struct stat info {};
+    struct stat info{};
     if (::stat(dir.c_str(), &info) != 0)
         fail_output(option, path, "directory " + dir + " does not exist");
     if (!S_ISDIR(info.st_mode)) fail_output(option, path, dir + " is not a directory");
@@ -183,7 +183,7 @@ void check_writable_directory(const std::string& option, const std::string& path
 
 void check_output_file(const std::string& option, const std::string& path) {
     if (path.empty()) fail_output(option, "''", "empty path");
-    struct stat info {};
+    struct stat info{};
     if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
         fail_output(option, path, "it is a directory");
     check_writable_directory(option, path, parent_of(path));
@@ -191,7 +191,7 @@ void check_output_file(const std::string& option, const std::string& path) {
 
 void check_output_directory(const std::string& option, const std::string& path) {
     if (path.empty()) fail_output(option, "''", "empty path");
-    struct stat info {};
+    struct stat info{};
     if (::stat(path.c_str(), &info) == 0) {
         if (!S_ISDIR(info.st_mode)) fail_output(option, path, "it is not a directory");
         check_writable_directory(option, path, path);

@@ -70,8 +70,8 @@ int run_unbake(const Args& args) {
         const Image& r = *reference_image;
         if (r.width != options.width || r.height != options.height)
             throw Error(ErrorCode::invalid_argument,
-                        "--compare: " + *compare_path + " is " + std::to_string(r.width) +
-                            "x" + std::to_string(r.height) + ", the unbaked texture " +
+                        "--compare: " + *compare_path + " is " + std::to_string(r.width) + "x" +
+                            std::to_string(r.height) + ", the unbaked texture " +
                             std::to_string(options.width) + "x" + std::to_string(options.height));
     }
 
@@ -165,8 +165,7 @@ Command unbake_command() {
         {"gutter", "N", "texels of gutter dilation around charts (default 4)"},
         scheme_option(),
         {"filter", "F", "linear (default) or nearest interpolation of the mesh colors"},
-        {"compare", "TEX",
-         "report the PSNR against TEX (same size) on the texels the faces cover"},
+        {"compare", "TEX", "report the PSNR against TEX (same size) on the texels the faces cover"},
         {"diff", "OUT", "with --compare: write |unbaked - TEX| x 4 on the covered texels"},
         {"json", "", "with --compare: print {\"psnr_db\", \"covered_texels\"} as JSON"},
         allow_non_manifold_option(),

@@ -65,7 +65,7 @@ void AtomicFileSet::commit() {
     // What would make a rename fail is looked for before the first one: a target that is a
     // directory.
     for (const Entry& entry : entries_) {
-        struct stat info {};
+        struct stat info{};
         if (::stat(entry.target.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
             throw Error(ErrorCode::io, "cannot write " + entry.target + ": it is a directory");
     }

@@ -77,9 +77,8 @@ ShaderProgram::ShaderProgram(const std::string& vertex_name, const std::string& 
         std::string log(size_t(std::max(length, 1)), '\0');
         glGetProgramInfoLog(program_, length, nullptr, log.data());
         glDeleteProgram(program_);
-        throw Error(ErrorCode::backend, "shaders/" + vertex_name + " + shaders/" +
-                                                fragment_name +
-                                                " do not link: " + std::string(log.c_str()));
+        throw Error(ErrorCode::backend, "shaders/" + vertex_name + " + shaders/" + fragment_name +
+                                            " do not link: " + std::string(log.c_str()));
     }
 }
 

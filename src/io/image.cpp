@@ -72,12 +72,12 @@ Image read_image(const std::string& path) {
     if (!input) {
         // A file that opens but is no image OpenImageIO knows is bad input, not an I/O
         // failure.
-        struct stat info {};
+        struct stat info{};
         const bool readable = ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode) &&
                               ::access(path.c_str(), R_OK) == 0;
-        throw Error(readable ? ErrorCode::unsupported : ErrorCode::io,
-                    "cannot read image " + path + ": " +
-                        oiio_message(OIIO::geterror(), "unknown error"));
+        throw Error(
+            readable ? ErrorCode::unsupported : ErrorCode::io,
+            "cannot read image " + path + ": " + oiio_message(OIIO::geterror(), "unknown error"));
     }
     const OIIO::ImageSpec& spec = input->spec();
     if (spec.deep) {

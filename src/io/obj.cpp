@@ -8,8 +8,8 @@
 #include <cfloat>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -127,9 +127,9 @@ size_t utf8_sequence_length(const unsigned char* p, const unsigned char* end) {
 /// OBJ statements that carry nothing a cage needs (display and grouping attributes).
 bool is_ignored_statement(std::string_view keyword) {
     static constexpr std::string_view kIgnored[] = {
-        "vn",        "g",         "o",      "s",     "usemtl", "mtllib", "l",
-        "p",         "mg",        "lod",    "bevel", "c_interp", "d_interp", "usemap",
-        "maplib",    "shadow_obj", "trace_obj", "ctech", "stech"};
+        "vn",     "g",          "o",         "s",     "usemtl",   "mtllib",   "l",
+        "p",      "mg",         "lod",       "bevel", "c_interp", "d_interp", "usemap",
+        "maplib", "shadow_obj", "trace_obj", "ctech", "stech"};
     for (const std::string_view k : kIgnored)
         if (keyword == k) return true;
     return false;
@@ -137,9 +137,9 @@ bool is_ignored_statement(std::string_view keyword) {
 
 /// OBJ's free-form geometry (curves and surfaces: NURBS, Bezier, ...), not supported yet.
 bool is_free_form_statement(std::string_view keyword) {
-    static constexpr std::string_view kFreeForm[] = {
-        "vp",  "cstype", "deg",  "bmat", "step", "curv", "curv2", "surf",
-        "parm", "trim",  "hole", "scrv", "sp",   "end",  "con"};
+    static constexpr std::string_view kFreeForm[] = {"vp",   "cstype", "deg",  "bmat", "step",
+                                                     "curv", "curv2",  "surf", "parm", "trim",
+                                                     "hole", "scrv",   "sp",   "end",  "con"};
     for (const std::string_view k : kFreeForm)
         if (keyword == k) return true;
     return false;
@@ -185,7 +185,8 @@ class ObjParser {
                 std::snprintf(byte, sizeof byte, "0x%02x", unsigned(c));
                 throw Error(ErrorCode::parse,
                             name_ + ":" + std::to_string(line) + ": byte " + byte +
-                                " is not text (" + (c >= 0x80 ? "invalid UTF-8" : "a control character") +
+                                " is not text (" +
+                                (c >= 0x80 ? "invalid UTF-8" : "a control character") +
                                 "): not an OBJ file");
             }
             p += n;
@@ -196,7 +197,8 @@ class ObjParser {
         if (free_form_line_ != 0)
             throw Error(ErrorCode::parse, name_ + ":" + std::to_string(free_form_line_) +
                                               ": free-form geometry (NURBS) is not supported yet: "
-                                              "line " + std::to_string(free_form_line_) + " " +
+                                              "line " +
+                                              std::to_string(free_form_line_) + " " +
                                               quote(free_form_text_) + "; the file has no faces");
         std::string why;
         if (first_unknown_line_ != 0)
@@ -617,8 +619,7 @@ void check_writable(const Cage& cage) {
 
 Cage parse_obj(const char* data, size_t size, const std::string& name,
                const CageReadOptions& options) {
-    if (size == 0)
-        throw Error(ErrorCode::parse, name + ": the file is empty (a cage needs faces)");
+    if (size == 0) throw Error(ErrorCode::parse, name + ": the file is empty (a cage needs faces)");
     return ObjParser(data, size, name, options).parse();
 }
 

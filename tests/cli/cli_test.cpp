@@ -275,13 +275,13 @@ TEST_F(CliTest, InfoNonManifoldNeedsTheOption) {
     const std::string file = path("edge100.mcol");
     run_ok({"new", edge100, "--allow-non-manifold", "--resolution", "2", "--fill", "noise", "--out",
             file, "--quiet"});
-    run_error({"sample", "--scheme", "none", file, "--cage", edge100, "--at", "-"}, {"--allow-non-manifold"},
-              "0 0 0\n");
-    EXPECT_EQ(
-        lines_of(run_ok({"sample", "--scheme", "none", file, "--cage", edge100, "--at", "-", "--allow-non-manifold"},
-                        "0 0 0\n99 0.5 0.5\n"))
-            .size(),
-        2u);
+    run_error({"sample", "--scheme", "none", file, "--cage", edge100, "--at", "-"},
+              {"--allow-non-manifold"}, "0 0 0\n");
+    EXPECT_EQ(lines_of(run_ok({"sample", "--scheme", "none", file, "--cage", edge100, "--at", "-",
+                               "--allow-non-manifold"},
+                              "0 0 0\n99 0.5 0.5\n"))
+                  .size(),
+              2u);
 }
 
 TEST_F(CliTest, InfoQuietIsAccepted) {
@@ -292,9 +292,8 @@ TEST_F(CliTest, InfoQuietIsAccepted) {
 // --- new, info --colors, sample --------------------------------------------------------
 
 TEST_F(CliTest, NewInfoSampleRoundTrip) {
-    const RunResult made =
-        run({"new", cube(), "--resolution", "4", "--fill", "position", "--out", path("cube.mcol"),
-             "--scheme", "none"});
+    const RunResult made = run({"new", cube(), "--resolution", "4", "--fill", "position", "--out",
+                                path("cube.mcol"), "--scheme", "none"});
     ASSERT_EQ(made.status, 0) << made.err;
     EXPECT_EQ(made.err, "");
     ASSERT_EQ(lines_of(made.out).size(), 1u) << made.out;
@@ -323,8 +322,8 @@ TEST_F(CliTest, NewInfoSampleRoundTrip) {
                "0 1 1\n"
                "   0 0 1\n"
                "0 0.5 0.5\n");
-    const std::string out =
-        run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage", cube(), "--at", path("points.txt")});
+    const std::string out = run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage",
+                                    cube(), "--at", path("points.txt")});
     const auto lines = lines_of(out);
     ASSERT_EQ(lines.size(), 5u) << out;
     const double tolerance = 1.0 / 255.0;
@@ -339,11 +338,12 @@ TEST_F(CliTest, NewInfoSampleRoundTrip) {
     expect_near_rgb(lines[4], centre, tolerance);
 
     // The same points from standard input, and nearest = linear on lattice points.
-    EXPECT_EQ(run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage", cube(), "--at", "-"},
-                     read_text(path("points.txt"))),
-              out);
-    EXPECT_EQ(run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage", cube(), "--at", path("points.txt"),
-                      "--filter", "nearest"}),
+    EXPECT_EQ(
+        run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage", cube(), "--at", "-"},
+               read_text(path("points.txt"))),
+        out);
+    EXPECT_EQ(run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage", cube(), "--at",
+                      path("points.txt"), "--filter", "nearest"}),
               out);
 }
 
@@ -366,7 +366,8 @@ TEST_F(CliTest, NewConstantFloatSingleChannel) {
     EXPECT_EQ(json_number(json, "color_bytes", "\"file\""),
               json_number(json, "total", "\"colors\"") * 4);
     const std::string out =
-        run_ok({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"}, "0 0.3 0.7\n5 0.9 0.1\n2 1 1\n");
+        run_ok({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"},
+               "0 0.3 0.7\n5 0.9 0.1\n2 1 1\n");
     const auto lines = lines_of(out);
     ASSERT_EQ(lines.size(), 3u) << out;
     for (const auto& line : lines) {
@@ -389,7 +390,8 @@ TEST_F(CliTest, NewEveryTypeAndPositioning) {
             EXPECT_EQ(json_string(json, "positioning"), positioning);
             EXPECT_EQ(json_number(json, "channels", "\"file\""), 4);
             const std::string out =
-                run_ok({"sample", "--scheme", "none", path(name), "--cage", cube(), "--at", "-"}, "1 0.25 0.75\n");
+                run_ok({"sample", "--scheme", "none", path(name), "--cage", cube(), "--at", "-"},
+                       "1 0.25 0.75\n");
             EXPECT_EQ(numbers_of(out).size(), 4u) << out;
         }
     }
@@ -398,8 +400,9 @@ TEST_F(CliTest, NewEveryTypeAndPositioning) {
 TEST_F(CliTest, SampleNgonSubFaces) {
     const std::string file = make_colors(pentagon(), "p.mcol");
     // Face 1 is the pentagon `f 4 5 6 7 8`: sub-face k's corner (0,0) is its vertex k.
-    const std::string out = run_ok({"sample", "--scheme", "none", file, "--cage", pentagon(), "--at", "-"},
-                                   "1 0 0 0\n1 2 0 0\n1 4 0 0\n1 0 0\n0 0 0 0\n0 1 0\n");
+    const std::string out =
+        run_ok({"sample", "--scheme", "none", file, "--cage", pentagon(), "--at", "-"},
+               "1 0 0 0\n1 2 0 0\n1 4 0 0\n1 0 0\n0 0 0 0\n0 1 0\n");
     const auto lines = lines_of(out);
     ASSERT_EQ(lines.size(), 6u) << out;
     const double tolerance = 1.0 / 255.0;
@@ -413,7 +416,9 @@ TEST_F(CliTest, SampleNgonSubFaces) {
 
 TEST_F(CliTest, SampleEmptyPointsFilePrintsNothing) {
     const std::string file = make_colors(cube(), "e.mcol");
-    EXPECT_EQ(run_ok({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"}, "# nothing\n\n"), "");
+    EXPECT_EQ(run_ok({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"},
+                     "# nothing\n\n"),
+              "");
 }
 
 // --- errors --------------------------------------------------------------------------
@@ -421,17 +426,20 @@ TEST_F(CliTest, SampleEmptyPointsFilePrintsNothing) {
 // A file that cannot be read is an I/O failure: exit 4 (docs/cli.md, "Exit codes").
 TEST_F(CliTest, MissingCageFile) {
     run_failure(4, {"info", path("no-such-cage.obj")}, {"no-such-cage.obj"});
-    run_failure(4, {"new", path("no-such-cage.obj"), "--resolution", "2", "--fill", "checker",
-                    "--out", path("x.mcol")},
+    run_failure(4,
+                {"new", path("no-such-cage.obj"), "--resolution", "2", "--fill", "checker", "--out",
+                 path("x.mcol")},
                 {"no-such-cage.obj"});
     EXPECT_FALSE(fs::exists(path("x.mcol")));
 }
 
 TEST_F(CliTest, MissingColorsAndPointsFiles) {
     run_failure(4, {"info", cube(), "--colors", path("none.mcol")}, {"none.mcol"});
-    run_failure(4, {"sample", "--scheme", "none", path("none.mcol"), "--cage", cube(), "--at", "-"}, {"none.mcol"});
+    run_failure(4, {"sample", "--scheme", "none", path("none.mcol"), "--cage", cube(), "--at", "-"},
+                {"none.mcol"});
     const std::string file = make_colors(cube(), "f.mcol");
-    run_failure(4, {"sample", "--scheme", "none", file, "--cage", cube(), "--at", path("none.txt")}, {"none.txt"});
+    run_failure(4, {"sample", "--scheme", "none", file, "--cage", cube(), "--at", path("none.txt")},
+                {"none.txt"});
 }
 
 TEST_F(CliTest, UnknownSubcommandAndTopLevelOption) {
@@ -498,7 +506,9 @@ TEST_F(CliTest, BadPointsFiles) {
     const auto sample_error = [&](const std::string& points, std::vector<std::string> needles) {
         write_text(path("points.txt"), points);
         SCOPED_TRACE(points);
-        run_error({"sample", "--scheme", "none", file, "--cage", cube(), "--at", path("points.txt")}, needles);
+        run_error(
+            {"sample", "--scheme", "none", file, "--cage", cube(), "--at", path("points.txt")},
+            needles);
     };
     sample_error("# header\n\n0 0.5 0.5\n99 0.5 0.5\n",
                  {"points.txt:4: face 99 is out of range (cage has 6 faces)"});
@@ -514,15 +524,16 @@ TEST_F(CliTest, BadPointsFiles) {
     sample_error("0 0.5 -0.25\n", {"points.txt:1:", "-0.25"});
     sample_error("0 1 0.5 0.5\n", {"points.txt:1:", "sub-face 1"});
     // From standard input the name is <stdin>.
-    run_error({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"}, {"<stdin>:2:", "face 6"},
-              "0 0 0\n6 0 0\n");
+    run_error({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"},
+              {"<stdin>:2:", "face 6"}, "0 0 0\n6 0 0\n");
 }
 
 TEST_F(CliTest, BadPointsOnTrianglesAndNgons) {
     const std::string file = make_colors(pentagon(), "h.mcol");
     const auto sample_error = [&](const std::string& points, std::vector<std::string> needles) {
         SCOPED_TRACE(points);
-        run_error({"sample", "--scheme", "none", file, "--cage", pentagon(), "--at", "-"}, needles, points);
+        run_error({"sample", "--scheme", "none", file, "--cage", pentagon(), "--at", "-"}, needles,
+                  points);
     };
     sample_error("0 0.7 0.7\n", {"<stdin>:1:", "triangle"});  // face 0 is a triangle
     sample_error("1 5 0 0\n", {"<stdin>:1:", "sub-face 5", "5 sub-faces"});
@@ -533,7 +544,8 @@ TEST_F(CliTest, BadPointsOnTrianglesAndNgons) {
 TEST_F(CliTest, ColorsFileForAnotherCage) {
     const std::string file = make_colors(cube(), "cube.mcol");
     run_error({"info", pyramid(), "--colors", file}, {});
-    run_error({"sample", "--scheme", "none", file, "--cage", pyramid(), "--at", "-"}, {}, "0 0 0\n");
+    run_error({"sample", "--scheme", "none", file, "--cage", pyramid(), "--at", "-"}, {},
+              "0 0 0\n");
     // A file that is not mesh colors at all.
     run_error({"info", cube(), "--colors", cube()}, {});
 }

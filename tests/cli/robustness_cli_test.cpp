@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -57,8 +57,8 @@ class RobustnessCliTest : public CliFixture {
                            std::vector<std::string> extra = {}) {
         if (std::find(extra.begin(), extra.end(), "--fill") == extra.end())
             extra.insert(extra.end(), {"--fill", "noise"});
-        std::vector<std::string> args{"new", cage, "--resolution", "4", "--out", path(name),
-                                      "--quiet"};
+        std::vector<std::string> args{"new",   cage,       "--resolution", "4",
+                                      "--out", path(name), "--quiet"};
         args.insert(args.end(), extra.begin(), extra.end());
         const RunResult r = run(args);
         EXPECT_EQ(r.status, 0) << r.err;
@@ -139,10 +139,9 @@ TEST_F(RobustnessCliTest, EveryKindOfFailureHasItsExitStatus) {
                     path("no/such/dir/x.mcol")},
                    {"--out", "no/such/dir"});
     fs::create_directories(path("a-directory"));
-    expect_failure(4,
-                   {"new", cube(), "--resolution", "2", "--fill", "checker", "--out",
-                    path("a-directory")},
-                   {"--out", "a directory"});
+    expect_failure(
+        4, {"new", cube(), "--resolution", "2", "--fill", "checker", "--out", path("a-directory")},
+        {"--out", "a directory"});
     EXPECT_TRUE(fs::is_empty(path("a-directory")));
     // 5: the rendering backend failed at run time. With no EGL vendor library, glvnd's EGL
     // cannot make a context.
@@ -260,9 +259,12 @@ TEST_F(RobustnessCliTest, GlRenderOfFloatColorsDoesNotClipThemTo8Bits) {
     // Unlit is not an option of the command: with the headlight a color of 0.5 and one of
     // 2.5 differ however the light falls, unless the texture clipped 2.5 to 1 and the light
     // made both bright. Compare 2.5 against 1.0: equal images mean clipping at upload.
-    const std::string big = new_colors(cow(), "big.mcol", {"--fill", "constant:2.5", "--type", "f32"});
-    const std::string one = new_colors(cow(), "one.mcol", {"--fill", "constant:1", "--type", "f32"});
-    for (const auto& [colors, out] : {std::pair{big, std::string("big.exr")}, std::pair{one, std::string("one.exr")}}) {
+    const std::string big =
+        new_colors(cow(), "big.mcol", {"--fill", "constant:2.5", "--type", "f32"});
+    const std::string one =
+        new_colors(cow(), "one.mcol", {"--fill", "constant:1", "--type", "f32"});
+    for (const auto& [colors, out] :
+         {std::pair{big, std::string("big.exr")}, std::pair{one, std::string("one.exr")}}) {
         const RunResult r = run({"render", cow(), "--colors", colors, "--backend", "gl", "--out",
                                  path(out), "--size", "32", "--quiet"});
         if (r.status == 5) GTEST_SKIP() << "no OpenGL here: " << r.err;
@@ -281,11 +283,12 @@ TEST_F(RobustnessCliTest, GlRenderOfFloatColorsDoesNotClipThemTo8Bits) {
 TEST_F(RobustnessCliTest, BakeOnOverlappingUvsWarnsAndStaysUnderTheDefaultBudget) {
     // catmark_pawn maps every one of its 588 faces onto the whole texture.
     const std::string pawn = data_path("opensubdiv-shapes/catmark_pawn.obj");
-    const std::string err = expect_failure(
-        2, {"bake", pawn, "--texture", cow_texture(), "--out", path("pawn.mcol")},
-        {"--max-colors 16777216", "38538241 colors"});
-    EXPECT_NE(err.find("warning: " + pawn + ": the faces' UV areas add up to 588 times the texture"),
-              std::string::npos)
+    const std::string err =
+        expect_failure(2, {"bake", pawn, "--texture", cow_texture(), "--out", path("pawn.mcol")},
+                       {"--max-colors 16777216", "38538241 colors"});
+    EXPECT_NE(
+        err.find("warning: " + pawn + ": the faces' UV areas add up to 588 times the texture"),
+        std::string::npos)
         << err;
     EXPECT_FALSE(fs::exists(path("pawn.mcol")));
     // Raised or fitted explicitly, it bakes, and the JSON says what the density came out as.
@@ -309,7 +312,8 @@ TEST_F(RobustnessCliTest, BakeNamesFacesWithoutUvArea) {
     const RunResult r = run({"bake", path("flat.obj"), "--texture", cow_texture(), "--out",
                              path("flat.mcol"), "--json"});
     ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_NE(r.err.find("1 of 2 faces have no UV area (first: face 1)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("1 of 2 faces have no UV area (first: face 1)"), std::string::npos)
+        << r.err;
     EXPECT_EQ(json_number(r.out, "degenerate_uv_faces"), 1);
     EXPECT_NEAR(json_real(r.out, "uv_area"), 1.0, 1e-6);
 }
@@ -334,8 +338,8 @@ TEST_F(RobustnessCliTest, EveryCommandSaysWhichSchemeItChoseAndWhy) {
     EXPECT_EQ(json_string(j, "scheme"), "bilinear");
     EXPECT_EQ(json_string(j, "scheme_source"), "the --scheme option");
     // The same rule in new, bake and unbake's text, and in every --help that takes --scheme.
-    const RunResult made = run({"new", cube(), "--resolution", "2", "--fill", "checker", "--out",
-                                path("cube.mcol")});
+    const RunResult made =
+        run({"new", cube(), "--resolution", "2", "--fill", "checker", "--out", path("cube.mcol")});
     EXPECT_NE(made.out.find("scheme: catmark (from the file name prefix 'catmark_')"),
               std::string::npos)
         << made.out;
@@ -357,13 +361,12 @@ TEST_F(RobustnessCliTest, RenderTakesTheSchemeTheColorsWereMadeFor) {
         << r.err;
     // A mismatch names the fix that fits.
     const std::string cube_none = new_colors(cube(), "cube.mcol", {"--scheme", "none"});
-    expect_failure(2,
-                   {"render", cube(), "--colors", cube_none, "--out", path("cube.png"), "--size",
-                    "32"},
-                   {"cube.mcol", "--scheme catmark"});
-    expect_failure(2, {"render", cow(), "--scheme", "none", "--colors", colors, "--out",
-                       path("x.png")},
-                   {"--scheme loop"});
+    expect_failure(
+        2, {"render", cube(), "--colors", cube_none, "--out", path("cube.png"), "--size", "32"},
+        {"cube.mcol", "--scheme catmark"});
+    expect_failure(
+        2, {"render", cow(), "--scheme", "none", "--colors", colors, "--out", path("x.png")},
+        {"--scheme loop"});
 }
 
 // --- .mcol files are known by their header --------------------------------------------------

@@ -19,8 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     meshcolors::CageReadOptions options;
     options.warn = [&warnings](const std::string&) { ++warnings; };
     try {
-        cage = meshcolors::parse_obj(reinterpret_cast<const char*>(data), size, "fuzz.obj",
-                                     options);
+        cage =
+            meshcolors::parse_obj(reinterpret_cast<const char*>(data), size, "fuzz.obj", options);
     } catch (const meshcolors::Error&) {
         if (warnings > meshcolors::kMaxObjWarnings) std::abort();
         return 0;

@@ -337,11 +337,13 @@ TEST(ObjNoCage, BytesThatAreNotTextAreErrorsNamingTheLine) {
     const std::string nul = std::string("v 0 0 0\nv 1 0") + '\0' + " 0\nv 0 1 0\nf 1 2 3\n";
     EXPECT_NE(parse_error(nul).find("bad.obj:2: byte 0x00 is not text"), std::string::npos);
     EXPECT_NE(parse_error("v 0 0 0\n\x01\x02\x03").find("bad.obj:2: byte 0x01"), std::string::npos);
-    EXPECT_NE(parse_error("# \xff\xfe\nv 0 0 0\n").find("bad.obj:1: byte 0xff is not text (invalid "
-                                                        "UTF-8)"),
+    EXPECT_NE(parse_error("# \xff\xfe\nv 0 0 0\n")
+                  .find("bad.obj:1: byte 0xff is not text (invalid "
+                        "UTF-8)"),
               std::string::npos);
     // Truncated, overlong and surrogate sequences are not UTF-8 either.
-    for (const char* bad : {"# \xc3\n", "# \xc0\xaf\n", "# \xed\xa0\x80\n", "# \xf5\x80\x80\x80\n"}) {
+    for (const char* bad :
+         {"# \xc3\n", "# \xc0\xaf\n", "# \xed\xa0\x80\n", "# \xf5\x80\x80\x80\n"}) {
         SCOPED_TRACE(bad);
         EXPECT_NE(parse_error(std::string(bad) + "v 0 0 0\n").find("invalid UTF-8"),
                   std::string::npos);
@@ -355,8 +357,9 @@ TEST(ObjNoCage, BytesThatAreNotTextAreErrorsNamingTheLine) {
     }
     EXPECT_NE(parse_error(binary).find("is not text"), std::string::npos);
     // Valid UTF-8 in comments and names is text.
-    const Cage cage = parse("# caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x90\x84\ng t\xc3\xaate\nv 0 0 0\nv 1 0 0\n"
-                            "v 0 1 0\nf 1 2 3\n");
+    const Cage cage = parse(
+        "# caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x90\x84\ng t\xc3\xaate\nv 0 0 0\nv 1 0 0\n"
+        "v 0 1 0\nf 1 2 3\n");
     EXPECT_EQ(cage.num_faces(), 1u);
 }
 
@@ -401,9 +404,10 @@ TEST(ObjUnknown, FreeFormNextToFacesIsAWarningOrUnderStrictAnError) {
 TEST(ObjUnknown, DisplayStatementsOfTheSpecificationAreSilent) {
     Warnings w;
     const std::string text = std::string("mtllib a.mtl\no thing\ng part\ns off\nusemtl red\n") +
-                             kTriangle + "vn 0 0 1\nl 1 2\np 3\nmg 1\nlod 1\nbevel off\n"
-                                         "c_interp off\nd_interp off\nusemap off\nmaplib x\n"
-                                         "shadow_obj s.obj\ntrace_obj t.obj\n";
+                             kTriangle +
+                             "vn 0 0 1\nl 1 2\np 3\nmg 1\nlod 1\nbevel off\n"
+                             "c_interp off\nd_interp off\nusemap off\nmaplib x\n"
+                             "shadow_obj s.obj\ntrace_obj t.obj\n";
     EXPECT_EQ(parse_obj(text.data(), text.size(), "quiet.obj", w.options(true)).num_faces(), 1u);
     EXPECT_TRUE(w.lines.empty());
 }
@@ -414,8 +418,8 @@ TEST(ObjUnknown, ManyWarningsEndInACount) {
     for (int i = 0; i < 20; ++i) text += "junk\n";
     (void)parse_obj(text.data(), text.size(), "many.obj", w.options());
     ASSERT_EQ(w.lines.size(), kMaxObjWarnings + 1);
-    EXPECT_EQ(w.lines.back(), "many.obj: " + std::to_string(20 - kMaxObjWarnings) +
-                                  " more statements ignored");
+    EXPECT_EQ(w.lines.back(),
+              "many.obj: " + std::to_string(20 - kMaxObjWarnings) + " more statements ignored");
 }
 
 TEST(ObjUnknown, EveryBundledCageReadsWithoutAWarningUnderStrict) {

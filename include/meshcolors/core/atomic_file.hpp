@@ -45,7 +45,7 @@ void write_file_atomically(const std::string& path, const void* data, size_t siz
 /// temporary onto its target only after all were written. Destroyed without commit() (an
 /// error on the way), it removes every temporary: no target changes.
 class AtomicFileSet {
-public:
+  public:
     AtomicFileSet() = default;
     ~AtomicFileSet();
     AtomicFileSet(const AtomicFileSet&) = delete;
@@ -56,7 +56,7 @@ public:
     /// Renames every temporary onto its target, in the order added. Throws Error(io).
     void commit();
 
-private:
+  private:
     struct Entry {
         std::string target, temporary;
     };

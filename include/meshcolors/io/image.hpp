@@ -4,9 +4,9 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "meshcolors/core/atomic_file.hpp"
-#include <vector>
 
 namespace meshcolors {
 
