@@ -204,7 +204,9 @@ TEST(Bake, UnreadableTexturesNameTheFile) {
             bake_texture(layout, uvs, path);
             ADD_FAILURE() << path << " was read";
         } catch (const Error& e) {
-            EXPECT_EQ(e.code(), ErrorCode::io);
+            // A file that cannot be opened is an I/O failure; one that opens but is no
+            // image is input this build cannot read.
+            EXPECT_EQ(e.code(), path == missing ? ErrorCode::io : ErrorCode::unsupported);
             EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
         }
         EXPECT_THROW(texture_info(path), Error);
