@@ -98,6 +98,13 @@ struct SchemeChoice {
 /// polygons); else the prefix of the cage's file name as OpenSubdiv's shapes are named
 /// (catmark_, loop_, bilinear_); else none. Throws UsageError for an unknown --scheme.
 SchemeChoice choose_scheme(const Args& args, const std::string& cage_path);
+/// Throws Error(invalid_argument) naming `path` when mesh colors of face division
+/// `division` do not fit `scheme` (none: the cage's own polygons, natural division), with
+/// the fix that fits: the --scheme that divides faces as the file does ("none" only where
+/// `polygons` says the command can work on the cage's own polygons), or making the file
+/// again with the scheme asked for.
+void check_scheme_fits(const std::string& path, FaceDivision division,
+                       const std::optional<Scheme>& scheme, bool polygons);
 /// The rule's text for --help (the `details` of the commands that take --scheme).
 std::string scheme_rule_help();
 /// True when the file at `path` starts with the .mcol magic (its header, not its name,

@@ -107,16 +107,7 @@ SchemeChoice rt_scheme(const Args& args, const LoadedCage& cage, const std::stri
 }
 
 void check_division(const std::string& path, const MeshColors& colors, Scheme scheme) {
-    const FaceDivision division = colors.layout().division();
-    if (division == face_division(scheme)) return;
-    // The fix that fits: the scheme that divides faces as the file does, or a new file.
-    const std::string other = division == FaceDivision::natural ? "--scheme loop (triangle cages)"
-                                                                : "--scheme catmark or bilinear";
-    throw Error(ErrorCode::invalid_argument,
-                path + " divides faces as '" + to_string(division) + "' but the " +
-                    to_string(scheme) + " surface needs '" + to_string(face_division(scheme)) +
-                    "': render it with " + other + ", or make it again with --scheme " +
-                    to_string(scheme));
+    check_scheme_fits(path, colors.layout().division(), scheme, false);
 }
 
 rt::Texture to_texture(Image image) {

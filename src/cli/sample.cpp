@@ -140,13 +140,8 @@ int run_sample(const Args& args) {
     const LoadedCage loaded = load_cage(cage_path, args);
     const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
     std::optional<LimitSurface> surface;
-    if (scheme) {
-        if (colors.layout().division() != face_division(*scheme))
-            throw Error(ErrorCode::invalid_argument,
-                        colors_path + " divides faces as '" + to_string(colors.layout().division()) +
-                            "' but the " + to_string(*scheme) + " surface needs '" +
-                            to_string(face_division(*scheme)) + "' (make it with --scheme " +
-                            to_string(*scheme) + ")");
+    if (scheme) {  // without one, the cage's polygons take either division
+        check_scheme_fits(colors_path, colors.layout().division(), scheme, true);
         surface.emplace(build_surface(loaded, *scheme, args));
     }
 

@@ -82,6 +82,23 @@ SchemeChoice choose_scheme(const Args& args, const std::string& cage_path) {
     return choice;
 }
 
+void check_scheme_fits(const std::string& path, FaceDivision division,
+                       const std::optional<Scheme>& scheme, bool polygons) {
+    const FaceDivision wanted = division_for(scheme);
+    if (division == wanted) return;
+    const std::string name = scheme ? to_string(*scheme) : "none";
+    const std::string fits = division == FaceDivision::natural
+                                 ? (polygons ? "--scheme none (the cage's own polygons) or "
+                                               "--scheme loop (triangle cages)"
+                                             : "--scheme loop (triangle cages)")
+                                 : "--scheme catmark or --scheme bilinear";
+    throw Error(ErrorCode::invalid_argument,
+                path + " divides faces as '" + to_string(division) + "' but the " +
+                    (scheme ? name + " surface" : std::string("cage's own polygons")) +
+                    " need" + (scheme ? "s" : "") + " '" + to_string(wanted) + "': use " + fits +
+                    ", or make it again with --scheme " + name);
+}
+
 std::string scheme_rule_help() {
     return "Without --scheme the scheme follows the cage's file name, as OpenSubdiv's shapes\n"
            "are named (catmark_*, loop_*, bilinear_*), else none: the cage's own polygons.\n"

@@ -31,10 +31,6 @@ std::pair<uint32_t, uint32_t> parse_size(const std::string& text) {
             parse_uint32("--size (height)", text.substr(x + 1), 1, kMaxImageSize)};
 }
 
-const char* division_name(FaceDivision division) {
-    return division == FaceDivision::quads ? "quads" : "natural";
-}
-
 /// Float samples for formats that hold them, 8-bit otherwise.
 PixelFormat format_for(const std::string& path) {
     const size_t dot = path.find_last_of('.');
@@ -78,12 +74,7 @@ int run_unbake(const Args& args) {
     const LoadedCage loaded = load_cage(cage_path, args);
     const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
     const FaceDivision division = colors.layout().division();
-    if (scheme && face_division(*scheme) != division) {
-        throw Error(ErrorCode::invalid_argument, colors_path + " divides faces as '" +
-                                                     division_name(division) + "' but the " +
-                                                     to_string(*scheme) + " surface needs '" +
-                                                     division_name(face_division(*scheme)) + "'");
-    }
+    if (scheme) check_scheme_fits(colors_path, division, scheme, true);
     std::optional<LimitSurface> surface;
     if (scheme) surface.emplace(build_surface(loaded, *scheme, args));
     const UvMap uvs = surface ? UvMap::from_surface(loaded.cage, *surface)

@@ -364,6 +364,12 @@ TEST_F(RobustnessCliTest, RenderTakesTheSchemeTheColorsWereMadeFor) {
     expect_failure(
         2, {"render", cube(), "--colors", cube_none, "--out", path("cube.png"), "--size", "32"},
         {"cube.mcol", "--scheme catmark"});
+    // sample and unbake can work on the cage's own polygons: --scheme none fits too.
+    const RunResult sampled =
+        run({"sample", cube_none, "--cage", cube(), "--at", "-"});  // the name says catmark
+    EXPECT_EQ(sampled.status, 2);
+    EXPECT_NE(sampled.err.find("use --scheme none (the cage's own polygons)"), std::string::npos)
+        << sampled.err;
     expect_failure(
         2, {"render", cow(), "--scheme", "none", "--colors", colors, "--out", path("x.png")},
         {"--scheme loop"});
