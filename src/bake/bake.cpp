@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -139,9 +140,12 @@ void check_same_cage(const ColorLayout& layout, const UvMap& uvs) {
 
 TextureInfo texture_info(const std::string& path) {
     auto input = OIIO::ImageInput::open(path);
+    // A file that opens but is no image is bad input (exit 2), a file that cannot be
+    // opened an I/O failure (exit 4).
     if (!input)
-        throw Error(ErrorCode::io, "cannot read texture " + path + ": " +
-                                       one_line(OIIO::geterror(), "unknown error"));
+        throw Error(
+            std::ifstream(path) ? ErrorCode::unsupported : ErrorCode::io,
+            "cannot read texture " + path + ": " + one_line(OIIO::geterror(), "unknown error"));
     const OIIO::ImageSpec& spec = input->spec();
     TextureInfo info;
     info.width = uint32_t(std::max(spec.width, 0));
@@ -239,7 +243,7 @@ MeshColors bake_texture(const ColorLayout& layout, const UvMap& uvs, const std::
             });
         if (failed) throw Error(ErrorCode::io, "cannot read texture " + texture + ": " + error);
         if (options.progress && !options.progress(end, total))
-            throw Error(ErrorCode::invalid_argument, "cancelled");
+            throw Error(ErrorCode::cancelled, "cancelled");
     }
     return colors;
 }

@@ -4,6 +4,7 @@
 // cracks but self-intersections, with --fail-on-self-intersection; 2: invalid input.
 
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <string>
 
@@ -54,21 +55,24 @@ int run_crackcheck(const Args& args) {
     const bool fail_on_folds = args.has("fail-on-self-intersection");
     const uint32_t channel = parse_displacement_channel(args);
 
-    const LoadedCage cage = load_cage(cage_path, topology_options(args));
-    const Scheme scheme = rt_scheme(args, cage_path);
+    if (image_path) check_output_file("--image", *image_path);
+
+    const LoadedCage cage = load_cage(cage_path, args);
+    const SchemeChoice choice = rt_scheme(args, cage, args.value("displacement"));
+    const Scheme scheme = *choice.scheme;
     const LimitSurface surface = build_surface(cage, scheme, args);
     const std::string map_path = args.has("displacement") ? args.required("displacement")
                                                           : args.required("displacement-texture");
-    if (args.has("displacement-texture") && map_path.size() > 5 &&
-        map_path.substr(map_path.size() - 5) == ".mcol")
-        throw UsageError(
-            "crackcheck: --displacement-texture takes an image; use --displacement "
-            "for .mcol files");
-    if (args.has("displacement") &&
-        !(map_path.size() > 5 && map_path.substr(map_path.size() - 5) == ".mcol"))
-        throw UsageError(
-            "crackcheck: --displacement takes mesh colors (.mcol); use "
-            "--displacement-texture for images");
+    // The file's header, not its name, says what it is.
+    if (args.has("displacement-texture") && is_mesh_colors_file(map_path))
+        throw UsageError("crackcheck: --displacement-texture takes an image, and " + map_path +
+                         " holds mesh colors; use --displacement");
+    if (args.has("displacement") && !is_mesh_colors_file(map_path)) {
+        if (!std::ifstream(map_path)) throw Error(ErrorCode::io, "cannot read " + map_path);
+        throw UsageError("crackcheck: --displacement takes mesh colors, and " + map_path +
+                         " is not a .mcol file (no MCOLORS header); use --displacement-texture "
+                         "for images");
+    }
     const auto map = load_displacement(map_path, cage, surface, scheme, channel, parse_wrap(args),
                                        [quiet](const std::string& text) { note(quiet, text); });
     const Topology& t = *cage.topology;
@@ -95,6 +99,7 @@ int run_crackcheck(const Args& args) {
         note(quiet, "warning: " + orientation_warning);
     }
 
+    note(quiet, choice.describe());
     note(quiet, "checking " + std::to_string(cage.topology->num_edges()) + " edges at " +
                     std::to_string(eo.samples_per_edge + 1) + " points");
     const rt::EdgeCrackReport edges = rt::check_edges(cage.cage, surface, *map, scale, eo);
@@ -143,6 +148,7 @@ int run_crackcheck(const Args& args) {
         w.begin_object();
         w.field("cage", cage_path);
         w.field("scheme", to_string(scheme));
+        w.field("scheme_source", choice.source);
         w.field("displacement", to_string(map->kind()));
         w.field("displacement_file", map_path);
         w.field("scale", scale);
@@ -293,9 +299,12 @@ Command crackcheck_command() {
         {"json", "", "print a JSON report"},
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),
+        strict_option(),
         quiet_option(),
     };
     spec.details =
+        "Without --scheme the scheme follows the cage's file name (catmark_*, loop_*,\n"
+        "bilinear_*), else the face division of the --displacement file (see render).\n\n"
         "Watertight: no crack pixels, the same displacement value from every face of every\n"
         "edge, and no gap beyond --gap-tolerance on any edge where the limit normal is\n"
         "continuous (sharp edges, where it jumps, are listed and exempt one by one).\n"

@@ -72,28 +72,42 @@ rt::View parse_view(const std::string& text) {
     return v;
 }
 
-Scheme rt_scheme(const Args& args, const std::string& cage_path) {
-    if (const std::string* s = args.value("scheme")) {
-        if (*s == "none")
-            throw UsageError(args.command() +
-                             ": --scheme none has no limit surface to ray-trace (use catmark, "
-                             "loop or bilinear)");
-        return *parse_scheme_option(args);
+SchemeChoice rt_scheme(const Args& args, const LoadedCage& cage, const std::string* mcol_path) {
+    SchemeChoice choice = choose_scheme(args, cage.cage.name);
+    if (choice.scheme) return choice;
+    const Topology& topology = *cage.topology;
+    bool triangles = topology.num_faces() > 0;
+    for (uint32_t f = 0; f < topology.num_faces() && triangles; ++f)
+        triangles = topology.face_size(f) == 3;
+    const char* fits = triangles ? "loop" : "catmark";
+    if (args.has("scheme"))
+        throw UsageError(args.command() +
+                         ": --scheme none has no limit surface to ray-trace (use --scheme " + fits +
+                         (triangles ? "" : " or bilinear") + ")");
+    if (mcol_path && is_mesh_colors_file(*mcol_path)) {
+        const MeshColorsFileInfo info = read_mesh_colors_info(*mcol_path);
+        if (info.division == FaceDivision::quads) {
+            choice.scheme = Scheme::catmark;
+            choice.source =
+                "the quad face division of " + *mcol_path + ", as catmark divides faces";
+            return choice;
+        }
+        if (triangles) {
+            choice.scheme = Scheme::loop;
+            choice.source = "the natural face division of " + *mcol_path +
+                            " on an all-triangle cage, as loop divides faces";
+            return choice;
+        }
     }
-    try {
-        return scheme_from_file_name(cage_path);
-    } catch (const Error&) {
-        return Scheme::catmark;
-    }
+    choice.scheme = triangles ? Scheme::loop : Scheme::catmark;
+    choice.source = std::string("default for ray tracing: ") + fits + " (the cage's own polygons " +
+                    "have no limit surface; " +
+                    (triangles ? "all faces are triangles" : "not all faces are triangles") + ")";
+    return choice;
 }
 
 void check_division(const std::string& path, const MeshColors& colors, Scheme scheme) {
-    if (colors.layout().division() != face_division(scheme))
-        throw Error(ErrorCode::invalid_argument,
-                    path + " divides faces as '" + to_string(colors.layout().division()) +
-                        "' but the " + to_string(scheme) + " surface needs '" +
-                        to_string(face_division(scheme)) + "' (make it with --scheme " +
-                        to_string(scheme) + ")");
+    check_scheme_fits(path, colors.layout().division(), scheme, false);
 }
 
 rt::Texture to_texture(Image image, WrapMode wrap) {
@@ -142,7 +156,7 @@ void check_channel(const std::string& path, uint32_t channels, uint32_t channel,
 std::shared_ptr<const rt::DisplacementMap> load_displacement(
     const std::string& path, const LoadedCage& cage, const LimitSurface& surface, Scheme scheme,
     uint32_t channel, WrapMode wrap, const std::function<void(const std::string&)>& note) {
-    if (lower_extension(path) == "mcol") {
+    if (is_mesh_colors_file(path)) {
         auto colors = std::make_shared<const MeshColors>(read_mesh_colors(path, cage.topology));
         check_division(path, *colors, scheme);
         check_channel(path, colors->channels(), channel, note);

@@ -1,6 +1,13 @@
 // Options and input steps that several subcommands share.
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "commands.hpp"
 #include "meshcolors/core/error.hpp"
@@ -34,20 +41,76 @@ OptionSpec allow_inconsistent_orientation_option() {
 
 OptionSpec quiet_option() { return {"quiet", "", "print nothing but the requested output"}; }
 
-OptionSpec scheme_option() {
-    return {"scheme", "S",
-            "subdivision scheme: catmark, loop, bilinear, or none (default: the cage's own "
-            "polygons)"};
+OptionSpec strict_option() {
+    return {"strict", "",
+            "refuse cage files with statements meshcolors does not read (default: a warning)"};
 }
 
-std::optional<Scheme> parse_scheme_option(const Args& args) {
-    const std::string text = args.value_or("scheme", "none");
-    if (text == "none") return std::nullopt;
-    try {
-        return parse_scheme(text);
-    } catch (const Error&) {
-        throw UsageError("--scheme: '" + text + "' is not catmark, loop, bilinear or none");
+void warn(const Args& args, const std::string& text) {
+    if (!args.has("quiet")) std::fprintf(stderr, "meshcolors: warning: %s\n", text.c_str());
+}
+
+OptionSpec scheme_option() {
+    return {"scheme", "S",
+            "subdivision scheme: catmark, loop, bilinear, or none (the cage's own polygons); "
+            "default: the cage's file name prefix (catmark_, loop_, bilinear_), else none"};
+}
+
+std::string SchemeChoice::name() const { return scheme ? to_string(*scheme) : "none"; }
+
+std::string SchemeChoice::describe() const { return "scheme: " + name() + " (" + source + ")"; }
+
+SchemeChoice choose_scheme(const Args& args, const std::string& cage_path) {
+    SchemeChoice choice;
+    if (const std::string* text = args.value("scheme")) {
+        choice.source = "the --scheme option";
+        if (*text == "none") return choice;
+        try {
+            choice.scheme = parse_scheme(*text);
+        } catch (const Error&) {
+            throw UsageError("--scheme: '" + *text + "' is not catmark, loop, bilinear or none");
+        }
+        return choice;
     }
+    try {
+        choice.scheme = scheme_from_file_name(cage_path);
+        choice.source =
+            std::string("from the file name prefix '") + to_string(*choice.scheme) + "_'";
+    } catch (const Error&) {
+        choice.source = "default: the cage's own polygons";
+    }
+    return choice;
+}
+
+void check_scheme_fits(const std::string& path, FaceDivision division,
+                       const std::optional<Scheme>& scheme, bool polygons) {
+    const FaceDivision wanted = division_for(scheme);
+    if (division == wanted) return;
+    const std::string name = scheme ? to_string(*scheme) : "none";
+    const std::string fits = division == FaceDivision::natural
+                                 ? (polygons ? "--scheme none (the cage's own polygons) or "
+                                               "--scheme loop (triangle cages)"
+                                             : "--scheme loop (triangle cages)")
+                                 : "--scheme catmark or --scheme bilinear";
+    throw Error(ErrorCode::invalid_argument,
+                path + " divides faces as '" + to_string(division) + "' but the " +
+                    (scheme ? name + " surface" : std::string("cage's own polygons")) +
+                    " need" + (scheme ? "s" : "") + " '" + to_string(wanted) + "': use " + fits +
+                    ", or make it again with --scheme " + name);
+}
+
+std::string scheme_rule_help() {
+    return "Without --scheme the scheme follows the cage's file name, as OpenSubdiv's shapes\n"
+           "are named (catmark_*, loop_*, bilinear_*), else none: the cage's own polygons.\n"
+           "The output says which scheme was chosen and why.\n";
+}
+
+bool is_mesh_colors_file(const std::string& path) {
+    // docs/file-format.md: every .mcol file starts with these 8 bytes.
+    static constexpr char kMagic[8] = {'M', 'C', 'O', 'L', 'O', 'R', 'S', '\0'};
+    std::ifstream file(path, std::ios::binary);
+    char head[8] = {};
+    return file.read(head, sizeof head) && std::memcmp(head, kMagic, sizeof head) == 0;
 }
 
 FaceDivision division_for(const std::optional<Scheme>& scheme) {
@@ -82,9 +145,13 @@ TopologyOptions topology_options(const Args& args) {
     return options;
 }
 
-LoadedCage load_cage(const std::string& path, const TopologyOptions& options) {
+LoadedCage load_cage(const std::string& path, const Args& args) {
+    const TopologyOptions options = topology_options(args);
+    CageReadOptions read_options;
+    read_options.strict = args.has("strict");
+    read_options.warn = [&args](const std::string& text) { warn(args, text); };
     LoadedCage loaded;
-    loaded.cage = read_cage(path);
+    loaded.cage = read_cage(path, read_options);
     if (loaded.cage.name.empty()) loaded.cage.name = path;
     try {
         loaded.topology = std::make_shared<const Topology>(loaded.cage.topology(options));
@@ -104,6 +171,54 @@ LoadedCage load_cage(const std::string& path, const TopologyOptions& options) {
         throw;
     }
     return loaded;
+}
+
+namespace {
+
+/// The directory a path lies in ("." for a bare name).
+std::string parent_of(const std::string& path) {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    return parent.empty() ? std::string(".") : parent.string();
+}
+
+[[noreturn]] void fail_output(const std::string& option, const std::string& path,
+                              const std::string& why) {
+    throw Error(ErrorCode::io, option + ": cannot write " + path + ": " + why);
+}
+
+void check_writable_directory(const std::string& option, const std::string& path,
+                              const std::string& dir) {
+    struct stat info{};
+    if (::stat(dir.c_str(), &info) != 0)
+        fail_output(option, path, "directory " + dir + " does not exist");
+    if (!S_ISDIR(info.st_mode)) fail_output(option, path, dir + " is not a directory");
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+        fail_output(option, path, "directory " + dir + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
+void check_output_file(const std::string& option, const std::string& path) {
+    if (path.empty()) fail_output(option, "''", "empty path");
+    struct stat info{};
+    if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
+        fail_output(option, path, "it is a directory");
+    check_writable_directory(option, path, parent_of(path));
+}
+
+void check_output_directory(const std::string& option, const std::string& path) {
+    if (path.empty()) fail_output(option, "''", "empty path");
+    struct stat info{};
+    if (::stat(path.c_str(), &info) == 0) {
+        if (!S_ISDIR(info.st_mode)) fail_output(option, path, "it is not a directory");
+        check_writable_directory(option, path, path);
+        return;
+    }
+    // Created with its missing parents: the nearest existing ancestor must take them.
+    std::string ancestor = parent_of(path);
+    while (::stat(ancestor.c_str(), &info) != 0 && ancestor != "." && ancestor != "/")
+        ancestor = parent_of(ancestor);
+    check_writable_directory(option, path, ancestor);
 }
 
 void print(const std::string& text) { std::fwrite(text.data(), 1, text.size(), stdout); }

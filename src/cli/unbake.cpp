@@ -31,10 +31,6 @@ std::pair<uint32_t, uint32_t> parse_size(const std::string& text) {
             parse_uint32("--size (height)", text.substr(x + 1), 1, kMaxImageSize)};
 }
 
-const char* division_name(FaceDivision division) {
-    return division == FaceDivision::quads ? "quads" : "natural";
-}
-
 /// Float samples for formats that hold them, 8-bit otherwise.
 PixelFormat format_for(const std::string& path) {
     const size_t dot = path.find_last_of('.');
@@ -55,21 +51,30 @@ int run_unbake(const Args& args) {
     options.filter =
         parse_choice<Filter>("--filter", args.value_or("filter", "linear"),
                              {{"nearest", Filter::nearest}, {"linear", Filter::linear}});
-    const std::optional<Scheme> scheme = parse_scheme_option(args);
+    const SchemeChoice choice = choose_scheme(args, cage_path);
+    const std::optional<Scheme>& scheme = choice.scheme;
     const bool quiet = args.has("quiet");
     const std::string* compare_path = args.value("compare");
     const std::string* diff_path = args.value("diff");
     if (diff_path && !compare_path) throw UsageError("unbake: --diff needs --compare TEX");
+    check_output_file("--out", out_path);
+    if (diff_path) check_output_file("--diff", *diff_path);
+    // Every input opens and parses before any work or any write.
+    std::optional<Image> reference_image;
+    if (compare_path) {
+        reference_image = read_image(*compare_path);
+        const Image& r = *reference_image;
+        if (r.width != options.width || r.height != options.height)
+            throw Error(ErrorCode::invalid_argument,
+                        "--compare: " + *compare_path + " is " + std::to_string(r.width) + "x" +
+                            std::to_string(r.height) + ", the unbaked texture " +
+                            std::to_string(options.width) + "x" + std::to_string(options.height));
+    }
 
-    const LoadedCage loaded = load_cage(cage_path, topology_options(args));
+    const LoadedCage loaded = load_cage(cage_path, args);
     const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
     const FaceDivision division = colors.layout().division();
-    if (scheme && face_division(*scheme) != division) {
-        throw Error(ErrorCode::invalid_argument, colors_path + " divides faces as '" +
-                                                     division_name(division) + "' but the " +
-                                                     to_string(*scheme) + " surface needs '" +
-                                                     division_name(face_division(*scheme)) + "'");
-    }
+    if (scheme) check_scheme_fits(colors_path, division, scheme, true);
     std::optional<LimitSurface> surface;
     if (scheme) surface.emplace(build_surface(loaded, *scheme, args));
     const UvMap uvs = surface ? UvMap::from_surface(loaded.cage, *surface)
@@ -87,13 +92,7 @@ int run_unbake(const Args& args) {
         // PSNR against the reference on the texels the faces cover (the gutter and the
         // empty space between charts are not the mesh colors' business), and a difference
         // image |unbaked - reference| x 4 over the covered texels.
-        const Image reference = read_image(*compare_path);
-        if (reference.width != result.image.width || reference.height != result.image.height)
-            throw Error(ErrorCode::invalid_argument,
-                        "--compare: " + *compare_path + " is " + std::to_string(reference.width) +
-                            "x" + std::to_string(reference.height) + ", the unbaked texture " +
-                            std::to_string(result.image.width) + "x" +
-                            std::to_string(result.image.height));
+        const Image& reference = *reference_image;
         const double db = psnr(result.image, reference, result.covered);
         char text[64];
         std::snprintf(text, sizeof text, "%.2f", db);
@@ -115,7 +114,8 @@ int run_unbake(const Args& args) {
         }
         if (args.has("json"))
             print("{\"psnr_db\": " + comparison + ", \"covered_texels\": " +
-                  std::to_string(result.covered_texels) + "}\n");
+                  std::to_string(result.covered_texels) + ", \"scheme\": \"" + choice.name() +
+                  "\", \"scheme_source\": \"" + choice.source + "\"}\n");
     }
     if (!quiet && !args.has("json")) {
         const uint64_t texels = uint64_t(options.width) * options.height;
@@ -130,7 +130,7 @@ int run_unbake(const Args& args) {
               (comparison.empty() ? std::string()
                                   : ", PSNR " + comparison + " dB against " + *compare_path +
                                         " on the covered texels") +
-              "\n");
+              "; " + choice.describe() + "\n");
     }
     return 0;
 }
@@ -156,15 +156,16 @@ Command unbake_command() {
         {"gutter", "N", "texels of gutter dilation around charts (default 4)"},
         scheme_option(),
         {"filter", "F", "linear (default) or nearest interpolation of the mesh colors"},
-        {"compare", "TEX",
-         "report the PSNR against TEX (same size) on the texels the faces cover"},
+        {"compare", "TEX", "report the PSNR against TEX (same size) on the texels the faces cover"},
         {"diff", "OUT", "with --compare: write |unbaked - TEX| x 4 on the covered texels"},
         {"json", "", "with --compare: print {\"psnr_db\", \"covered_texels\"} as JSON"},
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),
+        strict_option(),
         quiet_option(),
     };
     spec.details =
+        scheme_rule_help() + "\n" +
         "Example:\n"
         "  meshcolors unbake cow.mcol --cage data/spot/cow.obj --size 1024 --out cow.png\n";
     return {spec, run_unbake};

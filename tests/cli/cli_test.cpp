@@ -71,12 +71,19 @@ class CliTest : public CliFixture {
         return r.out;
     }
 
-    /// Runs and expects the error contract: exit 2, no stdout, exactly one stderr line
-    /// "meshcolors: ..." that contains every one of `needles`.
+    /// Runs and expects the error contract: exit 2 (invalid usage or input), no stdout,
+    /// exactly one stderr line "meshcolors: ..." that contains every one of `needles`.
     std::string run_error(const std::vector<std::string>& args,
                           const std::vector<std::string>& needles, const std::string& input = "") {
+        return run_failure(2, args, needles, input);
+    }
+
+    /// The error contract with exit status `status` (4: a file cannot be read or written).
+    std::string run_failure(int status, const std::vector<std::string>& args,
+                            const std::vector<std::string>& needles,
+                            const std::string& input = "") {
         const RunResult r = run(args, input);
-        EXPECT_EQ(r.status, 2) << r.out << r.err;
+        EXPECT_EQ(r.status, status) << r.out << r.err;
         EXPECT_EQ(r.out, "");
         EXPECT_EQ(r.err.rfind("meshcolors: ", 0), 0u) << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -92,7 +99,11 @@ class CliTest : public CliFixture {
     std::string make_colors(const std::string& cage, const std::string& name,
                             const std::vector<std::string>& extra = {"--resolution", "4", "--fill",
                                                                      "position"}) {
+        // The cage's own polygons unless the test asks for a scheme (the bundled cages'
+        // prefixes would otherwise choose one).
         std::vector<std::string> args{"new", cage, "--out", path(name), "--quiet"};
+        if (std::find(extra.begin(), extra.end(), "--scheme") == extra.end())
+            args.insert(args.end(), {"--scheme", "none"});
         args.insert(args.end(), extra.begin(), extra.end());
         run_ok(args);
         EXPECT_TRUE(fs::exists(path(name)));
@@ -198,7 +209,7 @@ TEST_F(CliTest, InfoCountsNgonSubFaces) {
     // has S = 2: one centroid color and one color on each of its N spokes, (S-1)^2 = 1 in
     // each of its N sub-faces.
     const std::string json = run_ok({"info", data_path("opensubdiv-shapes/catmark_nonquads.obj"),
-                                     "--json", "--resolution", "4"});
+                                     "--json", "--resolution", "4", "--scheme", "none"});
     EXPECT_EQ(json_number(json, "ngons"), 3);
     EXPECT_EQ(json_number(json, "divided_faces"), 3);
     EXPECT_EQ(json_string(json, "division"), "natural");
@@ -213,7 +224,7 @@ TEST_F(CliTest, InfoOnEveryBundledCage) {
     size_t accepted = 0;
     for (const std::string& cage : cages) {
         SCOPED_TRACE(cage);
-        const RunResult r = run({"info", cage, "--resolution", "2", "--json",
+        const RunResult r = run({"info", cage, "--resolution", "2", "--json", "--scheme", "none",
                                  "--allow-non-manifold", "--allow-inconsistent-orientation"});
         if (r.status == 2) {
             EXPECT_EQ(r.out, "");
@@ -264,13 +275,13 @@ TEST_F(CliTest, InfoNonManifoldNeedsTheOption) {
     const std::string file = path("edge100.mcol");
     run_ok({"new", edge100, "--allow-non-manifold", "--resolution", "2", "--fill", "noise", "--out",
             file, "--quiet"});
-    run_error({"sample", file, "--cage", edge100, "--at", "-"}, {"--allow-non-manifold"},
-              "0 0 0\n");
-    EXPECT_EQ(
-        lines_of(run_ok({"sample", file, "--cage", edge100, "--at", "-", "--allow-non-manifold"},
-                        "0 0 0\n99 0.5 0.5\n"))
-            .size(),
-        2u);
+    run_error({"sample", "--scheme", "none", file, "--cage", edge100, "--at", "-"},
+              {"--allow-non-manifold"}, "0 0 0\n");
+    EXPECT_EQ(lines_of(run_ok({"sample", "--scheme", "none", file, "--cage", edge100, "--at", "-",
+                               "--allow-non-manifold"},
+                              "0 0 0\n99 0.5 0.5\n"))
+                  .size(),
+              2u);
 }
 
 TEST_F(CliTest, InfoQuietIsAccepted) {
@@ -281,8 +292,8 @@ TEST_F(CliTest, InfoQuietIsAccepted) {
 // --- new, info --colors, sample --------------------------------------------------------
 
 TEST_F(CliTest, NewInfoSampleRoundTrip) {
-    const RunResult made =
-        run({"new", cube(), "--resolution", "4", "--fill", "position", "--out", path("cube.mcol")});
+    const RunResult made = run({"new", cube(), "--resolution", "4", "--fill", "position", "--out",
+                                path("cube.mcol"), "--scheme", "none"});
     ASSERT_EQ(made.status, 0) << made.err;
     EXPECT_EQ(made.err, "");
     ASSERT_EQ(lines_of(made.out).size(), 1u) << made.out;
@@ -311,8 +322,8 @@ TEST_F(CliTest, NewInfoSampleRoundTrip) {
                "0 1 1\n"
                "   0 0 1\n"
                "0 0.5 0.5\n");
-    const std::string out =
-        run_ok({"sample", path("cube.mcol"), "--cage", cube(), "--at", path("points.txt")});
+    const std::string out = run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage",
+                                    cube(), "--at", path("points.txt")});
     const auto lines = lines_of(out);
     ASSERT_EQ(lines.size(), 5u) << out;
     const double tolerance = 1.0 / 255.0;
@@ -327,11 +338,12 @@ TEST_F(CliTest, NewInfoSampleRoundTrip) {
     expect_near_rgb(lines[4], centre, tolerance);
 
     // The same points from standard input, and nearest = linear on lattice points.
-    EXPECT_EQ(run_ok({"sample", path("cube.mcol"), "--cage", cube(), "--at", "-"},
-                     read_text(path("points.txt"))),
-              out);
-    EXPECT_EQ(run_ok({"sample", path("cube.mcol"), "--cage", cube(), "--at", path("points.txt"),
-                      "--filter", "nearest"}),
+    EXPECT_EQ(
+        run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage", cube(), "--at", "-"},
+               read_text(path("points.txt"))),
+        out);
+    EXPECT_EQ(run_ok({"sample", "--scheme", "none", path("cube.mcol"), "--cage", cube(), "--at",
+                      path("points.txt"), "--filter", "nearest"}),
               out);
 }
 
@@ -354,7 +366,8 @@ TEST_F(CliTest, NewConstantFloatSingleChannel) {
     EXPECT_EQ(json_number(json, "color_bytes", "\"file\""),
               json_number(json, "total", "\"colors\"") * 4);
     const std::string out =
-        run_ok({"sample", file, "--cage", cube(), "--at", "-"}, "0 0.3 0.7\n5 0.9 0.1\n2 1 1\n");
+        run_ok({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"},
+               "0 0.3 0.7\n5 0.9 0.1\n2 1 1\n");
     const auto lines = lines_of(out);
     ASSERT_EQ(lines.size(), 3u) << out;
     for (const auto& line : lines) {
@@ -377,7 +390,8 @@ TEST_F(CliTest, NewEveryTypeAndPositioning) {
             EXPECT_EQ(json_string(json, "positioning"), positioning);
             EXPECT_EQ(json_number(json, "channels", "\"file\""), 4);
             const std::string out =
-                run_ok({"sample", path(name), "--cage", cube(), "--at", "-"}, "1 0.25 0.75\n");
+                run_ok({"sample", "--scheme", "none", path(name), "--cage", cube(), "--at", "-"},
+                       "1 0.25 0.75\n");
             EXPECT_EQ(numbers_of(out).size(), 4u) << out;
         }
     }
@@ -386,8 +400,9 @@ TEST_F(CliTest, NewEveryTypeAndPositioning) {
 TEST_F(CliTest, SampleNgonSubFaces) {
     const std::string file = make_colors(pentagon(), "p.mcol");
     // Face 1 is the pentagon `f 4 5 6 7 8`: sub-face k's corner (0,0) is its vertex k.
-    const std::string out = run_ok({"sample", file, "--cage", pentagon(), "--at", "-"},
-                                   "1 0 0 0\n1 2 0 0\n1 4 0 0\n1 0 0\n0 0 0 0\n0 1 0\n");
+    const std::string out =
+        run_ok({"sample", "--scheme", "none", file, "--cage", pentagon(), "--at", "-"},
+               "1 0 0 0\n1 2 0 0\n1 4 0 0\n1 0 0\n0 0 0 0\n0 1 0\n");
     const auto lines = lines_of(out);
     ASSERT_EQ(lines.size(), 6u) << out;
     const double tolerance = 1.0 / 255.0;
@@ -401,24 +416,30 @@ TEST_F(CliTest, SampleNgonSubFaces) {
 
 TEST_F(CliTest, SampleEmptyPointsFilePrintsNothing) {
     const std::string file = make_colors(cube(), "e.mcol");
-    EXPECT_EQ(run_ok({"sample", file, "--cage", cube(), "--at", "-"}, "# nothing\n\n"), "");
+    EXPECT_EQ(run_ok({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"},
+                     "# nothing\n\n"),
+              "");
 }
 
 // --- errors --------------------------------------------------------------------------
 
+// A file that cannot be read is an I/O failure: exit 4 (docs/cli.md, "Exit codes").
 TEST_F(CliTest, MissingCageFile) {
-    run_error({"info", path("no-such-cage.obj")}, {"no-such-cage.obj"});
-    run_error({"new", path("no-such-cage.obj"), "--resolution", "2", "--fill", "checker", "--out",
-               path("x.mcol")},
-              {"no-such-cage.obj"});
+    run_failure(4, {"info", path("no-such-cage.obj")}, {"no-such-cage.obj"});
+    run_failure(4,
+                {"new", path("no-such-cage.obj"), "--resolution", "2", "--fill", "checker", "--out",
+                 path("x.mcol")},
+                {"no-such-cage.obj"});
     EXPECT_FALSE(fs::exists(path("x.mcol")));
 }
 
 TEST_F(CliTest, MissingColorsAndPointsFiles) {
-    run_error({"info", cube(), "--colors", path("none.mcol")}, {"none.mcol"});
-    run_error({"sample", path("none.mcol"), "--cage", cube(), "--at", "-"}, {"none.mcol"});
+    run_failure(4, {"info", cube(), "--colors", path("none.mcol")}, {"none.mcol"});
+    run_failure(4, {"sample", "--scheme", "none", path("none.mcol"), "--cage", cube(), "--at", "-"},
+                {"none.mcol"});
     const std::string file = make_colors(cube(), "f.mcol");
-    run_error({"sample", file, "--cage", cube(), "--at", path("none.txt")}, {"none.txt"});
+    run_failure(4, {"sample", "--scheme", "none", file, "--cage", cube(), "--at", path("none.txt")},
+                {"none.txt"});
 }
 
 TEST_F(CliTest, UnknownSubcommandAndTopLevelOption) {
@@ -442,8 +463,8 @@ TEST_F(CliTest, UnknownAndMalformedOptions) {
     run_error({"new", cube(), "--resolution", "2", "--fill", "checker"}, {"--out"});
     run_error({"new", cube(), "--fill", "checker", "--out", path("x.mcol")}, {"--resolution"});
     run_error({"new", cube(), "--resolution", "2", "--out", path("x.mcol")}, {"--fill"});
-    run_error({"sample", path("x.mcol"), "--at", "-"}, {"--cage"});
-    run_error({"sample", path("x.mcol"), "--cage", cube()}, {"--at"});
+    run_error({"sample", "--scheme", "none", path("x.mcol"), "--at", "-"}, {"--cage"});
+    run_error({"sample", "--scheme", "none", path("x.mcol"), "--cage", cube()}, {"--at"});
     EXPECT_FALSE(fs::exists(path("x.mcol")));
 }
 
@@ -485,7 +506,9 @@ TEST_F(CliTest, BadPointsFiles) {
     const auto sample_error = [&](const std::string& points, std::vector<std::string> needles) {
         write_text(path("points.txt"), points);
         SCOPED_TRACE(points);
-        run_error({"sample", file, "--cage", cube(), "--at", path("points.txt")}, needles);
+        run_error(
+            {"sample", "--scheme", "none", file, "--cage", cube(), "--at", path("points.txt")},
+            needles);
     };
     sample_error("# header\n\n0 0.5 0.5\n99 0.5 0.5\n",
                  {"points.txt:4: face 99 is out of range (cage has 6 faces)"});
@@ -501,15 +524,16 @@ TEST_F(CliTest, BadPointsFiles) {
     sample_error("0 0.5 -0.25\n", {"points.txt:1:", "-0.25"});
     sample_error("0 1 0.5 0.5\n", {"points.txt:1:", "sub-face 1"});
     // From standard input the name is <stdin>.
-    run_error({"sample", file, "--cage", cube(), "--at", "-"}, {"<stdin>:2:", "face 6"},
-              "0 0 0\n6 0 0\n");
+    run_error({"sample", "--scheme", "none", file, "--cage", cube(), "--at", "-"},
+              {"<stdin>:2:", "face 6"}, "0 0 0\n6 0 0\n");
 }
 
 TEST_F(CliTest, BadPointsOnTrianglesAndNgons) {
     const std::string file = make_colors(pentagon(), "h.mcol");
     const auto sample_error = [&](const std::string& points, std::vector<std::string> needles) {
         SCOPED_TRACE(points);
-        run_error({"sample", file, "--cage", pentagon(), "--at", "-"}, needles, points);
+        run_error({"sample", "--scheme", "none", file, "--cage", pentagon(), "--at", "-"}, needles,
+                  points);
     };
     sample_error("0 0.7 0.7\n", {"<stdin>:1:", "triangle"});  // face 0 is a triangle
     sample_error("1 5 0 0\n", {"<stdin>:1:", "sub-face 5", "5 sub-faces"});
@@ -520,15 +544,16 @@ TEST_F(CliTest, BadPointsOnTrianglesAndNgons) {
 TEST_F(CliTest, ColorsFileForAnotherCage) {
     const std::string file = make_colors(cube(), "cube.mcol");
     run_error({"info", pyramid(), "--colors", file}, {});
-    run_error({"sample", file, "--cage", pyramid(), "--at", "-"}, {}, "0 0 0\n");
+    run_error({"sample", "--scheme", "none", file, "--cage", pyramid(), "--at", "-"}, {},
+              "0 0 0\n");
     // A file that is not mesh colors at all.
     run_error({"info", cube(), "--colors", cube()}, {});
 }
 
 TEST_F(CliTest, OutputIntoMissingDirectoryLeavesNothing) {
     const std::string out = path("missing/sub/out.mcol");
-    run_error({"new", cube(), "--resolution", "2", "--fill", "checker", "--out", out},
-              {"out.mcol"});
+    run_failure(4, {"new", cube(), "--resolution", "2", "--fill", "checker", "--out", out},
+                {"out.mcol"});
     EXPECT_FALSE(fs::exists(path("missing")));
     // Nothing but the test's own run/ folder appeared.
     std::vector<std::string> entries;
@@ -572,7 +597,7 @@ TEST_F(CliTest, HelpForEveryCommand) {
                              "--positioning", "checker", "position", "constant:V"}) {
         EXPECT_NE(help_new.find(text), std::string::npos) << text;
     }
-    const std::string help_sample = run_ok({"sample", "--help"});
+    const std::string help_sample = run_ok({"sample", "--scheme", "none", "--help"});
     for (const char* text : {"--cage", "--at", "--filter", "nearest"}) {
         EXPECT_NE(help_sample.find(text), std::string::npos) << text;
     }

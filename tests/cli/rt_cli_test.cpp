@@ -86,7 +86,7 @@ TEST_F(RtCliTest, RenderWithATextureAndDisplacementQuietly) {
     EXPECT_TRUE(fs::exists(path("r.png")));
 }
 
-TEST_F(RtCliTest, RenderErrorsAreOneLineAndStatusTwo) {
+TEST_F(RtCliTest, RenderErrorsAreOneLineWithTheirStatus) {
     for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
              {"render", kTorus, "--out", path("x.png")},  // neither --colors nor --texture
              {"render", kTorus, "--texture", "missing.png", "--out", path("x.png")},
@@ -97,7 +97,9 @@ TEST_F(RtCliTest, RenderErrorsAreOneLineAndStatusTwo) {
              {"render", kTorus, "--texture", data_path("spot/cow_texture.png"), "--out",
               path("x.png"), "--size", "0x10"}}) {
         const RunResult r = run(args);
-        EXPECT_EQ(r.status, 2) << args.back();
+        // A file that cannot be read is an I/O failure (4); the rest is bad usage (2).
+        const bool missing = std::find(args.begin(), args.end(), "missing.png") != args.end();
+        EXPECT_EQ(r.status, missing ? 4 : 2) << args.back();
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
         EXPECT_EQ(r.err.rfind("meshcolors: ", 0), 0u) << r.err;
     }
@@ -157,7 +159,8 @@ TEST_F(RtCliTest, CrackcheckErrors) {
              {"crackcheck", kTorus, "--displacement", disp, "--scale", "1", "--scheme", "loop"},
              {"crackcheck", kTorus, "--displacement", "missing.mcol", "--scale", "1"}}) {
         const RunResult r = run(args);
-        EXPECT_EQ(r.status, 2) << r.out;
+        const bool missing = std::find(args.begin(), args.end(), "missing.mcol") != args.end();
+        EXPECT_EQ(r.status, missing ? 4 : 2) << r.out;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     }
 }
