@@ -82,10 +82,10 @@ step() {
     steps+=("$(printf '%s\t%d.%03d\t%s' "$file" $((ms / 1000)) $((ms % 1000)) "$*")")
 }
 
-step "$out/$name-info.json" "$cli" info "$cage" --resolution "$resolution" --json
-step "$out/$name-new.txt" "$cli" new "$cage" --resolution "$resolution" --fill checker \
+step "$out/$name-info.json" "$cli" info "$cage" --scheme none --resolution "$resolution" --json
+step "$out/$name-new.txt" "$cli" new "$cage" --scheme none --resolution "$resolution" --fill checker \
     --out "$out/$name.mcol"
-step "$out/$name-colors.txt" "$cli" info "$cage" --colors "$out/$name.mcol"
+step "$out/$name-colors.txt" "$cli" info "$cage" --scheme none --colors "$out/$name.mcol"
 
 # Sample points: the four corners, the center and an off-center point of a few faces
 # spread over the cage (first, middle, last). Corners are shared by several faces, so the
@@ -99,7 +99,7 @@ num_faces=$(grep -c '^f ' "$cage" || true)
         done
     done
 } >"$out/$name-points.txt"
-step "$out/$name-samples.txt" "$cli" sample "$out/$name.mcol" --cage "$cage" \
+step "$out/$name-samples.txt" "$cli" sample "$out/$name.mcol" --cage "$cage" --scheme none \
     --at "$out/$name-points.txt"
 
 # Continuity: the same edge points seen from the two faces of each edge must give the same
@@ -139,10 +139,10 @@ awk -v max_faces=50 '
         }
     }' "$cage" >"$out/$name-edge-points.txt"
 # A smooth fill, so that every lattice point has its own color (checker is piecewise constant).
-step "$out/$name-position-new.txt" "$cli" new "$cage" --resolution "$resolution" \
+step "$out/$name-position-new.txt" "$cli" new "$cage" --scheme none --resolution "$resolution" \
     --fill position --type f32 --out "$out/$name-position.mcol"
 step "$out/$name-edge-samples.txt" "$cli" sample "$out/$name-position.mcol" --cage "$cage" \
-    --at "$out/$name-edge-points.txt"
+    --scheme none --at "$out/$name-edge-points.txt"
 edge_pairs=0
 edge_mismatches=0
 while IFS= read -r first && IFS= read -r second; do
