@@ -85,7 +85,7 @@ step() {
 step "$out/$name-info.json" "$cli" info "$cage" --scheme none --resolution "$resolution" --json
 step "$out/$name-new.txt" "$cli" new "$cage" --scheme none --resolution "$resolution" --fill checker \
     --out "$out/$name.mcol"
-step "$out/$name-colors.txt" "$cli" info "$cage" --scheme none --colors "$out/$name.mcol"
+step "$out/$name-colors.txt" "$cli" info "$cage" --colors "$out/$name.mcol"
 
 # Sample points: the four corners, the center and an off-center point of a few faces
 # spread over the cage (first, middle, last). Corners are shared by several faces, so the
@@ -240,6 +240,19 @@ step "$out/rh-height-new.txt" "$cli" new "$rh" --scheme catmark --resolution 8 -
 crack_step 0 "$out/cracks-righthanded-meshcolors.json" "$cli" crackcheck "$rh" --scheme catmark \
     --displacement "$out/righthanded-height.mcol" --scale 0.02 --views 4 --size 256 --json \
     --image "$out/cracks-righthanded-meshcolors.png" --quiet
+# The texture at three times the scale: its seams open wider, and the horns and ears fold
+# through themselves (self-intersections, told apart from cracks).
+crack_step "0 1" "$out/cracks-cow-texture-s015.json" "$cli" crackcheck "$cow" --scheme loop \
+    --displacement-texture "$out/cow-height.exr" --scale 0.15 --views 4 --size 256 --json \
+    --image "$out/cracks-cow-texture-s015.png" --quiet
+# A thin left-handed cage displaced inwards folds through itself without a crack: exit 0,
+# the folds reported as self-intersection pixels (magenta in the image).
+lh=data/opensubdiv-shapes/catmark_lefthanded.obj
+step "$out/lh-height-new.txt" "$cli" new "$lh" --scheme catmark --resolution 8 --fill noise \
+    --channels 1 --type f32 --out "$out/lefthanded-height.mcol"
+crack_step 0 "$out/cracks-lefthanded-meshcolors.json" "$cli" crackcheck "$lh" --scheme catmark \
+    --displacement "$out/lefthanded-height.mcol" --scale 0.05 --views 4 --size 256 --json \
+    --image "$out/cracks-lefthanded-meshcolors.png" --quiet
 step "$out/cow-embree.txt" "$cli" render "$cow" --scheme loop --backend embree \
     --colors "$out/cow-loop16.mcol" --displacement "$out/cow-height.mcol" --scale 0.03 \
     --size 512x512 --view 30,20,1.6 --filter bilinear --out "$out/cow-embree-displaced.png" --quiet
@@ -331,15 +344,20 @@ fence() {  # fence LANG FILE
     echo "texture over the UV square and that texture baked into mesh colors at R = 8"
     echo "(\`$out/cow-noise-height.{exr,mcol}\`, scale 0.03). \`righthanded\`: noise mesh colors"
     echo "on catmark_righthanded (Catmull-Clark, scale 0.02; its UVs have a zero-area face, which"
-    echo "\`bake\` refuses, so it has no texture twin)."
+    echo "\`bake\` refuses, so it has no texture twin). \`cow-texture-s015\`: the cow's texture at"
+    echo "scale 0.15. \`lefthanded\`: noise mesh colors on catmark_lefthanded (scale 0.05, inwards"
+    echo "on this clockwise cage): the thin model folds through itself, which is reported as"
+    echo "self-intersection pixels and is not a crack."
     echo
-    echo "Exit status per run (0 watertight, 1 cracks found; 1 on mesh colors fails the job):"
+    echo "Exit status per run (0 watertight, 1 cracks found; 1 on mesh colors fails the job;"
+    echo "self-intersections alone exit 0):"
     echo
     for entry in "${crack_status[@]}"; do echo "- \`$entry\`"; done
     echo
     echo "| run | max gap (relative) | max displacement mismatch | crack pixels | self-intersection pixels | pixels on surface |"
     echo "| --- | ---: | ---: | ---: | ---: | ---: |"
-    for run in cow-meshcolors cow-texture cow-noise-meshcolors cow-noise-texture righthanded-meshcolors; do
+    for run in cow-meshcolors cow-texture cow-texture-s015 cow-noise-meshcolors \
+        cow-noise-texture righthanded-meshcolors lefthanded-meshcolors; do
         json="$out/cracks-$run.json"
         field() { grep -m1 "\"$1\"" "$json" | sed 's/.*: *//; s/,$//'; }
         echo "| $run | $(field max_gap_relative) | $(field max_displacement_mismatch) | $(field crack_pixels) | $(field self_intersection_pixels) | $(field pixels_on_surface) |"
