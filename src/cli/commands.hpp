@@ -18,6 +18,7 @@
 #include "meshcolors/core/layout.hpp"
 #include "meshcolors/core/topology.hpp"
 #include "meshcolors/core/wrap.hpp"
+#include "meshcolors/io/image.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
 namespace meshcolors::cli {
@@ -84,6 +85,14 @@ LoadedCage load_cage(const std::string& path, const Args& args);
 
 /// Prints "meshcolors: warning: <text>" on stderr unless the command has --quiet.
 void warn(const Args& args, const std::string& text);
+
+/// f32 for .exr, .hdr, .tif(f) and .pfm outputs, u8 otherwise.
+PixelFormat pixel_format_for(const std::string& path);
+/// Writes an output image in the format its extension takes (pixel_format_for), warning
+/// (unless --quiet) when an 8-bit format clips samples outside [0, 1]; `set` as
+/// write_image's.
+void write_output_image(const Args& args, const std::string& path, const Image& image,
+                        AtomicFileSet* set = nullptr);
 
 /// The scheme a command works with, and why (docs/cli.md, "Scheme").
 struct SchemeChoice {

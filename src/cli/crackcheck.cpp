@@ -139,7 +139,7 @@ int run_crackcheck(const Args& args) {
                     for (uint32_t c = 0; c < 4; ++c)
                         out.at(uint32_t(v) * images.size + x, y, c) =
                             images.overlays[v][(size_t(y) * images.size + x) * 4 + c];
-        write_image(*image_path, out, pixel_format_for(*image_path));
+        write_output_image(args, *image_path, out);
         note(quiet, "wrote " + *image_path);
     }
 

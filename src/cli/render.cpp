@@ -185,7 +185,7 @@ int run_render(const Args& args) {
     const RenderOutput out = backend(job);
     // The image and its ID pass are one set: both are renamed into place, or neither.
     AtomicFileSet files;
-    write_image(job.out_path, out.image, pixel_format_for(job.out_path), &files);
+    write_output_image(args, job.out_path, out.image, &files);
     if (out.id_pass) write_image(job.id_pass_path, *out.id_pass, PixelFormat::f32, &files);
     files.commit();
     if (!job.quiet) {

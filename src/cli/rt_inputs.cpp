@@ -14,15 +14,6 @@
 namespace meshcolors::cli {
 namespace {
 
-std::string lower_extension(const std::string& path) {
-    const size_t dot = path.find_last_of('.');
-    const size_t slash = path.find_last_of('/');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-    std::string ext = path.substr(dot + 1);
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
-
 std::vector<std::string> split(const std::string& text, char sep) {
     std::vector<std::string> parts;
     size_t start = 0;
@@ -175,13 +166,6 @@ std::shared_ptr<const rt::DisplacementMap> load_displacement(
     auto texture = std::make_shared<const rt::Texture>(to_texture(std::move(image), wrap));
     return std::make_shared<const rt::DisplacementMap>(
         rt::DisplacementMap::from_texture(std::move(texture), surface, channel));
-}
-
-PixelFormat pixel_format_for(const std::string& path) {
-    const std::string ext = lower_extension(path);
-    if (ext == "exr" || ext == "hdr" || ext == "tif" || ext == "tiff" || ext == "pfm")
-        return PixelFormat::f32;
-    return PixelFormat::u8;
 }
 
 }  // namespace meshcolors::cli

@@ -46,7 +46,5 @@ std::shared_ptr<const rt::DisplacementMap> load_displacement(
     const std::function<void(const std::string&)>& note = {});
 /// The channel --channel names (parse only; load_displacement checks the range).
 uint32_t parse_displacement_channel(const Args& args);
-/// f32 for .exr, .hdr and .tif(f) outputs, u8 otherwise.
-PixelFormat pixel_format_for(const std::string& path);
 
 }  // namespace meshcolors::cli

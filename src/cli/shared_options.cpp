@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -48,6 +49,32 @@ OptionSpec strict_option() {
 
 void warn(const Args& args, const std::string& text) {
     if (!args.has("quiet")) std::fprintf(stderr, "meshcolors: warning: %s\n", text.c_str());
+}
+
+PixelFormat pixel_format_for(const std::string& path) {
+    const size_t dot = path.find_last_of('.');
+    const size_t slash = path.find_last_of('/');
+    std::string ext;
+    if (dot != std::string::npos && (slash == std::string::npos || dot > slash))
+        ext = path.substr(dot + 1);
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == "exr" || ext == "hdr" || ext == "tif" || ext == "tiff" || ext == "pfm")
+        return PixelFormat::f32;
+    return PixelFormat::u8;
+}
+
+void write_output_image(const Args& args, const std::string& path, const Image& image,
+                        AtomicFileSet* set) {
+    const PixelFormat format = pixel_format_for(path);
+    if (format == PixelFormat::u8) {
+        uint64_t outside = 0;
+        for (float x : image.pixels) outside += !(x >= 0.0f && x <= 1.0f);
+        if (outside > 0)
+            warn(args, path + ": " + std::to_string(outside) +
+                           " samples outside [0, 1] are clipped in this 8-bit format; write "
+                           ".exr or .tif to keep them");
+    }
+    write_image(path, image, format, set);
 }
 
 OptionSpec scheme_option() {

@@ -31,15 +31,6 @@ std::pair<uint32_t, uint32_t> parse_size(const std::string& text) {
             parse_uint32("--size (height)", text.substr(x + 1), 1, kMaxImageSize)};
 }
 
-/// Float samples for formats that hold them, 8-bit otherwise.
-PixelFormat format_for(const std::string& path) {
-    const size_t dot = path.find_last_of('.');
-    std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return char(std::tolower(c)); });
-    return ext == "exr" || ext == "hdr" ? PixelFormat::f32 : PixelFormat::u8;
-}
-
 int run_unbake(const Args& args) {
     const std::string& colors_path = args.single_positional("FILE");
     // Check every option value before reading anything.
@@ -86,7 +77,7 @@ int run_unbake(const Args& args) {
         options.progress = progress.callback();
         result = unbake(colors, uvs, options);
     }
-    write_image(out_path, result.image, format_for(out_path));
+    write_output_image(args, out_path, result.image);
     std::string comparison;
     if (compare_path) {
         // PSNR against the reference on the texels the faces cover (the gutter and the
@@ -110,7 +101,7 @@ int run_unbake(const Args& args) {
                         diff.at(x, y, c) = std::min(
                             1.0f, 4.0f * std::abs(result.image.at(x, y, c) - reference.at(x, y, c)));
                 }
-            write_image(*diff_path, diff, format_for(*diff_path));
+            write_output_image(args, *diff_path, diff);
         }
         if (args.has("json"))
             print("{\"psnr_db\": " + comparison + ", \"covered_texels\": " +

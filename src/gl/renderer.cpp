@@ -1,5 +1,6 @@
 // GPU renders: the render mesh drawn with a mesh color texture or a 2D texture into an
-// offscreen framebuffer (RGBA8 color, 24-bit depth, RGBA32F IDs), read back as floats.
+// offscreen framebuffer (RGBA32F color, so that float colors are never clipped; 24-bit depth;
+// RGBA32F IDs), read back as floats.
 
 #include "meshcolors/gl/renderer.hpp"
 
@@ -125,7 +126,7 @@ struct Renderer::Impl {
             glCreateRenderbuffers(1, &depth_rb);
             glCreateRenderbuffers(1, &id_rb);
         }
-        glNamedRenderbufferStorage(color_rb, GL_RGBA8, GLsizei(width), GLsizei(height));
+        glNamedRenderbufferStorage(color_rb, GL_RGBA32F, GLsizei(width), GLsizei(height));
         glNamedRenderbufferStorage(depth_rb, GL_DEPTH_COMPONENT24, GLsizei(width), GLsizei(height));
         glNamedRenderbufferStorage(id_rb, GL_RGBA32F, GLsizei(width), GLsizei(height));
         glNamedFramebufferRenderbuffer(fbo, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb);

@@ -276,9 +276,32 @@ TEST_F(RobustnessCliTest, GlRenderOfFloatColorsDoesNotClipThemTo8Bits) {
     double larger = 0.0;
     for (size_t i = 0; i < a.pixels.size(); ++i) larger += a.pixels[i] > b.pixels[i] + 1e-3f;
     EXPECT_GT(larger, 0.0) << "2.5 rendered exactly as 1.0: clipped to 8 bits";
+    // Nor does the framebuffer clip: a float image keeps the lit values above 1.
+    float brightest = 0.0f;
+    for (float x : a.pixels) brightest = std::max(brightest, x);
+    EXPECT_GT(brightest, 1.0f) << "the rendered image was clipped to [0, 1]";
 }
 
 // --- bake: texel density, degenerate UVs, a default budget ------------------------------
+
+// An 8-bit output image cannot hold what a float render holds: the command says how many
+// samples it clips (and a float format keeps them, silently).
+TEST_F(RobustnessCliTest, EightBitOutputsSayWhatTheyClip) {
+    const std::string big =
+        new_colors(cow(), "big.mcol", {"--fill", "constant:2.5", "--type", "f32"});
+    RunResult r = run({"render", cow(), "--colors", big, "--out", path("big.png"), "--size", "32"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("samples outside [0, 1] are clipped in this 8-bit format"),
+              std::string::npos)
+        << r.err;
+    r = run({"render", cow(), "--colors", big, "--out", path("big.exr"), "--size", "32"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err.find("clipped"), std::string::npos) << r.err;
+    const std::string one = new_colors(cow(), "one.mcol", {"--fill", "constant:0.5"});
+    r = run({"render", cow(), "--colors", one, "--out", path("one.png"), "--size", "32"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err.find("clipped"), std::string::npos) << r.err;
+}
 
 TEST_F(RobustnessCliTest, BakeOnOverlappingUvsWarnsAndStaysUnderTheDefaultBudget) {
     // catmark_pawn maps every one of its 588 faces onto the whole texture.
