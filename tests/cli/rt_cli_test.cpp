@@ -171,9 +171,9 @@ TEST_F(RtCliTest, CrackcheckTellsFoldsFromCracksOnTheLeftHandedCage) {
     // The reproduction: noise at R = 8, --scale 0.05 (inwards on this clockwise
     // cage) folds the thin model through itself; it used to be called 62,455 crack pixels.
     const std::string disp = noise_mcol(kLefthanded, "catmark", "d.mcol");
-    const std::vector<std::string> args = {"crackcheck", kLefthanded, "--scheme",     "catmark",
-                                           "--displacement", disp,   "--scale",      "0.05",
-                                           "--json",         "--image", path("f.png")};
+    const std::vector<std::string> args = {"crackcheck",     kLefthanded, "--scheme",   "catmark",
+                                           "--displacement", disp,        "--scale",    "0.05",
+                                           "--json",         "--image",   path("f.png")};
     const RunResult r = run(args);
     EXPECT_EQ(r.status, 0) << r.out << r.err;
     EXPECT_EQ(json_number(r.out, "crack_pixels"), 0);
@@ -210,8 +210,8 @@ TEST_F(RtCliTest, CrackcheckTellsFoldsFromCracksOnTheLeftHandedCage) {
 
 TEST_F(RtCliTest, CrackcheckOnTheRightHandedCageFindsNoCracks) {
     const std::string disp = noise_mcol(kRighthanded, "catmark", "d.mcol");
-    const RunResult r = run({"crackcheck", kRighthanded, "--displacement", disp, "--scale",
-                             "0.05", "--fail-on-self-intersection"});
+    const RunResult r = run({"crackcheck", kRighthanded, "--displacement", disp, "--scale", "0.05",
+                             "--fail-on-self-intersection"});
     // 8 fold pixels (the "8 crack pixels"), no crack: exit 3 only because asked.
     EXPECT_EQ(r.status, 3) << r.out << r.err;
     EXPECT_NE(r.out.find("crack pixels:              0 of"), std::string::npos) << r.out;
@@ -278,16 +278,44 @@ TEST_F(RtCliTest, WrapIsAnOptionOfEveryTextureReader) {
                              "--wrap", "clamp", "--json", "--quiet"});
     EXPECT_EQ(json_string(r.out, "wrap"), "clamp");
     for (const std::string command : {"crackcheck", "render", "bake"}) {
-        const RunResult bad = run({command, kRighthanded, "--wrap", "black", "--texture",
-                                   data_path("spot/cow_texture.png"), "--displacement-texture",
-                                   data_path("spot/cow_texture.png"), "--scale", "1", "--out",
-                                   path("w.out")});
+        const RunResult bad =
+            run({command, kRighthanded, "--wrap", "black", "--texture",
+                 data_path("spot/cow_texture.png"), "--displacement-texture",
+                 data_path("spot/cow_texture.png"), "--scale", "1", "--out", path("w.out")});
         EXPECT_EQ(bad.status, 2) << command << bad.err;
     }
     const RunResult help = run({"crackcheck", "--help"});
     EXPECT_NE(help.out.find("--wrap"), std::string::npos);
     EXPECT_NE(help.out.find("--fail-on-self-intersection"), std::string::npos);
     EXPECT_NE(help.out.find("--channel"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+// The reproduction of inexact edges: noise at R = 8 on cages whose neighbouring
+// faces run along their edges in opposite directions, checked at non-dyadic samples per
+// edge (k/3 from one face and (3-k)/3 from the other used to differ by one float step:
+// exit 1, mismatch 5.96e-8 on 4 edges of catmark_cube) and at tessellation 6.
+TEST_F(RtCliTest, CrackcheckIsWatertightAtNonDyadicParameters) {
+    for (const char* name : {"catmark_cube", "loop_cube", "catmark_pyramid"}) {
+        const std::string cage = data_path(std::string("opensubdiv-shapes/") + name + ".obj");
+        const std::string scheme = std::string(name).substr(0, std::string(name).find('_'));
+        const std::string disp = noise_mcol(cage, scheme, "d.mcol");
+        for (const char* samples : {"3", "5", "7", "12"}) {
+            const RunResult r =
+                run({"crackcheck", cage, "--scheme", scheme, "--displacement", disp, "--scale",
+                     "0.1", "--samples", samples, "--views", "0", "--json", "--quiet"});
+            EXPECT_EQ(r.status, 0) << name << " --samples " << samples << ": " << r.out;
+            EXPECT_EQ(json_real(r.out, "max_displacement_mismatch"), 0.0) << name << " " << samples;
+        }
+        const RunResult r =
+            run({"crackcheck", cage, "--scheme", scheme, "--displacement", disp, "--scale", "0.1",
+                 "--tessellation", "6", "--views", "2", "--size", "96", "--json", "--quiet"});
+        EXPECT_EQ(r.status, 0) << name << " --tessellation 6: " << r.out;
+        EXPECT_EQ(json_number(r.out, "crack_pixels"), 0) << name;
+    }
 }
 
 }  // namespace
