@@ -47,13 +47,13 @@ const MeshColors& torus_colors() {
 
 const MeshColors& cow_colors() {
     static const MeshColors mc = [] {
-        const Cage cage = read_cage(MESHCOLORS_DATA_DIR "/spot/cow.obj");
+        const Cage cage = io::read_cage(MESHCOLORS_DATA_DIR "/spot/cow.obj");
         return random_colors(std::make_shared<const Topology>(cage.topology()), 8, 3);
     }();
     return mc;
 }
 
-void report(benchmark::State& state, const MeshColors& mc, const MeshColorAtlas& a) {
+void report(benchmark::State& state, const MeshColors& mc, const atlas::MeshColorAtlas& a) {
     const double faces = mc.topology().num_faces();
     state.counters["faces"] = faces;
     state.counters["levels"] = double(a.levels.size());
@@ -65,11 +65,11 @@ void report(benchmark::State& state, const MeshColors& mc, const MeshColorAtlas&
 // range(0): levels (1: level 0 only, 0: all); range(1): 0 the 1024² torus, 1 the cow.
 void BM_Pack(benchmark::State& state) {
     const MeshColors& mc = state.range(1) ? cow_colors() : torus_colors();
-    AtlasOptions o;
+    atlas::AtlasOptions o;
     o.levels = uint32_t(state.range(0));
-    MeshColorAtlas a;
+    atlas::MeshColorAtlas a;
     for (auto _ : state) {
-        a = pack_atlas(mc, o);
+        a = atlas::pack_atlas(mc, o);
         benchmark::DoNotOptimize(a.levels.data());
     }
     report(state, mc, a);

@@ -33,7 +33,7 @@ const std::string& texture_4096() {
     static const std::string path = [] {
         const std::string p =
             (std::filesystem::temp_directory_path() / "meshcolors_bake_bench_4096.png").string();
-        Image image;
+        io::Image image;
         image.width = image.height = 4096;
         image.channels = 3;
         image.pixels.resize(size_t(4096) * 4096 * 3);
@@ -44,7 +44,7 @@ const std::string& texture_4096() {
                 image.at(x, y, 1) = t;
                 image.at(x, y, 2) = 0.5f + 0.5f * std::sin(float(x ^ y) * 0.05f);
             }
-        write_image(p, image, PixelFormat::u8);
+        io::write_image(p, image, io::PixelFormat::u8);
         return p;
     }();
     return path;
@@ -58,7 +58,7 @@ struct LoadedCage {
 const LoadedCage& cow() {
     static const LoadedCage loaded = [] {
         LoadedCage c;
-        c.cage = read_cage(std::string(MESHCOLORS_DATA_DIR) + "/spot/cow.obj");
+        c.cage = io::read_cage(std::string(MESHCOLORS_DATA_DIR) + "/spot/cow.obj");
         c.topology = std::make_shared<const Topology>(c.cage.topology());
         return c;
     }();
@@ -102,9 +102,9 @@ void BM_BakeCow4096(benchmark::State& state) {
     const uint32_t resolution = uint32_t(state.range(0));
     const std::string& texture = texture_4096();
     const ColorLayout layout = ColorLayout::uniform(cow().topology, resolution);
-    const UvMap uvs = UvMap::from_cage(cow().cage, FaceDivision::natural);
+    const bake::UvMap uvs = bake::UvMap::from_cage(cow().cage, FaceDivision::natural);
     for (auto _ : state) {
-        MeshColors colors = bake_texture(layout, uvs, texture);
+        MeshColors colors = bake::bake_texture(layout, uvs, texture);
         benchmark::DoNotOptimize(colors.colors().data());
     }
     state.counters["colors"] = double(layout.num_colors());
@@ -118,9 +118,9 @@ void BM_BakeLargeCage(benchmark::State& state) {
     const std::string& texture = texture_4096();
     for (auto _ : state) {
         // End to end: UV map, layout and bake.
-        const UvMap uvs = UvMap::from_cage(g.cage, FaceDivision::natural);
+        const bake::UvMap uvs = bake::UvMap::from_cage(g.cage, FaceDivision::natural);
         const ColorLayout layout = ColorLayout::uniform(g.topology, 6);
-        MeshColors colors = bake_texture(layout, uvs, texture);
+        MeshColors colors = bake::bake_texture(layout, uvs, texture);
         benchmark::DoNotOptimize(colors.colors().data());
         state.counters["colors"] = double(layout.num_colors());
         state.counters["colors_per_s"] = benchmark::Counter(
@@ -132,13 +132,13 @@ BENCHMARK(BM_BakeLargeCage)->Unit(benchmark::kSecond)->UseRealTime()->Iterations
 
 void BM_UnbakeCow1024(benchmark::State& state) {
     const ColorLayout layout = ColorLayout::uniform(cow().topology, 16);
-    const UvMap uvs = UvMap::from_cage(cow().cage, FaceDivision::natural);
-    const MeshColors colors = bake_texture(layout, uvs, texture_4096());
-    UnbakeOptions options;
+    const bake::UvMap uvs = bake::UvMap::from_cage(cow().cage, FaceDivision::natural);
+    const MeshColors colors = bake::bake_texture(layout, uvs, texture_4096());
+    bake::UnbakeOptions options;
     options.width = options.height = 1024;
     uint64_t covered = 0;
     for (auto _ : state) {
-        const UnbakeResult r = unbake(colors, uvs, options);
+        const bake::UnbakeResult r = bake::unbake(colors, uvs, options);
         covered = r.covered_texels;
         benchmark::DoNotOptimize(r.image.pixels.data());
     }

@@ -24,13 +24,13 @@ namespace {
 using namespace meshcolors;
 
 struct Fixture {
-    std::unique_ptr<Renderer> renderer;
-    RenderOptions options;
+    std::unique_ptr<gl::Renderer> renderer;
+    gl::RenderOptions options;
     uint64_t atlas_texels = 0, texture_texels = 0;
 
     Fixture() {
         const std::string data = MESHCOLORS_DATA_DIR;
-        const Cage cage = read_cage(data + "/spot/cow.obj");
+        const Cage cage = io::read_cage(data + "/spot/cow.obj");
         auto topology = std::make_shared<const Topology>(cage.topology());
         MeshColors colors(ColorLayout::uniform(topology, 8), 3, ColorType::u8);
         glm::vec3 lo = cage.positions[0], hi = lo;
@@ -39,11 +39,11 @@ struct Fixture {
             hi = glm::max(hi, p);
         }
         fill(colors, color_positions(cage, colors.layout()), builtin_fill("noise", lo, hi, 3));
-        const MeshColorAtlas atlas = pack_atlas(colors);
+        const atlas::MeshColorAtlas atlas = atlas::pack_atlas(colors);
         atlas_texels = uint64_t(atlas.levels[0].width) * atlas.levels[0].height;
         // A square 2D texture with as many texels as the atlas's level 0, from the cow's
         // own texture (nearest resampling: the content does not matter for timing).
-        const Image source = read_image(data + "/spot/cow_texture.png");
+        const io::Image source = io::read_image(data + "/spot/cow_texture.png");
         const uint32_t side = uint32_t(std::lround(std::sqrt(double(atlas_texels))));
         texture_texels = uint64_t(side) * side;
         std::vector<float> pixels(size_t(side) * side * source.channels);
@@ -52,13 +52,13 @@ struct Fixture {
                 for (uint32_t c = 0; c < source.channels; ++c)
                     pixels[(size_t(y) * side + x) * source.channels + c] =
                         source.at(x * source.width / side, y * source.height / side, c);
-        renderer = std::make_unique<Renderer>();
-        renderer->set_mesh(tessellate(cage, colors.layout(), nullptr, &atlas));
+        renderer = std::make_unique<gl::Renderer>();
+        renderer->set_mesh(gl::tessellate(cage, colors.layout(), nullptr, &atlas));
         renderer->set_atlas(atlas);
         renderer->set_texture(side, side, source.channels, pixels.data());
         options.width = options.height = 1024;
         options.filter = TextureFilter::trilinear;
-        options.shading = Shading::headlight;
+        options.shading = gl::Shading::headlight;
     }
 };
 
@@ -67,35 +67,35 @@ Fixture& fixture() {
     return f;
 }
 
-void draw(TextureKind kind) {
+void draw(gl::TextureKind kind) {
     Fixture& f = fixture();
     f.options.texture = kind;
     f.renderer->draw(f.options);
 }
 
 void BM_MeshColorTexture(benchmark::State& state) {
-    draw(TextureKind::mesh_colors);  // warm-up: shader variants, texture residency
-    for (auto _ : state) draw(TextureKind::mesh_colors);
+    draw(gl::TextureKind::mesh_colors);  // warm-up: shader variants, texture residency
+    for (auto _ : state) draw(gl::TextureKind::mesh_colors);
     state.counters["texels"] = double(fixture().atlas_texels);
 }
 BENCHMARK(BM_MeshColorTexture)->Unit(benchmark::kMillisecond);
 
 void BM_Texture2D(benchmark::State& state) {
-    draw(TextureKind::texture_2d);
-    for (auto _ : state) draw(TextureKind::texture_2d);
+    draw(gl::TextureKind::texture_2d);
+    for (auto _ : state) draw(gl::TextureKind::texture_2d);
     state.counters["texels"] = double(fixture().texture_texels);
 }
 BENCHMARK(BM_Texture2D)->Unit(benchmark::kMillisecond);
 
 void BM_SideBySide(benchmark::State& state) {
-    draw(TextureKind::mesh_colors);
-    draw(TextureKind::texture_2d);
+    draw(gl::TextureKind::mesh_colors);
+    draw(gl::TextureKind::texture_2d);
     double mesh_colors = 0.0, texture = 0.0;
     for (auto _ : state) {
         auto t0 = std::chrono::steady_clock::now();
-        draw(TextureKind::mesh_colors);
+        draw(gl::TextureKind::mesh_colors);
         auto t1 = std::chrono::steady_clock::now();
-        draw(TextureKind::texture_2d);
+        draw(gl::TextureKind::texture_2d);
         auto t2 = std::chrono::steady_clock::now();
         mesh_colors += std::chrono::duration<double, std::milli>(t1 - t0).count();
         texture += std::chrono::duration<double, std::milli>(t2 - t1).count();

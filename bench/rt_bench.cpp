@@ -45,7 +45,7 @@ Cage torus(uint32_t n, uint32_t m) {
 
 struct Model {
     Cage cage;
-    std::unique_ptr<LimitSurface> surface;
+    std::unique_ptr<subdiv::LimitSurface> surface;
     std::shared_ptr<const MeshColors> colors;  // 1-channel noise, R = 8
     std::shared_ptr<const MeshColors> rgb;     // 3-channel checker, R = 16
 };
@@ -53,9 +53,9 @@ struct Model {
 Model make_model(Cage cage, bool with_colors = true) {
     Model m;
     m.cage = std::move(cage);
-    SurfaceOptions so;
+    subdiv::SurfaceOptions so;
     so.isolation = 2;
-    m.surface = std::make_unique<LimitSurface>(LimitSurface::build(m.cage, so));
+    m.surface = std::make_unique<subdiv::LimitSurface>(subdiv::LimitSurface::build(m.cage, so));
     if (!with_colors) return m;
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (const auto& p : m.cage.positions) {
@@ -118,8 +118,8 @@ BENCHMARK(BM_PrimaryRays)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRea
 // limit UVs (needs a cage with UVs: catmark_righthanded), same scene and view.
 void BM_Shading(benchmark::State& state) {
     static const Model m = [] {
-        Cage c = read_cage(std::string(MESHCOLORS_DATA_DIR) +
-                           "/opensubdiv-shapes/catmark_righthanded.obj");
+        Cage c = io::read_cage(std::string(MESHCOLORS_DATA_DIR) +
+                               "/opensubdiv-shapes/catmark_righthanded.obj");
         return make_model(std::move(c));
     }();
     const rt::Scene scene = rt::Scene::build(m.cage, *m.surface, {});
@@ -129,7 +129,7 @@ void BM_Shading(benchmark::State& state) {
                                        : rt::ColorSource::from_texture(texture, *m.surface);
     rt::RenderOptions o;
     o.width = o.height = 512;
-    o.filter = state.range(1) ? rt::ShadingFilter::trilinear : rt::ShadingFilter::bilinear;
+    o.filter = state.range(1) ? TextureFilter::trilinear : TextureFilter::bilinear;
     for (auto _ : state) benchmark::DoNotOptimize(rt::render(scene, source, o).hits);
     report_rays(state, uint64_t(o.width) * o.height);
     state.SetLabel(std::string(state.range(0) == 0 ? "mesh colors" : "texture") +

@@ -47,8 +47,8 @@ Cage torus(uint32_t n) {
 
 struct Fixture {
     Cage cage;
-    Scheme scheme;
-    std::unique_ptr<LimitSurface> surface;
+    subdiv::Scheme scheme;
+    std::unique_ptr<subdiv::LimitSurface> surface;
     std::vector<FacePoint> points;
     // The bare OpenSubdiv path.
     std::unique_ptr<Far::TopologyRefiner> refiner;
@@ -61,11 +61,11 @@ struct Fixture {
     };
     std::vector<P3> verts;
 
-    Fixture(Cage c, Scheme s) : cage(std::move(c)), scheme(s) {
-        SurfaceOptions o;
+    Fixture(Cage c, subdiv::Scheme s) : cage(std::move(c)), scheme(s) {
+        subdiv::SurfaceOptions o;
         o.scheme = s;
         o.uvs = false;
-        surface = std::make_unique<LimitSurface>(LimitSurface::build(cage, o));
+        surface = std::make_unique<subdiv::LimitSurface>(subdiv::LimitSurface::build(cage, o));
         std::mt19937 rng(1);
         std::uniform_real_distribution<float> d(0.0f, 1.0f);
         const Topology& t = *surface->topology();
@@ -87,7 +87,7 @@ struct Fixture {
         sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
         refiner.reset(Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Create(
             desc, Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Options(
-                      s == Scheme::loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK, sdc)));
+                      s == subdiv::Scheme::loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK, sdc)));
         Far::PatchTableFactory::Options po(6);
         po.SetEndCapType(Far::PatchTableFactory::Options::ENDCAP_GREGORY_BASIS);
         po.SetPatchPrecision<double>();
@@ -112,11 +112,11 @@ struct Fixture {
 };
 
 Fixture& torus_fixture() {
-    static Fixture f(torus(256), Scheme::catmark);
+    static Fixture f(torus(256), subdiv::Scheme::catmark);
     return f;
 }
 Fixture& cow_fixture() {
-    static Fixture f(read_cage(MESHCOLORS_DATA_DIR "/spot/cow.obj"), Scheme::loop);
+    static Fixture f(io::read_cage(MESHCOLORS_DATA_DIR "/spot/cow.obj"), subdiv::Scheme::loop);
     return f;
 }
 Fixture& fixture(int64_t which) { return which ? cow_fixture() : torus_fixture(); }
@@ -127,7 +127,7 @@ void BM_BareOpenSubdiv(benchmark::State& state) {
     double wp[64], wu[64], wv[64];
     for (auto _ : state) {
         for (size_t i = 0; i < f.points.size(); ++i) {
-            const PtexPoint q = f.surface->to_ptex(f.points[i]);
+            const subdiv::PtexPoint q = f.surface->to_ptex(f.points[i]);
             const auto* h = f.map->FindPatch(int(q.ptex_face), q.s, q.t);
             f.table->EvaluateBasis(*h, q.s, q.t, wp, wu, wv);
             const auto cvs = f.table->GetPatchVertices(*h);
@@ -150,7 +150,7 @@ void BM_LimitSurface(benchmark::State& state) {
     const int threads = int(state.range(1));
     std::unique_ptr<tbb::global_control> limit;
     if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
-    std::vector<LimitPoint> out(f.points.size());
+    std::vector<subdiv::LimitPoint> out(f.points.size());
     for (auto _ : state) {
         f.surface->evaluate(f.points, out.data());
         benchmark::DoNotOptimize(out.data());

@@ -34,7 +34,7 @@ int main() {
         //      0---1---2
         //
         //    and four quads, each listed counter-clockwise. Only connectivity matters for
-        //    the layout; positions would come from a mesh file (meshcolors::read_cage).
+        //    the layout; positions would come from a mesh file (meshcolors::io::read_cage).
         const uint32_t num_vertices = 9;
         const std::vector<uint32_t> face_sizes = {4, 4, 4, 4};
         const std::vector<uint32_t> face_vertices = {

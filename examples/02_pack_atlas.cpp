@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
 
         // 1. The cage and a layout of R = 8 on every triangle (vertex, 7 colors per edge, 21
         //    inside each triangle).
-        const mc::Cage cage = mc::read_cage(MESHCOLORS_DATA_DIR "/spot/cow.obj");
+        const mc::Cage cage = mc::io::read_cage(MESHCOLORS_DATA_DIR "/spot/cow.obj");
         auto topology = std::make_shared<const mc::Topology>(cage.topology());
         const mc::ColorLayout layout = mc::ColorLayout::uniform(topology, 8);
 
@@ -58,24 +58,24 @@ int main(int argc, char** argv) {
         //    mesh, never by shrinking the image, which would mix unrelated faces).
         //    Shelves of at most 1024 texels make a picture that fits a page (GPUs take 4096
         //    or more, the default).
-        mc::AtlasOptions options;
+        mc::atlas::AtlasOptions options;
         options.max_width = 1024;
-        const mc::MeshColorAtlas atlas = mc::pack_atlas(colors, options);
+        const mc::atlas::MeshColorAtlas atlas = mc::atlas::pack_atlas(colors, options);
         std::printf("spot cow: %u triangles, %zu blocks, %u strips\n", topology->num_faces(),
                     atlas.blocks.size(), atlas.strips);
         for (uint32_t l = 0; l < atlas.levels.size(); ++l) {
-            const mc::AtlasLevelStats& s = atlas.stats[l];
+            const mc::atlas::AtlasLevelStats& s = atlas.stats[l];
             std::printf("  level %u: %5u x %-3u texels %7llu  colors %7llu  waste %4.1f%%\n", l,
                         s.width, s.height, static_cast<unsigned long long>(s.texels),
                         static_cast<unsigned long long>(s.unique_colors), 100.0 * s.waste);
             // 4. Images: AtlasLevel rows are bottom-up for OpenGL; files want top-down.
-            mc::Image image;
+            mc::io::Image image;
             image.width = s.width;
             image.height = s.height;
             image.channels = 3;
-            image.pixels = mc::level_top_down(atlas, l);
+            image.pixels = mc::atlas::level_top_down(atlas, l);
             const std::string path = out_dir + "/cow_atlas_level" + std::to_string(l) + ".png";
-            mc::write_image(path, image);
+            mc::io::write_image(path, image);
         }
         std::printf("levels written to %s\n", out_dir.c_str());
 
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
         for (uint32_t f = 0; f < topology->num_faces(); f += 97) {
             const mc::FacePoint p{f, 0, 0.25f, 0.5f};
             float gpu[3], mesh[3];
-            mc::sample_atlas(atlas, p, 0, gpu);
+            mc::atlas::sample_atlas(atlas, p, 0, gpu);
             mc::evaluate(colors, mc::Span<const mc::FacePoint>(&p, 1), mc::Filter::linear, mesh);
             for (int c = 0; c < 3; ++c) ok = ok && std::fabs(gpu[c] - mesh[c]) < 1e-5f;
         }

@@ -8,7 +8,7 @@
 
 #include "meshcolors/core/evaluate.hpp"
 
-namespace meshcolors::atlas_detail {
+namespace meshcolors::atlas::detail {
 
 namespace {
 
@@ -317,4 +317,4 @@ Placement block_placement(const Node& n, const Placement& p, uint32_t k) {
     return q;
 }
 
-}  // namespace meshcolors::atlas_detail
+}  // namespace meshcolors::atlas::detail

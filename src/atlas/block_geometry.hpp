@@ -13,7 +13,7 @@
 
 #include "meshcolors/atlas/atlas.hpp"
 
-namespace meshcolors::atlas_detail {
+namespace meshcolors::atlas::detail {
 
 constexpr uint8_t kTranspose = 1, kMirrorX = 2, kMirrorY = 4;
 
@@ -114,4 +114,4 @@ uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& 
 void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks, uint32_t level,
                 bool unit_range, AtlasLevel& out);
 
-}  // namespace meshcolors::atlas_detail
+}  // namespace meshcolors::atlas::detail

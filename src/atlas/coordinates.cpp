@@ -6,7 +6,7 @@
 
 #include "block_geometry.hpp"
 
-namespace meshcolors {
+namespace meshcolors::atlas {
 
 uint32_t MeshColorAtlas::width(uint32_t level) const {
     return level < levels.size() ? levels[level].width : 0;
@@ -19,7 +19,7 @@ uint32_t MeshColorAtlas::height(uint32_t level) const {
 TexCoord4 MeshColorAtlas::coordinate(const FacePoint& p) const {
     const AtlasBlock& b = blocks[face_block[p.face] + p.sub];
     float X, Y;
-    atlas_detail::face_to_canonical(b, p.u, p.v, X, Y);
+    detail::face_to_canonical(b, p.u, p.v, X, Y);
     const float a = b.transpose ? Y : X, c = b.transpose ? X : Y;
     const float x = b.mirror_x ? 1.0f - a : a, y = b.mirror_y ? 1.0f - c : c;
     const float B = float(b.resolution);
@@ -29,7 +29,7 @@ TexCoord4 MeshColorAtlas::coordinate(const FacePoint& p) const {
     return t;
 }
 
-namespace atlas_detail {
+namespace detail {
 
 void texel_position(const MeshColorAtlas& atlas, const FacePoint& p, uint32_t level, double& x,
                     double& y) {
@@ -50,6 +50,6 @@ void texel_position(const MeshColorAtlas& atlas, const FacePoint& p, uint32_t le
     y = (double(b.origin_s.y) + double(b.resolution) * fy) * scale + b.origin_d.y + 0.5;
 }
 
-}  // namespace atlas_detail
+}  // namespace detail
 
-}  // namespace meshcolors
+}  // namespace meshcolors::atlas

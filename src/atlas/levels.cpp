@@ -8,7 +8,7 @@
 #include "block_geometry.hpp"
 #include "meshcolors/core/evaluate.hpp"
 
-namespace meshcolors::atlas_detail {
+namespace meshcolors::atlas::detail {
 
 void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks, uint32_t level,
                 bool unit_range, AtlasLevel& out) {
@@ -71,4 +71,4 @@ void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks,
     }
 }
 
-}  // namespace meshcolors::atlas_detail
+}  // namespace meshcolors::atlas::detail

@@ -8,7 +8,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/mipmap.hpp"
 
-namespace meshcolors {
+namespace meshcolors::atlas {
 
 namespace {
 
@@ -44,7 +44,7 @@ void check_power_of_two(const ColorLayout& layout) {
 }  // namespace
 
 MeshColorAtlas pack_atlas(const MeshColors& colors, const AtlasOptions& options) {
-    using namespace atlas_detail;
+    using namespace detail;
     const ColorLayout& layout = colors.layout();
     check_power_of_two(layout);
     MeshColorAtlas atlas;
@@ -128,4 +128,4 @@ MeshColorAtlas pack_atlas(const MeshColors& colors, const AtlasOptions& options)
     return atlas;
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::atlas

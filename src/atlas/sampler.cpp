@@ -10,7 +10,7 @@
 #include "block_geometry.hpp"
 #include "meshcolors/core/error.hpp"
 
-namespace meshcolors {
+namespace meshcolors::atlas {
 
 void sample_atlas(const MeshColorAtlas& atlas, const FacePoint& p, uint32_t level, float* out) {
     if (level >= atlas.levels.size())
@@ -20,7 +20,7 @@ void sample_atlas(const MeshColorAtlas& atlas, const FacePoint& p, uint32_t leve
                                                      " levels)");
     const AtlasLevel& L = atlas.levels[level];
     double tx, ty;
-    atlas_detail::texel_position(atlas, p, level, tx, ty);
+    detail::texel_position(atlas, p, level, tx, ty);
     const double W = L.width, H = L.height;
     const double s = tx / W, t = ty / H;  // what the shader hands to texture()
     const double x = s * W - 0.5, y = t * H - 0.5;
@@ -59,4 +59,4 @@ std::vector<float> level_top_down(const MeshColorAtlas& atlas, uint32_t level) {
     return out;
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::atlas

@@ -11,7 +11,7 @@
 
 #include "block_geometry.hpp"
 
-namespace meshcolors::atlas_detail {
+namespace meshcolors::atlas::detail {
 
 namespace {
 
@@ -144,4 +144,4 @@ uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& 
     return r.pieces;
 }
 
-}  // namespace meshcolors::atlas_detail
+}  // namespace meshcolors::atlas::detail

@@ -12,7 +12,7 @@
 
 #include "block_geometry.hpp"
 
-namespace meshcolors::atlas_detail {
+namespace meshcolors::atlas::detail {
 
 namespace {
 
@@ -220,4 +220,4 @@ std::vector<Strip> build_strips(const std::vector<Node>& nodes, uint32_t num_seg
     return strips;
 }
 
-}  // namespace meshcolors::atlas_detail
+}  // namespace meshcolors::atlas::detail

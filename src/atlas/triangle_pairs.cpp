@@ -8,7 +8,7 @@
 
 #include "block_geometry.hpp"
 
-namespace meshcolors::atlas_detail {
+namespace meshcolors::atlas::detail {
 
 void pair_triangles(const ColorLayout& layout, const std::vector<uint32_t>& tri_resolution,
                     std::vector<uint32_t>& partner, std::vector<uint8_t>& partner_edge) {
@@ -125,4 +125,4 @@ void pair_triangles(const ColorLayout& layout, const std::vector<uint32_t>& tri_
     }
 }
 
-}  // namespace meshcolors::atlas_detail
+}  // namespace meshcolors::atlas::detail

@@ -21,7 +21,7 @@
 #include "cage_uvs.hpp"
 #include "meshcolors/core/error.hpp"
 
-namespace meshcolors {
+namespace meshcolors::bake {
 
 namespace {
 
@@ -118,7 +118,7 @@ void gather_points(const ColorLayout& layout, const UvMap& uvs, uint64_t begin, 
 
 }  // namespace
 
-namespace bake_detail {
+namespace detail {
 
 void check_same_cage(const ColorLayout& layout, const UvMap& uvs) {
     const Topology& t = layout.topology();
@@ -136,7 +136,7 @@ void check_same_cage(const ColorLayout& layout, const UvMap& uvs) {
                         " faces)");
 }
 
-}  // namespace bake_detail
+}  // namespace detail
 
 TextureInfo texture_info(const std::string& path) {
     auto input = OIIO::ImageInput::open(path);
@@ -160,7 +160,7 @@ TextureInfo texture_info(const std::string& path) {
 
 MeshColors bake_texture(const ColorLayout& layout, const UvMap& uvs, const std::string& texture,
                         const BakeOptions& options) {
-    bake_detail::check_same_cage(layout, uvs);
+    detail::check_same_cage(layout, uvs);
     if (!(options.filter_width >= 0.0f) || !std::isfinite(options.filter_width))
         throw Error(ErrorCode::invalid_argument, "filter width " +
                                                      std::to_string(options.filter_width) +
@@ -248,4 +248,4 @@ MeshColors bake_texture(const ColorLayout& layout, const UvMap& uvs, const std::
     return colors;
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::bake

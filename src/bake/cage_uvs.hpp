@@ -10,7 +10,7 @@
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/layout.hpp"
 
-namespace meshcolors::bake_detail {
+namespace meshcolors::bake::detail {
 
 /// "name: " for messages ("cage: " when the cage has no name).
 std::string cage_prefix(const Cage& cage);
@@ -30,4 +30,4 @@ void check_cage_uvs(const Cage& cage);
 /// the same faces (count and sizes). Implemented in bake.cpp.
 void check_same_cage(const ColorLayout& layout, const UvMap& uvs);
 
-}  // namespace meshcolors::bake_detail
+}  // namespace meshcolors::bake::detail

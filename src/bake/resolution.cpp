@@ -11,7 +11,7 @@
 #include "meshcolors/bake/bake.hpp"
 #include "meshcolors/core/error.hpp"
 
-namespace meshcolors {
+namespace meshcolors::bake {
 
 namespace {
 
@@ -35,12 +35,11 @@ uint64_t count_colors(const std::shared_ptr<const Topology>& topology,
 }  // namespace
 
 UvCoverage uv_coverage(const Cage& cage) {
-    bake_detail::check_cage_uvs(cage);
-    const std::vector<uint32_t> offsets = bake_detail::corner_offsets(cage);
+    detail::check_cage_uvs(cage);
+    const std::vector<uint32_t> offsets = detail::corner_offsets(cage);
     UvCoverage coverage;
     for (uint32_t f = 0; f < cage.num_faces(); ++f) {
-        const double area =
-            std::abs(bake_detail::uv_polygon_area(cage, offsets[f], cage.face_sizes[f]));
+        const double area = std::abs(detail::uv_polygon_area(cage, offsets[f], cage.face_sizes[f]));
         coverage.total_area += area;
         // Below a millionth of a texel of a 16384^2 texture: no texels at all.
         if (area < 1e-15) {
@@ -54,8 +53,8 @@ UvCoverage uv_coverage(const Cage& cage) {
 std::vector<uint32_t> match_texel_density(const Cage& cage, const Topology& topology,
                                           FaceDivision division, uint32_t width, uint32_t height,
                                           const ResolutionOptions& options) {
-    const std::string prefix = bake_detail::cage_prefix(cage);
-    bake_detail::check_cage_uvs(cage);
+    const std::string prefix = detail::cage_prefix(cage);
+    detail::check_cage_uvs(cage);
     if (topology.num_faces() != cage.num_faces())
         throw Error(ErrorCode::invalid_argument,
                     prefix + "the topology has " + std::to_string(topology.num_faces()) +
@@ -66,14 +65,14 @@ std::vector<uint32_t> match_texel_density(const Cage& cage, const Topology& topo
     if (options.max_resolution < 1)
         throw Error(ErrorCode::invalid_argument, "max_resolution must be at least 1");
     const uint32_t max_r = floor_pow2(std::min(options.max_resolution, kMaxResolution));
-    const std::vector<uint32_t> offsets = bake_detail::corner_offsets(cage);
+    const std::vector<uint32_t> offsets = detail::corner_offsets(cage);
     const double texels_per_uv = double(width) * double(height);
 
     std::vector<uint32_t> res(cage.num_faces(), 1);
     for (uint32_t f = 0; f < cage.num_faces(); ++f) {
         const uint32_t n = cage.face_sizes[f];
         const double texels =
-            std::abs(bake_detail::uv_polygon_area(cage, offsets[f], n)) * texels_per_uv;
+            std::abs(detail::uv_polygon_area(cage, offsets[f], n)) * texels_per_uv;
         // Colors of a face at resolution R: about R^2 (quad), R^2 / 2 (triangle), and
         // N (R/2)^2 for N sub-faces of lattice resolution R/2.
         double r = 0.0;
@@ -110,4 +109,4 @@ std::vector<uint32_t> match_texel_density(const Cage& cage, const Topology& topo
     return res;
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::bake

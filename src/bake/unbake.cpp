@@ -21,7 +21,7 @@
 #include "cage_uvs.hpp"
 #include "meshcolors/core/error.hpp"
 
-namespace meshcolors {
+namespace meshcolors::bake {
 
 namespace {
 
@@ -104,7 +104,7 @@ struct Raster {
     uint32_t width, height;
     const std::vector<Patch>& patches;
     const std::vector<FixedPoint>& vertices;
-    Image& image;
+    io::Image& image;
     std::vector<uint8_t>& covered;
 
     void draw_triangle(const Patch& p, uint32_t ia, uint32_t ja, uint32_t ib, uint32_t jb,
@@ -192,7 +192,7 @@ struct Raster {
 
 /// One pass of gutter dilation: every empty texel with a non-empty 8-neighbour takes the
 /// mean of those neighbours. `state`: 0 empty, else filled.
-void dilate(Image& image, std::vector<uint8_t>& state) {
+void dilate(io::Image& image, std::vector<uint8_t>& state) {
     const uint32_t W = image.width, H = image.height, C = image.channels;
     struct Fill {
         uint32_t x;
@@ -236,7 +236,7 @@ void dilate(Image& image, std::vector<uint8_t>& state) {
 
 UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOptions& options) {
     const ColorLayout& layout = colors.layout();
-    bake_detail::check_same_cage(layout, uvs);
+    detail::check_same_cage(layout, uvs);
     const uint32_t W = options.width, H = options.height;
     if (W == 0 || H == 0 || W > 65536 || H > 65536)
         throw Error(ErrorCode::invalid_argument, "image size " + std::to_string(W) + "x" +
@@ -394,7 +394,7 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     return result;
 }
 
-double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask) {
+double psnr(const io::Image& a, const io::Image& b, const std::vector<uint8_t>& mask) {
     if (a.width != b.width || a.height != b.height)
         throw Error(ErrorCode::invalid_argument,
                     "psnr: images of different sizes (" + std::to_string(a.width) + "x" +
@@ -424,4 +424,4 @@ double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask) {
     return 10.0 * std::log10(1.0 / mse);
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::bake

@@ -11,9 +11,9 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
-namespace meshcolors {
+namespace meshcolors::bake {
 
-namespace bake_detail {
+namespace detail {
 
 std::string cage_prefix(const Cage& cage) {
     return (cage.name.empty() ? std::string("cage") : cage.name) + ": ";
@@ -74,7 +74,7 @@ void check_cage_uvs(const Cage& cage) {
     }
 }
 
-}  // namespace bake_detail
+}  // namespace detail
 
 namespace {
 
@@ -102,7 +102,7 @@ struct UvMap::Impl {
     std::vector<uint32_t> offsets;      // first corner of every face, F + 1 entries
     std::vector<glm::dvec2> corner_uv;  // UV of every corner
     std::vector<glm::dvec2> centroid;   // mean of every face's corner UVs
-    const LimitSurface* surface = nullptr;
+    const subdiv::LimitSurface* surface = nullptr;
     std::vector<uint8_t> hole;  // surface maps: faces without limit UVs
     bool any_hole = false;
 
@@ -159,10 +159,10 @@ UvMap& UvMap::operator=(UvMap&&) noexcept = default;
 UvMap::~UvMap() = default;
 
 UvMap UvMap::from_cage(const Cage& cage, FaceDivision division) {
-    bake_detail::check_cage_uvs(cage);
+    detail::check_cage_uvs(cage);
     auto impl = std::make_unique<Impl>();
     impl->division = division;
-    impl->offsets = bake_detail::corner_offsets(cage);
+    impl->offsets = detail::corner_offsets(cage);
     impl->corner_uv.resize(cage.uv_indices.size());
     for (size_t i = 0; i < cage.uv_indices.size(); ++i)
         impl->corner_uv[i] = glm::dvec2(cage.uvs[cage.uv_indices[i]]);
@@ -177,8 +177,8 @@ UvMap UvMap::from_cage(const Cage& cage, FaceDivision division) {
     return UvMap(std::move(impl));
 }
 
-UvMap UvMap::from_surface(const Cage& cage, const LimitSurface& surface) {
-    const std::string prefix = bake_detail::cage_prefix(cage);
+UvMap UvMap::from_surface(const Cage& cage, const subdiv::LimitSurface& surface) {
+    const std::string prefix = detail::cage_prefix(cage);
     UvMap map = from_cage(cage, surface.division());
     if (!surface.has_uvs())
         throw Error(ErrorCode::invalid_argument,
@@ -242,4 +242,4 @@ std::vector<UvSample> UvMap::sample(Span<const FacePoint> points) const {
     return out;
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::bake

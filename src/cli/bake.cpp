@@ -65,7 +65,7 @@ int run_bake(const Args& args) {
     const std::string& texture = args.required("texture");
     const std::string& out_path = args.required("out");
     const SchemeChoice choice = choose_scheme(args, cage_path);
-    const std::optional<Scheme>& scheme = choice.scheme;
+    const std::optional<subdiv::Scheme>& scheme = choice.scheme;
     if (args.has("resolution") && args.has("match-texels")) {
         throw UsageError("bake: --resolution and --match-texels cannot be combined");
     }
@@ -75,7 +75,7 @@ int run_bake(const Args& args) {
             "bake: --max-resolution and --budget apply to --match-texels, not to --resolution");
     }
     const uint32_t resolution = match ? 0 : parse_resolution(args.required("resolution"));
-    ResolutionOptions resolution_options;
+    bake::ResolutionOptions resolution_options;
     resolution_options.max_resolution =
         parse_uint32("--max-resolution", args.value_or("max-resolution", "256"), 1, kMaxResolution);
     resolution_options.budget_colors =
@@ -83,7 +83,7 @@ int run_bake(const Args& args) {
     const uint64_t max_colors =
         parse_uint64("--max-colors", args.value_or("max-colors", std::to_string(kDefaultMaxColors)),
                      1, kMaxColors);
-    BakeOptions options;
+    bake::BakeOptions options;
     options.type = parse_choice<ColorType>(
         "--type", args.value_or("type", "u8"),
         {{"u8", ColorType::u8}, {"f16", ColorType::f16}, {"f32", ColorType::f32}});
@@ -94,25 +94,27 @@ int run_bake(const Args& args) {
     const bool quiet = args.has("quiet");
 
     check_output_file("--out", out_path);
-    const TextureInfo info = texture_info(texture);  // the texture opens before any work
+    // The texture opens before any work.
+    const bake::TextureInfo info = bake::texture_info(texture);
 
     const LoadedCage loaded = load_cage(cage_path, args);
     const FaceDivision division = division_for(scheme);
-    std::optional<LimitSurface> surface;
+    std::optional<subdiv::LimitSurface> surface;
     if (scheme) surface.emplace(build_surface(loaded, *scheme, args));
-    const UvMap uvs = surface ? UvMap::from_surface(loaded.cage, *surface)
-                              : UvMap::from_cage(loaded.cage, division);
+    const bake::UvMap uvs = surface ? bake::UvMap::from_surface(loaded.cage, *surface)
+                                    : bake::UvMap::from_cage(loaded.cage, division);
 
     const ColorLayout layout =
-        match ? ColorLayout::build(loaded.topology,
-                                   match_texel_density(loaded.cage, *loaded.topology, division,
-                                                       info.width, info.height, resolution_options),
-                                   {}, positioning, division)
+        match ? ColorLayout::build(
+                    loaded.topology,
+                    bake::match_texel_density(loaded.cage, *loaded.topology, division, info.width,
+                                              info.height, resolution_options),
+                    {}, positioning, division)
               : ColorLayout::uniform(loaded.topology, resolution, positioning, division);
 
     // What texel matching saw, said before the work: the density it came out as, and UVs
     // that make it meaningless (faces with no UV area, faces overlapping in UV space).
-    const UvCoverage coverage = uv_coverage(loaded.cage);
+    const bake::UvCoverage coverage = bake::uv_coverage(loaded.cage);
     const double covered_texels = coverage.total_area * double(info.width) * double(info.height);
     const double density =
         covered_texels > 0.0 ? double(layout.num_colors()) / covered_texels : 0.0;
@@ -145,7 +147,7 @@ int run_bake(const Args& args) {
     {
         ProgressLine progress("bake", quiet);
         options.progress = progress.callback();
-        colors = bake_texture(layout, uvs, texture, options);
+        colors = bake::bake_texture(layout, uvs, texture, options);
     }
     write_mesh_colors(out_path, colors);  // atomic: no partial file on failure
     const double seconds =

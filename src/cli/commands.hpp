@@ -87,7 +87,7 @@ void warn(const Args& args, const std::string& text);
 
 /// The scheme a command works with, and why (docs/cli.md, "Scheme").
 struct SchemeChoice {
-    std::optional<Scheme> scheme;  ///< none: the cage's own polygons
+    std::optional<subdiv::Scheme> scheme;  ///< none: the cage's own polygons
     std::string source;            ///< "the --scheme option", "the file name prefix 'loop_'", ...
     /// "catmark", "loop", "bilinear" or "none".
     std::string name() const;
@@ -105,7 +105,7 @@ SchemeChoice choose_scheme(const Args& args, const std::string& cage_path);
 /// `polygons` says the command can work on the cage's own polygons), or making the file
 /// again with the scheme asked for.
 void check_scheme_fits(const std::string& path, FaceDivision division,
-                       const std::optional<Scheme>& scheme, bool polygons);
+                       const std::optional<subdiv::Scheme>& scheme, bool polygons);
 /// The rule's text for --help (the `details` of the commands that take --scheme).
 std::string scheme_rule_help();
 /// True when the file at `path` starts with the .mcol magic (its header, not its name,
@@ -113,9 +113,9 @@ std::string scheme_rule_help();
 bool is_mesh_colors_file(const std::string& path);
 
 /// The face division of layouts for `scheme` (natural without a scheme).
-FaceDivision division_for(const std::optional<Scheme>& scheme);
+FaceDivision division_for(const std::optional<subdiv::Scheme>& scheme);
 /// The limit surface of a loaded cage under `scheme`, with the command's topology options.
-LimitSurface build_surface(const LoadedCage& cage, Scheme scheme, const Args& args);
+subdiv::LimitSurface build_surface(const LoadedCage& cage, subdiv::Scheme scheme, const Args& args);
 
 /// Checks, before any work, that the file `path` (given by `option`, "--out") can be
 /// written: its directory exists and is writable, and `path` is not a directory. Throws

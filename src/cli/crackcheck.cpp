@@ -59,8 +59,8 @@ int run_crackcheck(const Args& args) {
 
     const LoadedCage cage = load_cage(cage_path, args);
     const SchemeChoice choice = rt_scheme(args, cage, args.value("displacement"));
-    const Scheme scheme = *choice.scheme;
-    const LimitSurface surface = build_surface(cage, scheme, args);
+    const subdiv::Scheme scheme = *choice.scheme;
+    const subdiv::LimitSurface surface = build_surface(cage, scheme, args);
     const std::string map_path = args.has("displacement") ? args.required("displacement")
                                                           : args.required("displacement-texture");
     // The file's header, not its name, says what it is.
@@ -128,7 +128,7 @@ int run_crackcheck(const Args& args) {
 
     if (image_path && !images.overlays.empty()) {
         // The views side by side.
-        Image out;
+        io::Image out;
         out.width = images.size * uint32_t(images.overlays.size());
         out.height = images.size;
         out.channels = 4;
@@ -139,7 +139,7 @@ int run_crackcheck(const Args& args) {
                     for (uint32_t c = 0; c < 4; ++c)
                         out.at(uint32_t(v) * images.size + x, y, c) =
                             images.overlays[v][(size_t(y) * images.size + x) * 4 + c];
-        write_image(*image_path, out, pixel_format_for(*image_path));
+        io::write_image(*image_path, out, pixel_format_for(*image_path));
         note(quiet, "wrote " + *image_path);
     }
 

@@ -21,7 +21,8 @@ std::string fill_names() {
 /// Where each color sits in 3D, for the fill function: on the limit surface with a scheme,
 /// on the cage polygons without one (same order: color index).
 std::vector<glm::vec3> fill_positions(const LoadedCage& cage, const ColorLayout& layout,
-                                      const std::optional<Scheme>& scheme, const Args& args) {
+                                      const std::optional<subdiv::Scheme>& scheme,
+                                      const Args& args) {
     if (!scheme) return color_positions(cage.cage, layout);
     return build_surface(cage, *scheme, args).color_positions(layout);
 }
@@ -39,7 +40,7 @@ int run_new(const Args& args) {
         {{"u8", ColorType::u8}, {"f16", ColorType::f16}, {"f32", ColorType::f32}});
     const Positioning positioning = parse_positioning(args.value_or("positioning", "quad"));
     const SchemeChoice choice = choose_scheme(args, cage_path);
-    const std::optional<Scheme>& scheme = choice.scheme;
+    const std::optional<subdiv::Scheme>& scheme = choice.scheme;
 
     check_output_file("--out", out_path);
 

@@ -16,7 +16,7 @@
 namespace meshcolors::cli {
 namespace {
 
-std::string atlas_json(const MeshColorAtlas& atlas, const std::string& extension) {
+std::string atlas_json(const atlas::MeshColorAtlas& atlas, const std::string& extension) {
     JsonWriter json;
     json.begin_object();
     json.field("width", atlas.levels.empty() ? 0u : atlas.levels[0].width);
@@ -24,14 +24,14 @@ std::string atlas_json(const MeshColorAtlas& atlas, const std::string& extension
     json.field("channels", atlas.channels);
     json.field("levels", uint32_t(atlas.levels.size()));
     json.field("blocks", uint32_t(atlas.blocks.size()));
-    const AtlasLevelStats none;
-    const AtlasLevelStats& base = atlas.stats.empty() ? none : atlas.stats[0];
+    const atlas::AtlasLevelStats none;
+    const atlas::AtlasLevelStats& base = atlas.stats.empty() ? none : atlas.stats[0];
     json.field("texels", base.texels);
     json.field("unique_colors", base.unique_colors);
     json.field("waste", base.waste);
     json.key("per_level").begin_array();
     for (size_t l = 0; l < atlas.stats.size(); ++l) {
-        const AtlasLevelStats& s = atlas.stats[l];
+        const atlas::AtlasLevelStats& s = atlas.stats[l];
         json.begin_object();
         json.field("level", uint32_t(l));
         json.field("file", "level" + std::to_string(l) + extension);
@@ -51,7 +51,7 @@ int run_pack(const Args& args) {
     const std::string& colors_path = args.single_positional("FILE");
     const std::string& cage_path = args.required("cage");
     const std::string& out_dir = args.required("out");
-    AtlasOptions options;
+    atlas::AtlasOptions options;
     if (const std::string* width = args.value("max-width")) {
         options.max_width = parse_uint32("--max-width", *width, 2, 65536);
     }
@@ -65,7 +65,7 @@ int run_pack(const Args& args) {
     // (8-bit PNG would clip and quantise them), 8-bit colors to PNG unless --float.
     const bool as_float = args.has("float") || colors.type() != ColorType::u8;
     const std::string extension = as_float ? ".exr" : ".png";
-    const MeshColorAtlas atlas = pack_atlas(colors, options);
+    const atlas::MeshColorAtlas atlas = atlas::pack_atlas(colors, options);
 
     // Every file of the set goes to a temporary name and is renamed only once all were
     // written; a directory this command created is removed again on failure.
@@ -85,14 +85,14 @@ int run_pack(const Args& args) {
     } created{out_dir, existed};
     AtomicFileSet files;
     for (uint32_t l = 0; l < atlas.levels.size(); ++l) {
-        Image image;
+        io::Image image;
         image.width = atlas.levels[l].width;
         image.height = atlas.levels[l].height;
         image.channels = atlas.channels;
-        image.pixels = level_top_down(atlas, l);
-        write_image(
+        image.pixels = atlas::level_top_down(atlas, l);
+        io::write_image(
             (std::filesystem::path(out_dir) / ("level" + std::to_string(l) + extension)).string(),
-            image, as_float ? PixelFormat::f32 : PixelFormat::u8, &files);
+            image, as_float ? io::PixelFormat::f32 : io::PixelFormat::u8, &files);
     }
     const std::string json = atlas_json(atlas, extension);
     write_file_atomically(files.add((std::filesystem::path(out_dir) / "atlas.json").string()),
@@ -102,7 +102,7 @@ int run_pack(const Args& args) {
     if (args.has("json")) {
         print(json);
     } else if (!args.has("quiet")) {
-        const AtlasLevelStats& s = atlas.stats.at(0);
+        const atlas::AtlasLevelStats& s = atlas.stats.at(0);
         char line[256];
         std::snprintf(line, sizeof line,
                       "wrote %s: %u %s levels, level 0 %ux%u, %llu unique colors, waste %.1f%%\n",

@@ -13,6 +13,7 @@
 #include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
+#include "meshcolors/core/texture_filter.hpp"
 #include "meshcolors/io/image.hpp"
 #include "meshcolors/rt/scene.hpp"
 #include "meshcolors/rt/texture.hpp"
@@ -26,14 +27,14 @@ namespace {
 /// Everything a backend needs, loaded and checked.
 struct RenderJob {
     LoadedCage cage;
-    std::unique_ptr<LimitSurface> surface;
+    std::unique_ptr<subdiv::LimitSurface> surface;
     std::shared_ptr<const MeshColors> colors;                 // --colors (or null)
     std::shared_ptr<const rt::Texture> texture;               // --texture (or null)
     std::shared_ptr<const rt::DisplacementMap> displacement;  // --displacement (or null)
     double scale = 1.0;
     uint32_t width = 512, height = 512;
     rt::View view;
-    rt::ShadingFilter filter = rt::ShadingFilter::bilinear;
+    TextureFilter filter = TextureFilter::bilinear;
     uint32_t tessellation = 16;
     std::string out_path;
     std::string id_pass_path;  // empty: none
@@ -42,8 +43,8 @@ struct RenderJob {
 
 /// What a backend made.
 struct RenderOutput {
-    Image image;  // RGBA
-    std::optional<Image> id_pass;
+    io::Image image;  // RGBA
+    std::optional<io::Image> id_pass;
     double seconds = 0.0;
     uint64_t rays = 0;
 };
@@ -77,7 +78,7 @@ RenderOutput render_embree(const RenderJob& job) {
     out.image.pixels = r.rgba;
     if (ro.id_pass) {
         // Face and sub-face as floats: exact below 2^24.
-        Image id;
+        io::Image id;
         id.width = r.width;
         id.height = r.height;
         id.channels = 5;
@@ -117,7 +118,7 @@ RenderOutput render_gl_backend(const RenderJob& job) {
     in.azimuth = job.view.azimuth_degrees;
     in.elevation = job.view.elevation_degrees;
     in.distance = job.view.distance;
-    in.filter = int(job.filter);
+    in.filter = job.filter;
     in.id_pass = !job.id_pass_path.empty();
     GlRenderOutput gl = render_gl(in);
     RenderOutput out;
@@ -147,10 +148,13 @@ int run_render(const Args& args) {
     job.width = size.first;
     job.height = size.second;
     if (const std::string* v = args.value("view")) job.view = parse_view(*v);
-    job.filter = parse_choice<rt::ShadingFilter>("--filter", args.value_or("filter", "bilinear"),
-                                                 {{"nearest", rt::ShadingFilter::nearest},
-                                                  {"bilinear", rt::ShadingFilter::bilinear},
-                                                  {"trilinear", rt::ShadingFilter::trilinear}});
+    const std::string filter = args.value_or("filter", "bilinear");
+    if (const std::optional<TextureFilter> f = parse_texture_filter(filter)) {
+        job.filter = *f;
+    } else {
+        throw UsageError("--filter: unknown value '" + filter +
+                         "' (expected one of: nearest, bilinear, trilinear)");
+    }
     job.tessellation = parse_uint32("--tessellation", args.value_or("tessellation", "16"), 1, 256);
     if (const std::string* v = args.value("id-pass")) job.id_pass_path = *v;
     if (args.has("scale") && !args.has("displacement"))
@@ -166,14 +170,14 @@ int run_render(const Args& args) {
     const std::string* mcol =
         args.value("colors") ? args.value("colors") : args.value("displacement");
     const SchemeChoice choice = rt_scheme(args, job.cage, mcol);
-    const Scheme scheme = *choice.scheme;
-    job.surface = std::make_unique<LimitSurface>(build_surface(job.cage, scheme, args));
+    const subdiv::Scheme scheme = *choice.scheme;
+    job.surface = std::make_unique<subdiv::LimitSurface>(build_surface(job.cage, scheme, args));
     if (const std::string* path = args.value("colors")) {
         job.colors = std::make_shared<const MeshColors>(read_mesh_colors(*path, job.cage.topology));
         check_division(*path, *job.colors, scheme);
     } else {
         job.texture = std::make_shared<const rt::Texture>(
-            to_texture(read_image(args.required("texture")), parse_wrap(args)));
+            to_texture(io::read_image(args.required("texture")), parse_wrap(args)));
     }
     if (const std::string* path = args.value("displacement"))
         job.displacement = load_displacement(
@@ -185,8 +189,8 @@ int run_render(const Args& args) {
     const RenderOutput out = backend(job);
     // The image and its ID pass are one set: both are renamed into place, or neither.
     AtomicFileSet files;
-    write_image(job.out_path, out.image, pixel_format_for(job.out_path), &files);
-    if (out.id_pass) write_image(job.id_pass_path, *out.id_pass, PixelFormat::f32, &files);
+    io::write_image(job.out_path, out.image, pixel_format_for(job.out_path), &files);
+    if (out.id_pass) io::write_image(job.id_pass_path, *out.id_pass, io::PixelFormat::f32, &files);
     files.commit();
     if (!job.quiet) {
         char line[256];

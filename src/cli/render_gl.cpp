@@ -19,26 +19,26 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
         throw Error(ErrorCode::internal, "render_gl: a cage and one color source");
     }
     const Cage& cage = *input.cage;
-    RenderOptions options;
+    gl::RenderOptions options;
     options.width = input.width;
     options.height = input.height;
     options.view = View{input.azimuth, input.elevation, input.distance};
-    options.filter = static_cast<TextureFilter>(input.filter);
-    options.shading = input.lit ? Shading::headlight : Shading::unlit;
+    options.filter = input.filter;
+    options.shading = input.lit ? gl::Shading::headlight : gl::Shading::unlit;
     options.id_pass = input.id_pass;
-    TessellationOptions tessellation;
+    gl::TessellationOptions tessellation;
     tessellation.subdivisions = input.subdivisions;
 
-    Renderer renderer;  // first: without EGL nothing else is worth doing
-    RenderMesh mesh;
+    gl::Renderer renderer;  // first: without EGL nothing else is worth doing
+    gl::RenderMesh mesh;
     if (input.colors != nullptr) {
-        const MeshColorAtlas atlas = pack_atlas(*input.colors);
-        mesh = tessellate(cage, input.colors->layout(), input.surface, &atlas, tessellation);
+        const atlas::MeshColorAtlas atlas = atlas::pack_atlas(*input.colors);
+        mesh = gl::tessellate(cage, input.colors->layout(), input.surface, &atlas, tessellation);
         // The texel format follows the data: 8-bit colors in rgba8, float and half colors
         // in rgba32f (rgba8 would clip them to [0, 1] and quantise them).
-        renderer.set_atlas(atlas, input.colors->type() == ColorType::u8 ? TexelFormat::rgba8
-                                                                        : TexelFormat::rgba32f);
-        options.texture = TextureKind::mesh_colors;
+        renderer.set_atlas(atlas, input.colors->type() == ColorType::u8 ? gl::TexelFormat::rgba8
+                                                                        : gl::TexelFormat::rgba32f);
+        options.texture = gl::TextureKind::mesh_colors;
     } else {
         // The render mesh of a 2D texture: the lattice of resolution 4 on every face.
         const FaceDivision division =
@@ -47,7 +47,7 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
             input.surface ? input.surface->topology()
                           : std::make_shared<const Topology>(cage.topology());
         const ColorLayout layout = ColorLayout::uniform(topology, 4, Positioning::quad, division);
-        mesh = tessellate(cage, layout, input.surface, nullptr, tessellation);
+        mesh = gl::tessellate(cage, layout, input.surface, nullptr, tessellation);
         if (!mesh.has_uvs) {
             throw Error(ErrorCode::invalid_argument,
                         cage.name + " has no UVs: a texture needs a UV-mapped cage");
@@ -62,15 +62,14 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
             eight_bit =
                 scaled >= 0.0f && scaled <= 255.0f && std::abs(scaled - std::round(scaled)) < 1e-3f;
         }
-        renderer.set_texture(input.texture_width, input.texture_height, input.texture_channels,
-                             input.texture_pixels,
-                             eight_bit ? TexelFormat::rgba8 : TexelFormat::rgba32f,
-                             input.texture_wrap);
-        options.texture = TextureKind::texture_2d;
+        renderer.set_texture(
+            input.texture_width, input.texture_height, input.texture_channels, input.texture_pixels,
+            eight_bit ? gl::TexelFormat::rgba8 : gl::TexelFormat::rgba32f, input.texture_wrap);
+        options.texture = gl::TextureKind::texture_2d;
     }
     renderer.set_mesh(mesh);
     const auto start = std::chrono::steady_clock::now();
-    RenderResult result = renderer.render(options);
+    gl::RenderResult result = renderer.render(options);
     GlRenderOutput out;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out.triangles = mesh.num_triangles();
@@ -80,7 +79,7 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
     out.image.channels = 4;
     out.image.pixels = std::move(result.color.pixels);
     if (input.id_pass) {
-        Image id;
+        io::Image id;
         id.width = result.id.width;
         id.height = result.id.height;
         id.channels = 5;

@@ -9,6 +9,7 @@
 
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/core/texture_filter.hpp"
 #include "meshcolors/core/wrap.hpp"
 #include "meshcolors/io/image.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
@@ -18,7 +19,7 @@ namespace meshcolors::cli {
 /// What the gl backend draws. Exactly one of `colors` and `texture_pixels` is set.
 struct GlRenderInput {
     const Cage* cage = nullptr;
-    const LimitSurface* surface = nullptr;  ///< null: the cage polygons
+    const subdiv::LimitSurface* surface = nullptr;  ///< null: the cage polygons
     const MeshColors* colors = nullptr;     ///< drawn as a mesh color texture
     /// A 2D texture (rows top-down, v = 0 at the bottom), drawn through the cage's UVs.
     uint32_t texture_width = 0, texture_height = 0, texture_channels = 0;
@@ -26,16 +27,16 @@ struct GlRenderInput {
     WrapMode texture_wrap = WrapMode::repeat;  ///< the 2D texture outside [0, 1]^2
     uint32_t width = 512, height = 512;
     double azimuth = 30.0, elevation = 20.0, distance = 0.0;  ///< rt/camera.hpp's View
-    int filter = 1;   ///< 0 nearest, 1 bilinear, 2 trilinear
+    TextureFilter filter = TextureFilter::bilinear;
     bool lit = true;  ///< the rt layer's headlight (else unlit texture colors)
     bool id_pass = false;
     uint32_t subdivisions = 2;  ///< render-mesh cells per lattice cell
 };
 
 struct GlRenderOutput {
-    Image image;  ///< RGBA, transparent background
+    io::Image image;  ///< RGBA, transparent background
     /// The rt backend's format: 5 floats (face or -1, sub, u, v, hit mask).
-    std::optional<Image> id_pass;
+    std::optional<io::Image> id_pass;
     double seconds = 0.0;  ///< the draw and read-back
     uint32_t triangles = 0;
     std::string device;  ///< GL renderer, version, EGL platform

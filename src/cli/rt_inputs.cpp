@@ -87,30 +87,30 @@ SchemeChoice rt_scheme(const Args& args, const LoadedCage& cage, const std::stri
     if (mcol_path && is_mesh_colors_file(*mcol_path)) {
         const MeshColorsFileInfo info = read_mesh_colors_info(*mcol_path);
         if (info.division == FaceDivision::quads) {
-            choice.scheme = Scheme::catmark;
+            choice.scheme = subdiv::Scheme::catmark;
             choice.source =
                 "the quad face division of " + *mcol_path + ", as catmark divides faces";
             return choice;
         }
         if (triangles) {
-            choice.scheme = Scheme::loop;
+            choice.scheme = subdiv::Scheme::loop;
             choice.source = "the natural face division of " + *mcol_path +
                             " on an all-triangle cage, as loop divides faces";
             return choice;
         }
     }
-    choice.scheme = triangles ? Scheme::loop : Scheme::catmark;
+    choice.scheme = triangles ? subdiv::Scheme::loop : subdiv::Scheme::catmark;
     choice.source = std::string("default for ray tracing: ") + fits + " (the cage's own polygons " +
                     "have no limit surface; " +
                     (triangles ? "all faces are triangles" : "not all faces are triangles") + ")";
     return choice;
 }
 
-void check_division(const std::string& path, const MeshColors& colors, Scheme scheme) {
+void check_division(const std::string& path, const MeshColors& colors, subdiv::Scheme scheme) {
     check_scheme_fits(path, colors.layout().division(), scheme, false);
 }
 
-rt::Texture to_texture(Image image, WrapMode wrap) {
+rt::Texture to_texture(io::Image image, WrapMode wrap) {
     rt::TextureImage t;
     t.width = image.width;
     t.height = image.height;
@@ -154,8 +154,9 @@ void check_channel(const std::string& path, uint32_t channels, uint32_t channel,
 }  // namespace
 
 std::shared_ptr<const rt::DisplacementMap> load_displacement(
-    const std::string& path, const LoadedCage& cage, const LimitSurface& surface, Scheme scheme,
-    uint32_t channel, WrapMode wrap, const std::function<void(const std::string&)>& note) {
+    const std::string& path, const LoadedCage& cage, const subdiv::LimitSurface& surface,
+    subdiv::Scheme scheme, uint32_t channel, WrapMode wrap,
+    const std::function<void(const std::string&)>& note) {
     if (is_mesh_colors_file(path)) {
         auto colors = std::make_shared<const MeshColors>(read_mesh_colors(path, cage.topology));
         check_division(path, *colors, scheme);
@@ -166,7 +167,7 @@ std::shared_ptr<const rt::DisplacementMap> load_displacement(
     if (!surface.has_uvs())
         throw Error(ErrorCode::invalid_argument, path + ": a displacement texture needs UVs, and " +
                                                      cage.cage.name + " has none");
-    Image image = read_image(path);
+    io::Image image = io::read_image(path);
     check_channel(path, image.channels, channel, note);
     if (channel >= rt::kMaxTextureChannels)
         throw Error(ErrorCode::invalid_argument,
@@ -177,11 +178,11 @@ std::shared_ptr<const rt::DisplacementMap> load_displacement(
         rt::DisplacementMap::from_texture(std::move(texture), surface, channel));
 }
 
-PixelFormat pixel_format_for(const std::string& path) {
+io::PixelFormat pixel_format_for(const std::string& path) {
     const std::string ext = lower_extension(path);
     if (ext == "exr" || ext == "hdr" || ext == "tif" || ext == "tiff" || ext == "pfm")
-        return PixelFormat::f32;
-    return PixelFormat::u8;
+        return io::PixelFormat::f32;
+    return io::PixelFormat::u8;
 }
 
 }  // namespace meshcolors::cli

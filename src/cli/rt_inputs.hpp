@@ -31,9 +31,9 @@ double parse_double(const std::string& what, const std::string& text);
 /// catmark), else catmark. The result always holds a scheme.
 SchemeChoice rt_scheme(const Args& args, const LoadedCage& cage, const std::string* mcol_path);
 /// Throws Error naming `path` when the colors' face division is not the scheme's.
-void check_division(const std::string& path, const MeshColors& colors, Scheme scheme);
+void check_division(const std::string& path, const MeshColors& colors, subdiv::Scheme scheme);
 /// io's image as an rt texture that reads outside [0, 1]^2 as `wrap` says.
-rt::Texture to_texture(Image image, WrapMode wrap = WrapMode::repeat);
+rt::Texture to_texture(io::Image image, WrapMode wrap = WrapMode::repeat);
 /// --channel N of the rt commands (default 0).
 OptionSpec displacement_channel_option();
 /// Channel `channel` of a .mcol file or of any image (through the surface's UVs, read
@@ -41,12 +41,12 @@ OptionSpec displacement_channel_option();
 /// Error(invalid_argument) naming the file and its channel count when it has no such
 /// channel. `note` (may be empty) hears which channel of a multi-channel file is used.
 std::shared_ptr<const rt::DisplacementMap> load_displacement(
-    const std::string& path, const LoadedCage& cage, const LimitSurface& surface, Scheme scheme,
-    uint32_t channel = 0, WrapMode wrap = WrapMode::repeat,
+    const std::string& path, const LoadedCage& cage, const subdiv::LimitSurface& surface,
+    subdiv::Scheme scheme, uint32_t channel = 0, WrapMode wrap = WrapMode::repeat,
     const std::function<void(const std::string&)>& note = {});
 /// The channel --channel names (parse only; load_displacement checks the range).
 uint32_t parse_displacement_channel(const Args& args);
 /// f32 for .exr, .hdr and .tif(f) outputs, u8 otherwise.
-PixelFormat pixel_format_for(const std::string& path);
+io::PixelFormat pixel_format_for(const std::string& path);
 
 }  // namespace meshcolors::cli

@@ -135,11 +135,11 @@ int run_sample(const Args& args) {
                              {{"nearest", Filter::nearest}, {"linear", Filter::linear}});
 
     const SchemeChoice choice = choose_scheme(args, cage_path);
-    const std::optional<Scheme>& scheme = choice.scheme;
+    const std::optional<subdiv::Scheme>& scheme = choice.scheme;
 
     const LoadedCage loaded = load_cage(cage_path, args);
     const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
-    std::optional<LimitSurface> surface;
+    std::optional<subdiv::LimitSurface> surface;
     if (scheme) {  // without one, the cage's polygons take either division
         check_scheme_fits(colors_path, colors.layout().division(), scheme, true);
         surface.emplace(build_surface(loaded, *scheme, args));
@@ -158,7 +158,7 @@ int run_sample(const Args& args) {
     }
 
     const std::vector<float> values = evaluate(colors, points, filter);
-    std::vector<LimitPoint> limit;
+    std::vector<subdiv::LimitPoint> limit;
     if (surface) {
         for (size_t i = 0; i < points.size(); ++i) {
             try {
@@ -174,7 +174,7 @@ int run_sample(const Args& args) {
     char number[32];
     for (size_t i = 0; i < points.size(); ++i) {
         if (surface) {
-            const LimitPoint& lp = limit[i];
+            const subdiv::LimitPoint& lp = limit[i];
             const double xyz[6] = {lp.position.x, lp.position.y, lp.position.z,
                                    lp.normal.x,   lp.normal.y,   lp.normal.z};
             for (double x : xyz) {

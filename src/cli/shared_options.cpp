@@ -66,14 +66,14 @@ SchemeChoice choose_scheme(const Args& args, const std::string& cage_path) {
         choice.source = "the --scheme option";
         if (*text == "none") return choice;
         try {
-            choice.scheme = parse_scheme(*text);
+            choice.scheme = subdiv::parse_scheme(*text);
         } catch (const Error&) {
             throw UsageError("--scheme: '" + *text + "' is not catmark, loop, bilinear or none");
         }
         return choice;
     }
     try {
-        choice.scheme = scheme_from_file_name(cage_path);
+        choice.scheme = subdiv::scheme_from_file_name(cage_path);
         choice.source =
             std::string("from the file name prefix '") + to_string(*choice.scheme) + "_'";
     } catch (const Error&) {
@@ -83,7 +83,7 @@ SchemeChoice choose_scheme(const Args& args, const std::string& cage_path) {
 }
 
 void check_scheme_fits(const std::string& path, FaceDivision division,
-                       const std::optional<Scheme>& scheme, bool polygons) {
+                       const std::optional<subdiv::Scheme>& scheme, bool polygons) {
     const FaceDivision wanted = division_for(scheme);
     if (division == wanted) return;
     const std::string name = scheme ? to_string(*scheme) : "none";
@@ -113,15 +113,16 @@ bool is_mesh_colors_file(const std::string& path) {
     return file.read(head, sizeof head) && std::memcmp(head, kMagic, sizeof head) == 0;
 }
 
-FaceDivision division_for(const std::optional<Scheme>& scheme) {
-    return scheme ? face_division(*scheme) : FaceDivision::natural;
+FaceDivision division_for(const std::optional<subdiv::Scheme>& scheme) {
+    return scheme ? subdiv::face_division(*scheme) : FaceDivision::natural;
 }
 
-LimitSurface build_surface(const LoadedCage& cage, Scheme scheme, const Args& args) {
-    SurfaceOptions options;
+subdiv::LimitSurface build_surface(const LoadedCage& cage, subdiv::Scheme scheme,
+                                   const Args& args) {
+    subdiv::SurfaceOptions options;
     options.scheme = scheme;
     options.topology = topology_options(args);
-    return LimitSurface::build(cage.cage, options);
+    return subdiv::LimitSurface::build(cage.cage, options);
 }
 
 uint32_t parse_resolution(const std::string& text) {
@@ -147,11 +148,11 @@ TopologyOptions topology_options(const Args& args) {
 
 LoadedCage load_cage(const std::string& path, const Args& args) {
     const TopologyOptions options = topology_options(args);
-    CageReadOptions read_options;
+    io::CageReadOptions read_options;
     read_options.strict = args.has("strict");
     read_options.warn = [&args](const std::string& text) { warn(args, text); };
     LoadedCage loaded;
-    loaded.cage = read_cage(path, read_options);
+    loaded.cage = io::read_cage(path, read_options);
     if (loaded.cage.name.empty()) loaded.cage.name = path;
     try {
         loaded.topology = std::make_shared<const Topology>(loaded.cage.topology(options));

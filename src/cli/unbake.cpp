@@ -32,12 +32,12 @@ std::pair<uint32_t, uint32_t> parse_size(const std::string& text) {
 }
 
 /// Float samples for formats that hold them, 8-bit otherwise.
-PixelFormat format_for(const std::string& path) {
+io::PixelFormat format_for(const std::string& path) {
     const size_t dot = path.find_last_of('.');
     std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return char(std::tolower(c)); });
-    return ext == "exr" || ext == "hdr" ? PixelFormat::f32 : PixelFormat::u8;
+    return ext == "exr" || ext == "hdr" ? io::PixelFormat::f32 : io::PixelFormat::u8;
 }
 
 int run_unbake(const Args& args) {
@@ -45,14 +45,14 @@ int run_unbake(const Args& args) {
     // Check every option value before reading anything.
     const std::string& cage_path = args.required("cage");
     const std::string& out_path = args.required("out");
-    UnbakeOptions options;
+    bake::UnbakeOptions options;
     std::tie(options.width, options.height) = parse_size(args.required("size"));
     options.gutter = parse_uint32("--gutter", args.value_or("gutter", "4"), 0, 1024);
     options.filter =
         parse_choice<Filter>("--filter", args.value_or("filter", "linear"),
                              {{"nearest", Filter::nearest}, {"linear", Filter::linear}});
     const SchemeChoice choice = choose_scheme(args, cage_path);
-    const std::optional<Scheme>& scheme = choice.scheme;
+    const std::optional<subdiv::Scheme>& scheme = choice.scheme;
     const bool quiet = args.has("quiet");
     const std::string* compare_path = args.value("compare");
     const std::string* diff_path = args.value("diff");
@@ -60,10 +60,10 @@ int run_unbake(const Args& args) {
     check_output_file("--out", out_path);
     if (diff_path) check_output_file("--diff", *diff_path);
     // Every input opens and parses before any work or any write.
-    std::optional<Image> reference_image;
+    std::optional<io::Image> reference_image;
     if (compare_path) {
-        reference_image = read_image(*compare_path);
-        const Image& r = *reference_image;
+        reference_image = io::read_image(*compare_path);
+        const io::Image& r = *reference_image;
         if (r.width != options.width || r.height != options.height)
             throw Error(ErrorCode::invalid_argument,
                         "--compare: " + *compare_path + " is " + std::to_string(r.width) + "x" +
@@ -75,30 +75,30 @@ int run_unbake(const Args& args) {
     const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
     const FaceDivision division = colors.layout().division();
     if (scheme) check_scheme_fits(colors_path, division, scheme, true);
-    std::optional<LimitSurface> surface;
+    std::optional<subdiv::LimitSurface> surface;
     if (scheme) surface.emplace(build_surface(loaded, *scheme, args));
-    const UvMap uvs = surface ? UvMap::from_surface(loaded.cage, *surface)
-                              : UvMap::from_cage(loaded.cage, division);
+    const bake::UvMap uvs = surface ? bake::UvMap::from_surface(loaded.cage, *surface)
+                                    : bake::UvMap::from_cage(loaded.cage, division);
 
-    UnbakeResult result;
+    bake::UnbakeResult result;
     {
         ProgressLine progress("unbake", quiet);
         options.progress = progress.callback();
-        result = unbake(colors, uvs, options);
+        result = bake::unbake(colors, uvs, options);
     }
-    write_image(out_path, result.image, format_for(out_path));
+    io::write_image(out_path, result.image, format_for(out_path));
     std::string comparison;
     if (compare_path) {
         // PSNR against the reference on the texels the faces cover (the gutter and the
         // empty space between charts are not the mesh colors' business), and a difference
         // image |unbaked - reference| x 4 over the covered texels.
-        const Image& reference = *reference_image;
-        const double db = psnr(result.image, reference, result.covered);
+        const io::Image& reference = *reference_image;
+        const double db = bake::psnr(result.image, reference, result.covered);
         char text[64];
         std::snprintf(text, sizeof text, "%.2f", db);
         comparison = text;
         if (diff_path) {
-            Image diff;
+            io::Image diff;
             diff.width = reference.width;
             diff.height = reference.height;
             diff.channels = std::min(3u, std::min(reference.channels, result.image.channels));
@@ -110,7 +110,7 @@ int run_unbake(const Args& args) {
                         diff.at(x, y, c) = std::min(
                             1.0f, 4.0f * std::abs(result.image.at(x, y, c) - reference.at(x, y, c)));
                 }
-            write_image(*diff_path, diff, format_for(*diff_path));
+            io::write_image(*diff_path, diff, format_for(*diff_path));
         }
         if (args.has("json"))
             print("{\"psnr_db\": " + comparison + ", \"covered_texels\": " +

@@ -12,6 +12,7 @@ meshcolors_add_layer(core
         mesh_colors.cpp
         mipmap.cpp
         resample.cpp
+        texture_filter.cpp
         topology.cpp
         view.cpp
         wrap.cpp

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 
-namespace meshcolors {
+namespace meshcolors::gl {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -54,4 +54,4 @@ Camera make_camera(const glm::vec3& box_min, const glm::vec3& box_max, const Vie
     return c;
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

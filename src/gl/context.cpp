@@ -13,7 +13,7 @@
 #include "gl_api.hpp"
 #include "meshcolors/core/error.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 
 const char* to_string(EglPlatform platform) noexcept {
     switch (platform) {
@@ -220,4 +220,4 @@ std::string GlContext::description() const {
     return renderer_ + ", OpenGL " + version_ + ", EGL " + to_string(platform_);
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

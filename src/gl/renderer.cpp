@@ -13,19 +13,7 @@
 #include "meshcolors/core/error.hpp"
 #include "shader_program.hpp"
 
-namespace meshcolors {
-
-const char* to_string(TextureFilter f) noexcept {
-    switch (f) {
-        case TextureFilter::nearest:
-            return "nearest";
-        case TextureFilter::bilinear:
-            return "bilinear";
-        case TextureFilter::trilinear:
-            return "trilinear";
-    }
-    return "unknown";
-}
+namespace meshcolors::gl {
 
 namespace {
 
@@ -78,8 +66,8 @@ GLenum internal_format(TexelFormat format) {
 
 struct Renderer::Impl {
     std::unique_ptr<GlContext> context;
-    std::unique_ptr<gl_detail::ShaderProgram> mesh_color_program;
-    std::unique_ptr<gl_detail::ShaderProgram> texture_program;
+    std::unique_ptr<detail::ShaderProgram> mesh_color_program;
+    std::unique_ptr<detail::ShaderProgram> texture_program;
     GLuint vao = 0, vbo = 0, ibo = 0;
     GLsizei index_count = 0;
     bool has_mesh = false;
@@ -178,8 +166,7 @@ struct Renderer::Impl {
         const float depth_one = 1.0f;
         glClearBufferfv(GL_DEPTH, 0, &depth_one);
 
-        const gl_detail::ShaderProgram& program =
-            mesh_colors ? *mesh_color_program : *texture_program;
+        const detail::ShaderProgram& program = mesh_colors ? *mesh_color_program : *texture_program;
         glUseProgram(program.id());
         glUniformMatrix4fv(program.uniform("u_view"), 1, GL_FALSE,
                            glm::value_ptr(camera.view_matrix));
@@ -241,9 +228,9 @@ struct Renderer::Impl {
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     impl_->context = GlContext::create();
     impl_->mesh_color_program =
-        std::make_unique<gl_detail::ShaderProgram>("render_mesh.vert", "mesh_color_texture.frag");
+        std::make_unique<detail::ShaderProgram>("render_mesh.vert", "mesh_color_texture.frag");
     impl_->texture_program =
-        std::make_unique<gl_detail::ShaderProgram>("render_mesh.vert", "texture_2d.frag");
+        std::make_unique<detail::ShaderProgram>("render_mesh.vert", "texture_2d.frag");
 }
 
 Renderer::~Renderer() = default;
@@ -303,7 +290,7 @@ void Renderer::set_mesh(const RenderMesh& mesh) {
     m.has_mesh = true;
 }
 
-void Renderer::set_atlas(const MeshColorAtlas& atlas, TexelFormat format) {
+void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format) {
     Impl& m = *impl_;
     m.context->make_current();
     const uint32_t levels = static_cast<uint32_t>(atlas.levels.size());
@@ -335,7 +322,7 @@ void Renderer::set_atlas(const MeshColorAtlas& atlas, TexelFormat format) {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     std::fill(std::begin(m.level_size), std::end(m.level_size), 1.0f);
     for (uint32_t l = 0; l < levels; ++l) {
-        const AtlasLevel& level = atlas.levels[l];
+        const atlas::AtlasLevel& level = atlas.levels[l];
         if (level.width > width || level.height > height ||
             level.texels.size() != size_t(level.width) * level.height * atlas.channels) {
             throw Error(ErrorCode::invalid_argument,
@@ -406,4 +393,4 @@ void Renderer::draw(const RenderOptions& options) {
     glFinish();
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

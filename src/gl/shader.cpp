@@ -11,17 +11,17 @@
 #include "shader_program.hpp"
 #include "shader_sources.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 
 std::vector<std::string> shader_names() {
     std::vector<std::string> names;
-    for (const auto& shader : gl_detail::embedded_shaders()) names.emplace_back(shader.name);
+    for (const auto& shader : detail::embedded_shaders()) names.emplace_back(shader.name);
     std::sort(names.begin(), names.end());
     return names;
 }
 
 const char* shader_source(const std::string& name) {
-    for (const auto& shader : gl_detail::embedded_shaders()) {
+    for (const auto& shader : detail::embedded_shaders()) {
         if (name == shader.name) return shader.text;
     }
     std::string known;
@@ -30,7 +30,7 @@ const char* shader_source(const std::string& name) {
                 "no shader named '" + name + "' (embedded: " + known + ")");
 }
 
-namespace gl_detail {
+namespace detail {
 namespace {
 
 GLuint compile(GLenum stage, const std::string& name) {
@@ -86,5 +86,5 @@ ShaderProgram::~ShaderProgram() {
     if (program_ != 0) glDeleteProgram(program_);
 }
 
-}  // namespace gl_detail
-}  // namespace meshcolors
+}  // namespace detail
+}  // namespace meshcolors::gl

@@ -6,7 +6,7 @@
 
 #include "gl_api.hpp"
 
-namespace meshcolors::gl_detail {
+namespace meshcolors::gl::detail {
 
 class ShaderProgram {
   public:
@@ -25,4 +25,4 @@ class ShaderProgram {
     GLuint program_ = 0;
 };
 
-}  // namespace meshcolors::gl_detail
+}  // namespace meshcolors::gl::detail

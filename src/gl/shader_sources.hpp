@@ -4,7 +4,7 @@
 
 #include <vector>
 
-namespace meshcolors::gl_detail {
+namespace meshcolors::gl::detail {
 
 struct EmbeddedShader {
     const char* name;  ///< file name ("render_mesh.vert")
@@ -14,4 +14,4 @@ struct EmbeddedShader {
 /// Every shader of shaders/, in file-name order.
 const std::vector<EmbeddedShader>& embedded_shaders();
 
-}  // namespace meshcolors::gl_detail
+}  // namespace meshcolors::gl::detail

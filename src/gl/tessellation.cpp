@@ -10,7 +10,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/fill.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 namespace {
 
 /// The cage's face-varying UV at p, interpolated like cage_position interpolates positions.
@@ -51,8 +51,9 @@ uint32_t log2_floor(uint32_t x) {
 
 }  // namespace
 
-RenderMesh tessellate(const Cage& cage, const ColorLayout& layout, const LimitSurface* surface,
-                      const MeshColorAtlas* atlas, const TessellationOptions& options) {
+RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
+                      const subdiv::LimitSurface* surface, const atlas::MeshColorAtlas* atlas,
+                      const TessellationOptions& options) {
     const Topology& topology = layout.topology();
     if (options.subdivisions == 0) {
         throw Error(ErrorCode::invalid_argument, "tessellation: subdivisions must be >= 1");
@@ -159,7 +160,7 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout, const LimitSu
     }
 
     // Positions and normals.
-    std::vector<LimitPoint> limit;
+    std::vector<subdiv::LimitPoint> limit;
     if (surface != nullptr) {
         limit = surface->evaluate(points);
         for (size_t i = 0; i < points.size(); ++i) {
@@ -193,7 +194,7 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout, const LimitSu
     // 4D mesh color texture coordinates.
     if (atlas != nullptr) {
         for (size_t i = 0; i < points.size(); ++i) {
-            const TexCoord4 t = atlas->coordinate(points[i]);
+            const atlas::TexCoord4 t = atlas->coordinate(points[i]);
             mesh.vertices[i].ts = t.ts;
             mesh.vertices[i].td = t.td;
         }
@@ -217,4 +218,4 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout, const LimitSu
     return mesh;
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

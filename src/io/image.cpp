@@ -20,7 +20,7 @@
 #include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/error.hpp"
 
-namespace meshcolors {
+namespace meshcolors::io {
 
 namespace {
 
@@ -125,7 +125,7 @@ void write_image(const std::string& path, const Image& image, PixelFormat format
                         " samples for " + std::to_string(image.width) + "x" +
                         std::to_string(image.height) + "x" + std::to_string(image.channels));
 
-    const std::string ext = io_internal::lower_extension(path);
+    const std::string ext = detail::lower_extension(path);
     // create() only chooses the plugin by extension; it opens nothing.
     OIIO::ImageOutput::unique_ptr output;
     if (!ext.empty()) output = OIIO::ImageOutput::create(path);
@@ -176,4 +176,4 @@ void write_image(const std::string& path, const Image& image, PixelFormat format
     if (set == nullptr) own.commit();
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::io

@@ -14,9 +14,9 @@
 #include "file_contents.hpp"
 #include "meshcolors/core/error.hpp"
 
-namespace meshcolors {
+namespace meshcolors::io {
 
-namespace io_internal {
+namespace detail {
 
 namespace {
 
@@ -69,10 +69,10 @@ std::string lower_extension(const std::string& path) {
     return ext;
 }
 
-}  // namespace io_internal
+}  // namespace detail
 
 Cage read_cage(const std::string& path, const CageReadOptions& options) {
-    const std::string ext = io_internal::lower_extension(path);
+    const std::string ext = detail::lower_extension(path);
     if (ext == ".obj") return read_obj(path, options);
     if (ext == ".ply" || ext == ".off") {
         Cage cage = read_openmesh(path);
@@ -84,4 +84,4 @@ Cage read_cage(const std::string& path, const CageReadOptions& options) {
                                             ext + "' (expected .obj, .ply or .off)");
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::io

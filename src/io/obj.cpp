@@ -22,7 +22,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/io/mesh_file.hpp"
 
-namespace meshcolors {
+namespace meshcolors::io {
 
 namespace {
 
@@ -624,7 +624,7 @@ Cage parse_obj(const char* data, size_t size, const std::string& name,
 }
 
 Cage read_obj(const std::string& path, const CageReadOptions& options) {
-    const std::string text = io_internal::read_file_contents(path);
+    const std::string text = detail::read_file_contents(path);
     return parse_obj(text.data(), text.size(), path, options);
 }
 
@@ -694,4 +694,4 @@ void write_obj(const std::string& path, const Cage& cage) {
     write_file_atomically(path, text.data(), text.size());
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::io

@@ -29,7 +29,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/io/mesh_file.hpp"
 
-namespace meshcolors {
+namespace meshcolors::io {
 
 namespace {
 
@@ -289,8 +289,8 @@ void check_complete(const std::string& path, const std::string& text, uint64_t n
 Cage read_openmesh(const std::string& path) {
     // OpenMesh says only "false" for a missing file: find out why ourselves. The text is
     // also what the checks below look at.
-    const std::string text = io_internal::read_file_contents(path);
-    if (io_internal::lower_extension(path) == ".off") reject_off_comments(path, text);
+    const std::string text = detail::read_file_contents(path);
+    if (detail::lower_extension(path) == ".off") reject_off_comments(path, text);
 
     Mesh mesh;
     CageImporter importer(mesh);
@@ -341,4 +341,4 @@ Cage read_openmesh(const std::string& path) {
     return cage;
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::io

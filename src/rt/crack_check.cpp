@@ -135,7 +135,7 @@ DisplacementDirection displacement_direction(const DisplacementMap& displacement
     return DisplacementDirection::both;
 }
 
-EdgeCrackReport check_edges(const Cage& cage, const LimitSurface& surface,
+EdgeCrackReport check_edges(const Cage& cage, const subdiv::LimitSurface& surface,
                             const DisplacementMap& displacement, double scale,
                             const EdgeCrackOptions& options) {
     const auto start = std::chrono::steady_clock::now();
@@ -168,7 +168,7 @@ EdgeCrackReport check_edges(const Cage& cage, const LimitSurface& surface,
     const size_t chunk = std::max<size_t>(1, (size_t(1) << 20) / (steps + 1));
     std::vector<FacePoint> points;
     std::vector<uint64_t> first;  // per chunk edge: offset of its points
-    std::vector<LimitPoint> limit;
+    std::vector<subdiv::LimitPoint> limit;
     std::vector<float> d;
     for (size_t begin = 0; begin < edges.size(); begin += chunk) {
         const size_t end = std::min(edges.size(), begin + chunk);
@@ -248,7 +248,7 @@ EdgeCrackReport check_edges(const Cage& cage, const LimitSurface& surface,
     return report;
 }
 
-ImageCrackReport check_images(const Cage& cage, const LimitSurface& surface,
+ImageCrackReport check_images(const Cage& cage, const subdiv::LimitSurface& surface,
                               std::shared_ptr<const DisplacementMap> displacement, double scale,
                               const ImageCrackOptions& options) {
     if (!displacement)

@@ -54,7 +54,7 @@ DisplacementMap DisplacementMap::from_mesh_colors(std::shared_ptr<const MeshColo
 }
 
 DisplacementMap DisplacementMap::from_texture(std::shared_ptr<const Texture> texture,
-                                              const LimitSurface& surface, uint32_t channel,
+                                              const subdiv::LimitSurface& surface, uint32_t channel,
                                               TextureFilter filter) {
     if (!texture) throw Error(ErrorCode::invalid_argument, "displacement: no texture");
     if (!surface.has_uvs())

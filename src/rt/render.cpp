@@ -21,8 +21,9 @@ namespace {
 // Derivative of the hit's face parameters along one image axis: the neighbouring pixel's
 // ray meets the tangent plane at P + dP; (du, dv) solves [dPdu dPdv] (du, dv) = dP in the
 // least-squares sense.
-glm::dvec2 param_differential(const LimitPoint& lp, const glm::dvec3& normal, const glm::dvec3& eye,
-                              const glm::dvec3& neighbour_dir, const glm::dvec3& position) {
+glm::dvec2 param_differential(const subdiv::LimitPoint& lp, const glm::dvec3& normal,
+                              const glm::dvec3& eye, const glm::dvec3& neighbour_dir,
+                              const glm::dvec3& position) {
     const double denom = glm::dot(normal, neighbour_dir);
     if (std::abs(denom) < 1e-12) return glm::dvec2(0.0);
     const double t = glm::dot(normal, position - eye) / denom;
@@ -38,7 +39,7 @@ glm::dvec2 param_differential(const LimitPoint& lp, const glm::dvec3& normal, co
 
 RenderResult render(const Scene& scene, const ColorSource& colors, const RenderOptions& o) {
     const Camera camera = make_camera(scene.box_min(), scene.box_max(), o.view, o.width, o.height);
-    if (o.filter == ShadingFilter::trilinear && colors.is_mesh_colors() && !colors.has_mip_chain())
+    if (o.filter == TextureFilter::trilinear && colors.is_mesh_colors() && !colors.has_mip_chain())
         throw Error(ErrorCode::invalid_argument,
                     "trilinear filtering needs mesh colors whose resolutions are all powers of "
                     "two (for their mip-maps)");
@@ -58,9 +59,9 @@ RenderResult render(const Scene& scene, const ColorSource& colors, const RenderO
         result.id.hit.assign(pixels, 0);
     }
     const uint32_t tile = std::max(4u, o.tile_size);
-    const LimitSurface& surface = scene.surface();
+    const subdiv::LimitSurface& surface = scene.surface();
     const bool displaced = scene.is_displaced();
-    const bool need_limit = !displaced || o.filter == ShadingFilter::trilinear;
+    const bool need_limit = !displaced || o.filter == TextureFilter::trilinear;
     std::atomic<uint64_t> hits{0}, tiles_done{0};
     std::atomic<bool> cancelled{false};
     std::mutex progress_mutex;
@@ -97,13 +98,13 @@ RenderResult render(const Scene& scene, const ColorSource& colors, const RenderO
             }
             std::vector<FacePoint> points(n);
             for (size_t k = 0; k < n; ++k) points[k] = hit[k].point;
-            std::vector<LimitPoint> limit;
+            std::vector<subdiv::LimitPoint> limit;
             if (need_limit) {
                 limit.resize(n);
                 surface.evaluate(points, limit.data());
             }
             std::vector<glm::dvec2> ddx, ddy;
-            if (o.filter == ShadingFilter::trilinear) {
+            if (o.filter == TextureFilter::trilinear) {
                 ddx.resize(n);
                 ddy.resize(n);
                 for (size_t k = 0; k < n; ++k) {

@@ -32,11 +32,11 @@ float embree_sharpness(float s) {
     return s >= kOsdInfiniteSharpness ? kEmbreeInfiniteSharpness : s;
 }
 
-RTCSubdivisionMode embree_mode(BoundaryRule rule) {
+RTCSubdivisionMode embree_mode(subdiv::BoundaryRule rule) {
     switch (rule) {
-        case BoundaryRule::none:
+        case subdiv::BoundaryRule::none:
             return RTC_SUBDIVISION_MODE_NO_BOUNDARY;
-        case BoundaryRule::edge_and_corner:
+        case subdiv::BoundaryRule::edge_and_corner:
             return RTC_SUBDIVISION_MODE_PIN_CORNERS;
         default:
             return RTC_SUBDIVISION_MODE_SMOOTH_BOUNDARY;
@@ -69,7 +69,7 @@ FacePoint embree_face_point(uint32_t face_size, uint32_t face, float u, float v)
 struct Scene::Impl {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
-    const LimitSurface* surface = nullptr;
+    const subdiv::LimitSurface* surface = nullptr;
     std::shared_ptr<const Topology> topology;
     ColorLayout layout;  // resolution 1: face shapes and edge points for GridPoints
     std::unique_ptr<GridPoints> grid;
@@ -110,7 +110,7 @@ struct Scene::Impl {
     struct Batch {
         std::vector<FacePoint> own, canonical, shared;
         std::vector<uint32_t> shared_begin;  // own.size() + 1 offsets into shared
-        std::vector<LimitPoint> limit, shared_limit;
+        std::vector<subdiv::LimitPoint> limit, shared_limit;
         std::vector<float> d;
         void clear() {
             own.clear();
@@ -239,12 +239,13 @@ Scene::~Scene() = default;
 
 glm::dvec3 Scene::box_min() const { return impl_->box_min; }
 glm::dvec3 Scene::box_max() const { return impl_->box_max; }
-const LimitSurface& Scene::surface() const { return *impl_->surface; }
+const subdiv::LimitSurface& Scene::surface() const { return *impl_->surface; }
 const SceneStats& Scene::stats() const { return impl_->stats; }
 bool Scene::is_displaced() const { return impl_->options.displacement != nullptr; }
 double Scene::orientation() const { return impl_->orientation; }
 
-Scene Scene::build(const Cage& cage, const LimitSurface& surface, const SceneOptions& options) {
+Scene Scene::build(const Cage& cage, const subdiv::LimitSurface& surface,
+                   const SceneOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     const std::string name = cage.name.empty() ? std::string("cage") : cage.name;
     if (options.tessellation_level < 1 || options.tessellation_level > 256)
@@ -282,7 +283,7 @@ Scene Scene::build(const Cage& cage, const LimitSurface& surface, const SceneOpt
     // triangles that share an edge bit for bit (the crack test depends on it).
     rtcSetSceneFlags(m->scene, RTC_SCENE_FLAG_ROBUST);
 
-    m->subdivision = surface.scheme() == Scheme::catmark && options.embree_subdivision;
+    m->subdivision = surface.scheme() == subdiv::Scheme::catmark && options.embree_subdivision;
     const uint32_t num_faces = topo.num_faces();
     RTCGeometry g = nullptr;
     if (m->subdivision) {
@@ -313,7 +314,7 @@ Scene Scene::build(const Cage& cage, const LimitSurface& surface, const SceneOpt
             indices[c] = topo.corner_vertices()[c];
             levels[c] = float(m->level);  // the same on both sides of every edge
         }
-        const SubdivisionRules& rules = surface.rules();
+        const subdiv::SubdivisionRules& rules = surface.rules();
         if (!rules.creases.empty()) {
             auto* ci = static_cast<uint32_t*>(
                 rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_EDGE_CREASE_INDEX, 0, RTC_FORMAT_UINT2,

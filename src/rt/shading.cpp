@@ -34,17 +34,6 @@ glm::vec3 rgb_of(const float* values, uint32_t channels) {
 
 }  // namespace
 
-const char* to_string(ShadingFilter f) noexcept {
-    switch (f) {
-        case ShadingFilter::nearest:
-            return "nearest";
-        case ShadingFilter::bilinear:
-            return "bilinear";
-        default:
-            return "trilinear";
-    }
-}
-
 ColorSource ColorSource::from_mesh_colors(std::shared_ptr<const MeshColors> colors) {
     if (!colors) throw Error(ErrorCode::invalid_argument, "shading: no mesh colors");
     ColorSource s;
@@ -58,7 +47,7 @@ ColorSource ColorSource::from_mesh_colors(std::shared_ptr<const MeshColors> colo
 }
 
 ColorSource ColorSource::from_texture(std::shared_ptr<const Texture> texture,
-                                      const LimitSurface& surface) {
+                                      const subdiv::LimitSurface& surface) {
     if (!texture) throw Error(ErrorCode::invalid_argument, "shading: no texture");
     if (!surface.has_uvs())
         throw Error(ErrorCode::invalid_argument, "a texture needs UVs, and the cage has none");
@@ -81,11 +70,11 @@ uint32_t ColorSource::num_levels() const {
 }
 
 void ColorSource::albedo(const FacePoint* points, const glm::dvec2* duv_dx,
-                         const glm::dvec2* duv_dy, size_t count, ShadingFilter filter,
+                         const glm::dvec2* duv_dy, size_t count, TextureFilter filter,
                          glm::vec3* out) const {
-    const bool want_lod = filter == ShadingFilter::trilinear && duv_dx && duv_dy;
+    const bool want_lod = filter == TextureFilter::trilinear && duv_dx && duv_dy;
     if (is_mesh_colors()) {
-        const Filter f = filter == ShadingFilter::nearest ? Filter::nearest : Filter::linear;
+        const Filter f = filter == TextureFilter::nearest ? Filter::nearest : Filter::linear;
         const bool tri = want_lod && chain_.size() > 1;
         const double top = double(chain_.size() - 1);
         for (size_t i = 0; i < count; ++i) {
@@ -112,9 +101,6 @@ void ColorSource::albedo(const FacePoint* points, const glm::dvec2* duv_dx,
         surface_->evaluate_uv({points, count}, uv.data(), want_lod ? du.data() : nullptr,
                               want_lod ? dv.data() : nullptr);
         const glm::dvec2 size(texture_->width(), texture_->height());
-        const TextureFilter tf = filter == ShadingFilter::nearest    ? TextureFilter::nearest
-                                 : filter == ShadingFilter::bilinear ? TextureFilter::bilinear
-                                                                     : TextureFilter::trilinear;
         float values[kMaxTextureChannels];
         for (size_t i = 0; i < count; ++i) {
             double lod = 0.0;
@@ -125,7 +111,7 @@ void ColorSource::albedo(const FacePoint* points, const glm::dvec2* duv_dx,
                 const double rho = std::max(glm::length(tx), glm::length(ty));
                 lod = rho > 0.0 ? std::log2(rho) : 0.0;
             }
-            texture_->sample(uv[i], tf, lod, values);
+            texture_->sample(uv[i], filter, lod, values);
             out[i] = rgb_of(values, texture_->channels());
         }
         return;

@@ -22,7 +22,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/fill.hpp"
 
-namespace meshcolors {
+namespace meshcolors::subdiv {
 
 namespace Far = OpenSubdiv::Far;
 namespace Sdc = OpenSubdiv::Sdc;
@@ -405,4 +405,4 @@ std::vector<glm::vec3> LimitSurface::color_positions(const ColorLayout& layout) 
     return out;
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::subdiv

@@ -7,7 +7,7 @@
 
 #include "meshcolors/core/error.hpp"
 
-namespace meshcolors {
+namespace meshcolors::subdiv {
 
 const char* to_string(Scheme s) noexcept {
     switch (s) {
@@ -124,4 +124,4 @@ SubdivisionRules rules_from_tags(const Cage& cage, const Topology& topology, Sch
     return rules;
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::subdiv

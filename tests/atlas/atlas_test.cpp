@@ -45,15 +45,15 @@ ColorLayout random_pow2_layout(std::shared_ptr<const Topology> t, std::mt19937& 
 }
 
 // Texel-space position of p at `level` (what the sampler computes before filtering).
-glm::vec2 texel_position(const MeshColorAtlas& a, const FacePoint& p, uint32_t level) {
-    const TexCoord4 t = a.coordinate(p);
+glm::vec2 texel_position(const atlas::MeshColorAtlas& a, const FacePoint& p, uint32_t level) {
+    const atlas::TexCoord4 t = a.coordinate(p);
     const float s = std::ldexp(1.0f, -int(level));
     return t.ts * s + t.td;
 }
 
 // Largest |c00 + c11 - c10 - c01| over channels of the bilinear cell that p falls in.
-float cell_twist(const MeshColorAtlas& a, const FacePoint& p, uint32_t level) {
-    const AtlasLevel& L = a.levels[level];
+float cell_twist(const atlas::MeshColorAtlas& a, const FacePoint& p, uint32_t level) {
+    const atlas::AtlasLevel& L = a.levels[level];
     const glm::vec2 x = texel_position(a, p, level) - 0.5f;
     auto at = [&](float fx, float fy, uint32_t c) {
         const uint32_t ix = uint32_t(std::clamp(fx, 0.0f, float(L.width - 1)));
@@ -96,9 +96,9 @@ struct RoundTrip {
 
 // Compares sample_atlas with evaluate on every level at lattice points, edge points and
 // random interior points of every block; returns how many points were checked each way.
-RoundTrip check_round_trip(const MeshColors& base, const AtlasOptions& options, std::mt19937& rng,
-                           bool uniform) {
-    const MeshColorAtlas atlas = pack_atlas(base, options);
+RoundTrip check_round_trip(const MeshColors& base, const atlas::AtlasOptions& options,
+                           std::mt19937& rng, bool uniform) {
+    const atlas::MeshColorAtlas atlas = atlas::pack_atlas(base, options);
     RoundTrip counts;
     EXPECT_GE(atlas.levels.size(), 1u);
     std::vector<MeshColors> chain{base};
@@ -111,7 +111,7 @@ RoundTrip check_round_trip(const MeshColors& base, const AtlasOptions& options, 
         const MeshColors& mc = chain[l];
         size_t failures = 0;
         auto check = [&](const FacePoint& p, bool exact, const char* what) {
-            sample_atlas(atlas, p, l, got.data());
+            atlas::sample_atlas(atlas, p, l, got.data());
             evaluate(mc, Span<const FacePoint>(&p, 1), Filter::linear, want.data());
             const float tol = exact ? kTol : 0.25f * cell_twist(atlas, p, l) + kTol;
             for (uint32_t c = 0; c < C; ++c) {
@@ -124,7 +124,7 @@ RoundTrip check_round_trip(const MeshColors& base, const AtlasOptions& options, 
             }
             ++(exact ? counts.exact : counts.bounded);
         };
-        for (const AtlasBlock& b : atlas.blocks) {
+        for (const atlas::AtlasBlock& b : atlas.blocks) {
             const uint32_t B = b.resolution >> l;
             const float inv = 1.0f / float(B);
             const bool tri = b.shape == FaceShape::triangle;
@@ -241,12 +241,12 @@ TEST(AtlasRoundTrip, SeparateBlocksAndNarrowTextures) {
     const AtlasCage& c = atlas_cage("catmark_pawn");
     const MeshColors mc =
         random_mesh_colors(ColorLayout::uniform(c.topology, 4), 3, ColorType::f32, rng);
-    AtlasOptions separate;
+    atlas::AtlasOptions separate;
     separate.share_edges = false;
     check_round_trip(mc, separate, rng, true);
-    AtlasOptions narrow;
+    atlas::AtlasOptions narrow;
     narrow.max_width = 64;  // many shelves, strips cut at every shelf end
-    const MeshColorAtlas a = pack_atlas(mc, narrow);
+    const atlas::MeshColorAtlas a = atlas::pack_atlas(mc, narrow);
     EXPECT_LE(a.width(0), 64u);
     check_round_trip(mc, narrow, rng, true);
 }
@@ -258,17 +258,17 @@ TEST(AtlasRoundTrip, EightBitColors) {
         const AtlasCage& c = atlas_cage(name);
         const MeshColors mc =
             random_mesh_colors(ColorLayout::uniform(c.topology, 4), 3, ColorType::u8, rng);
-        const MeshColorAtlas a = pack_atlas(mc);
-        for (const AtlasLevel& L : a.levels)
+        const atlas::MeshColorAtlas a = atlas::pack_atlas(mc);
+        for (const atlas::AtlasLevel& L : a.levels)
             for (float v : L.texels) ASSERT_TRUE(v >= 0.0f && v <= 1.0f) << name;
         std::vector<float> got(3), want(3);
-        for (const AtlasBlock& b : a.blocks) {
+        for (const atlas::AtlasBlock& b : a.blocks) {
             if (b.shape == FaceShape::triangle && b.partner == kInvalidIndex) continue;  // shifted
             const uint32_t B = b.resolution;
             for (uint32_t j = 0; j <= B; ++j)
                 for (uint32_t i = 0; i + (b.shape == FaceShape::triangle ? j : 0) <= B; ++i) {
                     const FacePoint p{b.face, b.sub, float(i) / float(B), float(j) / float(B)};
-                    sample_atlas(a, p, 0, got.data());
+                    atlas::sample_atlas(a, p, 0, got.data());
                     evaluate(mc, Span<const FacePoint>(&p, 1), Filter::linear, want.data());
                     for (int ch = 0; ch < 3; ++ch) ASSERT_NEAR(got[ch], want[ch], kTol) << name;
                 }
@@ -287,16 +287,16 @@ TEST(AtlasInterpolatedTexels, LoneTriangleDiagonal) {
         // Edge 1 (corners 1-2, the diagonal: the triangle has no boundary edge it prefers
         // over the others, all are boundary; any diagonal works) bright, the rest dark.
         for (uint64_t i = 0; i < mc.num_colors(); ++i) mc.colors().set(i, 0, 0.0f);
-        const MeshColorAtlas a = pack_atlas(mc);
+        const atlas::MeshColorAtlas a = atlas::pack_atlas(mc);
         ASSERT_EQ(a.blocks.size(), 1u);
-        const AtlasBlock& b = a.blocks[0];
+        const atlas::AtlasBlock& b = a.blocks[0];
         // Light the diagonal's edge and its two corners.
         const uint32_t cd1 = b.corners[1], cd2 = b.corners[2];
         const uint32_t e = t->face_edge(0, (cd1 + 1) % 3 == cd2 ? cd1 : cd2);
         for (uint32_t v : t->edge_vertices(e)) mc.colors().set(v, 0, 1.0f);
         for (uint32_t k = 0; k + 1 < layout.edge_resolution(e); ++k)
             mc.colors().set(layout.edge_color_index(e, k), 0, 1.0f);
-        const MeshColorAtlas lit = pack_atlas(mc);
+        const atlas::MeshColorAtlas lit = atlas::pack_atlas(mc);
         float lo = 1.0f, hi = 0.0f;
         for (float v : lit.levels[0].texels) {
             lo = std::min(lo, v);
@@ -314,7 +314,7 @@ TEST(AtlasInterpolatedTexels, LoneTriangleDiagonal) {
         for (int q = 1; q < 64; ++q) {
             const float s = float(q) / 64.0f;
             const FacePoint p = edge_point(layout, 0, (cd1 + 1) % 3 == cd2 ? cd1 : cd2, s);
-            sample_atlas(lit, p, 0, got.data());
+            atlas::sample_atlas(lit, p, 0, got.data());
             evaluate(mc, Span<const FacePoint>(&p, 1), Filter::linear, want.data());
             const bool end_cell = s < 0.25f || s > 0.75f;
             const float tol = type == ColorType::u8 && end_cell ? 0.25f : kTol;
@@ -336,7 +336,7 @@ TEST(AtlasInterpolatedTexels, EightBitDiagonalNeedsNoShift) {
         const FacePoint p = layout.site_point(layout.locate(i));
         mc.colors().set(i, 0, 0.2f + 0.8f * (1.0f - p.u));
     }
-    const MeshColorAtlas a = pack_atlas(mc);
+    const atlas::MeshColorAtlas a = atlas::pack_atlas(mc);
     ASSERT_EQ(a.blocks.size(), 1u);
     const auto& c = a.blocks[0].corners;
     EXPECT_NE(c[0], 1u) << "the diagonal should not be edge 2-0";
@@ -350,7 +350,7 @@ TEST(AtlasInterpolatedTexels, EightBitDiagonalNeedsNoShift) {
         }
         const FacePoint p{0, 0, u, v};
         float got, want;
-        sample_atlas(a, p, 0, &got);
+        atlas::sample_atlas(a, p, 0, &got);
         evaluate(mc, Span<const FacePoint>(&p, 1), Filter::linear, &want);
         EXPECT_NEAR(got, want, 1.0f / 255.0f) << "u " << u << " v " << v;
     }
@@ -365,7 +365,7 @@ TEST(AtlasContinuity, EveryEdgeFromBothFacesEveryLevel) {
             const ColorLayout layout =
                 random_pow2_layout(c.topology, rng, 0, 3, false, Positioning::quad, division);
             const MeshColors mc = random_mesh_colors(layout, 2, ColorType::f32, rng);
-            const MeshColorAtlas a = pack_atlas(mc);
+            const atlas::MeshColorAtlas a = atlas::pack_atlas(mc);
             const Topology& t = *c.topology;
             std::uniform_real_distribution<float> unit(0.0f, 1.0f);
             float worst = 0.0f;
@@ -377,11 +377,11 @@ TEST(AtlasContinuity, EveryEdgeFromBothFacesEveryLevel) {
                     for (int q = 0; q < 5; ++q) {
                         const float s = q == 0 ? 0.5f : unit(rng);
                         float first[2], other[2];
-                        sample_atlas(a, edge_point(layout, faces[0].face, faces[0].corner, s), l,
-                                     first);
+                        atlas::sample_atlas(
+                            a, edge_point(layout, faces[0].face, faces[0].corner, s), l, first);
                         for (size_t k = 1; k < faces.size(); ++k) {
-                            sample_atlas(a, edge_point(layout, faces[k].face, faces[k].corner, s),
-                                         l, other);
+                            atlas::sample_atlas(
+                                a, edge_point(layout, faces[k].face, faces[k].corner, s), l, other);
                             for (int ch = 0; ch < 2; ++ch)
                                 worst = std::max(worst, std::fabs(first[ch] - other[ch]));
                             ++checked;
@@ -403,11 +403,11 @@ TEST(AtlasCoordinates, FourDimensionalIdentityEveryLevel) {
         const AtlasCage& c = atlas_cage(name);
         const ColorLayout layout = random_pow2_layout(c.topology, rng, 2, 4, false,
                                                       Positioning::quad, FaceDivision::natural);
-        const MeshColorAtlas a = pack_atlas(MeshColors(layout, 1, ColorType::f32));
+        const atlas::MeshColorAtlas a = atlas::pack_atlas(MeshColors(layout, 1, ColorType::f32));
         ASSERT_GE(a.levels.size(), 2u) << name;  // B >= 2 for sub-faces of R = 4
         for (uint32_t l = 0; l < a.levels.size(); ++l) {
             const uint32_t step = 1u << l;
-            for (const AtlasBlock& b : a.blocks) {
+            for (const atlas::AtlasBlock& b : a.blocks) {
                 ASSERT_EQ(b.origin_s.x % step, 0u);
                 ASSERT_EQ(b.origin_s.y % step, 0u);
                 ASSERT_EQ(b.resolution % step, 0u);
@@ -447,14 +447,15 @@ TEST(AtlasPlacement, BlocksNeverOverlap) {
         for (FaceDivision division : {FaceDivision::natural, FaceDivision::quads}) {
             const ColorLayout layout =
                 random_pow2_layout(c.topology, rng, 1, 3, false, Positioning::quad, division);
-            const MeshColorAtlas a = pack_atlas(MeshColors(layout, 1, ColorType::f32));
-            for (const AtlasBlock& b : a.blocks) twins += b.twin != kInvalidIndex;
+            const atlas::MeshColorAtlas a =
+                atlas::pack_atlas(MeshColors(layout, 1, ColorType::f32));
+            for (const atlas::AtlasBlock& b : a.blocks) twins += b.twin != kInvalidIndex;
             for (uint32_t l = 0; l < a.levels.size(); ++l) {
                 const uint32_t W = a.width(l), H = a.height(l);
                 std::vector<int64_t> inner(size_t(W) * H, -1);
                 std::vector<uint8_t> border(size_t(W) * H, 0);
                 for (size_t k = 0; k < a.blocks.size(); ++k) {
-                    const AtlasBlock& b = a.blocks[k];
+                    const atlas::AtlasBlock& b = a.blocks[k];
                     const bool lone = b.shape == FaceShape::triangle && b.partner == kInvalidIndex;
                     if (b.shape == FaceShape::triangle && !lone && b.half == 1)
                         continue;  // the pair's rectangle is painted once, by half 0
@@ -495,15 +496,15 @@ TEST(AtlasLevels, StopWhereTheSmallestBlockReachesOne) {
     res[5] = 2;  // one small face: blocks of B = 8 and its B = 8 neighbours... and B = 2
     const ColorLayout layout = ColorLayout::build(c.topology, res);
     const MeshColors mc(layout, 1, ColorType::f32);
-    const MeshColorAtlas a = pack_atlas(mc);
+    const atlas::MeshColorAtlas a = atlas::pack_atlas(mc);
     uint32_t smallest = kMaxResolution;
-    for (const AtlasBlock& b : a.blocks) smallest = std::min(smallest, b.resolution);
+    for (const atlas::AtlasBlock& b : a.blocks) smallest = std::min(smallest, b.resolution);
     uint32_t expected = 1;
     while ((1u << expected) <= smallest) ++expected;
     EXPECT_EQ(a.levels.size(), expected);
-    AtlasOptions two;
+    atlas::AtlasOptions two;
     two.levels = 1;
-    EXPECT_EQ(pack_atlas(mc, two).levels.size(), 1u);
+    EXPECT_EQ(atlas::pack_atlas(mc, two).levels.size(), 1u);
     // Level sizes shrink, and the statistics count the level's own colors.
     for (size_t l = 1; l < a.levels.size(); ++l) {
         EXPECT_LT(a.width(uint32_t(l)), a.width(uint32_t(l - 1)));
@@ -517,7 +518,7 @@ TEST(AtlasErrors, NonPowerOfTwoNamesTheFace) {
     res[3] = 3;
     const MeshColors mc(ColorLayout::build(c.topology, res), 1, ColorType::f32);
     try {
-        pack_atlas(mc);
+        atlas::pack_atlas(mc);
         FAIL() << "expected an error";
     } catch (const Error& e) {
         EXPECT_EQ(e.code(), ErrorCode::invalid_argument);
@@ -529,7 +530,7 @@ TEST(AtlasErrors, NonPowerOfTwoNamesTheFace) {
     const MeshColors me(ColorLayout::build(c.topology, std::vector<uint32_t>(6, 4), edges), 1,
                         ColorType::f32);
     try {
-        pack_atlas(me);
+        atlas::pack_atlas(me);
         FAIL() << "expected an error";
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("edge 2 (of face"), std::string::npos) << e.what();
@@ -539,21 +540,21 @@ TEST(AtlasErrors, NonPowerOfTwoNamesTheFace) {
 TEST(AtlasErrors, LevelsWidthAndSampling) {
     const AtlasCage& c = atlas_cage("catmark_cube");
     const MeshColors mc(ColorLayout::uniform(c.topology, 4), 1, ColorType::f32);
-    AtlasOptions too_many;
+    atlas::AtlasOptions too_many;
     too_many.levels = 4;  // B = 4 allows 3
-    EXPECT_THROW(pack_atlas(mc, too_many), Error);
-    AtlasOptions narrow;
+    EXPECT_THROW(atlas::pack_atlas(mc, too_many), Error);
+    atlas::AtlasOptions narrow;
     narrow.max_width = 4;  // a block needs 5
     try {
-        pack_atlas(mc, narrow);
+        atlas::pack_atlas(mc, narrow);
         FAIL() << "expected an error";
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("face 0"), std::string::npos) << e.what();
     }
-    const MeshColorAtlas a = pack_atlas(mc);
+    const atlas::MeshColorAtlas a = atlas::pack_atlas(mc);
     float out[1];
-    EXPECT_THROW(sample_atlas(a, {0, 0, 0.5f, 0.5f}, 3, out), Error);
-    EXPECT_THROW(level_top_down(a, 3), Error);
+    EXPECT_THROW(atlas::sample_atlas(a, {0, 0, 0.5f, 0.5f}, 3, out), Error);
+    EXPECT_THROW(atlas::level_top_down(a, 3), Error);
 }
 
 TEST(AtlasImages, TopDownFlipsRows) {
@@ -561,9 +562,9 @@ TEST(AtlasImages, TopDownFlipsRows) {
     const AtlasCage& c = atlas_cage("catmark_cube");
     const MeshColors mc =
         random_mesh_colors(ColorLayout::uniform(c.topology, 2), 3, ColorType::f32, rng);
-    const MeshColorAtlas a = pack_atlas(mc);
-    const std::vector<float> img = level_top_down(a, 0);
-    const AtlasLevel& L = a.levels[0];
+    const atlas::MeshColorAtlas a = atlas::pack_atlas(mc);
+    const std::vector<float> img = atlas::level_top_down(a, 0);
+    const atlas::AtlasLevel& L = a.levels[0];
     ASSERT_EQ(img.size(), L.texels.size());
     for (uint32_t y = 0; y < L.height; ++y)
         for (uint32_t x = 0; x < L.width * 3; ++x)

@@ -12,7 +12,7 @@ const std::vector<AtlasCage>& atlas_cages() {
     static const std::vector<AtlasCage> cages = [] {
         std::vector<AtlasCage> out;
         for (const std::string& path : all_cages()) {
-            const Cage cage = read_cage(path);
+            const Cage cage = io::read_cage(path);
             if (cage.num_faces() == 0) continue;
             AtlasCage c;
             c.name = shape_name(path);

@@ -26,9 +26,9 @@ namespace {
 // 1 - unique / (sum over packing units of their width times B + 1): the waste of endless
 // strips. A node is B wide in a strip (its last column is the next one's first); twins
 // are B + kTwinOffset (3) wider.
-double block_floor(const MeshColorAtlas& atlas, uint64_t unique) {
+double block_floor(const atlas::MeshColorAtlas& atlas, uint64_t unique) {
     uint64_t ideal = 0;
-    for (const AtlasBlock& b : atlas.blocks) {
+    for (const atlas::AtlasBlock& b : atlas.blocks) {
         if (b.shape == FaceShape::triangle && b.partner != kInvalidIndex && b.half == 1) continue;
         const uint64_t B = b.resolution;
         if (b.twin != kInvalidIndex) {
@@ -48,16 +48,17 @@ TEST(AtlasWaste, EveryModelAtResolution8) {
             const ColorLayout layout =
                 ColorLayout::uniform(c.topology, 8, Positioning::quad, division);
             const MeshColors mc(layout, 1, ColorType::f32);
-            const MeshColorAtlas atlas = pack_atlas(mc);
+            const atlas::MeshColorAtlas atlas = atlas::pack_atlas(mc);
             size_t lone = 0;
-            for (const AtlasBlock& b : atlas.blocks)
+            for (const atlas::AtlasBlock& b : atlas.blocks)
                 lone += b.shape == FaceShape::triangle && b.partner == kInvalidIndex;
             const double floor = block_floor(atlas, atlas.stats[0].unique_colors);
             bool one_resolution = true;
-            for (const AtlasBlock& b : atlas.blocks)
+            for (const atlas::AtlasBlock& b : atlas.blocks)
                 one_resolution &= b.resolution == atlas.blocks[0].resolution;
             bool divided = false;
-            for (const AtlasBlock& b : atlas.blocks) divided |= b.shape == FaceShape::divided;
+            for (const atlas::AtlasBlock& b : atlas.blocks)
+                divided |= b.shape == FaceShape::divided;
             const bool reachable =
                 floor <= 0.12 && one_resolution && !divided && c.topology->num_faces() >= 8;
             // Known miss among the targeted: 13 of its 49 triangles have no partner in any
@@ -84,7 +85,7 @@ TEST(AtlasWaste, EveryModelAtResolution8) {
             EXPECT_LE(atlas.stats[0].waste, limit) << c.name << " " << to_string(division);
             // Level statistics are consistent.
             for (size_t l = 0; l < atlas.stats.size(); ++l) {
-                const AtlasLevelStats& s = atlas.stats[l];
+                const atlas::AtlasLevelStats& s = atlas.stats[l];
                 EXPECT_EQ(s.texels, uint64_t(s.width) * s.height);
                 EXPECT_EQ(s.width, atlas.width(uint32_t(l)));
                 EXPECT_EQ(s.height, atlas.height(uint32_t(l)));
@@ -105,16 +106,17 @@ TEST(AtlasWaste, HeadlineModelsMeetTarget) {
         const AtlasCage& c = atlas_cage(name);
         if (!c.topology) continue;
         const MeshColors mc(ColorLayout::uniform(c.topology, 8), 3, ColorType::u8);
-        EXPECT_LE(pack_atlas(mc).stats[0].waste, 0.15) << name;
+        EXPECT_LE(atlas::pack_atlas(mc).stats[0].waste, 0.15) << name;
     }
 }
 
 TEST(AtlasWaste, SharingBeatsSeparateBlocks) {
     const AtlasCage& c = atlas_cage("catmark_car");
     const MeshColors mc(ColorLayout::uniform(c.topology, 8), 1, ColorType::f32);
-    AtlasOptions separate;
+    atlas::AtlasOptions separate;
     separate.share_edges = false;
-    const MeshColorAtlas shared = pack_atlas(mc), apart = pack_atlas(mc, separate);
+    const atlas::MeshColorAtlas shared = atlas::pack_atlas(mc),
+                                apart = atlas::pack_atlas(mc, separate);
     EXPECT_EQ(apart.strips, apart.blocks.size());
     EXPECT_LT(shared.stats[0].texels, apart.stats[0].texels);
     EXPECT_GT(apart.stats[0].waste, 0.2);  // 1 - 64/81 at best

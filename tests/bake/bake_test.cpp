@@ -15,7 +15,7 @@
 #include "meshcolors/subdiv/limit_surface.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::bake {
 namespace {
 
 using testing::cow;
@@ -124,9 +124,9 @@ TEST(Bake, WrapModesReadOutsideTheSquareAsTheySay) {
 }
 
 TEST(Bake, SmoothTextureOnTheLoopLimitUvs) {
-    SurfaceOptions options;
-    options.scheme = Scheme::loop;
-    const LimitSurface surface = LimitSurface::build(cow().cage, options);
+    subdiv::SurfaceOptions options;
+    options.scheme = subdiv::Scheme::loop;
+    const subdiv::LimitSurface surface = subdiv::LimitSurface::build(cow().cage, options);
     const UvMap uvs = UvMap::from_surface(cow().cage, surface);
     const ColorLayout layout =
         ColorLayout::uniform(cow().topology, 4, Positioning::quad, surface.division());
@@ -275,7 +275,8 @@ TEST(Bake, HoleFacesDoNotEnterSharedColors) {
     // would pull them elsewhere).
     const testing::BakeCage c =
         testing::load_bake_cage(testing::data_path("opensubdiv-shapes/catmark_hole_test1.obj"));
-    const LimitSurface surface = LimitSurface::build(c.cage, SurfaceOptions{});
+    const subdiv::LimitSurface surface =
+        subdiv::LimitSurface::build(c.cage, subdiv::SurfaceOptions{});
     const UvMap uvs = UvMap::from_surface(c.cage, surface);
     const ColorLayout layout =
         ColorLayout::uniform(c.topology, 4, Positioning::quad, surface.division());
@@ -305,4 +306,4 @@ TEST(Bake, HoleFacesDoNotEnterSharedColors) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::bake

@@ -22,7 +22,7 @@ std::string texture_dir() {
 
 BakeCage load_bake_cage(const std::string& path) {
     BakeCage loaded;
-    loaded.cage = read_cage(path);
+    loaded.cage = io::read_cage(path);
     TopologyOptions options;
     options.allow_non_manifold_edges = true;
     options.allow_inconsistent_orientation = true;
@@ -43,7 +43,7 @@ double smooth_function(double s, double t, uint32_t c) {
 
 std::string smooth_texture() {
     static const std::string path = [] {
-        Image image;
+        io::Image image;
         image.width = image.height = 512;
         image.channels = 2;
         image.pixels.resize(size_t(512) * 512 * 2);
@@ -53,7 +53,7 @@ std::string smooth_texture() {
                     image.at(x, y, c) =
                         float(smooth_function((x + 0.5) / 512.0, (y + 0.5) / 512.0, c));
         const std::string p = texture_dir() + "/smooth.exr";
-        write_image(p, image, PixelFormat::f32);
+        io::write_image(p, image, io::PixelFormat::f32);
         return p;
     }();
     return path;
@@ -63,7 +63,7 @@ double linear_function(double s, double t) { return 0.2 + 0.3 * s + 0.4 * t; }
 
 std::string linear_texture() {
     static const std::string path = [] {
-        Image image;
+        io::Image image;
         image.width = image.height = 256;
         image.channels = 1;
         image.pixels.resize(size_t(256) * 256);
@@ -71,7 +71,7 @@ std::string linear_texture() {
             for (uint32_t x = 0; x < 256; ++x)
                 image.at(x, y, 0) = float(linear_function((x + 0.5) / 256.0, (y + 0.5) / 256.0));
         const std::string p = texture_dir() + "/linear.exr";
-        write_image(p, image, PixelFormat::f32);
+        io::write_image(p, image, io::PixelFormat::f32);
         return p;
     }();
     return path;
@@ -81,7 +81,7 @@ std::string constant_texture(uint8_t r, uint8_t g, uint8_t b) {
     const std::string path = texture_dir() + "/constant_" + std::to_string(r) + "_" +
                              std::to_string(g) + "_" + std::to_string(b) + ".png";
     if (fs::exists(path)) return path;
-    Image image;
+    io::Image image;
     image.width = image.height = 64;
     image.channels = 3;
     image.pixels.resize(size_t(64) * 64 * 3);
@@ -90,7 +90,7 @@ std::string constant_texture(uint8_t r, uint8_t g, uint8_t b) {
         image.pixels[3 * i + 1] = float(g) / 255.0f;
         image.pixels[3 * i + 2] = float(b) / 255.0f;
     }
-    write_image(path, image, PixelFormat::u8);
+    io::write_image(path, image, io::PixelFormat::u8);
     return path;
 }
 

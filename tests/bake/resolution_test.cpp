@@ -11,7 +11,7 @@
 #include "meshcolors/core/error.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::bake {
 namespace {
 
 using testing::cow;
@@ -156,4 +156,4 @@ TEST(MatchTexelDensity, NeedsUvs) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::bake

@@ -15,7 +15,7 @@
 #include "meshcolors/subdiv/limit_surface.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::bake {
 namespace {
 
 using testing::cow;
@@ -179,7 +179,7 @@ TEST(Unbake, RejectsBadSizesAndOtherCages) {
 }
 
 TEST(Psnr, KnownValues) {
-    Image a, b;
+    io::Image a, b;
     a.width = b.width = 4;
     a.height = b.height = 2;
     a.channels = 3;
@@ -221,7 +221,7 @@ RoundTrip cow_round_trip(const UvMap& uvs, FaceDivision division, const char* la
     UnbakeOptions options;
     options.width = options.height = 1024;
     const UnbakeResult r = unbake(colors, uvs, options);
-    const Image original = read_image(texture);
+    const io::Image original = io::read_image(texture);
     RoundTrip out;
     out.psnr = psnr(r.image, original, r.covered);
     out.coverage = double(r.covered_texels) / (1024.0 * 1024.0);
@@ -244,9 +244,9 @@ TEST(Unbake, CowRoundTripWithCageUvs) {
 }
 
 TEST(Unbake, CowRoundTripWithLoopUvs) {
-    SurfaceOptions options;
-    options.scheme = Scheme::loop;
-    const LimitSurface surface = LimitSurface::build(cow().cage, options);
+    subdiv::SurfaceOptions options;
+    options.scheme = subdiv::Scheme::loop;
+    const subdiv::LimitSurface surface = subdiv::LimitSurface::build(cow().cage, options);
     const RoundTrip r =
         cow_round_trip(UvMap::from_surface(cow().cage, surface), surface.division(), "Loop UVs");
     EXPECT_GT(r.psnr, 41.6);
@@ -290,4 +290,4 @@ TEST(Unbake, SmoothTextureRoundTrip) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::bake

@@ -17,7 +17,7 @@
 #include "meshcolors/subdiv/limit_surface.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::bake {
 namespace {
 
 using testing::BakeCage;
@@ -176,11 +176,11 @@ TEST(UvMap, SurfaceAgreesWithEvaluateUvAndHasDerivatives) {
                              "catmark_hole_test1"}) {
         const BakeCage c =
             load_bake_cage(testing::data_path(std::string("opensubdiv-shapes/") + name + ".obj"));
-        SurfaceOptions options;
-        options.scheme = Scheme::catmark;
+        subdiv::SurfaceOptions options;
+        options.scheme = subdiv::Scheme::catmark;
         options.topology.allow_non_manifold_edges = true;
         options.topology.allow_inconsistent_orientation = true;
-        const LimitSurface surface = LimitSurface::build(c.cage, options);
+        const subdiv::LimitSurface surface = subdiv::LimitSurface::build(c.cage, options);
         const UvMap map = UvMap::from_surface(c.cage, surface);
         EXPECT_EQ(map.division(), FaceDivision::quads);
         const ColorLayout layout =
@@ -289,4 +289,4 @@ TEST(UvMap, RejectsPointsOffTheFaces) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::bake

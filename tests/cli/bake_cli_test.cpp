@@ -139,7 +139,7 @@ TEST_F(BakeCliTest, UnbakeWritesAnImageOfTheGivenSize) {
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.out.rfind("wrote " + png + ": 128x64, 3 channels, ", 0), 0u) << r.out;
     EXPECT_NE(r.err.find("unbake: 100%"), std::string::npos) << r.err;
-    const meshcolors::Image image = meshcolors::read_image(png);
+    const meshcolors::io::Image image = meshcolors::io::read_image(png);
     EXPECT_EQ(image.width, 128u);
     EXPECT_EQ(image.height, 64u);
     EXPECT_EQ(image.channels, 3u);
@@ -152,7 +152,7 @@ TEST_F(BakeCliTest, UnbakeWritesAnImageOfTheGivenSize) {
     const std::string exr = path("cow.exr");
     run_ok({"unbake", colors, "--cage", cow(), "--size", "32", "--out", exr, "--gutter", "0",
             "--filter", "nearest", "--quiet"});
-    const meshcolors::Image square = meshcolors::read_image(exr);
+    const meshcolors::io::Image square = meshcolors::io::read_image(exr);
     EXPECT_EQ(square.width, 32u);
     EXPECT_EQ(square.height, 32u);
 }
@@ -163,7 +163,7 @@ TEST_F(BakeCliTest, UnbakeThroughALimitSurface) {
             "--resolution", "4", "--quiet"});
     run_ok({"unbake", colors, "--cage", cow(), "--size", "64", "--out", path("loop.png"),
             "--scheme", "loop", "--quiet"});
-    EXPECT_EQ(meshcolors::read_image(path("loop.png")).width, 64u);
+    EXPECT_EQ(meshcolors::io::read_image(path("loop.png")).width, 64u);
     // The colors divide faces naturally (Loop); Catmull-Clark needs quads.
     run_error({"unbake", colors, "--cage", cow(), "--size", "64", "--out", path("bad.png"),
                "--scheme", "catmark"},

@@ -114,7 +114,7 @@ class CliTest : public CliFixture {
 /// Position of vertex v normalised to the cage's bounding box, per axis (the `position`
 /// fill's definition).
 glm::vec3 normalised_vertex(const std::string& cage_path, uint32_t v) {
-    const meshcolors::Cage cage = meshcolors::read_cage(cage_path);
+    const meshcolors::Cage cage = meshcolors::io::read_cage(cage_path);
     glm::vec3 lo = cage.positions[0], hi = cage.positions[0];
     for (const auto& p : cage.positions) {
         for (int a = 0; a < 3; ++a) {

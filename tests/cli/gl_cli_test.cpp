@@ -50,7 +50,7 @@ TEST_F(GlCliTest, PackWritesLevelsAndJson) {
         EXPECT_TRUE(fs::exists(path("atlas/level" + std::to_string(l) + ".png"))) << l;
     }
     EXPECT_FALSE(fs::exists(path("atlas/level" + std::to_string(levels) + ".png")));
-    const meshcolors::Image level0 = meshcolors::read_image(path("atlas/level0.png"));
+    const meshcolors::io::Image level0 = meshcolors::io::read_image(path("atlas/level0.png"));
     EXPECT_EQ(level0.width, json_number(json, "width"));
     EXPECT_EQ(level0.height, json_number(json, "height"));
     EXPECT_EQ(json_number(json, "texels"),
@@ -86,8 +86,8 @@ TEST_F(GlCliTest, GlRenderLinesUpWithEmbree) {
                                  path(std::string(backend) + "_id.exr"), "--quiet"});
         ASSERT_EQ(r.status, 0) << backend << ": " << r.err;
     }
-    const meshcolors::Image gl = meshcolors::read_image(path("gl_id.exr"));
-    const meshcolors::Image rt = meshcolors::read_image(path("embree_id.exr"));
+    const meshcolors::io::Image gl = meshcolors::io::read_image(path("gl_id.exr"));
+    const meshcolors::io::Image rt = meshcolors::io::read_image(path("embree_id.exr"));
     ASSERT_EQ(gl.width, 160u);
     ASSERT_EQ(gl.height, 120u);
     ASSERT_EQ(gl.channels, 5u);
@@ -127,10 +127,10 @@ TEST_F(GlCliTest, GlAndEmbreeRendersAgree) {
                  path(std::string("cow_") + backend + "_id.exr"), "--quiet"});
         ASSERT_EQ(r.status, 0) << backend << ": " << r.err;
     }
-    const meshcolors::Image gl = meshcolors::read_image(path("cow_gl.png"));
-    const meshcolors::Image rt = meshcolors::read_image(path("cow_embree.png"));
-    const meshcolors::Image gl_id = meshcolors::read_image(path("cow_gl_id.exr"));
-    const meshcolors::Image rt_id = meshcolors::read_image(path("cow_embree_id.exr"));
+    const meshcolors::io::Image gl = meshcolors::io::read_image(path("cow_gl.png"));
+    const meshcolors::io::Image rt = meshcolors::io::read_image(path("cow_embree.png"));
+    const meshcolors::io::Image gl_id = meshcolors::io::read_image(path("cow_gl_id.exr"));
+    const meshcolors::io::Image rt_id = meshcolors::io::read_image(path("cow_embree_id.exr"));
     ASSERT_EQ(gl.width, rt.width);
     ASSERT_EQ(gl.height, rt.height);
     double sum = 0.0;
@@ -155,7 +155,7 @@ TEST_F(GlCliTest, GlRendersATexture) {
         run({"render", cow(), "--texture", cow_texture(), "--scheme", "loop", "--backend", "gl",
              "--size", "128x128", "--filter", "trilinear", "--out", path("cow.png"), "--quiet"});
     ASSERT_EQ(r.status, 0) << r.err;
-    const meshcolors::Image image = meshcolors::read_image(path("cow.png"));
+    const meshcolors::io::Image image = meshcolors::io::read_image(path("cow.png"));
     EXPECT_EQ(image.width, 128u);
     uint64_t opaque = 0;
     for (uint32_t y = 0; y < image.height; ++y)

@@ -244,7 +244,7 @@ TEST_F(RobustnessCliTest, PackKeepsFloatColorsOutsideZeroOneInFloatLevels) {
         ASSERT_EQ(r.status, 0) << r.err;
         EXPECT_NE(r.out.find("level0.exr"), std::string::npos) << r.out;
         EXPECT_FALSE(fs::exists(path(type + "/level0.png")));
-        const meshcolors::Image level0 = meshcolors::read_image(path(type + "/level0.exr"));
+        const meshcolors::io::Image level0 = meshcolors::io::read_image(path(type + "/level0.exr"));
         const float largest = *std::max_element(level0.pixels.begin(), level0.pixels.end());
         EXPECT_EQ(largest, 2.5f);  // clipped, it would be 1
     }
@@ -270,8 +270,8 @@ TEST_F(RobustnessCliTest, GlRenderOfFloatColorsDoesNotClipThemTo8Bits) {
         if (r.status == 5) GTEST_SKIP() << "no OpenGL here: " << r.err;
         ASSERT_EQ(r.status, 0) << r.err;
     }
-    const meshcolors::Image a = meshcolors::read_image(path("big.exr"));
-    const meshcolors::Image b = meshcolors::read_image(path("one.exr"));
+    const meshcolors::io::Image a = meshcolors::io::read_image(path("big.exr"));
+    const meshcolors::io::Image b = meshcolors::io::read_image(path("one.exr"));
     ASSERT_EQ(a.pixels.size(), b.pixels.size());
     double larger = 0.0;
     for (size_t i = 0; i < a.pixels.size(); ++i) larger += a.pixels[i] > b.pixels[i] + 1e-3f;

@@ -59,11 +59,11 @@ TEST_F(RtCliTest, RenderWritesAnImageAndAnIdPass) {
                              "--filter", "trilinear", "--id-pass", path("id.exr")});
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("render: wrote"), std::string::npos);
-    const meshcolors::Image image = meshcolors::read_image(path("t.png"));
+    const meshcolors::io::Image image = meshcolors::io::read_image(path("t.png"));
     EXPECT_EQ(image.width, 64u);
     EXPECT_EQ(image.height, 48u);
     EXPECT_EQ(image.channels, 4u);
-    const meshcolors::Image id = meshcolors::read_image(path("id.exr"));
+    const meshcolors::io::Image id = meshcolors::io::read_image(path("id.exr"));
     ASSERT_EQ(id.channels, 5u);
     size_t hits = 0;
     for (uint32_t y = 0; y < id.height; ++y)
@@ -130,7 +130,7 @@ TEST_F(RtCliTest, CrackcheckTextureFindsCracksAndWritesTheOverlay) {
     EXPECT_NE(r.out.find("\"uv_seam\": true"), std::string::npos);
     EXPECT_NE(r.out.find("\"watertight\": false"), std::string::npos);
     EXPECT_NE(r.err.find("crackcheck: "), std::string::npos);  // progress on stderr
-    const meshcolors::Image overlay = meshcolors::read_image(path("cracks.png"));
+    const meshcolors::io::Image overlay = meshcolors::io::read_image(path("cracks.png"));
     EXPECT_EQ(overlay.width, 4u * 96u);
     EXPECT_EQ(overlay.height, 96u);
 }
@@ -185,7 +185,7 @@ TEST_F(RtCliTest, CrackcheckTellsFoldsFromCracksOnTheLeftHandedCage) {
     EXPECT_NE(r.err.find("warning: " + kLefthanded + " is left-handed"), std::string::npos)
         << r.err;
     // Magenta marks the folds in the overlay; no red or yellow crack pixel.
-    const meshcolors::Image overlay = meshcolors::read_image(path("f.png"));
+    const meshcolors::io::Image overlay = meshcolors::io::read_image(path("f.png"));
     size_t magenta = 0, crack = 0;
     for (uint32_t y = 0; y < overlay.height; ++y)
         for (uint32_t x = 0; x < overlay.width; ++x) {

@@ -15,7 +15,7 @@ const std::vector<LoadedCage>& loaded_cages() {
         for (const std::string& path : all_cages()) {
             LoadedCage c;
             c.name = shape_name(path);
-            c.cage = read_cage(path);
+            c.cage = io::read_cage(path);
             if (c.cage.num_faces() == 0) continue;
             try {
                 c.topology = std::make_shared<const Topology>(c.cage.topology(permissive));

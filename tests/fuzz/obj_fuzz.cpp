@@ -16,16 +16,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     meshcolors::Cage cage;
     // Warnings are bounded whatever the input: the first kMaxObjWarnings, then one count.
     size_t warnings = 0;
-    meshcolors::CageReadOptions options;
+    meshcolors::io::CageReadOptions options;
     options.warn = [&warnings](const std::string&) { ++warnings; };
     try {
-        cage =
-            meshcolors::parse_obj(reinterpret_cast<const char*>(data), size, "fuzz.obj", options);
+        cage = meshcolors::io::parse_obj(reinterpret_cast<const char*>(data), size, "fuzz.obj",
+                                         options);
     } catch (const meshcolors::Error&) {
-        if (warnings > meshcolors::kMaxObjWarnings) std::abort();
+        if (warnings > meshcolors::io::kMaxObjWarnings) std::abort();
         return 0;
     }
-    if (warnings > meshcolors::kMaxObjWarnings + 1) std::abort();
+    if (warnings > meshcolors::io::kMaxObjWarnings + 1) std::abort();
     if (cage.face_sizes.empty()) std::abort();  // a cage without faces is an error
     // What the parser promises for every cage it returns.
     size_t corners = 0;

@@ -10,7 +10,7 @@
 
 #include "meshcolors/core/error.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -55,4 +55,4 @@ TEST(Camera, ConventionFacts) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

@@ -9,7 +9,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/gl/shader.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 namespace {
 
 TEST(GlContext, SurfacelessGivesOpenGl45Core) {
@@ -69,4 +69,4 @@ TEST(Shaders, NoSamplerArrays) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

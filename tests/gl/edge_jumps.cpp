@@ -10,7 +10,7 @@
 
 #include "meshcolors/core/error.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 namespace {
 
 uint64_t pair_key(uint32_t a, uint32_t b) {
@@ -122,4 +122,4 @@ std::function<bool(uint32_t, uint32_t)> uv_seam_classifier(const Cage& cage,
     return [seams](uint32_t a, uint32_t b) { return seams->count(pair_key(a, b)) != 0; };
 }
 
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

@@ -11,7 +11,7 @@
 #include "meshcolors/core/topology.hpp"
 #include "meshcolors/gl/renderer.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 
 /// Color jumps between neighbouring pixels, from a color image and its ID image.
 struct EdgeJumpStats {
@@ -46,4 +46,4 @@ EdgeJumpStats measure_edge_jumps(const RenderImage& color, const RenderImage& id
 std::function<bool(uint32_t, uint32_t)> uv_seam_classifier(const Cage& cage,
                                                            const Topology& topology);
 
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

@@ -13,15 +13,15 @@
 
 namespace meshcolors::testing {
 
-Scene make_scene(const std::string& path, std::optional<Scheme> scheme, uint32_t resolution,
+Scene make_scene(const std::string& path, std::optional<subdiv::Scheme> scheme, uint32_t resolution,
                  const std::string& fill_name) {
     Scene scene;
-    scene.cage = read_cage(path);
-    const FaceDivision division = scheme ? face_division(*scheme) : FaceDivision::natural;
+    scene.cage = io::read_cage(path);
+    const FaceDivision division = scheme ? subdiv::face_division(*scheme) : FaceDivision::natural;
     if (scheme) {
-        SurfaceOptions options;
+        subdiv::SurfaceOptions options;
         options.scheme = *scheme;
-        scene.surface.emplace(LimitSurface::build(scene.cage, options));
+        scene.surface.emplace(subdiv::LimitSurface::build(scene.cage, options));
         scene.topology = scene.surface->topology();
     } else {
         scene.topology = std::make_shared<const Topology>(scene.cage.topology());
@@ -41,17 +41,17 @@ Scene make_scene(const std::string& path, std::optional<Scheme> scheme, uint32_t
     return scene;
 }
 
-void repack(Scene& scene, const AtlasOptions& options) {
-    scene.atlas = pack_atlas(scene.colors, options);
-    scene.mesh = tessellate(scene.cage, scene.colors.layout(),
-                            scene.surface ? &*scene.surface : nullptr, &scene.atlas);
+void repack(Scene& scene, const atlas::AtlasOptions& options) {
+    scene.atlas = atlas::pack_atlas(scene.colors, options);
+    scene.mesh = gl::tessellate(scene.cage, scene.colors.layout(),
+                                scene.surface ? &*scene.surface : nullptr, &scene.atlas);
 }
 
-Renderer& test_renderer() {
-    static std::unique_ptr<Renderer> renderer;
+gl::Renderer& test_renderer() {
+    static std::unique_ptr<gl::Renderer> renderer;
     if (!renderer) {
         try {
-            renderer = std::make_unique<Renderer>();
+            renderer = std::make_unique<gl::Renderer>();
         } catch (const std::exception& e) {
             // Fail loudly: these tests need EGL + Mesa (libegl-mesa0, libgl1-mesa-dri).
             ADD_FAILURE() << "no OpenGL context: " << e.what();
@@ -61,7 +61,7 @@ Renderer& test_renderer() {
     return *renderer;
 }
 
-bool interior_pixel(const RenderImage& id, uint32_t x, uint32_t y) {
+bool interior_pixel(const gl::RenderImage& id, uint32_t x, uint32_t y) {
     if (x == 0 || y == 0 || x + 1 >= id.width || y + 1 >= id.height) return false;
     const float face = id.at(x, y, 0), sub = id.at(x, y, 1);
     if (face == 0.0f) return false;
@@ -73,7 +73,7 @@ bool interior_pixel(const RenderImage& id, uint32_t x, uint32_t y) {
     return true;
 }
 
-FacePoint pixel_point(const Scene& scene, const RenderImage& id, uint32_t x, uint32_t y) {
+FacePoint pixel_point(const Scene& scene, const gl::RenderImage& id, uint32_t x, uint32_t y) {
     FacePoint p;
     p.face = uint32_t(id.at(x, y, 0)) - 1;
     p.sub = uint32_t(id.at(x, y, 1));
@@ -87,10 +87,10 @@ FacePoint pixel_point(const Scene& scene, const RenderImage& id, uint32_t x, uin
     return p;
 }
 
-CpuComparison compare_with_cpu(const Scene& scene, const RenderResult& render, uint32_t level,
+CpuComparison compare_with_cpu(const Scene& scene, const gl::RenderResult& render, uint32_t level,
                                double tolerance, bool unit_range) {
     CpuComparison result;
-    const RenderImage& id = render.id;
+    const gl::RenderImage& id = render.id;
     std::vector<MeshColors> chain;
     const MeshColors* colors = &scene.colors;
     if (level > 0) {
@@ -106,7 +106,7 @@ CpuComparison compare_with_cpu(const Scene& scene, const RenderResult& render, u
             const FacePoint p = pixel_point(scene, id, x, y);
             float expected[3], atlas[3];
             evaluate(*colors, Span<const FacePoint>(&p, 1), Filter::linear, expected);
-            sample_atlas(scene.atlas, p, level, atlas);
+            atlas::sample_atlas(scene.atlas, p, level, atlas);
             double worst = 0.0;
             for (uint32_t c = 0; c < 3; ++c) {
                 const double gpu = render.color.at(x, y, c);
@@ -115,7 +115,7 @@ CpuComparison compare_with_cpu(const Scene& scene, const RenderResult& render, u
             }
             // Reported apart as well: triangle pairs (bilinear across the shared diagonal)
             // and lone triangles of 8-bit textures (colors beside the diagonal shifted).
-            const AtlasBlock& block = scene.atlas.blocks[scene.atlas.face_block[p.face]];
+            const atlas::AtlasBlock& block = scene.atlas.blocks[scene.atlas.face_block[p.face]];
             if (block.shape == FaceShape::triangle && block.partner != 0xffffffffu) {
                 ++result.paired_triangle_pixels;
                 result.worst_paired_evaluate = std::max(result.worst_paired_evaluate, worst);

@@ -19,27 +19,27 @@ namespace meshcolors::testing {
 struct Scene {
     Cage cage;
     std::shared_ptr<const Topology> topology;
-    std::optional<LimitSurface> surface;
+    std::optional<subdiv::LimitSurface> surface;
     MeshColors colors;
-    MeshColorAtlas atlas;
-    RenderMesh mesh;
+    atlas::MeshColorAtlas atlas;
+    gl::RenderMesh mesh;
 };
 
 /// `path` under the limit surface of `scheme` (none: the cage polygons), every face at
 /// `resolution`, u8 RGB colors from builtin fill `fill_name`.
-Scene make_scene(const std::string& path, std::optional<Scheme> scheme, uint32_t resolution,
+Scene make_scene(const std::string& path, std::optional<subdiv::Scheme> scheme, uint32_t resolution,
                  const std::string& fill_name);
 /// Rebuilds the atlas and the render mesh after scene.colors changed.
-void repack(Scene& scene, const AtlasOptions& options = {});
+void repack(Scene& scene, const atlas::AtlasOptions& options = {});
 
 /// The one renderer of a test process (creating it fails the test with EGL's message).
-Renderer& test_renderer();
+gl::Renderer& test_renderer();
 
 /// Pixels whose 3x3 neighbourhood lies on one (face, sub): no silhouette or edge aliasing.
-bool interior_pixel(const RenderImage& id, uint32_t x, uint32_t y);
+bool interior_pixel(const gl::RenderImage& id, uint32_t x, uint32_t y);
 
 /// The face point an ID pixel names (clamped into the face's domain).
-FacePoint pixel_point(const Scene& scene, const RenderImage& id, uint32_t x, uint32_t y);
+FacePoint pixel_point(const Scene& scene, const gl::RenderImage& id, uint32_t x, uint32_t y);
 
 /// GPU colors against the CPU at every interior covered pixel.
 struct CpuComparison {
@@ -60,7 +60,7 @@ struct CpuComparison {
     double worst_shifted_evaluate = 0.0;
 };
 /// `unit_range`: the atlas was packed with TexelRange::unit (8-bit textures).
-CpuComparison compare_with_cpu(const Scene& scene, const RenderResult& render, uint32_t level,
+CpuComparison compare_with_cpu(const Scene& scene, const gl::RenderResult& render, uint32_t level,
                                double tolerance, bool unit_range = false);
 
 }  // namespace meshcolors::testing

@@ -15,7 +15,7 @@
 #include "meshcolors/io/mesh_file.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 namespace {
 
 using testing::Scene;
@@ -25,7 +25,7 @@ constexpr double kTolerance = 2.0 / 255.0;
 struct Case {
     std::string name;
     std::string file;
-    std::optional<Scheme> scheme;
+    std::optional<subdiv::Scheme> scheme;
     uint32_t resolution;
     /// "noise" for quad lattices. Triangle blocks are filtered bilinearly by the GPU where
     /// the mesh colors interpolate linearly per lattice triangle: the two agree on edges
@@ -42,8 +42,9 @@ void expect_matches_cpu(Scene& scene, const std::string& what, TexelFormat forma
                         View view = View{}, uint32_t size = 200, bool check_evaluate = true) {
     // 8-bit textures need every texel in [0, 1] (TexelRange::unit); float textures hold
     // the exact interpolated texels (TexelRange::unbounded).
-    AtlasOptions atlas_options;
-    atlas_options.range = format == TexelFormat::rgba8 ? TexelRange::unit : TexelRange::unbounded;
+    atlas::AtlasOptions atlas_options;
+    atlas_options.range =
+        format == TexelFormat::rgba8 ? atlas::TexelRange::unit : atlas::TexelRange::unbounded;
     // The layout depends on the range (a lone triangle's diagonal): tessellate again.
     testing::repack(scene, atlas_options);
     Renderer& renderer = testing::test_renderer();
@@ -93,13 +94,13 @@ TEST_P(GpuVsCpu, BilinearMatchesEvaluation) {
 INSTANTIATE_TEST_SUITE_P(
     Cages, GpuVsCpu,
     ::testing::Values(Case{"quads_catmark_cube", "opensubdiv-shapes/catmark_cube.obj",
-                           Scheme::catmark, 8, "noise", View{}, 200},
+                           subdiv::Scheme::catmark, 8, "noise", View{}, 200},
                       Case{"triangles_spot_cow", "spot/cow.obj", std::nullopt, 4, "position",
                            View{60.0, 10.0, 1.6}, 512},
-                      Case{"triangles_loop_cow", "spot/cow.obj", Scheme::loop, 4, "position",
-                           View{60.0, 10.0, 1.6}, 512},
+                      Case{"triangles_loop_cow", "spot/cow.obj", subdiv::Scheme::loop, 4,
+                           "position", View{60.0, 10.0, 1.6}, 512},
                       Case{"ngons_catmark_nonquads", "opensubdiv-shapes/catmark_nonquads.obj",
-                           Scheme::catmark, 8, "noise", View{}, 256},
+                           subdiv::Scheme::catmark, 8, "noise", View{}, 256},
                       Case{"ngons_bilinear_nonquads1_cage",
                            "opensubdiv-shapes/bilinear_nonquads1.obj", std::nullopt, 8, "position",
                            View{}, 256}),
@@ -107,7 +108,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(GpuVsCpu, NonUniformResolutions) {
     Scene scene = testing::make_scene(testing::data_path("opensubdiv-shapes/catmark_cube.obj"),
-                                      Scheme::catmark, 4, "noise");
+                                      subdiv::Scheme::catmark, 4, "noise");
     scene.colors = set_face_resolution(scene.colors, 0, 16);
     scene.colors = set_face_resolution(scene.colors, 2, 1);
     scene.colors = set_face_resolution(scene.colors, 4, 8);
@@ -122,9 +123,9 @@ TEST(GpuVsCpu, NonUniformResolutions) {
 TEST(GpuVsCpu, TwoDimensionalTextureMatchesBilinearLookup) {
     // The 2D path: the cow's own texture at level 0 against a CPU bilinear lookup at the
     // pixel's UV (the cage's UVs interpolated at the ID pass's face point).
-    const Cage cage = read_cage(testing::spot_cow());
+    const Cage cage = io::read_cage(testing::spot_cow());
     const Topology topology = cage.topology();
-    const Image texture = read_image(testing::data_path("spot/cow_texture.png"));
+    const io::Image texture = io::read_image(testing::data_path("spot/cow_texture.png"));
     Scene scene = testing::make_scene(testing::spot_cow(), std::nullopt, 2, "noise");
     Renderer& renderer = testing::test_renderer();
     renderer.set_mesh(scene.mesh);
@@ -173,4 +174,4 @@ TEST(GpuVsCpu, TwoDimensionalTextureMatchesBilinearLookup) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

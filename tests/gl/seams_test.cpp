@@ -14,7 +14,7 @@
 #include "meshcolors/io/image.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 namespace {
 
 struct SeamNumbers {
@@ -42,7 +42,7 @@ void print(const char* what, double distance, const SeamNumbers& n) {
 /// inside a UV triangle takes fill(3D point of the cage under it); texels outside every
 /// chart are dilated from their neighbours `dilation` times (as texture bakers do) and
 /// stay black beyond. The mesh colors and this texture then show the same function.
-Image bake_uv_texture(const testing::Scene& scene, uint32_t size, int dilation) {
+io::Image bake_uv_texture(const testing::Scene& scene, uint32_t size, int dilation) {
     const Cage& cage = scene.cage;
     const Topology& topology = *scene.topology;
     glm::vec3 lo = cage.positions[0], hi = lo;
@@ -51,7 +51,7 @@ Image bake_uv_texture(const testing::Scene& scene, uint32_t size, int dilation) 
         hi = glm::max(hi, p);
     }
     const FillFunction fn = builtin_fill("position", lo, hi, 3);
-    Image image;
+    io::Image image;
     image.width = image.height = size;
     image.channels = 3;
     image.pixels.assign(size_t(size) * size * 3, 0.0f);
@@ -119,7 +119,7 @@ TEST(Seams, MeshColorTextureHasNoneWhereTheTwoDimensionalTextureJumps) {
     // The same smooth function ("position" fill) as mesh colors and as a 512^2 UV texture
     // of the cow with 2 texels of dilation around its charts.
     testing::Scene scene = testing::make_scene(testing::spot_cow(), std::nullopt, 8, "position");
-    const Image texture = bake_uv_texture(scene, 512, 2);
+    const io::Image texture = bake_uv_texture(scene, 512, 2);
 
     Renderer& renderer = testing::test_renderer();
     renderer.set_mesh(scene.mesh);
@@ -148,4 +148,4 @@ TEST(Seams, MeshColorTextureHasNoneWhereTheTwoDimensionalTextureJumps) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

@@ -12,7 +12,7 @@
 #include "meshcolors/core/evaluate.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 namespace {
 
 struct TrilinearNumbers {
@@ -49,8 +49,8 @@ TrilinearNumbers measure(const testing::Scene& scene, const RenderResult& render
             const uint32_t l1 = std::min<uint32_t>(l0 + 1, uint32_t(coarsest));
             const double w = lambda - l0;
             float c0[3], c1[3], base[3];
-            sample_atlas(scene.atlas, p, l0, c0);
-            sample_atlas(scene.atlas, p, l1, c1);
+            atlas::sample_atlas(scene.atlas, p, l0, c0);
+            atlas::sample_atlas(scene.atlas, p, l1, c1);
             evaluate(scene.colors, Span<const FacePoint>(&p, 1), Filter::linear, base);
             double de = 0.0, d0 = 0.0;
             for (uint32_t c = 0; c < 3; ++c) {
@@ -75,8 +75,9 @@ TrilinearNumbers measure(const testing::Scene& scene, const RenderResult& render
 }
 
 TEST(Trilinear, FartherUsesCoarserLevelsLikeTheCpuEmulation) {
-    testing::Scene scene = testing::make_scene(
-        testing::data_path("opensubdiv-shapes/catmark_cube.obj"), Scheme::catmark, 32, "checker");
+    testing::Scene scene =
+        testing::make_scene(testing::data_path("opensubdiv-shapes/catmark_cube.obj"),
+                            subdiv::Scheme::catmark, 32, "checker");
     ASSERT_GE(scene.atlas.levels.size(), 4u);
     Renderer& renderer = testing::test_renderer();
     renderer.set_mesh(scene.mesh);
@@ -107,4 +108,4 @@ TEST(Trilinear, FartherUsesCoarserLevelsLikeTheCpuEmulation) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

@@ -11,7 +11,7 @@
 #include "meshcolors/gl/renderer.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 namespace {
 
 
@@ -54,4 +54,4 @@ TEST(Wrap, TheModeDecidesWhatFiltersReadAcrossTheBorder) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

@@ -13,7 +13,7 @@
 #include "meshcolors/core/error.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -179,4 +179,4 @@ TEST(Image, ReadsTheBundledCowTexture) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::io

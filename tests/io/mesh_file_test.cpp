@@ -12,7 +12,7 @@
 #include "meshcolors/core/error.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -100,4 +100,4 @@ TEST(ReadCage, ParseErrorsComeThroughWithTheFileName) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::io

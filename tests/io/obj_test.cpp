@@ -21,7 +21,7 @@
 #include "meshcolors/io/mesh_file.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -677,4 +677,4 @@ TEST(ObjFile, WriteThenReadAndErrorsNameTheFile) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::io

@@ -13,7 +13,7 @@
 #include "meshcolors/io/mesh_file.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::io {
 namespace {
 
 void write_text(const std::string& path, const std::string& text) {
@@ -212,4 +212,4 @@ TEST(OpenMeshReader, MissingFileIsAnIoErrorWithTheReason) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::io

@@ -15,11 +15,12 @@ namespace meshcolors::testing {
 std::unique_ptr<LoadedSurface> load_surface(const std::string& path) {
     auto s = std::make_unique<LoadedSurface>();
     s->name = shape_name(path);
-    s->cage = read_cage(path);
-    SurfaceOptions options;
-    options.scheme = s->name == "cow" ? Scheme::loop : scheme_from_file_name(path);
+    s->cage = io::read_cage(path);
+    subdiv::SurfaceOptions options;
+    options.scheme = s->name == "cow" ? subdiv::Scheme::loop : subdiv::scheme_from_file_name(path);
     try {
-        s->surface = std::make_unique<LimitSurface>(LimitSurface::build(s->cage, options));
+        s->surface =
+            std::make_unique<subdiv::LimitSurface>(subdiv::LimitSurface::build(s->cage, options));
     } catch (const Error&) {
         return nullptr;
     }
@@ -99,9 +100,9 @@ std::unique_ptr<LoadedSurface> seamed_torus(uint32_t n, uint32_t m) {
             c.uv_indices.insert(c.uv_indices.end(), {i * w + j, i * w + j + 1,
                                                      (i + 1) * w + j + 1, (i + 1) * w + j});
         }
-    SurfaceOptions options;
-    options.scheme = Scheme::catmark;
-    s->surface = std::make_unique<LimitSurface>(LimitSurface::build(c, options));
+    subdiv::SurfaceOptions options;
+    options.scheme = subdiv::Scheme::catmark;
+    s->surface = std::make_unique<subdiv::LimitSurface>(subdiv::LimitSurface::build(c, options));
     return s;
 }
 

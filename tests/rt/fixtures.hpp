@@ -16,7 +16,7 @@ namespace meshcolors::testing {
 struct LoadedSurface {
     std::string name;
     Cage cage;
-    std::unique_ptr<LimitSurface> surface;
+    std::unique_ptr<subdiv::LimitSurface> surface;
 };
 
 /// Reads a cage and builds its surface under the scheme its name implies (the spot cow:

@@ -27,7 +27,7 @@ TEST(RenderTest, IdPassMatchesTheImageAndTheColors) {
     o.width = 96;
     o.height = 64;
     o.id_pass = true;
-    o.filter = rt::ShadingFilter::nearest;
+    o.filter = TextureFilter::nearest;
     o.lighting.ambient = 1.0f;  // albedo only
     o.lighting.diffuse = 0.0f;
     const rt::RenderResult r = rt::render(scene, rt::ColorSource::from_mesh_colors(colors), o);
@@ -73,7 +73,7 @@ TEST(RenderTest, TrilinearBlendsCoarserLevelsFarAway) {
     o.lighting.ambient = 1.0f;  // albedo only
     o.lighting.diffuse = 0.0f;
     const rt::RenderResult bi = rt::render(scene, source, o);
-    o.filter = rt::ShadingFilter::trilinear;
+    o.filter = TextureFilter::trilinear;
     const rt::RenderResult tri = rt::render(scene, source, o);
     ASSERT_EQ(bi.hits, tri.hits);
     const double vb = hit_variance(bi), vt = hit_variance(tri);
@@ -93,19 +93,17 @@ TEST(RenderTest, TextureShadingThroughUvs) {
     o.id_pass = true;
     o.lighting.ambient = 1.0f;
     o.lighting.diffuse = 0.0f;
-    for (auto f : {rt::ShadingFilter::nearest, rt::ShadingFilter::bilinear}) {
+    for (auto f : {TextureFilter::nearest, TextureFilter::bilinear}) {
         o.filter = f;
         const rt::RenderResult r = rt::render(scene, source, o);
         EXPECT_GT(r.hits, 100u);
-        const rt::TextureFilter tf =
-            f == rt::ShadingFilter::nearest ? rt::TextureFilter::nearest : rt::TextureFilter::bilinear;
         uint64_t checked = 0;
         for (size_t i = 0; i < size_t(48) * 48; ++i) {
             if (!r.id.hit[i]) continue;
             const FacePoint p{r.id.face[i], r.id.sub[i], r.id.u[i], r.id.v[i]};
             glm::dvec2 uv;
             s->surface->evaluate_uv({&p, 1}, &uv);
-            const float expected = texture->sample_channel(uv, tf, 0.0, 0);
+            const float expected = texture->sample_channel(uv, f, 0.0, 0);
             ASSERT_FLOAT_EQ(r.rgba[4 * i], expected) << "pixel " << i;
             ASSERT_FLOAT_EQ(r.rgba[4 * i + 1], expected) << "pixel " << i;
             ++checked;
@@ -129,13 +127,13 @@ TEST(RenderTest, DisplacedRendersAndErrors) {
     const ColorLayout odd =
         ColorLayout::uniform(s->surface->topology(), 3, Positioning::quad, s->surface->division());
     const auto odd_colors = std::make_shared<const MeshColors>(odd, 3, ColorType::u8);
-    o.filter = rt::ShadingFilter::trilinear;
+    o.filter = TextureFilter::trilinear;
     EXPECT_THROW(rt::render(scene, rt::ColorSource::from_mesh_colors(odd_colors), o), Error);
     o.width = 0;
     EXPECT_THROW(rt::render(scene, rt::ColorSource::constant({1, 1, 1}), o), Error);
     // A cancelled render is an error of its own kind.
     o.width = 64;
-    o.filter = rt::ShadingFilter::bilinear;
+    o.filter = TextureFilter::bilinear;
     o.progress = [](double) { return false; };
     try {
         rt::render(scene, rt::ColorSource::constant({1, 1, 1}), o);

@@ -42,7 +42,7 @@ Agreement agreement(const testing::LoadedSurface& s, const rt::SceneOptions& opt
             for (int k = 0; k < 3; ++k) {
                 FacePoint p{f, sub, param(rng), param(rng)};
                 if (triangle && p.u + p.v > 0.9f) p.v = 0.9f - p.u;
-                const LimitPoint lp = s.surface->evaluate(std::vector<FacePoint>{p})[0];
+                const subdiv::LimitPoint lp = s.surface->evaluate(std::vector<FacePoint>{p})[0];
                 const glm::dvec3 out = lp.normal * scene.orientation();
                 const rt::Hit h = scene.intersect(lp.position + out * (0.002 * diag), -out);
                 ++a.rays;
@@ -54,7 +54,8 @@ Agreement agreement(const testing::LoadedSurface& s, const rt::SceneOptions& opt
                     ++a.wrong_face;
                     continue;
                 }
-                const LimitPoint lh = s.surface->evaluate(std::vector<FacePoint>{h.point})[0];
+                const subdiv::LimitPoint lh =
+                    s.surface->evaluate(std::vector<FacePoint>{h.point})[0];
                 a.max_distance =
                     std::max(a.max_distance, glm::length(lh.position - h.position) / diag);
                 a.min_normal_dot =

@@ -20,7 +20,7 @@
 #include "meshcolors/subdiv/limit_surface.hpp"
 #include "test_data.hpp"
 
-namespace meshcolors {
+namespace meshcolors::subdiv {
 namespace {
 
 namespace Far = OpenSubdiv::Far;
@@ -48,7 +48,8 @@ const std::vector<Shape>& shapes() {
     static const std::vector<Shape> all = [] {
         std::vector<Shape> out;
         for (const std::string& path : testing::opensubdiv_shapes())
-            out.push_back({testing::shape_name(path), read_cage(path), scheme_from_file_name(path)});
+            out.push_back(
+                {testing::shape_name(path), io::read_cage(path), scheme_from_file_name(path)});
         return out;
     }();
     return all;
@@ -417,4 +418,4 @@ TEST(LimitSurface, UvsFollowFaceVaryingSeams) {
 }
 
 }  // namespace
-}  // namespace meshcolors
+}  // namespace meshcolors::subdiv

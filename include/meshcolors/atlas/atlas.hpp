@@ -41,7 +41,7 @@
 
 #include "meshcolors/core/mesh_colors.hpp"
 
-namespace meshcolors {
+namespace meshcolors::atlas {
 
 /// Which values the texels must stay in.
 enum class TexelRange : uint8_t {
@@ -146,4 +146,4 @@ void sample_atlas(const MeshColorAtlas& atlas, const FacePoint& p, uint32_t leve
 /// (for image files; AtlasLevel rows are bottom-up for OpenGL).
 std::vector<float> level_top_down(const MeshColorAtlas& atlas, uint32_t level);
 
-}  // namespace meshcolors
+}  // namespace meshcolors::atlas

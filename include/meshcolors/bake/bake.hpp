@@ -18,7 +18,7 @@
 #include "meshcolors/core/mesh_colors.hpp"
 #include "meshcolors/core/wrap.hpp"
 
-namespace meshcolors {
+namespace meshcolors::bake {
 
 /// Progress callback: done of total units of work; return false to cancel (the operation
 /// then throws Error(invalid_argument, "cancelled")). Called from the calling thread.
@@ -80,4 +80,4 @@ std::vector<uint32_t> match_texel_density(const Cage& cage, const Topology& topo
                                           FaceDivision division, uint32_t width, uint32_t height,
                                           const ResolutionOptions& options = {});
 
-}  // namespace meshcolors
+}  // namespace meshcolors::bake

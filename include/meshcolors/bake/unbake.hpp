@@ -14,7 +14,7 @@
 #include "meshcolors/core/mesh_colors.hpp"
 #include "meshcolors/io/image.hpp"
 
-namespace meshcolors {
+namespace meshcolors::bake {
 
 struct UnbakeOptions {
     uint32_t width = 1024;
@@ -29,7 +29,7 @@ struct UnbakeOptions {
 };
 
 struct UnbakeResult {
-    Image image;                  ///< width x height x channels, float
+    io::Image image;              ///< width x height x channels, float
     std::vector<uint8_t> covered; ///< width x height: 1 where a face covers the texel centre
     uint64_t covered_texels = 0;
 };
@@ -39,6 +39,6 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
 
 /// PSNR in dB of `a` against `b` over the texels where mask != 0 (all when mask is
 /// empty), channels min(a, b), values clamped to [0, 1].
-double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask = {});
+double psnr(const io::Image& a, const io::Image& b, const std::vector<uint8_t>& mask = {});
 
-}  // namespace meshcolors
+}  // namespace meshcolors::bake

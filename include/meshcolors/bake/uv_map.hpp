@@ -13,9 +13,11 @@
 #include "meshcolors/core/layout.hpp"
 #include "meshcolors/core/span.hpp"
 
-namespace meshcolors {
-
+namespace meshcolors::subdiv {
 class LimitSurface;
+}  // namespace meshcolors::subdiv
+
+namespace meshcolors::bake {
 
 /// UV and its derivatives at one face point.
 struct UvSample {
@@ -35,7 +37,7 @@ class UvMap {
     /// The UvMap keeps a pointer to `surface`: it must outlive the UvMap and stay where it
     /// is (not be moved from). Hole faces of the surface (LimitSurface::is_hole) have no
     /// limit UVs: has_face() is false for them and sample() gives their cage UVs.
-    static UvMap from_surface(const Cage& cage, const LimitSurface& surface);
+    static UvMap from_surface(const Cage& cage, const subdiv::LimitSurface& surface);
 
     UvMap(UvMap&&) noexcept;
     UvMap& operator=(UvMap&&) noexcept;
@@ -60,4 +62,4 @@ class UvMap {
     std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace meshcolors
+}  // namespace meshcolors::bake

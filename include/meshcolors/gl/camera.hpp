@@ -10,7 +10,7 @@
 
 #include "meshcolors/core/view.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 
 /// Vertical field of view of every render, degrees (view.hpp).
 constexpr double kFieldOfViewDegrees = kVerticalFovDegrees;
@@ -32,4 +32,4 @@ struct Camera {
 Camera make_camera(const glm::vec3& box_min, const glm::vec3& box_max, const View& view,
                    uint32_t width, uint32_t height);
 
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

@@ -13,7 +13,7 @@
 #include <memory>
 #include <string>
 
-namespace meshcolors {
+namespace meshcolors::gl {
 
 /// Which EGL platform a context came from.
 enum class EglPlatform { surfaceless_mesa, device };
@@ -59,4 +59,4 @@ class GlContext {
 /// The name of an EGL error code ("EGL_BAD_ALLOC"), or "EGL error 0x...." for others.
 std::string egl_error_name(int code);
 
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

@@ -25,19 +25,13 @@
 #include <vector>
 
 #include "meshcolors/atlas/atlas.hpp"
+#include "meshcolors/core/texture_filter.hpp"
 #include "meshcolors/core/wrap.hpp"
 #include "meshcolors/gl/camera.hpp"
 #include "meshcolors/gl/context.hpp"
 #include "meshcolors/gl/tessellation.hpp"
 
-namespace meshcolors {
-
-enum class TextureFilter : uint8_t {
-    nearest = 0,    ///< the nearest texel of one level
-    bilinear = 1,   ///< bilinear in one level (RenderOptions::level)
-    trilinear = 2,  ///< bilinear in the two levels around the footprint, blended
-};
-const char* to_string(TextureFilter f) noexcept;
+namespace meshcolors::gl {
 
 /// Which texture colors the mesh.
 enum class TextureKind : uint8_t {
@@ -72,7 +66,7 @@ struct RenderOptions {
 };
 
 /// A float image, rows top-down (pixel (0, 0) top-left), channels interleaved: the same
-/// layout as io's meshcolors::Image (the gl layer does not depend on io).
+/// layout as io's meshcolors::io::Image (the gl layer does not depend on io).
 struct RenderImage {
     uint32_t width = 0, height = 0, channels = 0;
     std::vector<float> pixels;  ///< width * height * channels
@@ -104,7 +98,7 @@ class Renderer {
     /// Uploads every atlas level into one texture array. Colors of 1 channel become gray,
     /// 3 channels get alpha 1. Throws invalid_argument for an empty atlas or more than 16
     /// levels, Error(unsupported) when it exceeds the GPU's texture limits.
-    void set_atlas(const MeshColorAtlas& atlas, TexelFormat format = TexelFormat::rgba8);
+    void set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format = TexelFormat::rgba8);
     /// Uploads a 2D texture of width x height x channels (1 to 4) floats, rows top-down as
     /// io's read_image gives them (v = 0 is the bottom row, as in OBJ files), and builds
     /// its mip-maps. `wrap` is what it reads outside [0, 1]^2 (core wrap.hpp: GL_REPEAT,
@@ -123,4 +117,4 @@ class Renderer {
     std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-namespace meshcolors {
+namespace meshcolors::gl {
 
 /// File names of the embedded shaders ("mesh_color_texture.frag", ...), sorted.
 std::vector<std::string> shader_names();
 /// The text of shader `name`; throws invalid_argument listing the known names otherwise.
 const char* shader_source(const std::string& name);
 
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

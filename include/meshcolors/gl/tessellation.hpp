@@ -24,7 +24,7 @@
 #include "meshcolors/core/layout.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
-namespace meshcolors {
+namespace meshcolors::gl {
 
 /// UV of a face point, for 2D textures (e.g. a bake layer's UvMap, wrapped by the caller).
 using UvFunction = std::function<glm::vec2(const FacePoint& point)>;
@@ -68,7 +68,8 @@ struct RenderMesh {
 /// must be packed from mesh colors on `layout`. Hole faces are left out. Throws
 /// invalid_argument for subdivisions == 0, a mismatched division, or an atlas of another
 /// layout. O(sum of (B k)^2) vertices; limit evaluation is multithreaded.
-RenderMesh tessellate(const Cage& cage, const ColorLayout& layout, const LimitSurface* surface,
-                      const MeshColorAtlas* atlas, const TessellationOptions& options = {});
+RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
+                      const subdiv::LimitSurface* surface, const atlas::MeshColorAtlas* atlas,
+                      const TessellationOptions& options = {});
 
-}  // namespace meshcolors
+}  // namespace meshcolors::gl

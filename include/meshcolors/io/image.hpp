@@ -8,7 +8,7 @@
 
 #include "meshcolors/core/atomic_file.hpp"
 
-namespace meshcolors {
+namespace meshcolors::io {
 
 /// A float image, rows top to bottom, channels interleaved.
 struct Image {
@@ -41,4 +41,4 @@ Image read_image(const std::string& path);
 void write_image(const std::string& path, const Image& image, PixelFormat format = PixelFormat::u8,
                  AtomicFileSet* set = nullptr);
 
-}  // namespace meshcolors
+}  // namespace meshcolors::io

@@ -13,7 +13,7 @@
 
 #include "meshcolors/core/cage.hpp"
 
-namespace meshcolors {
+namespace meshcolors::io {
 
 /// How cages are read. The library never prints: warnings go to `warn`.
 struct CageReadOptions {
@@ -58,4 +58,4 @@ void write_obj(const std::string& path, const Cage& cage);
 /// out of range, or tag names and strings that are not single whitespace-free tokens.
 std::string format_obj(const Cage& cage);
 
-}  // namespace meshcolors
+}  // namespace meshcolors::io

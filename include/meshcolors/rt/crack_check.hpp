@@ -50,9 +50,9 @@
 #include "meshcolors/rt/camera.hpp"
 #include "meshcolors/rt/displacement.hpp"
 
-namespace meshcolors {
+namespace meshcolors::subdiv {
 class LimitSurface;
-}
+}  // namespace meshcolors::subdiv
 
 namespace meshcolors::rt {
 
@@ -107,7 +107,7 @@ struct EdgeCrackReport {
 
 /// The geometric test. Thread-parallel; memory bounded (edges go in chunks).
 /// Throws Error for invalid options or a surface that is not `cage`'s.
-EdgeCrackReport check_edges(const Cage& cage, const LimitSurface& surface,
+EdgeCrackReport check_edges(const Cage& cage, const subdiv::LimitSurface& surface,
                             const DisplacementMap& displacement, double scale,
                             const EdgeCrackOptions& options = {});
 
@@ -163,7 +163,7 @@ DisplacementDirection displacement_direction(const DisplacementMap& displacement
 
 /// The image test. Throws Error(invalid_argument) for an open cage (boundary edges or
 /// holes) and invalid options.
-ImageCrackReport check_images(const Cage& cage, const LimitSurface& surface,
+ImageCrackReport check_images(const Cage& cage, const subdiv::LimitSurface& surface,
                               std::shared_ptr<const DisplacementMap> displacement, double scale,
                               const ImageCrackOptions& options = {});
 

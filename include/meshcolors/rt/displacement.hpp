@@ -17,9 +17,9 @@
 #include "meshcolors/core/span.hpp"
 #include "meshcolors/rt/texture.hpp"
 
-namespace meshcolors {
+namespace meshcolors::subdiv {
 class LimitSurface;
-}
+}  // namespace meshcolors::subdiv
 
 namespace meshcolors::rt {
 
@@ -41,7 +41,7 @@ class DisplacementMap {
     /// must have UVs, outlive the map and stay where it is). Throws invalid_argument
     /// naming what is missing.
     static DisplacementMap from_texture(std::shared_ptr<const Texture> texture,
-                                        const LimitSurface& surface, uint32_t channel = 0,
+                                        const subdiv::LimitSurface& surface, uint32_t channel = 0,
                                         TextureFilter filter = TextureFilter::bilinear);
     /// The same value everywhere (the crack test's closed reference surface).
     static DisplacementMap constant(float value);
@@ -67,7 +67,7 @@ class DisplacementMap {
     std::shared_ptr<const MeshColors> colors_;
     Filter filter_ = Filter::linear;
     std::shared_ptr<const Texture> texture_;
-    const LimitSurface* surface_ = nullptr;
+    const subdiv::LimitSurface* surface_ = nullptr;
     uint32_t channel_ = 0;
     TextureFilter texture_filter_ = TextureFilter::bilinear;
     Function function_;

@@ -19,7 +19,7 @@ struct RenderOptions {
     uint32_t width = 512;   ///< pixels
     uint32_t height = 512;  ///< pixels
     View view;              ///< camera.hpp
-    ShadingFilter filter = ShadingFilter::bilinear;
+    TextureFilter filter = TextureFilter::bilinear;
     Lighting lighting;
     /// RGBA of pixels whose ray misses (alpha 0: transparent).
     glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f};

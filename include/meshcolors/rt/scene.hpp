@@ -43,9 +43,9 @@
 #include "meshcolors/core/layout.hpp"
 #include "meshcolors/rt/displacement.hpp"
 
-namespace meshcolors {
+namespace meshcolors::subdiv {
 class LimitSurface;
-}
+}  // namespace meshcolors::subdiv
 
 namespace meshcolors::rt {
 
@@ -92,7 +92,7 @@ class Scene {
     /// Builds the scene of `surface` (made from `cage`). `surface` must outlive the scene
     /// and stay where it is. Throws Error naming the cage for what Embree refuses (faces
     /// of more than 15 corners) and for Embree errors.
-    static Scene build(const Cage& cage, const LimitSurface& surface,
+    static Scene build(const Cage& cage, const subdiv::LimitSurface& surface,
                        const SceneOptions& options = {});
 
     Scene(Scene&&) noexcept;
@@ -107,7 +107,7 @@ class Scene {
     /// Bounding box of the cage's vertex positions (the camera's frame, camera.hpp).
     glm::dvec3 box_min() const;
     glm::dvec3 box_max() const;
-    const LimitSurface& surface() const;
+    const subdiv::LimitSurface& surface() const;
     const SceneStats& stats() const;
     /// True when built with a displacement map.
     bool is_displaced() const;

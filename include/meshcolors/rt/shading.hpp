@@ -4,7 +4,7 @@
 /// (face, sub, u, v) — the reference the GPU path is compared with — or an ordinary 2D
 /// texture through the face-varying limit UVs, for comparison; and the lighting.
 ///
-/// Filters:
+/// Filters (core texture_filter.hpp):
 ///   - nearest: the closest lattice color (core Filter::nearest) / the texel under uv;
 ///   - bilinear: core Filter::linear on level 0 / bilinear on texture level 0;
 ///   - trilinear: two mip levels blended. The level is log2 of the pixel's footprint in
@@ -25,17 +25,15 @@
 
 #include "meshcolors/core/layout.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/core/texture_filter.hpp"
 #include "meshcolors/rt/texture.hpp"
 
-namespace meshcolors {
+namespace meshcolors::subdiv {
 class LimitSurface;
 struct LimitPoint;
-}  // namespace meshcolors
+}  // namespace meshcolors::subdiv
 
 namespace meshcolors::rt {
-
-enum class ShadingFilter : uint8_t { nearest = 0, bilinear = 1, trilinear = 2 };
-const char* to_string(ShadingFilter f) noexcept;
 
 struct Lighting {
     float ambient = 0.2f;  ///< light everywhere
@@ -52,7 +50,7 @@ class ColorSource {
     /// A texture through the limit UVs of `surface` (must have UVs, outlive the source and
     /// stay where it is).
     static ColorSource from_texture(std::shared_ptr<const Texture> texture,
-                                    const LimitSurface& surface);
+                                    const subdiv::LimitSurface& surface);
     /// One color everywhere.
     static ColorSource constant(const glm::vec3& rgb);
 
@@ -66,12 +64,12 @@ class ColorSource {
     /// derivatives of each point's face parameters (u, v) along the image's x and y axes
     /// (per pixel); they may be null for the other filters. Thread-safe.
     void albedo(const FacePoint* points, const glm::dvec2* duv_dx, const glm::dvec2* duv_dy,
-                size_t count, ShadingFilter filter, glm::vec3* out) const;
+                size_t count, TextureFilter filter, glm::vec3* out) const;
 
   private:
     std::vector<std::shared_ptr<const MeshColors>> chain_;  // level 0 first
     std::shared_ptr<const Texture> texture_;
-    const LimitSurface* surface_ = nullptr;
+    const subdiv::LimitSurface* surface_ = nullptr;
     glm::vec3 constant_{0.8f};
 };
 

@@ -12,6 +12,7 @@
 #include <glm/vec2.hpp>
 #include <vector>
 
+#include "meshcolors/core/texture_filter.hpp"
 #include "meshcolors/core/wrap.hpp"
 
 namespace meshcolors::rt {
@@ -25,13 +26,6 @@ struct TextureImage {
     uint32_t height = 0;
     uint32_t channels = 0;
     std::vector<float> pixels;  ///< width * height * channels
-};
-
-/// How a texture is filtered.
-enum class TextureFilter : uint8_t {
-    nearest = 0,    ///< the texel under uv, level 0
-    bilinear = 1,   ///< bilinear on level 0
-    trilinear = 2,  ///< bilinear on two mip levels, blended by the fractional level
 };
 
 /// A texture with its mip pyramid (each level a 2x2 box filter of the one above, odd sizes

@@ -22,7 +22,7 @@
 #include "meshcolors/core/span.hpp"
 #include "meshcolors/subdiv/scheme.hpp"
 
-namespace meshcolors {
+namespace meshcolors::subdiv {
 
 struct SurfaceOptions {
     Scheme scheme = Scheme::catmark;
@@ -96,4 +96,4 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace meshcolors
+}  // namespace meshcolors::subdiv

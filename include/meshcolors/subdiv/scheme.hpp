@@ -8,7 +8,7 @@
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/layout.hpp"
 
-namespace meshcolors {
+namespace meshcolors::subdiv {
 
 enum class Scheme : uint8_t {
     catmark = 0,   ///< Catmull-Clark (quads; other faces divided into quads)
@@ -61,4 +61,4 @@ struct SubdivisionRules {
 /// supported (hierarchical edits: vertexedit, edgeedit, faceedit).
 SubdivisionRules rules_from_tags(const Cage& cage, const Topology& topology, Scheme scheme);
 
-}  // namespace meshcolors
+}  // namespace meshcolors::subdiv

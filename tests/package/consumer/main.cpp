@@ -48,27 +48,27 @@ int main(int argc, char** argv) {
 #if MESHCOLORS_CONSUMER_IO
         // io, own OBJ parser.
         const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
-        const auto from_obj = meshcolors::parse_obj(obj.data(), obj.size(), "quad.obj");
+        const auto from_obj = meshcolors::io::parse_obj(obj.data(), obj.size(), "quad.obj");
         std::printf("obj faces %u\n", from_obj.num_faces());
         failures += check(from_obj.num_faces() == 1, "OBJ has one face");
 
         // io through OpenMesh (OFF).
         const std::string off_path = scratch + "/consumer_quad.off";
         std::ofstream(off_path) << "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
-        const auto from_off = meshcolors::read_cage(off_path);
+        const auto from_off = meshcolors::io::read_cage(off_path);
         std::printf("off vertices %u faces %u\n", from_off.num_vertices(), from_off.num_faces());
         failures += check(from_off.num_vertices() == 4 && from_off.num_faces() == 1,
                           "OFF has 4 vertices and one face");
 
         // io through OpenImageIO: a 2x2 RGB round trip.
-        meshcolors::Image image;
+        meshcolors::io::Image image;
         image.width = 2;
         image.height = 2;
         image.channels = 3;
         image.pixels.assign(12, 1.0f);
         const std::string png_path = scratch + "/consumer_image.png";
-        meshcolors::write_image(png_path, image);
-        const auto back = meshcolors::read_image(png_path);
+        meshcolors::io::write_image(png_path, image);
+        const auto back = meshcolors::io::read_image(png_path);
         std::printf("image %ux%ux%u\n", back.width, back.height, back.channels);
         failures += check(back.width == 2 && back.height == 2 && back.channels == 3,
                           "PNG round trip keeps 2x2x3");
