@@ -136,7 +136,7 @@ std::string gl_string(GLenum name) {
 
 }  // namespace
 
-std::unique_ptr<GlContext> GlContext::create(const GlContextOptions& options) {
+std::unique_ptr<Context> Context::create(const ContextOptions& options) {
     const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
         eglGetProcAddress("eglGetPlatformDisplayEXT"));
@@ -145,7 +145,7 @@ std::unique_ptr<GlContext> GlContext::create(const GlContextOptions& options) {
                                has_extension(client_extensions, "EGL_EXT_platform_base");
     if (!platform_base) log = "EGL has no EGL_EXT_platform_base (" + last_egl_error() + ")";
 
-    std::unique_ptr<GlContext> result(new GlContext());
+    std::unique_ptr<Context> result(new Context());
     auto accept = [&](EGLDisplay display, EGLContext context, EglPlatform platform) {
         result->display_ = display;
         result->context_ = context;
@@ -195,13 +195,13 @@ std::unique_ptr<GlContext> GlContext::create(const GlContextOptions& options) {
             }
         }
     }
-    if (log.empty()) log = "no EGL platform enabled in GlContextOptions";
+    if (log.empty()) log = "no EGL platform enabled in gl::ContextOptions";
     throw Error(ErrorCode::backend,
                 "cannot create a headless OpenGL 4.5 core context through EGL: " + log +
                     " (on Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)");
 }
 
-GlContext::~GlContext() {
+Context::~Context() {
     if (context_ != nullptr) {
         if (eglGetCurrentContext() == context_) {
             eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
@@ -210,13 +210,13 @@ GlContext::~GlContext() {
     }
 }
 
-void GlContext::make_current() {
+void Context::make_current() {
     if (eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) != EGL_TRUE) {
         throw Error(ErrorCode::backend, "eglMakeCurrent failed (" + last_egl_error() + ")");
     }
 }
 
-std::string GlContext::description() const {
+std::string Context::description() const {
     return renderer_ + ", OpenGL " + version_ + ", EGL " + to_string(platform_);
 }
 

@@ -65,7 +65,7 @@ GLenum internal_format(TexelFormat format) {
 }  // namespace
 
 struct Renderer::Impl {
-    std::unique_ptr<GlContext> context;
+    std::unique_ptr<Context> context;
     std::unique_ptr<detail::ShaderProgram> mesh_color_program;
     std::unique_ptr<detail::ShaderProgram> texture_program;
     GLuint vao = 0, vbo = 0, ibo = 0;
@@ -226,7 +226,7 @@ struct Renderer::Impl {
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
-    impl_->context = GlContext::create();
+    impl_->context = Context::create();
     impl_->mesh_color_program =
         std::make_unique<detail::ShaderProgram>("render_mesh.vert", "mesh_color_texture.frag");
     impl_->texture_program =
@@ -235,7 +235,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
 
 Renderer::~Renderer() = default;
 
-const GlContext& Renderer::context() const { return *impl_->context; }
+const Context& Renderer::context() const { return *impl_->context; }
 
 void Renderer::set_mesh(const RenderMesh& mesh) {
     Impl& m = *impl_;

@@ -14,8 +14,8 @@ namespace {
 
 TEST(GlContext, SurfacelessGivesOpenGl45Core) {
     // No skip: a machine without EGL/Mesa must fail here, with EGL's own error names.
-    std::unique_ptr<GlContext> context;
-    ASSERT_NO_THROW(context = GlContext::create()) << "install libegl-mesa0 libgl1-mesa-dri";
+    std::unique_ptr<Context> context;
+    ASSERT_NO_THROW(context = Context::create()) << "install libegl-mesa0 libgl1-mesa-dri";
     EXPECT_FALSE(context->renderer().empty());
     EXPECT_EQ(context->version().rfind("4.5", 0), 0u) << context->version();
     EXPECT_NE(context->description().find(context->renderer()), std::string::npos);
@@ -24,20 +24,20 @@ TEST(GlContext, SurfacelessGivesOpenGl45Core) {
 TEST(GlContext, DevicePlatformAloneWorksToo) {
     // The EGL_EXT_platform_device path (NVIDIA's headless path; Mesa offers a software
     // device), forced by turning the surfaceless platform off.
-    GlContextOptions options;
+    ContextOptions options;
     options.surfaceless_mesa = false;
-    std::unique_ptr<GlContext> context;
-    ASSERT_NO_THROW(context = GlContext::create(options));
+    std::unique_ptr<Context> context;
+    ASSERT_NO_THROW(context = Context::create(options));
     EXPECT_EQ(context->platform(), EglPlatform::device);
     EXPECT_EQ(context->version().rfind("4.5", 0), 0u) << context->version();
 }
 
 TEST(GlContext, NoPlatformIsAClearBackendError) {
-    GlContextOptions options;
+    ContextOptions options;
     options.surfaceless_mesa = false;
     options.device = false;
     try {
-        GlContext::create(options);
+        Context::create(options);
         FAIL() << "expected Error(backend)";
     } catch (const Error& e) {
         EXPECT_EQ(e.code(), ErrorCode::backend);

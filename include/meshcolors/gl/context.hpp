@@ -8,7 +8,7 @@
 /// core 4.5 function (GL_GLEXT_PROTOTYPES with GL/glcorearb.h), so no loader is needed.
 ///
 /// Thread safety: a context is current on the thread that created it (or last called
-/// make_current); use one GlContext per thread.
+/// make_current); use one Context per thread.
 
 #include <memory>
 #include <string>
@@ -19,23 +19,23 @@ namespace meshcolors::gl {
 enum class EglPlatform { surfaceless_mesa, device };
 const char* to_string(EglPlatform platform) noexcept;
 
-/// Which platforms GlContext::create tries, in this order.
-struct GlContextOptions {
+/// Which platforms Context::create tries, in this order.
+struct ContextOptions {
     bool surfaceless_mesa = true;  ///< EGL_PLATFORM_SURFACELESS_MESA
     bool device = true;            ///< EGL_EXT_platform_device, every device in turn
 };
 
-class GlContext {
+class Context {
   public:
     /// Creates the context and makes it current. Throws Error(unsupported) with what was
     /// tried and the EGL error names (e.g. "EGL_NOT_INITIALIZED") when no platform gives an
     /// OpenGL 4.5 core context. EGL displays are never terminated (another context of the
-    /// process may share them); a context is destroyed with its GlContext.
-    static std::unique_ptr<GlContext> create(const GlContextOptions& options = {});
+    /// process may share them); the EGL context is destroyed with its Context.
+    static std::unique_ptr<Context> create(const ContextOptions& options = {});
 
-    ~GlContext();
-    GlContext(const GlContext&) = delete;
-    GlContext& operator=(const GlContext&) = delete;
+    ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
 
     /// Makes the context current on the calling thread. Throws Error(unsupported).
     void make_current();
@@ -49,7 +49,7 @@ class GlContext {
     std::string description() const;
 
   private:
-    GlContext() = default;
+    Context() = default;
     void* display_ = nullptr;  // EGLDisplay
     void* context_ = nullptr;  // EGLContext
     EglPlatform platform_ = EglPlatform::surfaceless_mesa;

@@ -85,13 +85,13 @@ struct RenderResult {
 /// uploaded mesh and textures. Not thread-safe; one renderer per thread.
 class Renderer {
   public:
-    /// Creates its own context (GlContext::create). Throws Error(unsupported).
+    /// Creates its own context (Context::create). Throws Error(unsupported).
     Renderer();
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    const GlContext& context() const;
+    const Context& context() const;
 
     /// Uploads the mesh (replacing the previous one).
     void set_mesh(const RenderMesh& mesh);
