@@ -87,16 +87,16 @@ LoadedCage load_cage(const std::string& path, const Args& args);
 void warn(const Args& args, const std::string& text);
 
 /// f32 for .exr, .hdr, .tif(f) and .pfm outputs, u8 otherwise.
-PixelFormat pixel_format_for(const std::string& path);
+io::PixelFormat pixel_format_for(const std::string& path);
 /// Writes an output image in the format its extension takes (pixel_format_for), warning
 /// (unless --quiet) when an 8-bit format clips samples outside [0, 1]; `set` as
 /// write_image's.
-void write_output_image(const Args& args, const std::string& path, const Image& image,
+void write_output_image(const Args& args, const std::string& path, const io::Image& image,
                         AtomicFileSet* set = nullptr);
 
 /// The scheme a command works with, and why (docs/cli.md, "Scheme").
 struct SchemeChoice {
-    std::optional<Scheme> scheme;  ///< none: the cage's own polygons
+    std::optional<subdiv::Scheme> scheme;  ///< none: the cage's own polygons
     std::string source;            ///< "the --scheme option", "the file name prefix 'loop_'", ...
     /// "catmark", "loop", "bilinear" or "none".
     std::string name() const;
@@ -114,7 +114,7 @@ SchemeChoice choose_scheme(const Args& args, const std::string& cage_path);
 /// `polygons` says the command can work on the cage's own polygons), or making the file
 /// again with the scheme asked for.
 void check_scheme_fits(const std::string& path, FaceDivision division,
-                       const std::optional<Scheme>& scheme, bool polygons);
+                       const std::optional<subdiv::Scheme>& scheme, bool polygons);
 /// The rule's text for --help (the `details` of the commands that take --scheme).
 std::string scheme_rule_help();
 /// True when the file at `path` starts with the .mcol magic (its header, not its name,
@@ -122,9 +122,9 @@ std::string scheme_rule_help();
 bool is_mesh_colors_file(const std::string& path);
 
 /// The face division of layouts for `scheme` (natural without a scheme).
-FaceDivision division_for(const std::optional<Scheme>& scheme);
+FaceDivision division_for(const std::optional<subdiv::Scheme>& scheme);
 /// The limit surface of a loaded cage under `scheme`, with the command's topology options.
-LimitSurface build_surface(const LoadedCage& cage, Scheme scheme, const Args& args);
+subdiv::LimitSurface build_surface(const LoadedCage& cage, subdiv::Scheme scheme, const Args& args);
 
 /// Checks, before any work, that the file `path` (given by `option`, "--out") can be
 /// written: its directory exists and is writable, and `path` is not a directory. Throws

@@ -59,8 +59,8 @@ int run_crackcheck(const Args& args) {
 
     const LoadedCage cage = load_cage(cage_path, args);
     const SchemeChoice choice = rt_scheme(args, cage, args.value("displacement"));
-    const Scheme scheme = *choice.scheme;
-    const LimitSurface surface = build_surface(cage, scheme, args);
+    const subdiv::Scheme scheme = *choice.scheme;
+    const subdiv::LimitSurface surface = build_surface(cage, scheme, args);
     const std::string map_path = args.has("displacement") ? args.required("displacement")
                                                           : args.required("displacement-texture");
     // The file's header, not its name, says what it is.
@@ -128,7 +128,7 @@ int run_crackcheck(const Args& args) {
 
     if (image_path && !images.overlays.empty()) {
         // The views side by side.
-        Image out;
+        io::Image out;
         out.width = images.size * uint32_t(images.overlays.size());
         out.height = images.size;
         out.channels = 4;

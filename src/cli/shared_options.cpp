@@ -51,7 +51,7 @@ void warn(const Args& args, const std::string& text) {
     if (!args.has("quiet")) std::fprintf(stderr, "meshcolors: warning: %s\n", text.c_str());
 }
 
-PixelFormat pixel_format_for(const std::string& path) {
+io::PixelFormat pixel_format_for(const std::string& path) {
     const size_t dot = path.find_last_of('.');
     const size_t slash = path.find_last_of('/');
     std::string ext;
@@ -59,14 +59,14 @@ PixelFormat pixel_format_for(const std::string& path) {
         ext = path.substr(dot + 1);
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (ext == "exr" || ext == "hdr" || ext == "tif" || ext == "tiff" || ext == "pfm")
-        return PixelFormat::f32;
-    return PixelFormat::u8;
+        return io::PixelFormat::f32;
+    return io::PixelFormat::u8;
 }
 
-void write_output_image(const Args& args, const std::string& path, const Image& image,
+void write_output_image(const Args& args, const std::string& path, const io::Image& image,
                         AtomicFileSet* set) {
-    const PixelFormat format = pixel_format_for(path);
-    if (format == PixelFormat::u8) {
+    const io::PixelFormat format = pixel_format_for(path);
+    if (format == io::PixelFormat::u8) {
         uint64_t outside = 0;
         for (float x : image.pixels) outside += !(x >= 0.0f && x <= 1.0f);
         if (outside > 0)
@@ -74,7 +74,7 @@ void write_output_image(const Args& args, const std::string& path, const Image& 
                            " samples outside [0, 1] are clipped in this 8-bit format; write "
                            ".exr or .tif to keep them");
     }
-    write_image(path, image, format, set);
+    io::write_image(path, image, format, set);
 }
 
 OptionSpec scheme_option() {
@@ -93,14 +93,14 @@ SchemeChoice choose_scheme(const Args& args, const std::string& cage_path) {
         choice.source = "the --scheme option";
         if (*text == "none") return choice;
         try {
-            choice.scheme = parse_scheme(*text);
+            choice.scheme = subdiv::parse_scheme(*text);
         } catch (const Error&) {
             throw UsageError("--scheme: '" + *text + "' is not catmark, loop, bilinear or none");
         }
         return choice;
     }
     try {
-        choice.scheme = scheme_from_file_name(cage_path);
+        choice.scheme = subdiv::scheme_from_file_name(cage_path);
         choice.source =
             std::string("from the file name prefix '") + to_string(*choice.scheme) + "_'";
     } catch (const Error&) {
@@ -110,7 +110,7 @@ SchemeChoice choose_scheme(const Args& args, const std::string& cage_path) {
 }
 
 void check_scheme_fits(const std::string& path, FaceDivision division,
-                       const std::optional<Scheme>& scheme, bool polygons) {
+                       const std::optional<subdiv::Scheme>& scheme, bool polygons) {
     const FaceDivision wanted = division_for(scheme);
     if (division == wanted) return;
     const std::string name = scheme ? to_string(*scheme) : "none";
@@ -140,15 +140,16 @@ bool is_mesh_colors_file(const std::string& path) {
     return file.read(head, sizeof head) && std::memcmp(head, kMagic, sizeof head) == 0;
 }
 
-FaceDivision division_for(const std::optional<Scheme>& scheme) {
-    return scheme ? face_division(*scheme) : FaceDivision::natural;
+FaceDivision division_for(const std::optional<subdiv::Scheme>& scheme) {
+    return scheme ? subdiv::face_division(*scheme) : FaceDivision::natural;
 }
 
-LimitSurface build_surface(const LoadedCage& cage, Scheme scheme, const Args& args) {
-    SurfaceOptions options;
+subdiv::LimitSurface build_surface(const LoadedCage& cage, subdiv::Scheme scheme,
+                                   const Args& args) {
+    subdiv::SurfaceOptions options;
     options.scheme = scheme;
     options.topology = topology_options(args);
-    return LimitSurface::build(cage.cage, options);
+    return subdiv::LimitSurface::build(cage.cage, options);
 }
 
 uint32_t parse_resolution(const std::string& text) {
@@ -174,11 +175,11 @@ TopologyOptions topology_options(const Args& args) {
 
 LoadedCage load_cage(const std::string& path, const Args& args) {
     const TopologyOptions options = topology_options(args);
-    CageReadOptions read_options;
+    io::CageReadOptions read_options;
     read_options.strict = args.has("strict");
     read_options.warn = [&args](const std::string& text) { warn(args, text); };
     LoadedCage loaded;
-    loaded.cage = read_cage(path, read_options);
+    loaded.cage = io::read_cage(path, read_options);
     if (loaded.cage.name.empty()) loaded.cage.name = path;
     try {
         loaded.topology = std::make_shared<const Topology>(loaded.cage.topology(options));
