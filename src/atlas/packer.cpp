@@ -95,6 +95,14 @@ MeshColorAtlas pack_atlas(const MeshColors& colors, const AtlasOptions& options)
         }
     }
 
+    uint64_t all_texels = 0, filled = 0;
+    for (uint32_t l = 0; l < num_levels; ++l)
+        all_texels += uint64_t(level_size[l].x) * level_size[l].y;
+    auto report = [&] {
+        if (options.progress && !options.progress(filled, all_texels))
+            throw Error(ErrorCode::cancelled, "packing cancelled");
+    };
+    report();
     MeshColors coarser;
     for (uint32_t l = 0; l < num_levels; ++l) {
         if (l == 1)
@@ -124,6 +132,8 @@ MeshColorAtlas pack_atlas(const MeshColors& colors, const AtlasOptions& options)
         s.waste = s.texels ? 1.0 - double(s.unique_colors) / double(s.texels) : 0.0;
         atlas.levels.push_back(std::move(out));
         atlas.stats.push_back(s);
+        filled += s.texels;
+        report();
     }
     return atlas;
 }

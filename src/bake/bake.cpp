@@ -243,7 +243,7 @@ MeshColors bake_texture(const ColorLayout& layout, const UvMap& uvs, const std::
             });
         if (failed) throw Error(ErrorCode::io, "cannot read texture " + texture + ": " + error);
         if (options.progress && !options.progress(end, total))
-            throw Error(ErrorCode::cancelled, "cancelled");
+            throw Error(ErrorCode::cancelled, "bake cancelled");
     }
     return colors;
 }

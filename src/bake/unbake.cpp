@@ -381,7 +381,7 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                               }
                           });
         if (options.progress && !options.progress(end, total))
-            throw Error(ErrorCode::cancelled, "cancelled");
+            throw Error(ErrorCode::cancelled, "unbake cancelled");
     }
     for (uint8_t c : result.covered) result.covered_texels += c;
 
@@ -389,7 +389,7 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     for (uint32_t pass = 0; pass < options.gutter; ++pass) {
         dilate(result.image, state);
         if (options.progress && !options.progress(num_tiles + pass + 1, total))
-            throw Error(ErrorCode::cancelled, "cancelled");
+            throw Error(ErrorCode::cancelled, "unbake cancelled");
     }
     return result;
 }

@@ -14,6 +14,7 @@
 #include "meshcolors/io/image.hpp"
 #include "meshcolors/rt/crack_check.hpp"
 #include "meshcolors/rt/scene.hpp"
+#include "progress.hpp"
 #include "rt_inputs.hpp"
 
 namespace meshcolors::cli {
@@ -102,7 +103,12 @@ int run_crackcheck(const Args& args) {
     note(quiet, choice.describe());
     note(quiet, "checking " + std::to_string(cage.topology->num_edges()) + " edges at " +
                     std::to_string(eo.samples_per_edge + 1) + " points");
-    const rt::EdgeCrackReport edges = rt::check_edges(cage.cage, surface, *map, scale, eo);
+    rt::EdgeCrackReport edges;
+    {
+        ProgressLine progress("crackcheck: edges", quiet);
+        eo.progress = progress.callback();
+        edges = rt::check_edges(cage.cage, surface, *map, scale, eo);
+    }
 
     rt::ImageCrackReport images;
     std::string image_test = "done";
@@ -114,6 +120,8 @@ int run_crackcheck(const Args& args) {
     } else {
         note(quiet, "ray-tracing " + std::to_string(io.views) + " views at " +
                         std::to_string(io.size) + "x" + std::to_string(io.size));
+        ProgressLine progress("crackcheck: images", quiet);
+        io.progress = progress.callback();
         images = rt::check_images(cage.cage, surface, map, scale, io);
     }
     // The map is continuous when both faces of every edge read the same value; then a gap

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "meshcolors/core/error.hpp"
+#include "progress.hpp"
 
 #ifndef MESHCOLORS_VERSION
 #define MESHCOLORS_VERSION "unknown"
@@ -120,6 +121,7 @@ int main(int argc, char** argv) {
     int status = kExitError;
     std::string error;
     int error_status = kExitError;
+    install_interrupt_handler();
     try {
         status = dispatch(std::vector<std::string>(argv + 1, argv + argc));
     } catch (const std::bad_alloc&) {

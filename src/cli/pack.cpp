@@ -12,6 +12,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
 #include "meshcolors/io/image.hpp"
+#include "progress.hpp"
 
 namespace meshcolors::cli {
 namespace {
@@ -65,7 +66,12 @@ int run_pack(const Args& args) {
     // (8-bit PNG would clip and quantise them), 8-bit colors to PNG unless --float.
     const bool as_float = args.has("float") || colors.type() != ColorType::u8;
     const std::string extension = as_float ? ".exr" : ".png";
-    const atlas::MeshColorAtlas atlas = atlas::pack_atlas(colors, options);
+    atlas::MeshColorAtlas atlas;
+    {
+        ProgressLine progress("pack", args.has("quiet"));
+        options.progress = progress.callback();
+        atlas = atlas::pack_atlas(colors, options);
+    }
 
     // Every file of the set goes to a temporary name and is renamed only once all were
     // written; a directory this command created is removed again on failure.

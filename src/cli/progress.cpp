@@ -2,22 +2,46 @@
 
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <utility>
 
 namespace meshcolors::cli {
+namespace {
+
+// Set by the signal handler; read by the callbacks. Lock-free atomics are signal-safe.
+std::atomic<int> g_interrupted{0};
+// How many ProgressLines are alive: an operation that polls is running.
+std::atomic<int> g_polling{0};
+
+extern "C" void on_interrupt(int sig) {
+    if (g_polling.load() > 0 && g_interrupted.fetch_add(1) == 0) return;  // stop at a check
+    std::signal(sig, SIG_DFL);  // nothing polls, or a second signal: the default action
+    std::raise(sig);
+}
+
+}  // namespace
+
+void install_interrupt_handler() {
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
+}
 
 ProgressLine::ProgressLine(std::string label, bool quiet)
-    : label_(std::move(label)), quiet_(quiet), tty_(::isatty(2) == 1) {}
+    : label_(std::move(label)), quiet_(quiet), tty_(::isatty(2) == 1) {
+    g_polling.fetch_add(1);
+}
 
 ProgressLine::~ProgressLine() {
+    g_polling.fetch_sub(1);
     if (open_) std::fputc('\n', stderr);
 }
 
 std::function<bool(uint64_t, uint64_t)> ProgressLine::callback() {
-    if (quiet_) return {};
     return [this](uint64_t done, uint64_t total) {
-        report(done, total);
+        if (g_interrupted.load() > 0) return false;
+        if (!quiet_) report(done, total);
         return true;
     };
 }

@@ -1,13 +1,20 @@
 #pragma once
 /// \file progress.hpp
 /// Progress of a long command on stderr: one updating line ("bake: 42%") when stderr is a
-/// terminal, a line per 10% otherwise, nothing when quiet. Private to the cli target.
+/// terminal, a line per 10% otherwise, nothing when quiet; and interruption: while a
+/// ProgressLine is alive, the first SIGINT or SIGTERM makes its callback ask the library
+/// to stop (Error(cancelled): temporaries removed, exit status 130), a second one ends the
+/// process at once. Outside them the signals keep their default action. Private to the cli
+/// target.
 
 #include <cstdint>
 #include <functional>
 #include <string>
 
 namespace meshcolors::cli {
+
+/// Installs the SIGINT / SIGTERM handler described above (once, from main).
+void install_interrupt_handler();
 
 class ProgressLine {
   public:
@@ -17,8 +24,9 @@ class ProgressLine {
     ProgressLine(const ProgressLine&) = delete;
     ProgressLine& operator=(const ProgressLine&) = delete;
 
-    /// The callback for the library's progress options (empty when quiet). It refers to
-    /// this object, which must outlive the operation.
+    /// The callback for the library's progress options: it reports (unless quiet) and
+    /// returns false once the process was interrupted. It refers to this object, which
+    /// must outlive the operation.
     std::function<bool(uint64_t done, uint64_t total)> callback();
 
   private:

@@ -65,11 +65,7 @@ RenderOutput render_embree(const RenderJob& job) {
     ro.filter = job.filter;
     ro.id_pass = !job.id_pass_path.empty();
     ProgressLine progress("render", job.quiet);
-    const auto callback = progress.callback();
-    if (callback)
-        ro.progress = [&callback](double fraction) {
-            return callback(uint64_t(fraction * 1000.0), 1000);
-        };
+    ro.progress = progress.callback();
     const rt::RenderResult r = rt::render(scene, source, ro);
     RenderOutput out;
     out.image.width = r.width;

@@ -19,6 +19,12 @@
 namespace meshcolors::rt {
 namespace {
 
+// Reports progress (core/progress.hpp); throws Error(cancelled) when the caller asks to stop.
+void report_progress(const ProgressFunction& progress, uint64_t done, uint64_t total) {
+    if (progress && !progress(done, total))
+        throw Error(ErrorCode::cancelled, "crack check cancelled");
+}
+
 double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -171,6 +177,7 @@ EdgeCrackReport check_edges(const Cage& cage, const subdiv::LimitSurface& surfac
     std::vector<subdiv::LimitPoint> limit;
     std::vector<float> d;
     for (size_t begin = 0; begin < edges.size(); begin += chunk) {
+        report_progress(options.progress, begin, edges.size());
         const size_t end = std::min(edges.size(), begin + chunk);
         points.clear();
         first.clear();
@@ -233,6 +240,7 @@ EdgeCrackReport check_edges(const Cage& cage, const subdiv::LimitSurface& surfac
             if (c.gap > 0.0 || c.displacement_mismatch > 0.0) cracks.push_back(c);
         }
     }
+    report_progress(options.progress, edges.size(), edges.size());
     report.max_gap_relative =
         report.bbox_diagonal > 0.0 ? report.max_gap / report.bbox_diagonal : 0.0;
     report.max_smooth_gap_relative =
@@ -298,7 +306,9 @@ ImageCrackReport check_images(const Cage& cage, const subdiv::LimitSurface& surf
 
     const auto trace_start = std::chrono::steady_clock::now();
     const uint32_t n = options.size;
+    const uint64_t all_rows = uint64_t(n) * views.size();
     for (const View& view : views) {
+        report_progress(options.progress, uint64_t(n) * report.views.size(), all_rows);
         const Camera camera = make_camera(displaced.box_min(), displaced.box_max(), view, n, n);
         ViewCracks vc;
         vc.view = view;
@@ -366,6 +376,7 @@ ImageCrackReport check_images(const Cage& cage, const subdiv::LimitSurface& surf
         report.views.push_back(vc);
         if (options.overlays) report.overlays.push_back(std::move(overlay));
     }
+    report_progress(options.progress, all_rows, all_rows);
     report.trace_seconds = seconds_since(trace_start);
     return report;
 }

@@ -76,7 +76,7 @@ RenderResult render(const Scene& scene, const ColorSource& colors, const RenderO
                 const uint64_t done = tiles_done.fetch_add(1) + 1;
                 if (o.progress && (done % 16 == 0 || done == num_tiles)) {
                     std::lock_guard<std::mutex> lock(progress_mutex);
-                    if (!o.progress(double(done) / double(num_tiles))) cancelled = true;
+                    if (!o.progress(done, num_tiles)) cancelled = true;
                 }
             };
             std::vector<uint32_t> pixel;

@@ -166,6 +166,35 @@ RoundTrip check_round_trip(const MeshColors& base, const atlas::AtlasOptions& op
     return counts;
 }
 
+// Packing reports its progress (texels filled, non-decreasing, ending at the total of
+// all levels' texels) and stops with Error(cancelled) when asked to.
+TEST(AtlasProgress, ReportsEveryLevelAndCancels) {
+    const AtlasCage& c = atlas_cage("cow");
+    const MeshColors mc(ColorLayout::uniform(c.topology, 8), 3, ColorType::u8);
+    std::vector<std::pair<uint64_t, uint64_t>> calls;
+    atlas::AtlasOptions o;
+    o.progress = [&](uint64_t done, uint64_t total) {
+        calls.emplace_back(done, total);
+        return true;
+    };
+    const atlas::MeshColorAtlas packed = atlas::pack_atlas(mc, o);
+    uint64_t texels = 0;
+    for (const atlas::AtlasLevelStats& s : packed.stats) texels += s.texels;
+    ASSERT_EQ(calls.size(), packed.levels.size() + 1);
+    EXPECT_EQ(calls.front().first, 0u);
+    for (size_t k = 1; k < calls.size(); ++k) EXPECT_GT(calls[k].first, calls[k - 1].first);
+    EXPECT_EQ(calls.back().first, texels);
+    EXPECT_EQ(calls.back().second, texels);
+    int left = 2;
+    o.progress = [&](uint64_t, uint64_t) { return --left > 0; };
+    try {
+        atlas::pack_atlas(mc, o);
+        ADD_FAILURE() << "packing went on after the callback said stop";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::cancelled) << e.what();
+    }
+}
+
 TEST(AtlasRoundTrip, QuadsUniformEveryLevel) {
     std::mt19937 rng(1);
     const AtlasCage& c = atlas_cage("catmark_car");

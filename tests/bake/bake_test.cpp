@@ -221,7 +221,7 @@ TEST(Bake, ProgressIsReportedAndCanCancel) {
         ADD_FAILURE() << "not cancelled";
     } catch (const Error& e) {
         EXPECT_EQ(e.code(), ErrorCode::cancelled);
-        EXPECT_STREQ(e.what(), "cancelled");
+        EXPECT_STREQ(e.what(), "bake cancelled");
     }
     EXPECT_EQ(calls, 2);
 }

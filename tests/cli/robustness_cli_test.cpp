@@ -4,6 +4,7 @@
 // and budget, the one default scheme rule, and .mcol files known by their header.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -301,6 +302,26 @@ TEST_F(RobustnessCliTest, EightBitOutputsSayWhatTheyClip) {
     r = run({"render", cow(), "--colors", one, "--out", path("one.png"), "--size", "32"});
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err.find("clipped"), std::string::npos) << r.err;
+}
+
+// Ctrl-C during a long operation stops it at its next progress check: exit 130, the
+// library's "cancelled" message, and no output file or temporary left behind.
+TEST_F(RobustnessCliTest, InterruptedBakeStopsCleanlyWithStatus130) {
+    const std::string out = path("big.mcol");
+    const std::string command =
+        "timeout --preserve-status -s INT 1.5 '" MESHCOLORS_CLI_PATH "' bake '" + cow() +
+        "' --texture '" + cow_texture() + "' --resolution 64 --out '" + out + "' --quiet 2>'" +
+        path("err.txt") + "'";
+    const int raw = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(raw)) << raw;
+    EXPECT_EQ(WEXITSTATUS(raw), 130);
+    const std::string err = read_text(path("err.txt"));
+    EXPECT_NE(err.find("cancelled"), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_FALSE(fs::exists(out));
+    for (const auto& entry : fs::directory_iterator(path("")))
+        EXPECT_EQ(entry.path().filename().string().find("big.mcol"), std::string::npos)
+            << "left behind: " << entry.path();
 }
 
 TEST_F(RobustnessCliTest, BakeOnOverlappingUvsWarnsAndStaysUnderTheDefaultBudget) {

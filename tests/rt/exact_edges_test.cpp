@@ -69,5 +69,51 @@ TEST(ExactEdges, ImageTestAtTessellationSixAndTwelve) {
     }
 }
 
+// The crack test reports progress over edges and image rows, and stops with
+// Error(cancelled) when asked to (the CLI's Ctrl-C).
+TEST(CrackProgress, EdgesAndImagesReportAndCancel) {
+    const auto s = testing::load_surface(testing::data_path("opensubdiv-shapes/catmark_cube.obj"));
+    ASSERT_TRUE(s);
+    const auto map = std::make_shared<const rt::DisplacementMap>(
+        rt::DisplacementMap::from_mesh_colors(testing::noise_colors(*s, 4)));
+    uint64_t last = 0, total = 0;
+    rt::EdgeCrackOptions eo;
+    eo.progress = [&](uint64_t done, uint64_t all) {
+        EXPECT_GE(done, last);
+        last = done;
+        total = all;
+        return true;
+    };
+    const rt::EdgeCrackReport edges = rt::check_edges(s->cage, *s->surface, *map, 0.1, eo);
+    EXPECT_EQ(last, edges.edges_checked);
+    EXPECT_EQ(total, edges.edges_checked);
+    rt::ImageCrackOptions io;
+    io.views = 3;
+    io.size = 32;
+    last = 0;
+    io.progress = [&](uint64_t done, uint64_t all) {
+        EXPECT_GE(done, last);
+        last = done;
+        total = all;
+        return true;
+    };
+    rt::check_images(s->cage, *s->surface, map, 0.1, io);
+    EXPECT_EQ(last, 3u * 32u);
+    EXPECT_EQ(total, 3u * 32u);
+    eo.progress = [](uint64_t, uint64_t) { return false; };
+    io.progress = eo.progress;
+    for (int test = 0; test < 2; ++test) {
+        try {
+            if (test == 0)
+                rt::check_edges(s->cage, *s->surface, *map, 0.1, eo);
+            else
+                rt::check_images(s->cage, *s->surface, map, 0.1, io);
+            ADD_FAILURE() << "the crack test went on after the callback said stop";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.code(), ErrorCode::cancelled) << e.what();
+        }
+    }
+}
+
 }  // namespace
 }  // namespace meshcolors

@@ -134,7 +134,7 @@ TEST(RenderTest, DisplacedRendersAndErrors) {
     // A cancelled render is an error of its own kind.
     o.width = 64;
     o.filter = TextureFilter::bilinear;
-    o.progress = [](double) { return false; };
+    o.progress = [](uint64_t, uint64_t) { return false; };
     try {
         rt::render(scene, rt::ColorSource::constant({1, 1, 1}), o);
         ADD_FAILURE() << "not cancelled";

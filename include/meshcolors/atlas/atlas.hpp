@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/core/progress.hpp"
 
 namespace meshcolors::atlas {
 
@@ -62,6 +63,9 @@ struct AtlasOptions {
     uint32_t levels = 0;
     /// Value range of the texels; see TexelRange and docs/atlas.md ("Interpolated texels").
     TexelRange range = TexelRange::automatic;
+    /// Texels filled of all levels' texels, reported after the placement and after each
+    /// level (core/progress.hpp); false cancels.
+    ProgressFunction progress;
 };
 
 /// Where one face (or sub-face, or one triangle of a pair) sits in the atlas.

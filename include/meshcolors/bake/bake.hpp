@@ -16,13 +16,10 @@
 #include "meshcolors/bake/uv_map.hpp"
 #include "meshcolors/core/color_buffer.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/core/progress.hpp"
 #include "meshcolors/core/wrap.hpp"
 
 namespace meshcolors::bake {
-
-/// Progress callback: done of total units of work; return false to cancel (the operation
-/// then throws Error(invalid_argument, "cancelled")). Called from the calling thread.
-using ProgressFunction = std::function<bool(uint64_t done, uint64_t total)>;
 
 /// Facts about a texture file, from its header.
 struct TextureInfo {

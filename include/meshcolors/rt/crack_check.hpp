@@ -47,6 +47,7 @@
 #include <vector>
 
 #include "meshcolors/core/cage.hpp"
+#include "meshcolors/core/progress.hpp"
 #include "meshcolors/rt/camera.hpp"
 #include "meshcolors/rt/displacement.hpp"
 
@@ -67,6 +68,8 @@ struct EdgeCrackOptions {
     double sharp_angle_degrees = 1e-4;
     /// How many sharp edge ids to list.
     uint32_t listed_sharp_edges = 32;
+    /// Edges checked of all edges to check (core/progress.hpp); false cancels.
+    ProgressFunction progress;
 };
 
 /// One edge's worst sample.
@@ -124,6 +127,9 @@ struct ImageCrackOptions {
     /// SceneOptions::canonical_borders of the displaced scene. Only to measure what the
     /// canonical evaluation buys: without it even crack-free maps leak.
     bool canonical_borders = true;
+    /// Image rows traced of all views' rows (core/progress.hpp), reported per view; false
+    /// cancels.
+    ProgressFunction progress;
 };
 
 struct ViewCracks {

@@ -9,6 +9,7 @@
 #include <glm/vec4.hpp>
 #include <vector>
 
+#include "meshcolors/core/progress.hpp"
 #include "meshcolors/rt/camera.hpp"
 #include "meshcolors/rt/scene.hpp"
 #include "meshcolors/rt/shading.hpp"
@@ -30,9 +31,8 @@ struct RenderOptions {
     bool id_pass = false;
     /// Square tiles of this many pixels are the unit of parallel work.
     uint32_t tile_size = 16;
-    /// Called now and then with the fraction done (from worker threads, serialised);
-    /// returning false cancels the render (render() then throws Error(invalid_argument)).
-    std::function<bool(double)> progress;
+    /// Tiles done of all tiles (core/progress.hpp); returning false cancels the render.
+    ProgressFunction progress;
 };
 
 /// Per-pixel hit data, rows top to bottom. Missed pixels: hit 0, face kInvalidIndex,
