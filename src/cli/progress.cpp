@@ -38,7 +38,7 @@ ProgressLine::~ProgressLine() {
     if (open_) std::fputc('\n', stderr);
 }
 
-std::function<bool(uint64_t, uint64_t)> ProgressLine::callback() {
+ProgressFunction ProgressLine::callback() {
     return [this](uint64_t done, uint64_t total) {
         if (g_interrupted.load() > 0) return false;
         if (!quiet_) report(done, total);

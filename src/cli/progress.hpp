@@ -8,8 +8,9 @@
 /// target.
 
 #include <cstdint>
-#include <functional>
 #include <string>
+
+#include "meshcolors/core/progress.hpp"
 
 namespace meshcolors::cli {
 
@@ -27,7 +28,7 @@ class ProgressLine {
     /// The callback for the library's progress options: it reports (unless quiet) and
     /// returns false once the process was interrupted. It refers to this object, which
     /// must outlive the operation.
-    std::function<bool(uint64_t done, uint64_t total)> callback();
+    ProgressFunction callback();
 
   private:
     void report(uint64_t done, uint64_t total);
