@@ -20,31 +20,21 @@ endforeach()
 # the block's line and its first line, and refuses a misspelt docs-test comment and a
 # prompt line hidden in a block that does not run.
 set(_mc_fixtures ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
-add_test(NAME docs.runner.passes
-         COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/pass.md --bin ${_mc_bin}
-                 --source ${PROJECT_SOURCE_DIR})
-set_tests_properties(docs.runner.passes PROPERTIES LABELS docs
-    PASS_REGULAR_EXPRESSION "pass.md: 5 blocks run, 1 skipped")
-add_test(NAME docs.runner.reports_a_failing_block
-         COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/fail.md --bin ${_mc_bin}
-                 --source ${PROJECT_SOURCE_DIR})
-set_tests_properties(docs.runner.reports_a_failing_block PROPERTIES LABELS docs
-    PASS_REGULAR_EXPRESSION "fail.md:10: block failed \\(exit 1, expected 0\\): echo first-line-of-the-failing-block")
-add_test(NAME docs.runner.refuses_unknown_comments
-         COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/typo.md --bin ${_mc_bin}
-                 --source ${PROJECT_SOURCE_DIR})
-set_tests_properties(docs.runner.refuses_unknown_comments PROPERTIES LABELS docs
-    PASS_REGULAR_EXPRESSION "typo.md:4: unknown docs-test comment")
-add_test(NAME docs.runner.refuses_prompts_in_other_blocks
-         COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/prompt.md --bin ${_mc_bin}
-                 --source ${PROJECT_SOURCE_DIR})
-set_tests_properties(docs.runner.refuses_prompts_in_other_blocks PROPERTIES LABELS docs
-    PASS_REGULAR_EXPRESSION "prompt.md:4: a shell prompt in a block that is not sh/bash")
-add_test(NAME docs.runner.reports_wrong_output
-         COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/output.md --bin ${_mc_bin}
-                 --source ${PROJECT_SOURCE_DIR})
-set_tests_properties(docs.runner.reports_wrong_output PROPERTIES LABELS docs
-    PASS_REGULAR_EXPRESSION "output.md:3: block's stdout differs from the output block after it")
+function(_mc_runner_test name fixture expected)
+    add_test(NAME docs.runner.${name}
+             COMMAND ${MESHCOLORS_BASH} ${_mc_runner} ${_mc_fixtures}/${fixture} --bin ${_mc_bin}
+                     --source ${PROJECT_SOURCE_DIR})
+    set_tests_properties(docs.runner.${name} PROPERTIES LABELS docs
+        PASS_REGULAR_EXPRESSION "${expected}")
+endfunction()
+_mc_runner_test(passes pass.md "pass.md: 5 blocks run, 1 skipped")
+_mc_runner_test(reports_a_failing_block fail.md
+    "fail.md:10: block failed \\(exit 1, expected 0\\): echo first-line-of-the-failing-block")
+_mc_runner_test(refuses_unknown_comments typo.md "typo.md:4: unknown docs-test comment")
+_mc_runner_test(refuses_prompts_in_other_blocks prompt.md
+    "prompt.md:4: a shell prompt in a block that is not sh/bash")
+_mc_runner_test(reports_wrong_output output.md
+    "output.md:3: block's stdout differs from the output block after it")
 
 # Links and images of README.md and docs/*.md resolve, and nothing cites a design document
 # outside the repository (check_references.sh).
