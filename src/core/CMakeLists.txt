@@ -2,6 +2,8 @@ meshcolors_add_layer(core
     SOURCES
         atomic_file.cpp
         cage.cpp
+        edit.cpp
+        edit_ops.cpp
         color_buffer.cpp
         error.cpp
         evaluate.cpp
