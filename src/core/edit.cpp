@@ -155,10 +155,10 @@ namespace {
     throw Error(ErrorCode::invalid_topology, plan.op + ": " + what);
 }
 
-// Faces around v must form one fan (connected through the edges at v).
-void check_fan(const EditPlan& plan, const Topology& t, uint32_t v) {
+// How many fans (sets of faces connected through the edges at v) meet at vertex v.
+uint32_t count_fans(const Topology& t, uint32_t v) {
     const auto faces = t.vertex_faces(v);
-    if (faces.size() < 2) return;
+    if (faces.size() < 2) return uint32_t(faces.size());
     std::vector<uint32_t> parent(faces.size());
     std::iota(parent.begin(), parent.end(), 0u);
     auto slot = [&](uint32_t f) {
@@ -177,9 +177,7 @@ void check_fan(const EditPlan& plan, const Topology& t, uint32_t v) {
     }
     uint32_t fans = 0;
     for (uint32_t q = 0; q < faces.size(); ++q) fans += find(q) == q;
-    if (fans > 1)
-        invalid(plan, "the result would be non-manifold at vertex " + std::to_string(v) + " (" +
-                          std::to_string(fans) + " separate fans of faces meet there)");
+    return fans;
 }
 
 // Per new edge: the old edge it lies on and its canonical parameters at its lower and
@@ -340,8 +338,20 @@ EditResult apply_plan(const Cage& cage, const MeshColors& colors, EditPlan plan)
     } catch (const Error& e) {
         invalid(plan, std::string("the result would not be a valid cage: ") + e.what());
     }
-    for (uint32_t v : plan.check_vertices)
-        if (v < nt->num_vertices()) check_fan(plan, *nt, v);
+    // A vertex around the edit must not end up with more fans than it had (a cage that
+    // was non-manifold there already stays as it was).
+    std::vector<uint32_t> new_to_old(nt->num_vertices(), kInvalidIndex);
+    for (uint32_t v = 0; v < plan.old_to_new_vertex.size(); ++v)
+        if (plan.old_to_new_vertex[v] != kInvalidIndex && new_to_old[plan.old_to_new_vertex[v]] == kInvalidIndex)
+            new_to_old[plan.old_to_new_vertex[v]] = v;
+    for (uint32_t v : plan.check_vertices) {
+        if (v >= nt->num_vertices()) continue;
+        const uint32_t fans = count_fans(*nt, v);
+        const uint32_t before = new_to_old[v] == kInvalidIndex ? 1u : std::max(1u, count_fans(ot, new_to_old[v]));
+        if (fans > before)
+            invalid(plan, "the result would be non-manifold at vertex " + std::to_string(v) + " (" +
+                              std::to_string(fans) + " separate fans of faces would meet there)");
+    }
 
     // Which new edges lie on one old edge (every face side on them agrees), and the map.
     r.map.vertices = plan.old_to_new_vertex;
