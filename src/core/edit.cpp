@@ -4,10 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <glm/geometric.hpp>
 #include <numeric>
 #include <string>
-
-#include <glm/geometric.hpp>
 
 #include "edit_plan.hpp"
 #include "meshcolors/core/error.hpp"
@@ -18,10 +17,14 @@ namespace meshcolors {
 
 const char* to_string(FaceSplit split) noexcept {
     switch (split) {
-        case FaceSplit::u: return "u";
-        case FaceSplit::v: return "v";
-        case FaceSplit::quads: return "quads";
-        default: return "triangles";
+        case FaceSplit::u:
+            return "u";
+        case FaceSplit::v:
+            return "v";
+        case FaceSplit::quads:
+            return "quads";
+        default:
+            return "triangles";
     }
 }
 
@@ -140,9 +143,9 @@ std::vector<uint32_t> checked_faces(const std::string& op, Span<const uint32_t> 
     std::vector<uint32_t> out(faces.begin(), faces.end());
     for (uint32_t f : out)
         if (f >= num_faces)
-            throw Error(ErrorCode::invalid_argument,
-                        op + ": face " + std::to_string(f) + " is out of range (the cage has " +
-                            std::to_string(num_faces) + " faces)");
+            throw Error(ErrorCode::invalid_argument, op + ": face " + std::to_string(f) +
+                                                         " is out of range (the cage has " +
+                                                         std::to_string(num_faces) + " faces)");
     if (out.empty()) throw Error(ErrorCode::invalid_argument, op + ": no faces selected");
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -342,12 +345,14 @@ EditResult apply_plan(const Cage& cage, const MeshColors& colors, EditPlan plan)
     // was non-manifold there already stays as it was).
     std::vector<uint32_t> new_to_old(nt->num_vertices(), kInvalidIndex);
     for (uint32_t v = 0; v < plan.old_to_new_vertex.size(); ++v)
-        if (plan.old_to_new_vertex[v] != kInvalidIndex && new_to_old[plan.old_to_new_vertex[v]] == kInvalidIndex)
+        if (plan.old_to_new_vertex[v] != kInvalidIndex &&
+            new_to_old[plan.old_to_new_vertex[v]] == kInvalidIndex)
             new_to_old[plan.old_to_new_vertex[v]] = v;
     for (uint32_t v : plan.check_vertices) {
         if (v >= nt->num_vertices()) continue;
         const uint32_t fans = count_fans(*nt, v);
-        const uint32_t before = new_to_old[v] == kInvalidIndex ? 1u : std::max(1u, count_fans(ot, new_to_old[v]));
+        const uint32_t before =
+            new_to_old[v] == kInvalidIndex ? 1u : std::max(1u, count_fans(ot, new_to_old[v]));
         if (fans > before)
             invalid(plan, "the result would be non-manifold at vertex " + std::to_string(v) + " (" +
                               std::to_string(fans) + " separate fans of faces would meet there)");
@@ -371,8 +376,7 @@ EditResult apply_plan(const Cage& cage, const MeshColors& colors, EditPlan plan)
                 continue;
             }
             auto& targets = r.map.edges[side.edge];
-            if (std::find(targets.begin(), targets.end(), e) == targets.end())
-                targets.push_back(e);
+            if (std::find(targets.begin(), targets.end(), e) == targets.end()) targets.push_back(e);
             const bool rev = nt->face_edge_reversed(f, k);
             const float lo = rev ? side.t1 : side.t0, hi = rev ? side.t0 : side.t1;
             if (s.state == EdgeSource::State::unset) {
@@ -409,7 +413,8 @@ EditResult apply_plan(const Cage& cage, const MeshColors& colors, EditPlan plan)
                 edge_res[e] = std::max(edge_res[e], face_res[fc.face]);
         }
     }
-    const ColorLayout nl = ColorLayout::build(nt, face_res, edge_res, ol.positioning(), ol.division());
+    const ColorLayout nl =
+        ColorLayout::build(nt, face_res, edge_res, ol.positioning(), ol.division());
     r.colors = MeshColors(nl, colors.channels(), colors.type());
     ColorBuffer& out = r.colors.colors();
     OldSurface old(colors);

@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/common.hpp>
 #include <map>
 #include <string>
-
-#include <glm/common.hpp>
 
 #include "edit_plan.hpp"
 #include "meshcolors/core/edit.hpp"
@@ -29,7 +28,8 @@ void check_input(const Cage& cage, const MeshColors& colors, const std::string& 
     const Topology& t = colors.topology();
     bool same = cage.num_vertices() == t.num_vertices() && cage.num_faces() == t.num_faces() &&
                 cage.face_vertices == t.corner_vertices();
-    for (uint32_t f = 0; same && f < t.num_faces(); ++f) same = cage.face_sizes[f] == t.face_size(f);
+    for (uint32_t f = 0; same && f < t.num_faces(); ++f)
+        same = cage.face_sizes[f] == t.face_size(f);
     if (!same)
         bad_argument(op, "the mesh colors are not for this cage" +
                              (cage.name.empty() ? std::string() : " (" + cage.name + ")"));
@@ -130,13 +130,12 @@ class FaceRebuilder {
         }
     }
 
-    PlanFace child(std::vector<ChildItem> items, uint32_t resolution,
-                   FaceDivision division) const {
+    PlanFace child(std::vector<ChildItem> items, uint32_t resolution, FaceDivision division) const {
         // Drop repeated consecutive points (runs meeting at a corner).
         std::vector<ChildItem> c;
         for (const ChildItem& it : items) {
-            const bool same_as_last = !c.empty() && c.back().boundary == it.boundary &&
-                                      c.back().index == it.index;
+            const bool same_as_last =
+                !c.empty() && c.back().boundary == it.boundary && c.back().index == it.index;
             if (!same_as_last) c.push_back(it);
         }
         while (c.size() > 1 && c.back().boundary == c.front().boundary &&
@@ -387,9 +386,11 @@ EditResult collapse_edge(const Cage& cage, const MeshColors& colors, uint32_t ed
     for (uint32_t f = 0; f < t.num_faces(); ++f) {
         const uint32_t n = t.face_size(f);
         bool near = false;
-        for (uint32_t k = 0; k < n; ++k) near |= t.face_vertex(f, k) == a || t.face_vertex(f, k) == b;
+        for (uint32_t k = 0; k < n; ++k)
+            near |= t.face_vertex(f, k) == a || t.face_vertex(f, k) == b;
         if (near)
-            for (uint32_t k = 0; k < n; ++k) plan.check_vertices.push_back(rename(t.face_vertex(f, k)));
+            for (uint32_t k = 0; k < n; ++k)
+                plan.check_vertices.push_back(rename(t.face_vertex(f, k)));
         if (!on_edge[f]) {
             plan.faces.push_back(kept_face(l, f, rename));
             continue;
@@ -456,8 +457,7 @@ EditResult merge_triangles(const Cage& cage, const MeshColors& colors, uint32_t 
     const uint32_t j1 = ef[0].corner, j2 = ef[1].corner;
     if (t.face_vertex(f1, j1) != t.face_vertex(f2, (j2 + 1) % 3))
         bad_argument(op, "faces " + std::to_string(f1) + " and " + std::to_string(f2) +
-                             " run along edge " + std::to_string(edge) +
-                             " in the same direction");
+                             " run along edge " + std::to_string(edge) + " in the same direction");
     EditPlan plan;
     plan.op = op;
     keep_old_vertices(cage, plan);

@@ -5,11 +5,10 @@
 
 #include <cstdint>
 #include <functional>
-#include <string>
-#include <vector>
-
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <string>
+#include <vector>
 
 #include "meshcolors/core/edit.hpp"
 
@@ -19,9 +18,9 @@ namespace meshcolors::detail {
 struct PlanVertex {
     enum class Kind : uint8_t { old_vertex, old_edge, old_face };
     Kind kind = Kind::old_vertex;
-    uint32_t old = 0;     ///< old_vertex: the vertex; old_edge: the edge
-    float t = 0.0f;       ///< old_edge: canonical parameter on it
-    FacePoint point;      ///< old_face: the point of the old cage
+    uint32_t old = 0;  ///< old_vertex: the vertex; old_edge: the edge
+    float t = 0.0f;    ///< old_edge: canonical parameter on it
+    FacePoint point;   ///< old_face: the point of the old cage
     glm::vec3 position{0.0f};
 };
 

@@ -3,19 +3,19 @@
 // continuous bit for bit afterwards (at non-dyadic parameters too), subdivision keeps every
 // old color at its old position, tags follow their elements, bad edits are refused.
 
+#include "meshcolors/core/edit.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <glm/common.hpp>
 #include <random>
 #include <set>
 #include <string>
 
-#include <glm/common.hpp>
-
 #include "fixtures.hpp"
-#include "meshcolors/core/edit.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/evaluate.hpp"
 #include "meshcolors/core/file_format.hpp"
@@ -87,9 +87,14 @@ void expect_counts(const MeshColors& mc, const std::string& what) {
     for (uint32_t f = 0; f < t.num_faces(); ++f) {
         const uint64_t R = l.face_resolution(f), n = t.face_size(f), S = (R + 1) / 2;
         switch (l.face_shape(f)) {
-            case FaceShape::quad: expect_face += (R - 1) * (R - 1); break;
-            case FaceShape::triangle: expect_face += R >= 2 ? (R - 1) * (R - 2) / 2 : 0; break;
-            default: expect_face += 1 + n * (S - 1) + n * (S - 1) * (S - 1);
+            case FaceShape::quad:
+                expect_face += (R - 1) * (R - 1);
+                break;
+            case FaceShape::triangle:
+                expect_face += R >= 2 ? (R - 1) * (R - 2) / 2 : 0;
+                break;
+            default:
+                expect_face += 1 + n * (S - 1) + n * (S - 1) * (S - 1);
         }
     }
     EXPECT_EQ(vertex, t.num_vertices()) << what;
@@ -104,8 +109,8 @@ void expect_face_kept(const MeshColors& old, const EditResult& r, uint32_t f, ui
     ASSERT_EQ(ol.face_resolution(f), nl.face_resolution(nf)) << what << ": face " << f;
     ASSERT_EQ(ol.face_color_count(f), nl.face_color_count(nf)) << what << ": face " << f;
     for (uint64_t q = 0; q < ol.face_color_count(f); ++q)
-        ASSERT_TRUE(same_bytes(old, ol.face_color_offset(f) + q, r.colors,
-                               nl.face_color_offset(nf) + q))
+        ASSERT_TRUE(
+            same_bytes(old, ol.face_color_offset(f) + q, r.colors, nl.face_color_offset(nf) + q))
             << what << ": face " << f << " color " << q;
 }
 
@@ -180,8 +185,8 @@ TEST(Edit, SplitEdgeKeepsEverythingElse) {
         const Topology& t = mc.topology();
         for (uint32_t e : some_edges(t)) {
             for (float param : {0.5f, 1.0f / 3.0f}) {
-                const std::string what = c->name + " edge " + std::to_string(e) + " t " +
-                                         std::to_string(param);
+                const std::string what =
+                    c->name + " edge " + std::to_string(e) + " t " + std::to_string(param);
                 const EditResult r = split_edge(c->cage, mc, e, param);
                 expect_sound(r, what);
                 const Topology& nt = r.colors.topology();
@@ -202,8 +207,8 @@ TEST(Edit, SplitEdgeKeepsEverythingElse) {
                 const uint32_t Re = mc.layout().edge_resolution(e);
                 if (param == 0.5f && Re % 2 == 0) {
                     const uint32_t mid = t.num_vertices();
-                    EXPECT_TRUE(same_bytes(mc, mc.layout().edge_color_index(e, Re / 2 - 1),
-                                           r.colors, mid))
+                    EXPECT_TRUE(
+                        same_bytes(mc, mc.layout().edge_color_index(e, Re / 2 - 1), r.colors, mid))
                         << what;
                 }
             }
@@ -228,18 +233,22 @@ void expect_same_colors_at_same_places(const MeshColors& old, const Cage& old_ca
     const float tol = 1e-5f * std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-3f});
     // The old colors of face f: interior, edges, corners.
     std::vector<uint64_t> old_colors;
-    for (uint64_t q = 0; q < ol.face_color_count(f); ++q) old_colors.push_back(ol.face_color_offset(f) + q);
+    for (uint64_t q = 0; q < ol.face_color_count(f); ++q)
+        old_colors.push_back(ol.face_color_offset(f) + q);
     for (uint32_t k = 0; k < t.face_size(f); ++k) {
         const uint32_t e = t.face_edge(f, k);
-        for (uint32_t s = 0; s + 1 < ol.edge_resolution(e); ++s) old_colors.push_back(ol.edge_color_index(e, s));
+        for (uint32_t s = 0; s + 1 < ol.edge_resolution(e); ++s)
+            old_colors.push_back(ol.edge_color_index(e, s));
         old_colors.push_back(t.face_vertex(f, k));
     }
     std::vector<uint64_t> new_colors;
     for (uint32_t nf : r.map.faces[f]) {
-        for (uint64_t q = 0; q < nl.face_color_count(nf); ++q) new_colors.push_back(nl.face_color_offset(nf) + q);
+        for (uint64_t q = 0; q < nl.face_color_count(nf); ++q)
+            new_colors.push_back(nl.face_color_offset(nf) + q);
         for (uint32_t k = 0; k < nt.face_size(nf); ++k) {
             const uint32_t e = nt.face_edge(nf, k);
-            for (uint32_t s = 0; s + 1 < nl.edge_resolution(e); ++s) new_colors.push_back(nl.edge_color_index(e, s));
+            for (uint32_t s = 0; s + 1 < nl.edge_resolution(e); ++s)
+                new_colors.push_back(nl.edge_color_index(e, s));
             new_colors.push_back(nt.face_vertex(nf, k));
         }
     }
@@ -247,7 +256,8 @@ void expect_same_colors_at_same_places(const MeshColors& old, const Cage& old_ca
     new_colors.erase(std::unique(new_colors.begin(), new_colors.end()), new_colors.end());
     EXPECT_EQ(new_colors.size(), old_colors.size()) << what << ": face " << f;
     auto near = [&](const glm::vec3& a, const glm::vec3& b) {
-        return std::abs(a.x - b.x) <= tol && std::abs(a.y - b.y) <= tol && std::abs(a.z - b.z) <= tol;
+        return std::abs(a.x - b.x) <= tol && std::abs(a.y - b.y) <= tol &&
+               std::abs(a.z - b.z) <= tol;
     };
     for (uint64_t j : new_colors) {
         bool found = false;
@@ -287,7 +297,8 @@ TEST(Edit, SubdivideFacesKeepsEveryOldColorAtItsPlace) {
             std::set<uint32_t> near(faces.begin(), faces.end());
             for (uint32_t f : faces)
                 for (uint32_t k = 0; k < t.face_size(f); ++k)
-                    for (const FaceCorner& fc : t.edge_faces(t.face_edge(f, k))) near.insert(fc.face);
+                    for (const FaceCorner& fc : t.edge_faces(t.face_edge(f, k)))
+                        near.insert(fc.face);
             for (uint32_t f = 0; f < t.num_faces(); ++f)
                 if (!near.count(f)) expect_face_kept(m2, r, f, f, what);
             for (uint32_t v = 0; v < t.num_vertices(); ++v) expect_vertex_kept(m2, r, v, what);
@@ -527,8 +538,8 @@ TEST(Edit, MergeTrianglesCopiesTheirLattices) {
         const Topology& t = *c->topology;
         for (Positioning pos : {Positioning::quad, Positioning::triangle_pair}) {
             const MeshColors mc = testing::random_colors(
-                ColorLayout::uniform(c->topology, 5, pos, FaceDivision::natural), 3,
-                ColorType::f32, rng);
+                ColorLayout::uniform(c->topology, 5, pos, FaceDivision::natural), 3, ColorType::f32,
+                rng);
             for (uint32_t e = 0; e < t.num_edges(); e += std::max(1u, t.num_edges() / 4)) {
                 const auto ef = t.edge_faces(e);
                 if (ef.size() != 2 || t.face_size(ef[0].face) != 3 || t.face_size(ef[1].face) != 3)
@@ -558,7 +569,8 @@ TEST(Edit, MergeTrianglesCopiesTheirLattices) {
                     for (int s = 0; s < 20; ++s) {
                         const float u = d(rng), v = d(rng);
                         const FacePoint np{q, 0, u, v};
-                        const std::vector<float> a = evaluate(r.colors, Span<const FacePoint>(&np, 1));
+                        const std::vector<float> a =
+                            evaluate(r.colors, Span<const FacePoint>(&np, 1));
                         // The old point under it (corners a, d, b, c of the quad).
                         const uint32_t j1 = ef[0].corner, j2 = ef[1].corner;
                         FacePoint op;
@@ -659,9 +671,9 @@ TEST(Edit, BadEditsAreRefusedWithTheirElement) {
     for (const LoadedCage* c : strict_cages())
         if (c->name == "catmark_cube") cube = c;
     ASSERT_NE(cube, nullptr);
-    const MeshColors mc(ColorLayout::uniform(cube->topology, 2, Positioning::quad,
-                                             FaceDivision::quads),
-                        3, ColorType::u8);
+    const MeshColors mc(
+        ColorLayout::uniform(cube->topology, 2, Positioning::quad, FaceDivision::quads), 3,
+        ColorType::u8);
     auto message = [&](auto fn) -> std::string {
         try {
             fn();
@@ -676,8 +688,9 @@ TEST(Edit, BadEditsAreRefusedWithTheirElement) {
               std::string::npos);
     EXPECT_NE(message([&] { split_edge(cube->cage, mc, 0, NAN); }).find("parameter"),
               std::string::npos);
-    EXPECT_NE(message([&] { subdivide_faces(cube->cage, mc, Span<const uint32_t>(&nine, 1)); })
-                  .find("face 9"),
+    EXPECT_NE(message([&] {
+                  subdivide_faces(cube->cage, mc, Span<const uint32_t>(&nine, 1));
+              }).find("face 9"),
               std::string::npos);
     EXPECT_NE(message([&] { merge_triangles(cube->cage, mc, 0); }).find("not a triangle"),
               std::string::npos);

@@ -59,10 +59,10 @@ struct EditMap {
 
 /// A cage after a topology edit.
 struct EditResult {
-    Cage cage;          ///< the new cage (tags carried over, name kept)
-    MeshColors colors;  ///< on cage's topology, same channels, type, positioning, division
-    EditMap map;        ///< old -> new elements
-    uint64_t colors_copied = 0;     ///< new colors that are an old color, bit for bit
+    Cage cage;                   ///< the new cage (tags carried over, name kept)
+    MeshColors colors;           ///< on cage's topology, same channels, type, positioning, division
+    EditMap map;                 ///< old -> new elements
+    uint64_t colors_copied = 0;  ///< new colors that are an old color, bit for bit
     uint64_t colors_resampled = 0;  ///< new colors evaluated on the old colored surface
 };
 
