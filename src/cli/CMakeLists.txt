@@ -15,7 +15,8 @@ add_executable(meshcolors
     crackcheck.cpp
     rt_inputs.cpp
     pack.cpp
-    render_gl.cpp)
+    render_gl.cpp
+    edit.cpp)
 target_link_libraries(meshcolors PRIVATE meshcolors::core meshcolors::io meshcolors::subdiv
                       meshcolors::bake meshcolors::rt meshcolors::atlas meshcolors::gl)
 target_compile_options(meshcolors PRIVATE ${MESHCOLORS_WARNINGS})
