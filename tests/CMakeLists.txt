@@ -26,7 +26,7 @@ include(GoogleTest)
 # The core tests load the bundled cages through io (test-only dependency).
 meshcolors_add_test_binary(core meshcolors::core meshcolors::io)
 meshcolors_add_test_binary(io meshcolors::io)
-meshcolors_add_test_binary(subdiv meshcolors::subdiv meshcolors::io OpenSubdiv::osdCPU)
+meshcolors_add_test_binary(subdiv meshcolors::subdiv meshcolors::io OpenSubdiv::osdCPU TBB::tbb)
 meshcolors_add_test_binary(atlas meshcolors::atlas meshcolors::io)
 meshcolors_add_test_binary(bake meshcolors::bake meshcolors::io meshcolors::subdiv TBB::tbb)
 meshcolors_add_test_binary(rt meshcolors::rt meshcolors::io meshcolors::subdiv)

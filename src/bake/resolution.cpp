@@ -10,17 +10,11 @@
 #include "cage_uvs.hpp"
 #include "meshcolors/bake/bake.hpp"
 #include "meshcolors/core/error.hpp"
+#include "meshcolors/core/resample.hpp"
 
 namespace meshcolors::bake {
 
 namespace {
-
-/// Largest power of two <= n (n >= 1).
-uint32_t floor_pow2(uint32_t n) {
-    uint32_t p = 1;
-    while (p <= n / 2) p *= 2;
-    return p;
-}
 
 uint64_t count_colors(const std::shared_ptr<const Topology>& topology,
                       const std::vector<uint32_t>& resolutions, FaceDivision division) {
@@ -64,7 +58,7 @@ std::vector<uint32_t> match_texel_density(const Cage& cage, const Topology& topo
                                                      std::to_string(height) + " is empty");
     if (options.max_resolution < 1)
         throw Error(ErrorCode::invalid_argument, "max_resolution must be at least 1");
-    const uint32_t max_r = floor_pow2(std::min(options.max_resolution, kMaxResolution));
+    const uint32_t max_r = options.max_resolution;
     const std::vector<uint32_t> offsets = detail::corner_offsets(cage);
     const double texels_per_uv = double(width) * double(height);
 
@@ -73,21 +67,7 @@ std::vector<uint32_t> match_texel_density(const Cage& cage, const Topology& topo
         const uint32_t n = cage.face_sizes[f];
         const double texels =
             std::abs(detail::uv_polygon_area(cage, offsets[f], n)) * texels_per_uv;
-        // Colors of a face at resolution R: about R^2 (quad), R^2 / 2 (triangle), and
-        // N (R/2)^2 for N sub-faces of lattice resolution R/2.
-        double r = 0.0;
-        if (n == 4)
-            r = std::sqrt(texels);
-        else if (n == 3 && division == FaceDivision::natural)
-            r = std::sqrt(2.0 * texels);
-        else
-            r = 2.0 * std::sqrt(texels / double(n));
-        uint32_t pow2 = 1;
-        if (r > 1.0) {
-            const double e = std::min(std::round(std::log2(r)), 31.0);
-            pow2 = e >= 31.0 ? max_r : std::min<uint32_t>(uint32_t(1) << uint32_t(e), max_r);
-        }
-        res[f] = std::max<uint32_t>(1, std::min(pow2, max_r));
+        res[f] = resolution_for_color_count(n, division, texels, max_r);
     }
     if (options.budget_colors == 0) return res;
 

@@ -21,7 +21,169 @@ void check_resolution(uint32_t r, const char* what, uint32_t index) {
                         "]");
 }
 
+void check_face(const Topology& t, uint32_t face) {
+    if (face >= t.num_faces())
+        throw Error(ErrorCode::invalid_argument, "face " + std::to_string(face) +
+                                                     " is out of range (the cage has " +
+                                                     std::to_string(t.num_faces()) + " faces)");
+}
+
+/// Largest power of two <= n (n >= 1).
+uint32_t floor_pow2(uint32_t n) {
+    uint32_t p = 1;
+    while (p <= n / 2) p *= 2;
+    return p;
+}
+
+/// Replaces the colors of `out` on the lowered elements (the inner colors of the faces
+/// with face_lowered[f], the colors of the edges with edge_lowered[e]) by the mesh mip-map
+/// filter of `colors` (mipmap.cpp's rule): the normalised sum of the old colors, each
+/// weighted by the new layout's interpolation weight at its point and counted once over
+/// the faces that share it; boundary edge colors gather only from boundary colors.
+/// Vertex colors are never lowered (every resolution keeps them).
+void filter_lowered(const MeshColors& colors, MeshColors& out,
+                    const std::vector<uint8_t>& face_lowered,
+                    const std::vector<uint8_t>& edge_lowered) {
+    const ColorLayout& fl = colors.layout();
+    const ColorLayout& cl = out.layout();
+    const Topology& t = fl.topology();
+    constexpr uint64_t kNone = UINT64_MAX;
+    // Accumulator slot of each lowered element's first color, and the faces to gather from
+    // (every face touching a lowered element: no other face has weight on its colors).
+    std::vector<uint64_t> edge_slot(t.num_edges(), kNone), face_slot(t.num_faces(), kNone);
+    std::vector<uint8_t> gather(t.num_faces(), 0);
+    uint64_t slots = 0;
+    for (uint32_t e = 0; e < t.num_edges(); ++e) {
+        if (!edge_lowered[e]) continue;
+        edge_slot[e] = slots;
+        slots += cl.edge_resolution(e) - 1;
+        for (const FaceCorner& fc : t.edge_faces(e)) gather[fc.face] = 1;
+    }
+    for (uint32_t f = 0; f < t.num_faces(); ++f) {
+        if (!face_lowered[f]) continue;
+        face_slot[f] = slots;
+        slots += cl.face_color_count(f);
+        gather[f] = 1;
+    }
+    if (slots == 0) return;
+    // Slot of target color p, or kNone; `boundary`: p lies on a boundary edge.
+    auto slot_of = [&](uint64_t p, bool& boundary) -> uint64_t {
+        boundary = false;
+        if (p < cl.num_vertex_colors()) return kNone;
+        const ColorSite s = cl.locate(p);
+        if (s.kind == SiteKind::edge) {
+            if (edge_slot[s.element] == kNone) return kNone;
+            boundary = t.is_boundary_edge(s.element);
+            return edge_slot[s.element] + (p - cl.edge_color_offset(s.element));
+        }
+        if (face_slot[s.element] == kNone) return kNone;
+        return face_slot[s.element] + (p - cl.face_color_offset(s.element));
+    };
+    const uint32_t C = colors.channels();
+    std::vector<double> num(size_t(slots) * C, 0.0), den(slots, 0.0);
+    std::vector<float> value(C);
+    for (uint32_t f = 0; f < t.num_faces(); ++f) {
+        if (!gather[f]) continue;
+        detail::for_each_face_color(
+            fl, cl, f,
+            [&](uint64_t q, detail::FineKind kind, uint32_t element, float m,
+                const ColorWeights& w) {
+                const bool q_boundary =
+                    (kind == detail::FineKind::vertex && t.is_boundary_vertex(element)) ||
+                    (kind == detail::FineKind::edge && t.is_boundary_edge(element));
+                bool loaded = false;
+                for (uint32_t k = 0; k < w.count; ++k) {
+                    bool p_boundary = false;
+                    const uint64_t slot = slot_of(w.index[k], p_boundary);
+                    if (slot == kNone || (p_boundary && !q_boundary)) continue;
+                    if (!loaded) colors.colors().get_color(q, value.data());
+                    loaded = true;
+                    const double weight = double(m) * double(w.weight[k]);
+                    den[slot] += weight;
+                    for (uint32_t c = 0; c < C; ++c) num[slot * C + c] += weight * double(value[c]);
+                }
+            });
+    }
+    auto store = [&](uint64_t slot, uint64_t p) {
+        if (den[slot] <= 1e-12) return;  // nothing gathered: keep the point sample
+        for (uint32_t c = 0; c < C; ++c) value[c] = float(num[slot * C + c] / den[slot]);
+        out.colors().set_color(p, value.data());
+    };
+    for (uint32_t e = 0; e < t.num_edges(); ++e)
+        if (edge_slot[e] != kNone)
+            for (uint32_t k = 0; k + 1 < cl.edge_resolution(e); ++k)
+                store(edge_slot[e] + k, cl.edge_color_index(e, k));
+    for (uint32_t f = 0; f < t.num_faces(); ++f)
+        if (face_slot[f] != kNone)
+            for (uint64_t q = 0; q < cl.face_color_count(f); ++q)
+                store(face_slot[f] + q, cl.face_color_offset(f) + q);
+}
+
 }  // namespace
+
+uint32_t resolution_for_color_count(uint32_t face_size, FaceDivision division, double colors,
+                                    uint32_t max_resolution) {
+    const uint32_t max_r = floor_pow2(std::max(1u, std::min(max_resolution, kMaxResolution)));
+    if (!(colors > 0.0) || !std::isfinite(colors)) return 1;
+    // Colors of a face at resolution R: about R^2 (quad), R^2 / 2 (triangle), and
+    // N (R/2)^2 for N sub-faces of lattice resolution R/2.
+    double r = 0.0;
+    if (face_size == 4)
+        r = std::sqrt(colors);
+    else if (face_size == 3 && division == FaceDivision::natural)
+        r = std::sqrt(2.0 * colors);
+    else
+        r = 2.0 * std::sqrt(colors / double(std::max(face_size, 1u)));
+    if (!(r > 1.0)) return 1;
+    const double e = std::round(std::log2(r));
+    if (e >= 31.0) return max_r;
+    return std::min<uint32_t>(uint32_t(1) << uint32_t(e), max_r);
+}
+
+MeshColors set_face_resolutions(const MeshColors& colors, Span<const uint32_t> faces,
+                                Span<const uint32_t> resolutions) {
+    const ColorLayout& ol = colors.layout();
+    const Topology& t = ol.topology();
+    if (resolutions.size() != 1 && resolutions.size() != faces.size())
+        throw Error(ErrorCode::invalid_argument,
+                    std::to_string(resolutions.size()) + " resolutions for " +
+                        std::to_string(faces.size()) + " faces: give one per face, or one for all");
+    std::vector<uint32_t> face_res(ol.face_resolutions());
+    std::vector<uint8_t> listed(t.num_faces(), 0);
+    for (size_t i = 0; i < faces.size(); ++i) {
+        const uint32_t f = faces[i];
+        check_face(t, f);
+        const uint32_t r = resolutions[resolutions.size() == 1 ? 0 : i];
+        check_resolution(r, "face", f);
+        if (listed[f] && face_res[f] != r)
+            throw Error(ErrorCode::invalid_argument,
+                        "face " + std::to_string(f) + " is listed twice, with resolutions " +
+                            std::to_string(face_res[f]) + " and " + std::to_string(r));
+        listed[f] = 1;
+        face_res[f] = r;
+    }
+    // Edges of changed faces follow the layout's rule; every other edge keeps its own.
+    std::vector<uint32_t> edge_res(ol.edge_resolutions());
+    for (uint32_t f : faces) {
+        if (face_res[f] == ol.face_resolution(f)) continue;
+        for (uint32_t k = 0; k < t.face_size(f); ++k) {
+            const uint32_t e = t.face_edge(f, k);
+            uint32_t r = 1;
+            for (const FaceCorner& fc : t.edge_faces(e)) r = std::max(r, face_res[fc.face]);
+            edge_res[e] = r;
+        }
+    }
+    const ColorLayout target = ColorLayout::build(ol.shared_topology(), face_res, edge_res,
+                                                  ol.positioning(), ol.division());
+    MeshColors out = resample(colors, target);
+    std::vector<uint8_t> face_lowered(t.num_faces(), 0), edge_lowered(t.num_edges(), 0);
+    bool any = false;
+    for (uint32_t f : faces) any |= face_lowered[f] = face_res[f] < ol.face_resolution(f);
+    for (uint32_t e = 0; e < t.num_edges(); ++e)
+        any |= edge_lowered[e] = edge_res[e] < ol.edge_resolution(e);
+    if (any) filter_lowered(colors, out, face_lowered, edge_lowered);
+    return out;
+}
 
 MeshColors resample(const MeshColors& colors, const ColorLayout& target) {
     const ColorLayout& ol = colors.layout();
@@ -71,10 +233,7 @@ MeshColors resample(const MeshColors& colors, const ColorLayout& target) {
 
 MeshColors set_face_resolution(const MeshColors& colors, uint32_t face, uint32_t resolution) {
     const ColorLayout& ol = colors.layout();
-    if (face >= ol.topology().num_faces())
-        throw Error(ErrorCode::invalid_argument,
-                    "face " + std::to_string(face) + " is out of range (the cage has " +
-                        std::to_string(ol.topology().num_faces()) + " faces)");
+    check_face(ol.topology(), face);
     check_resolution(resolution, "face", face);
     std::vector<uint32_t> face_res(ol.face_resolutions());
     const uint32_t old_res = face_res[face];
@@ -84,29 +243,10 @@ MeshColors set_face_resolution(const MeshColors& colors, uint32_t face, uint32_t
                            ol.division());
     MeshColors out = resample(colors, target);
     if (resolution >= old_res) return out;
-
-    // Lowering: replace the point samples of the face's new interior colors by the
-    // normalised hat-weighted sum of the old colors of the face (no aliasing).
-    const uint32_t C = colors.channels();
-    const uint64_t begin = target.face_color_offset(face), count = target.face_color_count(face);
-    std::vector<double> num(size_t(count) * C, 0.0), den(count, 0.0);
-    std::vector<float> value(C);
-    detail::for_each_face_color(
-        ol, target, face,
-        [&](uint64_t q, detail::FineKind, uint32_t, float, const ColorWeights& w) {
-            colors.colors().get_color(q, value.data());
-            for (uint32_t k = 0; k < w.count; ++k) {
-                if (w.index[k] < begin || w.index[k] >= begin + count) continue;
-                const uint64_t p = w.index[k] - begin;
-                den[p] += w.weight[k];
-                for (uint32_t c = 0; c < C; ++c) num[p * C + c] += double(w.weight[k]) * value[c];
-            }
-        });
-    for (uint64_t p = 0; p < count; ++p) {
-        if (den[p] <= 1e-12) continue;
-        for (uint32_t c = 0; c < C; ++c) value[c] = float(num[p * C + c] / den[p]);
-        out.colors().set_color(begin + p, value.data());
-    }
+    // Lowering: the mip-map filter onto the face's new inner colors (its edges keep theirs).
+    std::vector<uint8_t> face_lowered(ol.topology().num_faces(), 0);
+    face_lowered[face] = 1;
+    filter_lowered(colors, out, face_lowered, std::vector<uint8_t>(ol.topology().num_edges(), 0));
     return out;
 }
 

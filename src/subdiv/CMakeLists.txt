@@ -1,5 +1,6 @@
 meshcolors_add_layer(subdiv
     SOURCES
+        density.cpp
         limit_surface.cpp
         scheme.cpp
     PUBLIC_DEPENDS meshcolors::core
