@@ -2,6 +2,8 @@
 // painted cage; writes the new cage and its mesh colors as one set (both or neither).
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -11,7 +13,9 @@
 #include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/edit.hpp"
 #include "meshcolors/core/file_format.hpp"
+#include "meshcolors/core/resample.hpp"
 #include "meshcolors/io/mesh_file.hpp"
+#include "meshcolors/subdiv/density.hpp"
 
 namespace meshcolors::cli {
 namespace {
@@ -101,13 +105,47 @@ uint32_t chosen_edge(const Args& args, const Topology& t) {
 
 /// What `option` does not mean for `op`: a usage error rather than a silently ignored value.
 void refuse_unused(const Args& args, const std::string& op, std::initializer_list<const char*> used) {
-    for (const char* option : {"faces", "edge", "vertices", "t", "split", "resolution", "density"}) {
+    for (const char* option :
+         {"faces", "edge", "vertices", "t", "split", "resolution", "density", "scheme"}) {
         if (!args.has(option)) continue;
         if (std::find_if(used.begin(), used.end(), [&](const char* u) {
                 return std::string(u) == option;
             }) == used.end())
             throw UsageError(std::string("--") + option + " does not apply to --op " + op);
     }
+}
+
+double parse_density(const std::string& text) {
+    char* end = nullptr;
+    const double x = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(x) || !(x > 0.0))
+        throw UsageError("--density: expected a positive number of colors per unit area, got '" +
+                         text + "'");
+    return x;
+}
+
+/// A resolution change as an edit: the same cage, every element mapped to itself; colors
+/// of elements whose resolution stays are the copied ones (resample.hpp).
+EditResult same_topology_result(const Cage& cage, const MeshColors& old, MeshColors colors) {
+    EditResult r;
+    r.cage = cage;
+    const ColorLayout &ol = old.layout(), &nl = colors.layout();
+    const Topology& t = nl.topology();
+    r.map.vertices.resize(t.num_vertices());
+    for (uint32_t v = 0; v < t.num_vertices(); ++v) r.map.vertices[v] = v;
+    r.map.edges.resize(t.num_edges());
+    for (uint32_t e = 0; e < t.num_edges(); ++e) r.map.edges[e] = {e};
+    r.map.faces.resize(t.num_faces());
+    for (uint32_t f = 0; f < t.num_faces(); ++f) r.map.faces[f] = {f};
+    uint64_t copied = t.num_vertices();
+    for (uint32_t e = 0; e < t.num_edges(); ++e)
+        if (ol.edge_resolution(e) == nl.edge_resolution(e)) copied += nl.edge_resolution(e) - 1;
+    for (uint32_t f = 0; f < t.num_faces(); ++f)
+        if (ol.face_resolution(f) == nl.face_resolution(f)) copied += nl.face_color_count(f);
+    r.colors_copied = copied;
+    r.colors_resampled = colors.num_colors() - copied;
+    r.colors = std::move(colors);
+    return r;
 }
 
 void write_map(JsonWriter& json, const EditResult& r) {
@@ -182,9 +220,13 @@ int run_edit(const Args& args) {
     FaceSplit how = FaceSplit::quads;
     switch (op) {
         case Op::set_resolution:
-            refuse_unused(args, op_name, {"faces", "resolution", "density"});
-            throw Error(ErrorCode::unsupported,
-                        "--op set-resolution: local resolution is not built into this meshcolors");
+            refuse_unused(args, op_name, {"faces", "resolution", "density", "scheme"});
+            args.required("faces");
+            if (args.has("resolution") == args.has("density"))
+                throw UsageError("--op set-resolution needs one of --resolution R and --density D");
+            if (args.has("resolution")) (void)parse_resolution(*args.value("resolution"));
+            if (args.has("density")) (void)parse_density(*args.value("density"));
+            break;
         case Op::subdivide_faces:
         case Op::delete_faces:
             refuse_unused(args, op_name, {"faces"});
@@ -241,7 +283,28 @@ int run_edit(const Args& args) {
         case Op::merge_triangles:
             r = merge_triangles(loaded.cage, colors, chosen_edge(args, topology));
             break;
-        case Op::set_resolution: break;
+        case Op::set_resolution: {
+            const std::vector<uint32_t> faces = parse_index_list(
+                "--faces", args.required("faces"), topology.num_faces(), "face");
+            std::vector<uint32_t> resolutions;
+            if (const std::string* text = args.value("resolution")) {
+                resolutions = {parse_resolution(*text)};
+            } else {
+                // Areas on the limit surface under the scheme rule, or on the cage without one.
+                const SchemeChoice choice = choose_scheme(args, cage_path);
+                std::optional<subdiv::LimitSurface> surface;
+                if (choice.scheme) {
+                    check_scheme_fits(colors_path, colors.layout().division(), choice.scheme, true);
+                    surface.emplace(build_surface(loaded, *choice.scheme, args));
+                }
+                resolutions = subdiv::resolutions_for_density(
+                    surface ? &*surface : nullptr, loaded.cage, colors.layout(), faces,
+                    parse_density(*args.value("density")));
+            }
+            r = same_topology_result(loaded.cage, colors,
+                                     set_face_resolutions(colors, faces, resolutions));
+            break;
+        }
     }
 
     // Both files, or neither.
@@ -298,7 +361,10 @@ Command edit_command() {
          "split-face: u, v (a quad into two through its edge midpoints), quads (one per corner "
          "around the centre, default) or triangles (a fan from corner 0)"},
         {"resolution", "R", "set-resolution: the new resolution of the faces"},
-        {"density", "D", "set-resolution: colors per unit area of the limit surface"},
+        {"density", "D",
+         "set-resolution: colors per unit area of the limit surface (of the cage with --scheme "
+         "none), a power of two per face"},
+        scheme_option(),
         {"out-cage", "CAGE2", "the edited cage to write (.obj)"},
         {"out", "FILE2", "the edited mesh colors to write (.mcol)"},
         {"json", "", "print the counts and the old -> new map as JSON"},
@@ -309,6 +375,8 @@ Command edit_command() {
     };
     spec.details =
         "Operations (docs/cli.md, 'edit'):\n"
+        "  set-resolution   --resolution R or --density D for the faces; only what changes is\n"
+        "                   resampled (raising interpolates, lowering uses the mip-map filter)\n"
         "  subdivide-faces  one level: quads into 4, triangles into 4 (or 3 quads), N-gons into\n"
         "                   N quads, at half the resolution: every color stays an old color\n"
         "  split-face       --split u|v|quads|triangles\n"
