@@ -1,17 +1,18 @@
 // `meshcolors edit`: a topology edit (core edit.hpp) or a local resolution change on a
 // painted cage; writes the new cage and its mesh colors as one set (both or neither).
 
+#include "meshcolors/core/edit.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "json.hpp"
 #include "meshcolors/core/atomic_file.hpp"
-#include "meshcolors/core/edit.hpp"
 #include "meshcolors/core/file_format.hpp"
 #include "meshcolors/core/resample.hpp"
 #include "meshcolors/io/mesh_file.hpp"
@@ -32,15 +33,16 @@ enum class Op : uint8_t {
 
 const std::vector<std::pair<std::string, Op>>& op_names() {
     static const std::vector<std::pair<std::string, Op>> names = {
-        {"set-resolution", Op::set_resolution}, {"subdivide-faces", Op::subdivide_faces},
-        {"split-face", Op::split_face},         {"split-edge", Op::split_edge},
-        {"collapse-edge", Op::collapse_edge},   {"delete-faces", Op::delete_faces},
+        {"set-resolution", Op::set_resolution},  {"subdivide-faces", Op::subdivide_faces},
+        {"split-face", Op::split_face},          {"split-edge", Op::split_edge},
+        {"collapse-edge", Op::collapse_edge},    {"delete-faces", Op::delete_faces},
         {"merge-triangles", Op::merge_triangles}};
     return names;
 }
 
 bool all_digits(const std::string& s) {
-    return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+    return !s.empty() &&
+           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
 /// `0-9,14,20-25` or `all`: sorted, without repeats; every index below `count`.
@@ -65,10 +67,10 @@ std::vector<uint32_t> parse_index_list(const std::string& option, const std::str
         const uint32_t b = parse_uint32(option, hi, 0, 0xfffffffeu);
         if (b < a) throw UsageError(option + ": range '" + item + "' runs backwards");
         if (b >= count)
-            throw Error(ErrorCode::invalid_argument,
-                        option + ": " + what + " " + std::to_string(b) +
-                            " is out of range (the cage has " + std::to_string(count) + " " +
-                            what + "s)");
+            throw Error(ErrorCode::invalid_argument, option + ": " + what + " " +
+                                                         std::to_string(b) +
+                                                         " is out of range (the cage has " +
+                                                         std::to_string(count) + " " + what + "s)");
         for (uint64_t i = a; i <= b; ++i) out.push_back(uint32_t(i));
         start = comma + 1;
     }
@@ -81,21 +83,24 @@ std::vector<uint32_t> parse_index_list(const std::string& option, const std::str
 uint32_t chosen_edge(const Args& args, const Topology& t) {
     const std::string* index = args.value("edge");
     const std::string* pair = args.value("vertices");
-    if (!index && !pair) throw UsageError("--op " + args.required("op") + " needs --edge E or --vertices A,B");
+    if (!index && !pair)
+        throw UsageError("--op " + args.required("op") + " needs --edge E or --vertices A,B");
     if (index && pair) throw UsageError("--edge and --vertices both name the edge; give one");
     if (index) {
         const uint32_t e = parse_uint32("--edge", *index, 0, 0xfffffffeu);
         if (e >= t.num_edges())
-            throw Error(ErrorCode::invalid_argument,
-                        "--edge: edge " + std::to_string(e) + " is out of range (the cage has " +
-                            std::to_string(t.num_edges()) + " edges)");
+            throw Error(ErrorCode::invalid_argument, "--edge: edge " + std::to_string(e) +
+                                                         " is out of range (the cage has " +
+                                                         std::to_string(t.num_edges()) + " edges)");
         return e;
     }
     const size_t comma = pair->find(',');
-    if (comma == std::string::npos) throw UsageError("--vertices: expected A,B, got '" + *pair + "'");
+    if (comma == std::string::npos)
+        throw UsageError("--vertices: expected A,B, got '" + *pair + "'");
     const uint32_t a = parse_uint32("--vertices", pair->substr(0, comma), 0, 0xfffffffeu);
     const uint32_t b = parse_uint32("--vertices", pair->substr(comma + 1), 0, 0xfffffffeu);
-    const uint32_t e = a < t.num_vertices() && b < t.num_vertices() ? t.find_edge(a, b) : kInvalidIndex;
+    const uint32_t e =
+        a < t.num_vertices() && b < t.num_vertices() ? t.find_edge(a, b) : kInvalidIndex;
     if (e == kInvalidIndex)
         throw Error(ErrorCode::invalid_argument, "--vertices: no edge joins vertices " +
                                                      std::to_string(a) + " and " +
@@ -104,13 +109,13 @@ uint32_t chosen_edge(const Args& args, const Topology& t) {
 }
 
 /// What `option` does not mean for `op`: a usage error rather than a silently ignored value.
-void refuse_unused(const Args& args, const std::string& op, std::initializer_list<const char*> used) {
+void refuse_unused(const Args& args, const std::string& op,
+                   std::initializer_list<const char*> used) {
     for (const char* option :
          {"faces", "edge", "vertices", "t", "split", "resolution", "density", "scheme"}) {
         if (!args.has(option)) continue;
-        if (std::find_if(used.begin(), used.end(), [&](const char* u) {
-                return std::string(u) == option;
-            }) == used.end())
+        if (std::find_if(used.begin(), used.end(),
+                         [&](const char* u) { return std::string(u) == option; }) == used.end())
             throw UsageError(std::string("--") + option + " does not apply to --op " + op);
     }
 }
@@ -160,7 +165,8 @@ void write_map(JsonWriter& json, const EditResult& r) {
         (n.empty() ? faces_removed : (n.size() == 1 && n[0] == f) ? faces_kept : faces_changed)++;
     }
     uint64_t edges_whole = 0, edges_split = 0, edges_removed = 0;
-    for (const auto& n : r.map.edges) (n.empty() ? edges_removed : n.size() == 1 ? edges_whole : edges_split)++;
+    for (const auto& n : r.map.edges)
+        (n.empty() ? edges_removed : n.size() == 1 ? edges_whole : edges_split)++;
     json.key("map").begin_object();
     json.field("vertices_same_index", vertices_kept)
         .field("vertices_renumbered", vertices_renumbered)
@@ -252,7 +258,9 @@ int run_edit(const Args& args) {
             }
             break;
         case Op::collapse_edge:
-        case Op::merge_triangles: refuse_unused(args, op_name, {"edge", "vertices"}); break;
+        case Op::merge_triangles:
+            refuse_unused(args, op_name, {"edge", "vertices"});
+            break;
     }
     check_output_file("--out-cage", out_cage);
     check_output_file("--out", out_colors);
@@ -263,29 +271,33 @@ int run_edit(const Args& args) {
     EditResult r;
     switch (op) {
         case Op::subdivide_faces:
-            r = subdivide_faces(loaded.cage, colors,
-                                parse_index_list("--faces", args.required("faces"),
-                                                 topology.num_faces(), "face"));
+            r = subdivide_faces(
+                loaded.cage, colors,
+                parse_index_list("--faces", args.required("faces"), topology.num_faces(), "face"));
             break;
         case Op::delete_faces:
-            r = delete_faces(loaded.cage, colors,
-                             parse_index_list("--faces", args.required("faces"),
-                                              topology.num_faces(), "face"));
+            r = delete_faces(
+                loaded.cage, colors,
+                parse_index_list("--faces", args.required("faces"), topology.num_faces(), "face"));
             break;
         case Op::split_face:
-            r = split_face(loaded.cage, colors,
-                           parse_index_list("--faces", args.required("faces"),
-                                            topology.num_faces(), "face"),
-                           how);
+            r = split_face(
+                loaded.cage, colors,
+                parse_index_list("--faces", args.required("faces"), topology.num_faces(), "face"),
+                how);
             break;
-        case Op::split_edge: r = split_edge(loaded.cage, colors, chosen_edge(args, topology), t); break;
-        case Op::collapse_edge: r = collapse_edge(loaded.cage, colors, chosen_edge(args, topology)); break;
+        case Op::split_edge:
+            r = split_edge(loaded.cage, colors, chosen_edge(args, topology), t);
+            break;
+        case Op::collapse_edge:
+            r = collapse_edge(loaded.cage, colors, chosen_edge(args, topology));
+            break;
         case Op::merge_triangles:
             r = merge_triangles(loaded.cage, colors, chosen_edge(args, topology));
             break;
         case Op::set_resolution: {
-            const std::vector<uint32_t> faces = parse_index_list(
-                "--faces", args.required("faces"), topology.num_faces(), "face");
+            const std::vector<uint32_t> faces =
+                parse_index_list("--faces", args.required("faces"), topology.num_faces(), "face");
             std::vector<uint32_t> resolutions;
             if (const std::string* text = args.value("resolution")) {
                 resolutions = {parse_resolution(*text)};
@@ -329,9 +341,9 @@ int run_edit(const Args& args) {
         const Topology& nt = r.colors.topology();
         print("edit " + op_name + ": wrote " + out_cage + " (" + std::to_string(nt.num_vertices()) +
               " vertices, " + std::to_string(nt.num_faces()) + " faces) and " + out_colors + " (" +
-              std::to_string(r.colors.num_colors()) + " colors: " +
-              std::to_string(r.colors_copied) + " copied, " + std::to_string(r.colors_resampled) +
-              " resampled)\n");
+              std::to_string(r.colors.num_colors()) +
+              " colors: " + std::to_string(r.colors_copied) + " copied, " +
+              std::to_string(r.colors_resampled) + " resampled)\n");
     }
     return 0;
 }
@@ -354,7 +366,8 @@ Command edit_command() {
          "set-resolution, subdivide-faces, split-face, split-edge, collapse-edge, delete-faces or "
          "merge-triangles"},
         {"faces", "LIST", "faces of the face operations: '0-9,14,20-25' or 'all'"},
-        {"edge", "E", "edge of the edge operations, by index (see --json of a split, or --vertices)"},
+        {"edge", "E",
+         "edge of the edge operations, by index (see --json of a split, or --vertices)"},
         {"vertices", "A,B", "edge of the edge operations, by its two vertices"},
         {"t", "T", "split-edge: where, from the edge's lower vertex, in (0, 1) (default 0.5)"},
         {"split", "HOW",
