@@ -253,9 +253,11 @@ class OldSurface {
         return false;
     }
 
-    void copy(uint64_t from, ColorBuffer& out, uint64_t to) {
+    void copy(uint64_t from, ColorBuffer& out, uint64_t to) { copy_block(from, 1, out, to); }
+    // Colors from .. from + count - 1 into to .. to + count - 1, as they are.
+    void copy_block(uint64_t from, uint64_t count, ColorBuffer& out, uint64_t to) {
         const size_t b = out.bytes_per_color();
-        std::memcpy(out.data() + to * b, colors_.colors().data() + from * b, b);
+        if (count) std::memcpy(out.data() + to * b, colors_.colors().data() + from * b, count * b);
     }
 
   private:
@@ -454,7 +456,7 @@ EditResult apply_plan(const Cage& cage, const MeshColors& colors, EditPlan plan)
         const uint64_t begin = nl.face_color_offset(f), n = nl.face_color_count(f);
         if (pf.keep) {
             const uint64_t from = ol.face_color_offset(pf.old_faces[0]);
-            for (uint64_t q = 0; q < n; ++q) old.copy(from + q, out, begin + q);
+            old.copy_block(from, n, out, begin);
             copied += n;
             total += n;
             continue;
