@@ -29,8 +29,8 @@ Cage torus(uint32_t n) {
     for (uint32_t y = 0; y < n; ++y)
         for (uint32_t x = 0; x < n; ++x) {
             const float a = 6.2831853f * float(x) / float(n), b = 6.2831853f * float(y) / float(n);
-            cage.positions.push_back(
-                {(2.0f + std::cos(b)) * std::cos(a), (2.0f + std::cos(b)) * std::sin(a), std::sin(b)});
+            cage.positions.push_back({(2.0f + std::cos(b)) * std::cos(a),
+                                      (2.0f + std::cos(b)) * std::sin(a), std::sin(b)});
             for (uint32_t v : {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)})
                 cage.face_vertices.push_back(v);
             cage.face_sizes.push_back(4);
@@ -96,29 +96,25 @@ void BM_SubdivideFaces(benchmark::State& state) {
     counters(state, r);
     state.counters["selected"] = double(faces.size());
 }
-BENCHMARK(BM_SubdivideFaces)->Arg(262144)->Arg(100)->Arg(1)->ArgNames({"every"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SubdivideFaces)
+    ->Arg(262144)
+    ->Arg(100)
+    ->Arg(1)
+    ->ArgNames({"every"})
+    ->Unit(benchmark::kMillisecond);
 
-void BM_SplitEdge(benchmark::State& state) {
+// range(0) 0: split_edge at t = 1/3; 1: collapse_edge; on the same edge.
+void BM_EdgeEdit(benchmark::State& state) {
     const Painted& p = painted();
     EditResult r;
     for (auto _ : state) {
-        r = split_edge(p.cage, p.colors, 12345, 1.0f / 3.0f);
+        r = state.range(0) ? collapse_edge(p.cage, p.colors, 12345)
+                           : split_edge(p.cage, p.colors, 12345, 1.0f / 3.0f);
         benchmark::DoNotOptimize(r.colors_copied);
     }
     counters(state, r);
 }
-BENCHMARK(BM_SplitEdge)->Unit(benchmark::kMillisecond);
-
-void BM_CollapseEdge(benchmark::State& state) {
-    const Painted& p = painted();
-    EditResult r;
-    for (auto _ : state) {
-        r = collapse_edge(p.cage, p.colors, 12345);
-        benchmark::DoNotOptimize(r.colors_copied);
-    }
-    counters(state, r);
-}
-BENCHMARK(BM_CollapseEdge)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EdgeEdit)->Arg(0)->Arg(1)->ArgNames({"collapse"})->Unit(benchmark::kMillisecond);
 
 void BM_DeleteFaces(benchmark::State& state) {
     const Painted& p = painted();
@@ -130,6 +126,10 @@ void BM_DeleteFaces(benchmark::State& state) {
     }
     counters(state, r);
 }
-BENCHMARK(BM_DeleteFaces)->Arg(262144)->Arg(100)->ArgNames({"every"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DeleteFaces)
+    ->Arg(262144)
+    ->Arg(100)
+    ->ArgNames({"every"})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -35,7 +35,11 @@ void check_input(const Cage& cage, const MeshColors& colors, const std::string& 
                              (cage.name.empty() ? std::string() : " (" + cage.name + ")"));
 }
 
-void check_edge(const std::string& op, const Topology& t, uint32_t edge) {
+// The inputs of an operation on one edge: colors for this cage, the edge in range.
+void check_edge_op(const Cage& cage, const MeshColors& colors, const std::string& op,
+                   uint32_t edge) {
+    check_input(cage, colors, op);
+    const Topology& t = colors.topology();
     if (edge >= t.num_edges())
         bad_argument(op, "edge " + std::to_string(edge) + " is out of range (the cage has " +
                              std::to_string(t.num_edges()) + " edges)");
@@ -295,8 +299,7 @@ EditResult split_faces(const Cage& cage, const MeshColors& colors, std::vector<u
 
 EditResult split_edge(const Cage& cage, const MeshColors& colors, uint32_t edge, float t) {
     const std::string op = "split-edge";
-    check_input(cage, colors, op);
-    check_edge(op, colors.topology(), edge);
+    check_edge_op(cage, colors, op, edge);
     const float tc = canonical_edge_parameter(t);
     if (!std::isfinite(t) || !(tc > 0.0f) || !(tc < 1.0f))
         bad_argument(op, "parameter " + std::to_string(t) + " is not inside (0, 1)");
@@ -358,10 +361,9 @@ EditResult delete_faces(const Cage& cage, const MeshColors& colors, Span<const u
 
 EditResult collapse_edge(const Cage& cage, const MeshColors& colors, uint32_t edge) {
     const std::string op = "collapse-edge";
-    check_input(cage, colors, op);
+    check_edge_op(cage, colors, op, edge);
     const ColorLayout& l = colors.layout();
     const Topology& t = l.topology();
-    check_edge(op, t, edge);
     const auto ev = t.edge_vertices(edge);
     const uint32_t a = ev[0], b = ev[1];
     EditPlan plan;
@@ -438,10 +440,9 @@ EditResult collapse_edge(const Cage& cage, const MeshColors& colors, uint32_t ed
 
 EditResult merge_triangles(const Cage& cage, const MeshColors& colors, uint32_t edge) {
     const std::string op = "merge-triangles";
-    check_input(cage, colors, op);
+    check_edge_op(cage, colors, op, edge);
     const ColorLayout& l = colors.layout();
     const Topology& t = l.topology();
-    check_edge(op, t, edge);
     const auto ef = t.edge_faces(edge);
     if (ef.size() != 2)
         bad_argument(op, "edge " + std::to_string(edge) + " has " + std::to_string(ef.size()) +

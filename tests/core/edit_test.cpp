@@ -218,39 +218,38 @@ TEST(Edit, SplitEdgeKeepsEverythingElse) {
 
 // Every color of the children of a subdivided face is the old color at the same cage
 // position, and every old color of the face is found there: nothing invented or lost.
+// Every color face f reads: interior, edges, corners.
+std::vector<uint64_t> colors_of_face(const ColorLayout& l, uint32_t f) {
+    const Topology& t = l.topology();
+    std::vector<uint64_t> out;
+    for (uint64_t q = 0; q < l.face_color_count(f); ++q) out.push_back(l.face_color_offset(f) + q);
+    for (uint32_t k = 0; k < t.face_size(f); ++k) {
+        const uint32_t e = t.face_edge(f, k);
+        for (uint32_t s = 0; s + 1 < l.edge_resolution(e); ++s)
+            out.push_back(l.edge_color_index(e, s));
+        out.push_back(t.face_vertex(f, k));
+    }
+    return out;
+}
+
 // `op` and `np`: color_positions of the old and the new cage.
 void expect_same_colors_at_same_places(const MeshColors& old, const Cage& old_cage,
                                        const EditResult& r, uint32_t f,
                                        const std::vector<glm::vec3>& op,
                                        const std::vector<glm::vec3>& np, const std::string& what) {
     const ColorLayout &ol = old.layout(), &nl = r.colors.layout();
-    const Topology &t = ol.topology(), &nt = nl.topology();
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (const glm::vec3& p : old_cage.positions) {
         lo = glm::min(lo, p);
         hi = glm::max(hi, p);
     }
     const float tol = 1e-5f * std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-3f});
-    // The old colors of face f: interior, edges, corners.
-    std::vector<uint64_t> old_colors;
-    for (uint64_t q = 0; q < ol.face_color_count(f); ++q)
-        old_colors.push_back(ol.face_color_offset(f) + q);
-    for (uint32_t k = 0; k < t.face_size(f); ++k) {
-        const uint32_t e = t.face_edge(f, k);
-        for (uint32_t s = 0; s + 1 < ol.edge_resolution(e); ++s)
-            old_colors.push_back(ol.edge_color_index(e, s));
-        old_colors.push_back(t.face_vertex(f, k));
-    }
+    // The colors of face f (old) and of the faces covering it (new).
+    std::vector<uint64_t> old_colors = colors_of_face(ol, f);
     std::vector<uint64_t> new_colors;
     for (uint32_t nf : r.map.faces[f]) {
-        for (uint64_t q = 0; q < nl.face_color_count(nf); ++q)
-            new_colors.push_back(nl.face_color_offset(nf) + q);
-        for (uint32_t k = 0; k < nt.face_size(nf); ++k) {
-            const uint32_t e = nt.face_edge(nf, k);
-            for (uint32_t s = 0; s + 1 < nl.edge_resolution(e); ++s)
-                new_colors.push_back(nl.edge_color_index(e, s));
-            new_colors.push_back(nt.face_vertex(nf, k));
-        }
+        const std::vector<uint64_t> c = colors_of_face(nl, nf);
+        new_colors.insert(new_colors.end(), c.begin(), c.end());
     }
     std::sort(new_colors.begin(), new_colors.end());
     new_colors.erase(std::unique(new_colors.begin(), new_colors.end()), new_colors.end());
