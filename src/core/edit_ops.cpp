@@ -244,25 +244,51 @@ EditResult split_faces(const Cage& cage, const MeshColors& colors, std::vector<u
         auto child = [&](std::vector<ChildItem> items, uint32_t res) {
             children.push_back(b.child(std::move(items), res, l.division()));
         };
-        if (!selected[f]) {
+        uint32_t split_sides = 0;
+        for (uint32_t k = 0; k < n; ++k) split_sides += b.split(k) != kInvalidIndex;
+        if (!selected[f] && b.shape() == FaceShape::triangle && split_sides < 3) {
+            // A triangle stays triangles (a Loop cage stays a Loop cage): one split side
+            // (k) halves it towards the opposite corner; two (k and k+1) cut off their
+            // common corner and halve the rest.
+            uint32_t k = 0;
+            while (b.split(k) == kInvalidIndex || (split_sides == 2 && b.split(k + 1) == kInvalidIndex))
+                ++k;
+            std::vector<ChildItem> first, second;
+            if (split_sides == 1) {
+                b.run(first, b.split(k), b.corner(k + 2));
+                b.run(second, b.corner(k + 2), b.split(k));
+            } else {
+                std::vector<ChildItem> third;
+                b.run(first, b.split(k), b.split(k + 1));
+                b.run(second, b.corner(k), b.split(k));
+                b.run(second, b.split(k + 1), b.split(k + 1));
+                b.run(third, b.split(k + 1), b.corner(k));
+                child(third, R);
+            }
+            child(first, R);
+            child(second, R);
+            std::rotate(children.begin(), children.end() - 2, children.end());
+        } else if (!selected[f] && b.shape() != FaceShape::triangle) {
             std::vector<ChildItem> items;
             b.run(items, 0, b.size() - 1);
             child(items, R);
-        } else if (how == Division::u || how == Division::v) {
+        } else if (selected[f] && (how == Division::u || how == Division::v)) {
             const uint32_t k = how == Division::u ? 0 : 1;
             std::vector<ChildItem> first, second;
             b.run(first, b.split(k + 2), b.split(k));
             b.run(second, b.split(k), b.split(k + 2));
             child(first, R);
             child(second, R);
-        } else if (how == Division::triangles) {
+        } else if (selected[f] && how == Division::triangles) {
             for (uint32_t k = 1; k + 1 < n; ++k) {
                 std::vector<ChildItem> items;
                 b.run(items, k == 1 ? b.corner(0) : b.corner(k), b.corner(k + 1));
                 b.run(items, k + 2 == n ? b.corner(k + 1) : b.corner(0), b.corner(0));
                 child(items, R);
             }
-        } else if (how == Division::subdivide && b.shape() == FaceShape::triangle) {
+        } else if ((how == Division::subdivide || !selected[f]) &&
+                   b.shape() == FaceShape::triangle) {
+            // Four triangles (a triangle whose three sides are split is subdivided too).
             for (uint32_t k = 0; k < 3; ++k) {
                 std::vector<ChildItem> items;
                 b.run(items, b.corner(k), b.split(k));

@@ -191,13 +191,21 @@ TEST(Edit, SplitEdgeKeepsEverythingElse) {
                 expect_sound(r, what);
                 const Topology& nt = r.colors.topology();
                 EXPECT_EQ(nt.num_vertices(), t.num_vertices() + 1) << what;
-                EXPECT_EQ(nt.num_edges(), t.num_edges() + 1) << what;
-                EXPECT_EQ(nt.num_faces(), t.num_faces()) << what;
-                ASSERT_EQ(r.map.edges[e].size(), 2u) << what;
+                // Triangles on the edge split in two (a Loop cage stays triangles), other
+                // faces on it gain a corner.
                 std::set<uint32_t> on_edge;
-                for (const FaceCorner& fc : t.edge_faces(e)) on_edge.insert(fc.face);
+                uint32_t halved = 0;
+                for (const FaceCorner& fc : t.edge_faces(e)) {
+                    on_edge.insert(fc.face);
+                    halved += mc.layout().face_shape(fc.face) == FaceShape::triangle;
+                }
+                EXPECT_EQ(nt.num_faces(), t.num_faces() + halved) << what;
+                EXPECT_EQ(nt.num_edges(), t.num_edges() + 1 + halved) << what;
+                ASSERT_EQ(r.map.edges[e].size(), 2u) << what;
                 for (uint32_t f = 0; f < t.num_faces(); ++f) {
-                    EXPECT_EQ(nt.face_size(f), t.face_size(f) + on_edge.count(f)) << what;
+                    const bool tri = mc.layout().face_shape(f) == FaceShape::triangle;
+                    EXPECT_EQ(nt.face_size(f), t.face_size(f) + (on_edge.count(f) && !tri)) << what;
+                    if (on_edge.count(f)) EXPECT_EQ(r.map.faces[f].size(), tri ? 2u : 1u) << what;
                     if (!on_edge.count(f)) expect_face_kept(mc, r, f, f, what);
                 }
                 for (uint32_t x = 0; x < t.num_edges(); ++x)
@@ -303,6 +311,28 @@ TEST(Edit, SubdivideFacesKeepsEveryOldColorAtItsPlace) {
             for (uint32_t v = 0; v < t.num_vertices(); ++v) expect_vertex_kept(m2, r, v, what);
         }
     }
+}
+
+TEST(Edit, TriangleCagesStayTriangleCages) {
+    std::mt19937 rng(12);
+    uint32_t checked = 0;
+    for (const LoadedCage* c : strict_cages()) {
+        const Topology& t = *c->topology;
+        bool triangles = division_of(c->name) == FaceDivision::natural;
+        for (uint32_t f = 0; f < t.num_faces(); ++f) triangles &= t.face_size(f) == 3;
+        if (!triangles) continue;
+        const MeshColors mc = colors_for(*c, rng, false, false);
+        const std::vector<uint32_t> faces{0, t.num_faces() / 2};
+        for (const EditResult& r :
+             {subdivide_faces(c->cage, mc, faces), split_edge(c->cage, mc, t.num_edges() / 3)}) {
+            expect_sound(r, c->name);
+            const Topology& nt = r.colors.topology();
+            for (uint32_t f = 0; f < nt.num_faces(); ++f)
+                ASSERT_EQ(nt.face_size(f), 3u) << c->name << " new face " << f;
+        }
+        ++checked;
+    }
+    EXPECT_GT(checked, 10u);  // the loop_ shapes and the cow
 }
 
 TEST(Edit, SubdividingEveryFaceInventsNoColor) {
@@ -656,7 +686,10 @@ TEST(Edit, UvsFollowTheFaces) {
         const Topology& t = *c->topology;
         const Topology nt = r.cage.topology();
         for (uint32_t g = 1; g < t.num_faces(); ++g) {
-            if (t.face_size(g) != nt.face_size(g)) continue;
+            bool same_corners = t.face_size(g) == nt.face_size(g);
+            for (uint32_t k = 0; same_corners && k < t.face_size(g); ++k)
+                same_corners = t.face_vertex(g, k) == nt.face_vertex(g, k);
+            if (!same_corners) continue;
             for (uint32_t k = 0; k < t.face_size(g); ++k)
                 EXPECT_EQ(c->cage.uvs[c->cage.uv_indices[t.face_offset(g) + k]],
                           r.cage.uvs[r.cage.uv_indices[nt.face_offset(g) + k]])

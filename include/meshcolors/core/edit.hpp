@@ -76,13 +76,16 @@ enum class FaceSplit : uint8_t {
 const char* to_string(FaceSplit split) noexcept;
 
 /// Inserts a vertex on edge `edge` at canonical parameter `t` (from its lower vertex,
-/// 0 < t < 1): the edge becomes two edges and every face on it gains a corner (a triangle
-/// becomes a quad, a quad a pentagon). The halves get resolutions R_e t and R_e (1 - t)
-/// rounded (at least 1): at t = 1/2 and even R_e exactly the old edge's colors.
+/// 0 < t < 1): the edge becomes two edges; a triangle on it (FaceShape::triangle) splits
+/// into two triangles through the new vertex, so a triangle cage stays one (Loop), and any
+/// other face on it gains a corner (a quad becomes a pentagon). The halves get resolutions
+/// R_e t and R_e (1 - t) rounded (at least 1): at t = 1/2 and even R_e exactly the old
+/// edge's colors.
 EditResult split_edge(const Cage& cage, const MeshColors& colors, uint32_t edge, float t = 0.5f);
 
 /// Splits each face of `faces` as `how` says; the midpoints the split needs are inserted
-/// on the faces' edges (neighbours gain a corner there, shared between split faces).
+/// on the faces' edges (shared between split faces; neighbours gain a corner there, or
+/// split into triangles when they are triangles, as in subdivide_faces).
 /// Children of FaceSplit::u / v and triangles keep the face's resolution R (the old lattice
 /// is part of theirs); FaceSplit::quads children get ceil(R/2) (subdivide_faces).
 EditResult split_face(const Cage& cage, const MeshColors& colors, Span<const uint32_t> faces,
@@ -93,7 +96,9 @@ EditResult split_face(const Cage& cage, const MeshColors& colors, Span<const uin
 /// division), an N-gon into N quads. Children get resolution ceil(R/2) and their edges
 /// the halves of the old ones: where R and the edge resolutions are even, every new color
 /// is an old color and evaluating the new colors at the old color positions gives the old
-/// colors exactly. Neighbours of the selection gain the edge midpoints as corners.
+/// colors exactly. Neighbours of the selection gain the edge midpoints as corners, except
+/// triangles, which split into triangles (two or three, or four when all their sides are
+/// split: then at ceil(R/2) like the selection) so that a triangle cage stays one.
 EditResult subdivide_faces(const Cage& cage, const MeshColors& colors, Span<const uint32_t> faces);
 
 /// Collapses edge `edge` into one vertex at its midpoint (the lower vertex's index; its
