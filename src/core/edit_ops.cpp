@@ -251,7 +251,8 @@ EditResult split_faces(const Cage& cage, const MeshColors& colors, std::vector<u
             // (k) halves it towards the opposite corner; two (k and k+1) cut off their
             // common corner and halve the rest.
             uint32_t k = 0;
-            while (b.split(k) == kInvalidIndex || (split_sides == 2 && b.split(k + 1) == kInvalidIndex))
+            while (b.split(k) == kInvalidIndex ||
+                   (split_sides == 2 && b.split(k + 1) == kInvalidIndex))
                 ++k;
             std::vector<ChildItem> first, second;
             if (split_sides == 1) {
@@ -424,19 +425,22 @@ EditResult collapse_edge(const Cage& cage, const MeshColors& colors, uint32_t ed
             continue;
         }
         if (n == 3) continue;  // the triangle shrinks to the collapsed edge
-        // Drop the corner after the edge; the merged corner sits at the edge's midpoint in
-        // the old face's chart. Every remaining side is an old side, whole.
+        // Drop the edge's corner at b (so the face keeps its first corner where it can);
+        // the merged corner, at a, sits at the edge's midpoint in the old face's chart. Every
+        // remaining side is an old side, whole: the merged corner's is the one after the edge.
         uint32_t j = 0;
         while (t.face_edge(f, j) != edge) ++j;
+        const uint32_t drop = t.face_vertex(f, j) == b ? j : (j + 1) % n;
+        const uint32_t kept = drop == j ? (j + 1) % n : j;
         const FaceShape shape = l.face_shape(f);
         PlanFace pf;
         pf.resolution = l.face_resolution(f);
         pf.old_faces = {f};
         std::vector<glm::dvec2> charts;
         for (uint32_t k = 0; k < n; ++k) {
-            if (k == (j + 1) % n) continue;
+            if (k == drop) continue;
             pf.corners.push_back(rename(t.face_vertex(f, k)));
-            if (k == j) {
+            if (k == kept) {
                 charts.push_back(0.5 * (detail::corner_chart(shape, n, j) +
                                         detail::corner_chart(shape, n, (j + 1) % n)));
                 pf.sides.push_back(whole_side(t, f, (j + 1) % n));
@@ -455,7 +459,16 @@ EditResult collapse_edge(const Cage& cage, const MeshColors& colors, uint32_t ed
         std::vector<uint32_t> key = plan.faces[f].corners;
         std::sort(key.begin(), key.end());
         const auto [it, fresh] = seen.emplace(key, f);
-        if (!fresh)
+        // Two faces that were already on the same corners (a two-sided pillow) stay allowed.
+        auto old_corners = [&](uint32_t nf) {
+            const uint32_t of = plan.faces[nf].old_faces[0];
+            std::vector<uint32_t> c(
+                t.corner_vertices().begin() + t.face_offset(of),
+                t.corner_vertices().begin() + t.face_offset(of) + t.face_size(of));
+            std::sort(c.begin(), c.end());
+            return c;
+        };
+        if (!fresh && old_corners(it->second) != old_corners(f))
             throw Error(ErrorCode::invalid_topology,
                         op + ": the result would be degenerate (new faces " +
                             std::to_string(it->second) + " and " + std::to_string(f) +

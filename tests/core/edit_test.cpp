@@ -559,6 +559,44 @@ TEST(Edit, DeleteNothingLeftIsRefused) {
     }
 }
 
+// Undo-style round trip: split an edge, then collapse the half at its lower vertex. On a
+// cage whose faces along the edge are not triangles this gives the old cage's topology
+// back (same fingerprint), and every color away from the edge is the old one, bit for bit.
+TEST(Edit, SplitThenCollapseGivesTheCageBack) {
+    std::mt19937 rng(13);
+    uint32_t round_trips = 0;
+    for (const LoadedCage* c : strict_cages()) {
+        const MeshColors mc = colors_for(*c, rng, false, false);
+        const Topology& t = mc.topology();
+        for (uint32_t e : some_edges(t)) {
+            bool quads = true;
+            for (const FaceCorner& fc : t.edge_faces(e))
+                quads &= mc.layout().face_shape(fc.face) != FaceShape::triangle;
+            if (!quads) continue;
+            const std::string what = c->name + " edge " + std::to_string(e);
+            const EditResult split = split_edge(c->cage, mc, e, 0.5f);
+            const auto ev = t.edge_vertices(e);
+            const uint32_t half = split.colors.topology().find_edge(ev[0], t.num_vertices());
+            ASSERT_NE(half, kInvalidIndex) << what;
+            const EditResult back = collapse_edge(split.cage, split.colors, half);
+            ASSERT_EQ(back.colors.topology().fingerprint(), t.fingerprint()) << what;
+            ++round_trips;
+            std::set<uint32_t> on_edge;
+            for (const FaceCorner& fc : t.edge_faces(e)) on_edge.insert(fc.face);
+            // Compose the two maps: old -> split -> back is the identity on kept elements.
+            for (uint32_t f = 0; f < t.num_faces(); ++f)
+                if (!on_edge.count(f)) expect_face_kept(mc, back, f, f, what);
+            for (uint32_t x = 0; x < t.num_edges(); ++x) {
+                const auto xv = t.edge_vertices(x);
+                if (x != e && xv[0] != ev[0] && xv[1] != ev[0]) expect_edge_kept(mc, back, x, what);
+            }
+            for (uint32_t v = 0; v < t.num_vertices(); ++v)
+                if (v != ev[0]) expect_vertex_kept(mc, back, v, what);
+        }
+    }
+    EXPECT_GT(round_trips, 50u);
+}
+
 TEST(Edit, MergeTrianglesCopiesTheirLattices) {
     std::mt19937 rng(9);
     uint32_t merged = 0;
