@@ -21,7 +21,9 @@ using meshcolors::testing::RunResult;
 
 namespace {
 
-std::string shape(const std::string& name) { return data_path("opensubdiv-shapes/" + name + ".obj"); }
+std::string shape(const std::string& name) {
+    return data_path("opensubdiv-shapes/" + name + ".obj");
+}
 
 class EditCli : public CliFixture {
   protected:
@@ -36,9 +38,9 @@ class EditCli : public CliFixture {
     // Runs an edit into out.obj / out.mcol and returns its --json output.
     std::string edit_ok(const std::string& cage, const std::string& colors,
                         std::vector<std::string> extra) {
-        std::vector<std::string> args{"edit",       colors,           "--cage", cage,
-                                      "--out-cage", path("catmark_out.obj"), "--out",
-                                      path("out.mcol"), "--json"};
+        std::vector<std::string> args{"edit",  colors,           "--cage",
+                                      cage,    "--out-cage",     path("catmark_out.obj"),
+                                      "--out", path("out.mcol"), "--json"};
         args.insert(args.end(), extra.begin(), extra.end());
         const RunResult r = run(args);
         EXPECT_EQ(r.status, 0) << r.err;
@@ -54,9 +56,8 @@ class EditCli : public CliFixture {
     // Expects the error contract and that neither output exists.
     void edit_error(const std::string& cage, const std::string& colors,
                     std::vector<std::string> extra, const std::vector<std::string>& needles) {
-        std::vector<std::string> args{"edit",       colors,            "--cage", cage,
-                                      "--out-cage", path("bad.obj"),   "--out",
-                                      path("bad.mcol")};
+        std::vector<std::string> args{"edit",       colors,          "--cage", cage,
+                                      "--out-cage", path("bad.obj"), "--out",  path("bad.mcol")};
         args.insert(args.end(), extra.begin(), extra.end());
         const RunResult r = run(args);
         EXPECT_EQ(r.status, 2) << r.out << r.err;
@@ -64,7 +65,8 @@ class EditCli : public CliFixture {
         EXPECT_EQ(r.err.rfind("meshcolors: ", 0), 0u) << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
         for (const auto& needle : needles)
-            EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr lacks '" << needle << "': " << r.err;
+            EXPECT_NE(r.err.find(needle), std::string::npos)
+                << "stderr lacks '" << needle << "': " << r.err;
         EXPECT_FALSE(fs::exists(path("bad.obj")));
         EXPECT_FALSE(fs::exists(path("bad.mcol")));
     }
@@ -72,16 +74,18 @@ class EditCli : public CliFixture {
 
 TEST_F(EditCli, SubdivideFaces) {
     const std::string cube = shape("catmark_cube");
-    const std::string json = edit_ok(cube, paint(cube, "c.mcol"), {"--op", "subdivide-faces", "--faces", "0-1,3"});
+    const std::string json =
+        edit_ok(cube, paint(cube, "c.mcol"), {"--op", "subdivide-faces", "--faces", "0-1,3"});
     EXPECT_EQ(json_number(json, "faces", "\"after\""), 6 - 3 + 12);
     EXPECT_EQ(json_number(json, "faces_changed"), 3);
-    EXPECT_EQ(json_number(json, "colors_resampled"), json_number(json, "colors", "\"after\"") -
-                                                         json_number(json, "colors_copied"));
+    EXPECT_EQ(json_number(json, "colors_resampled"),
+              json_number(json, "colors", "\"after\"") - json_number(json, "colors_copied"));
 }
 
 TEST_F(EditCli, SubdivideEverythingCopiesEveryColor) {
     const std::string cube = shape("catmark_cube");
-    const std::string json = edit_ok(cube, paint(cube, "c.mcol"), {"--op", "subdivide-faces", "--faces", "all"});
+    const std::string json =
+        edit_ok(cube, paint(cube, "c.mcol"), {"--op", "subdivide-faces", "--faces", "all"});
     EXPECT_EQ(json_number(json, "colors_resampled"), 0);
     EXPECT_EQ(json_number(json, "colors", "\"after\""), json_number(json, "colors", "\"before\""));
 }
@@ -90,7 +94,8 @@ TEST_F(EditCli, SplitFaceEachWay) {
     const std::string cube = shape("catmark_cube");
     const std::string colors = paint(cube, "c.mcol");
     for (const char* how : {"u", "v", "quads", "triangles"}) {
-        const std::string json = edit_ok(cube, colors, {"--op", "split-face", "--faces", "2", "--split", how});
+        const std::string json =
+            edit_ok(cube, colors, {"--op", "split-face", "--faces", "2", "--split", how});
         const long long expected = std::string(how) == "quads" ? 9 : 7;
         EXPECT_EQ(json_number(json, "faces", "\"after\""), expected) << how;
     }
@@ -98,7 +103,8 @@ TEST_F(EditCli, SplitFaceEachWay) {
 
 TEST_F(EditCli, SplitEdgeKeepsCreaseTagsOnBothHalves) {
     const std::string cage = shape("catmark_cube_creases0");
-    const std::string json = edit_ok(cage, paint(cage, "c.mcol"), {"--op", "split-edge", "--vertices", "0,1", "--t", "0.25"});
+    const std::string json = edit_ok(cage, paint(cage, "c.mcol"),
+                                     {"--op", "split-edge", "--vertices", "0,1", "--t", "0.25"});
     EXPECT_EQ(json_number(json, "vertices", "\"after\""), 9);
     EXPECT_EQ(json_number(json, "edges_split"), 1);
     const std::string obj = read_text(path("catmark_out.obj"));
@@ -111,14 +117,17 @@ TEST_F(EditCli, SplitEdgeKeepsCreaseTagsOnBothHalves) {
 
 TEST_F(EditCli, CollapseEdge) {
     const std::string cage = shape("catmark_quadstrips");
-    const std::string json = edit_ok(cage, paint(cage, "c.mcol"), {"--op", "collapse-edge", "--edge", "0"});
-    EXPECT_EQ(json_number(json, "vertices", "\"after\""), json_number(json, "vertices", "\"before\"") - 1);
+    const std::string json =
+        edit_ok(cage, paint(cage, "c.mcol"), {"--op", "collapse-edge", "--edge", "0"});
+    EXPECT_EQ(json_number(json, "vertices", "\"after\""),
+              json_number(json, "vertices", "\"before\"") - 1);
     EXPECT_EQ(json_number(json, "edges_removed"), 1);
 }
 
 TEST_F(EditCli, DeleteFacesKeepsHoleTagsOnTheirFaces) {
     const std::string cage = shape("catmark_hole_test1");
-    const std::string json = edit_ok(cage, paint(cage, "c.mcol"), {"--op", "delete-faces", "--faces", "0"});
+    const std::string json =
+        edit_ok(cage, paint(cage, "c.mcol"), {"--op", "delete-faces", "--faces", "0"});
     EXPECT_EQ(json_number(json, "faces_removed"), 1);
     EXPECT_EQ(json_number(json, "colors_resampled"), 0);
     // The hole on old face 1 is on new face 0.
@@ -127,14 +136,17 @@ TEST_F(EditCli, DeleteFacesKeepsHoleTagsOnTheirFaces) {
 
 TEST_F(EditCli, MergeTriangles) {
     const std::string cage = shape("loop_cube");
-    const std::string json = edit_ok(cage, paint(cage, "c.mcol"), {"--op", "merge-triangles", "--edge", "3"});
-    EXPECT_EQ(json_number(json, "faces", "\"after\""), json_number(json, "faces", "\"before\"") - 1);
+    const std::string json =
+        edit_ok(cage, paint(cage, "c.mcol"), {"--op", "merge-triangles", "--edge", "3"});
+    EXPECT_EQ(json_number(json, "faces", "\"after\""),
+              json_number(json, "faces", "\"before\"") - 1);
 }
 
 TEST_F(EditCli, SetResolution) {
     const std::string cube = shape("catmark_cube");
     const std::string colors = paint(cube, "c.mcol");
-    std::string json = edit_ok(cube, colors, {"--op", "set-resolution", "--faces", "0", "--resolution", "8"});
+    std::string json =
+        edit_ok(cube, colors, {"--op", "set-resolution", "--faces", "0", "--resolution", "8"});
     EXPECT_EQ(json_number(json, "colors", "\"after\""), 98 - 9 + 49 + 4 * 4);
     json = edit_ok(cube, colors, {"--op", "set-resolution", "--faces", "all", "--density", "1000"});
     EXPECT_GT(json_number(json, "colors", "\"after\""), 98);
@@ -143,7 +155,8 @@ TEST_F(EditCli, SetResolution) {
 TEST_F(EditCli, BadInputIsOneLineAndWritesNothing) {
     const std::string cube = shape("catmark_cube");
     const std::string colors = paint(cube, "c.mcol");
-    edit_error(cube, colors, {"--op", "subdivide-faces", "--faces", "0-6"}, {"--faces", "face 6", "out of range"});
+    edit_error(cube, colors, {"--op", "subdivide-faces", "--faces", "0-6"},
+               {"--faces", "face 6", "out of range"});
     edit_error(cube, colors, {"--op", "subdivide-faces", "--faces", "3-1"}, {"backwards"});
     edit_error(cube, colors, {"--op", "subdivide-faces", "--faces", "x"}, {"--faces", "'x'"});
     edit_error(cube, colors, {"--op", "subdivide-faces"}, {"--faces"});
@@ -152,17 +165,39 @@ TEST_F(EditCli, BadInputIsOneLineAndWritesNothing) {
     edit_error(cube, colors, {"--op", "split-edge", "--vertices", "0,7"}, {"no edge", "0", "7"});
     edit_error(cube, colors, {"--op", "split-edge", "--edge", "1", "--t", "1"}, {"--t"});
     edit_error(cube, colors, {"--op", "split-edge"}, {"--edge"});
-    edit_error(cube, colors, {"--op", "split-edge", "--edge", "1", "--faces", "0"}, {"--faces", "split-edge"});
+    edit_error(cube, colors, {"--op", "split-edge", "--edge", "1", "--faces", "0"},
+               {"--faces", "split-edge"});
     edit_error(cube, colors, {"--op", "merge-triangles", "--edge", "0"}, {"not a triangle"});
     edit_error(cube, colors, {"--op", "split-face", "--faces", "0", "--split", "w"}, {"--split"});
-    edit_error(cube, colors, {"--op", "set-resolution", "--faces", "0"}, {"--resolution", "--density"});
-    edit_error(cube, colors, {"--op", "set-resolution", "--faces", "0", "--resolution", "0"}, {"--resolution"});
-    edit_error(cube, colors, {"--op", "set-resolution", "--faces", "0", "--density", "-1"}, {"--density"});
-    edit_error(cube, colors, {"--op", "delete-faces", "--faces", "all"}, {"delete-faces", "every face"});
+    edit_error(cube, colors, {"--op", "set-resolution", "--faces", "0"},
+               {"--resolution", "--density"});
+    edit_error(cube, colors, {"--op", "set-resolution", "--faces", "0", "--resolution", "0"},
+               {"--resolution"});
+    edit_error(cube, colors, {"--op", "set-resolution", "--faces", "0", "--density", "-1"},
+               {"--density"});
+    edit_error(cube, colors, {"--op", "delete-faces", "--faces", "all"},
+               {"delete-faces", "every face"});
     const std::string tet = shape("loop_tetrahedron");
-    edit_error(tet, paint(tet, "t.mcol"), {"--op", "collapse-edge", "--edge", "0"}, {"collapse-edge"});
+    edit_error(tet, paint(tet, "t.mcol"), {"--op", "collapse-edge", "--edge", "0"},
+               {"collapse-edge"});
+    // Deleting faces around a vertex from two sides would leave it with two fans.
+    const std::string cow = data_path("spot/cow.obj");
+    edit_error(cow, paint(cow, "cow.mcol"), {"--op", "delete-faces", "--faces", "0,2,4,6,8"},
+               {"delete-faces", "non-manifold at vertex"});
     // Colors of another cage.
-    edit_error(shape("catmark_pyramid"), colors, {"--op", "subdivide-faces", "--faces", "0"}, {"c.mcol"});
+    edit_error(shape("catmark_pyramid"), colors, {"--op", "subdivide-faces", "--faces", "0"},
+               {"c.mcol"});
+}
+
+TEST_F(EditCli, HelpNamesEveryOperation) {
+    const RunResult r = run({"edit", "--help"});
+    EXPECT_EQ(r.status, 0);
+    EXPECT_EQ(r.out.rfind("Usage: meshcolors edit", 0), 0u) << r.out;
+    for (const char* op :
+         {"set-resolution", "subdivide-faces", "split-face", "split-edge", "collapse-edge",
+          "delete-faces", "merge-triangles", "--out-cage", "--json"})
+        EXPECT_NE(r.out.find(op), std::string::npos) << op;
+    EXPECT_NE(run({"--help"}).out.find("  edit "), std::string::npos);
 }
 
 TEST_F(EditCli, OutputNamesAreChecked) {
