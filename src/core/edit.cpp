@@ -8,6 +8,7 @@
 #include <numeric>
 #include <string>
 
+#include "corner_interpolation.hpp"
 #include "edit_plan.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/evaluate.hpp"
@@ -191,25 +192,12 @@ struct EdgeSource {
     float t_lo = 0, t_hi = 0;
 };
 
-// UV at a point of an old face: the face's corner UVs interpolated the way cage_position
+// UV at a point of an old face: the face's corner UVs interpolated as cage_position
 // interpolates positions.
 glm::vec2 uv_at(const Cage& cage, const ColorLayout& l, const FacePoint& p) {
-    const Topology& t = l.topology();
-    const uint32_t n = t.face_size(p.face), base = t.face_offset(p.face);
-    auto U = [&](uint32_t k) { return cage.uvs[cage.uv_indices[base + k % n]]; };
-    const float u = p.u, v = p.v;
-    const FaceShape shape = l.face_shape(p.face);
-    if (shape == FaceShape::triangle) return U(0) * (1.0f - u - v) + U(1) * u + U(2) * v;
-    if (shape == FaceShape::quad)
-        return U(0) * ((1.0f - u) * (1.0f - v)) + U(1) * (u * (1.0f - v)) + U(2) * (u * v) +
-               U(3) * ((1.0f - u) * v);
-    glm::vec2 centroid(0.0f);
-    for (uint32_t k = 0; k < n; ++k) centroid += U(k);
-    centroid /= float(n);
-    const uint32_t k = p.sub;
-    const glm::vec2 c0 = U(k), c1 = 0.5f * (U(k) + U(k + 1)), c3 = 0.5f * (U(k + n - 1) + U(k));
-    return c0 * ((1.0f - u) * (1.0f - v)) + c1 * (u * (1.0f - v)) + centroid * (u * v) +
-           c3 * ((1.0f - u) * v);
+    const uint32_t base = l.topology().face_offset(p.face);
+    return interpolate_corners<glm::vec2>(
+        l, p, [&](uint32_t k) { return cage.uvs[cage.uv_indices[base + k]]; });
 }
 
 // Reads colors of the old mesh colors for new sites: copies at old lattice points,

@@ -3,31 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <glm/geometric.hpp>
 #include <string>
 
-#include <glm/geometric.hpp>
-
+#include "corner_interpolation.hpp"
 #include "meshcolors/core/error.hpp"
 
 namespace meshcolors {
 
 glm::vec3 cage_position(const Cage& cage, const ColorLayout& layout, const FacePoint& p) {
     const Topology& t = layout.topology();
-    const uint32_t n = t.face_size(p.face);
-    const FaceShape shape = layout.face_shape(p.face);
-    auto P = [&](uint32_t k) { return cage.positions[t.face_vertex(p.face, k % n)]; };
-    const float u = p.u, v = p.v;
-    if (shape == FaceShape::triangle) return P(0) * (1.0f - u - v) + P(1) * u + P(2) * v;
-    if (shape == FaceShape::quad)
-        return P(0) * ((1.0f - u) * (1.0f - v)) + P(1) * (u * (1.0f - v)) + P(2) * (u * v) +
-               P(3) * ((1.0f - u) * v);
-    glm::vec3 centroid(0.0f);
-    for (uint32_t k = 0; k < n; ++k) centroid += P(k);
-    centroid /= float(n);
-    const uint32_t k = p.sub;
-    const glm::vec3 c0 = P(k), c1 = 0.5f * (P(k) + P(k + 1)), c3 = 0.5f * (P(k + n - 1) + P(k));
-    return c0 * ((1.0f - u) * (1.0f - v)) + c1 * (u * (1.0f - v)) + centroid * (u * v) +
-           c3 * ((1.0f - u) * v);
+    return detail::interpolate_corners<glm::vec3>(
+        layout, p, [&](uint32_t k) { return cage.positions[t.face_vertex(p.face, k)]; });
 }
 
 std::vector<glm::vec3> color_positions(const Cage& cage, const ColorLayout& layout) {
