@@ -11,6 +11,8 @@ meshcolors_add_layer(core
         layout.cpp
         mesh_colors.cpp
         mipmap.cpp
+        paint.cpp
+        point_index.cpp
         resample.cpp
         texture_filter.cpp
         topology.cpp

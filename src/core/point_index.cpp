@@ -1,0 +1,445 @@
+#include "meshcolors/core/point_index.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "meshcolors/core/error.hpp"
+#include "parallel.hpp"
+
+namespace meshcolors {
+namespace {
+
+constexpr uint64_t kGrain = 1 << 16;  // points per parallel chunk
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+bool finite(const glm::vec3& p) {
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+/// Index of the first non-finite position, or kNoPoint (the same for any thread count).
+uint64_t first_non_finite(Span<const glm::vec3> positions, uint32_t threads) {
+    std::atomic<uint64_t> first{kNoPoint};
+    detail::parallel_chunks(positions.size(), kGrain, threads, [&](uint64_t b, uint64_t e) {
+        for (uint64_t i = b; i < e; ++i) {
+            if (finite(positions[i])) continue;
+            uint64_t seen = first.load();
+            while (i < seen && !first.compare_exchange_weak(seen, i)) {
+            }
+            return;
+        }
+    });
+    return first.load();
+}
+
+[[noreturn]] void throw_non_finite(const char* what, uint64_t i, const glm::vec3& p) {
+    throw Error(ErrorCode::invalid_argument, std::string(what) + ": point " + std::to_string(i) +
+                                                 " is not finite (" + std::to_string(p.x) + ", " +
+                                                 std::to_string(p.y) + ", " + std::to_string(p.z) +
+                                                 ")");
+}
+
+/// floor(k * n / 2^d): the first record of node k of level d (exact in 64 bits, since
+/// k <= 2^d <= 2 n and n < 2^32).
+uint64_t level_begin(uint64_t n, uint32_t d, uint64_t k) { return (k * n) >> d; }
+
+}  // namespace
+
+uint64_t PointIndex::leaf_begin(uint64_t leaf) const {
+    return level_begin(records_.size(), depth_, leaf);
+}
+
+uint64_t PointIndex::leaf_of(uint64_t record) const {
+    // The largest leaf k with floor(k n / 2^D) <= record: k n < (record + 1) 2^D.
+    const uint64_t n = records_.size();
+    const uint64_t k = (((record + 1) << depth_) + n - 1) / n - 1;
+    return k;
+}
+
+size_t PointIndex::memory_bytes() const {
+    return records_.capacity() * sizeof(Record) + boxes_.capacity() * sizeof(Box) +
+           extra_.capacity() * sizeof(Record) + slots_.capacity() * sizeof(uint32_t);
+}
+
+PointIndex PointIndex::build(Span<const glm::vec3> positions, const PointIndexOptions& options) {
+    if (options.leaf_size < 2 || options.leaf_size > 1024) {
+        throw Error(ErrorCode::invalid_argument, "point index: leaf size " +
+                                                     std::to_string(options.leaf_size) +
+                                                     " is outside [2, 1024]");
+    }
+    if (positions.size() > kMaxIndexPoints) {
+        throw Error(ErrorCode::unsupported, "point index: " + std::to_string(positions.size()) +
+                                                " points are more than " +
+                                                std::to_string(kMaxIndexPoints));
+    }
+    const uint64_t bad = first_non_finite(positions, options.threads);
+    if (bad != kNoPoint) throw_non_finite("point index", bad, positions[bad]);
+
+    PointIndex index;
+    index.size_ = positions.size();
+    index.tree_live_ = positions.size();
+    index.leaf_size_ = options.leaf_size;
+    index.threads_ = options.threads;
+    index.records_.resize(positions.size());
+    Record* records = index.records_.data();
+    detail::parallel_chunks(positions.size(), kGrain, options.threads, [&](uint64_t b, uint64_t e) {
+        for (uint64_t i = b; i < e; ++i) {
+            const glm::vec3& p = positions[i];
+            records[i] = {p.x, p.y, p.z, uint32_t(i)};
+        }
+    });
+    index.build_tree(options);
+    index.set_slots(options.threads);
+    return index;
+}
+
+void PointIndex::build_tree(const PointIndexOptions& options) {
+    const uint64_t n = records_.size();
+    depth_ = 0;
+    while (((n + (uint64_t(1) << depth_) - 1) >> depth_) > leaf_size_) ++depth_;
+    const Box empty{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}};
+    boxes_.assign(size_t(2) << depth_, empty);
+
+    auto range_box = [&](uint64_t first, uint64_t last) {
+        Box box = empty;
+        for (uint64_t r = first; r < last; ++r) {
+            const Record& rec = records_[r];
+            if (rec.id == kDead) continue;
+            const float p[3] = {rec.x, rec.y, rec.z};
+            for (int a = 0; a < 3; ++a) {
+                box.lo[a] = std::min(box.lo[a], p[a]);
+                box.hi[a] = std::max(box.hi[a], p[a]);
+            }
+        }
+        return box;
+    };
+    const uint32_t levels = depth_ + 1;
+    for (uint32_t d = 0; d < depth_; ++d) {
+        const uint64_t nodes = uint64_t(1) << d;
+        detail::parallel_chunks(nodes, 1, options.threads, [&](uint64_t b, uint64_t e) {
+            for (uint64_t k = b; k < e; ++k) {
+                const uint64_t first = level_begin(n, d, k);
+                const uint64_t last = level_begin(n, d, k + 1);
+                const Box box = range_box(first, last);
+                boxes_[nodes + k] = box;
+                int axis = 0;
+                for (int a = 1; a < 3; ++a) {
+                    if (box.hi[a] - box.lo[a] > box.hi[axis] - box.lo[axis]) axis = a;
+                }
+                // A strict total order (coordinate, then index): the two halves are the same
+                // sets whatever the algorithm, and nth_element's arrangement of them depends
+                // only on this node's input, so the tree is the same for any thread count.
+                auto less = [axis](const Record& x, const Record& y) {
+                    const float px = axis == 0 ? x.x : axis == 1 ? x.y : x.z;
+                    const float py = axis == 0 ? y.x : axis == 1 ? y.y : y.z;
+                    return px < py || (px == py && x.id < y.id);
+                };
+                const uint64_t mid = level_begin(n, d + 1, 2 * k + 1);
+                std::nth_element(records_.begin() + first, records_.begin() + mid,
+                                 records_.begin() + last, less);
+            }
+        });
+        if (options.progress && !options.progress(d + 1, levels)) {
+            throw Error(ErrorCode::cancelled, "point index: cancelled");
+        }
+    }
+    const uint64_t leaves = uint64_t(1) << depth_;
+    detail::parallel_chunks(leaves, 256, options.threads, [&](uint64_t b, uint64_t e) {
+        for (uint64_t k = b; k < e; ++k) {
+            boxes_[leaves + k] =
+                range_box(level_begin(n, depth_, k), level_begin(n, depth_, k + 1));
+        }
+    });
+    if (options.progress && !options.progress(levels, levels)) {
+        throw Error(ErrorCode::cancelled, "point index: cancelled");
+    }
+}
+
+void PointIndex::set_slots(uint32_t threads) {
+    slots_.assign(size_, 0);
+    uint32_t* slots = slots_.data();
+    const Record* records = records_.data();
+    detail::parallel_chunks(records_.size(), kGrain, threads, [&](uint64_t b, uint64_t e) {
+        for (uint64_t r = b; r < e; ++r) {
+            if (records[r].id != kDead) slots[records[r].id] = uint32_t(r);
+        }
+    });
+    for (size_t k = 0; k < extra_.size(); ++k) {
+        slots_[extra_[k].id] = uint32_t(records_.size() + k);
+    }
+}
+
+void PointIndex::refit_leaf(uint64_t leaf) {
+    Box box{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}};
+    for (uint64_t r = leaf_begin(leaf), end = leaf_begin(leaf + 1); r < end; ++r) {
+        const Record& rec = records_[r];
+        if (rec.id == kDead) continue;
+        const float p[3] = {rec.x, rec.y, rec.z};
+        for (int a = 0; a < 3; ++a) {
+            box.lo[a] = std::min(box.lo[a], p[a]);
+            box.hi[a] = std::max(box.hi[a], p[a]);
+        }
+    }
+    boxes_[(uint64_t(1) << depth_) + leaf] = box;
+}
+
+namespace {
+
+void unite(const float* alo, const float* ahi, const float* blo, const float* bhi, float* lo,
+           float* hi) {
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(alo[a], blo[a]);
+        hi[a] = std::max(ahi[a], bhi[a]);
+    }
+}
+
+}  // namespace
+
+void PointIndex::refit_all(uint32_t threads) {
+    const uint64_t leaves = uint64_t(1) << depth_;
+    detail::parallel_chunks(leaves, 256, threads, [&](uint64_t b, uint64_t e) {
+        for (uint64_t k = b; k < e; ++k) refit_leaf(k);
+    });
+    for (uint32_t d = depth_; d-- > 0;) {
+        const uint64_t nodes = uint64_t(1) << d;
+        detail::parallel_chunks(nodes, 1024, threads, [&](uint64_t b, uint64_t e) {
+            for (uint64_t k = b; k < e; ++k) {
+                Box& box = boxes_[nodes + k];
+                const Box& l = boxes_[2 * (nodes + k)];
+                const Box& r = boxes_[2 * (nodes + k) + 1];
+                unite(l.lo, l.hi, r.lo, r.hi, box.lo, box.hi);
+            }
+        });
+    }
+}
+
+void PointIndex::refit_paths(std::vector<uint64_t> leaves) {
+    std::sort(leaves.begin(), leaves.end());
+    leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
+    std::vector<uint64_t> nodes;
+    nodes.reserve(leaves.size());
+    for (uint64_t leaf : leaves) {
+        refit_leaf(leaf);
+        nodes.push_back((uint64_t(1) << depth_) + leaf);
+    }
+    while (!nodes.empty() && nodes[0] > 1) {
+        for (uint64_t& node : nodes) node /= 2;
+        nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+        for (uint64_t node : nodes) {
+            const Box& l = boxes_[2 * node];
+            const Box& r = boxes_[2 * node + 1];
+            unite(l.lo, l.hi, r.lo, r.hi, boxes_[node].lo, boxes_[node].hi);
+        }
+    }
+}
+
+namespace {
+
+/// Squared distance from c to the box, in double; infinite for an empty box. Never more
+/// than distance_squared(p, c) for a point p in the box (rounding is monotonic), so the
+/// pruning loses no point that within_radius accepts.
+double box_distance_squared(const float* lo, const float* hi, const glm::vec3& c) {
+    const double p[3] = {c.x, c.y, c.z};
+    double sum = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        const double below = double(lo[a]) - p[a];
+        const double above = p[a] - double(hi[a]);
+        const double d = std::max(0.0, std::max(below, above));
+        sum += d * d;
+    }
+    return sum;
+}
+
+}  // namespace
+
+void PointIndex::query(const glm::vec3& centre, float radius, std::vector<PointHit>& out) const {
+    out.clear();
+    if (!(radius >= 0.0f) || !finite(centre)) return;
+    const double r2 = double(radius) * double(radius);
+    auto test = [&](const Record& rec) {
+        if (rec.id == kDead) return;
+        const double d2 = distance_squared(glm::vec3(rec.x, rec.y, rec.z), centre);
+        if (d2 <= r2) out.push_back({rec.id, std::sqrt(d2)});
+    };
+    if (!records_.empty()) {
+        const uint64_t first_leaf = uint64_t(1) << depth_;
+        uint64_t stack[80];
+        int top = 0;
+        stack[top++] = 1;
+        while (top > 0) {
+            const uint64_t node = stack[--top];
+            const Box& box = boxes_[node];
+            if (box_distance_squared(box.lo, box.hi, centre) > r2) continue;
+            if (node >= first_leaf) {
+                const uint64_t leaf = node - first_leaf;
+                for (uint64_t r = leaf_begin(leaf), end = leaf_begin(leaf + 1); r < end; ++r) {
+                    test(records_[r]);
+                }
+            } else {
+                stack[top++] = 2 * node + 1;
+                stack[top++] = 2 * node;
+            }
+        }
+    }
+    for (const Record& rec : extra_) test(rec);
+    std::sort(out.begin(), out.end(),
+              [](const PointHit& a, const PointHit& b) { return a.index < b.index; });
+}
+
+std::vector<PointHit> PointIndex::query(const glm::vec3& centre, float radius) const {
+    std::vector<PointHit> out;
+    query(centre, radius, out);
+    return out;
+}
+
+bool PointIndex::any_within(const glm::vec3& centre, float radius) const {
+    if (!(radius >= 0.0f) || !finite(centre)) return false;
+    const double r2 = double(radius) * double(radius);
+    auto hit = [&](const Record& rec) {
+        return rec.id != kDead && distance_squared(glm::vec3(rec.x, rec.y, rec.z), centre) <= r2;
+    };
+    for (const Record& rec : extra_) {
+        if (hit(rec)) return true;
+    }
+    if (records_.empty()) return false;
+    const uint64_t first_leaf = uint64_t(1) << depth_;
+    uint64_t stack[80];
+    int top = 0;
+    stack[top++] = 1;
+    while (top > 0) {
+        const uint64_t node = stack[--top];
+        const Box& box = boxes_[node];
+        if (box_distance_squared(box.lo, box.hi, centre) > r2) continue;
+        if (node >= first_leaf) {
+            const uint64_t leaf = node - first_leaf;
+            for (uint64_t r = leaf_begin(leaf), end = leaf_begin(leaf + 1); r < end; ++r) {
+                if (hit(records_[r])) return true;
+            }
+        } else {
+            stack[top++] = 2 * node + 1;
+            stack[top++] = 2 * node;
+        }
+    }
+    return false;
+}
+
+glm::vec3 PointIndex::position(uint64_t i) const {
+    if (i >= size_) {
+        throw Error(ErrorCode::invalid_argument, "point index: point " + std::to_string(i) +
+                                                     " is out of range (" + std::to_string(size_) +
+                                                     " points)");
+    }
+    const uint64_t slot = slots_[i];
+    const Record& rec = slot < records_.size() ? records_[slot] : extra_[slot - records_.size()];
+    return {rec.x, rec.y, rec.z};
+}
+
+void PointIndex::move(Span<const uint64_t> indices, Span<const glm::vec3> positions) {
+    if (indices.size() != positions.size()) {
+        throw Error(ErrorCode::invalid_argument,
+                    "point index: move got " + std::to_string(indices.size()) + " indices and " +
+                        std::to_string(positions.size()) + " positions");
+    }
+    for (size_t k = 0; k < indices.size(); ++k) {
+        if (indices[k] >= size_) {
+            throw Error(ErrorCode::invalid_argument,
+                        "point index: move: point " + std::to_string(indices[k]) +
+                            " is out of range (" + std::to_string(size_) + " points)");
+        }
+        if (!finite(positions[k])) throw_non_finite("point index: move", indices[k], positions[k]);
+    }
+    std::vector<uint64_t> leaves;
+    leaves.reserve(indices.size());
+    for (size_t k = 0; k < indices.size(); ++k) {
+        const uint64_t slot = slots_[indices[k]];
+        Record& rec = slot < records_.size() ? records_[slot] : extra_[slot - records_.size()];
+        rec.x = positions[k].x;
+        rec.y = positions[k].y;
+        rec.z = positions[k].z;
+        if (slot < records_.size()) leaves.push_back(leaf_of(slot));
+    }
+    refit_paths(std::move(leaves));
+}
+
+void PointIndex::remap(Span<const uint64_t> new_of_old, Span<const glm::vec3> positions) {
+    if (new_of_old.size() != size_) {
+        throw Error(ErrorCode::invalid_argument,
+                    "point index: remap: the map has " + std::to_string(new_of_old.size()) +
+                        " entries for " + std::to_string(size_) + " points");
+    }
+    const uint64_t m = positions.size();
+    if (m > kMaxIndexPoints) {
+        throw Error(ErrorCode::unsupported, "point index: " + std::to_string(m) +
+                                                " points are more than " +
+                                                std::to_string(kMaxIndexPoints));
+    }
+    std::vector<uint8_t> seen(m, 0);
+    for (uint64_t i = 0; i < new_of_old.size(); ++i) {
+        const uint64_t j = new_of_old[i];
+        if (j == kNoPoint) continue;
+        if (j >= m) {
+            throw Error(ErrorCode::invalid_argument, "point index: remap: old point " +
+                                                         std::to_string(i) + " maps to " +
+                                                         std::to_string(j) + ", out of range (" +
+                                                         std::to_string(m) + " new points)");
+        }
+        if (seen[j]) {
+            throw Error(ErrorCode::invalid_argument, "point index: remap: new point " +
+                                                         std::to_string(j) +
+                                                         " is the image of two old points");
+        }
+        seen[j] = 1;
+    }
+    const uint64_t bad = first_non_finite(positions, threads_);
+    if (bad != kNoPoint) throw_non_finite("point index: remap", bad, positions[bad]);
+
+    // Renumber and move the tree's points; count the survivors.
+    std::atomic<uint64_t> live{0};
+    Record* records = records_.data();
+    detail::parallel_chunks(records_.size(), kGrain, threads_, [&](uint64_t b, uint64_t e) {
+        uint64_t count = 0;
+        for (uint64_t r = b; r < e; ++r) {
+            Record& rec = records[r];
+            if (rec.id == kDead) continue;
+            const uint64_t j = new_of_old[rec.id];
+            if (j == kNoPoint) {
+                rec.id = kDead;
+                continue;
+            }
+            rec = {positions[j].x, positions[j].y, positions[j].z, uint32_t(j)};
+            ++count;
+        }
+        live += count;
+    });
+    tree_live_ = live.load();
+    std::vector<Record> extra;
+    for (const Record& rec : extra_) {
+        const uint64_t j = new_of_old[rec.id];
+        if (j != kNoPoint)
+            extra.push_back({positions[j].x, positions[j].y, positions[j].z, uint32_t(j)});
+    }
+    for (uint64_t j = 0; j < m; ++j) {
+        if (!seen[j])
+            extra.push_back({positions[j].x, positions[j].y, positions[j].z, uint32_t(j)});
+    }
+    std::sort(extra.begin(), extra.end(),
+              [](const Record& a, const Record& b) { return a.id < b.id; });
+    extra_ = std::move(extra);
+    size_ = m;
+
+    const bool too_many_pending = extra_.size() > std::max<uint64_t>(4096, m / 16);
+    const bool too_many_dead = tree_live_ < records_.size() / 2;
+    if (too_many_pending || too_many_dead || records_.size() + extra_.size() > kMaxIndexPoints) {
+        PointIndexOptions options;
+        options.leaf_size = leaf_size_;
+        options.threads = threads_;
+        *this = build(positions, options);
+        return;
+    }
+    refit_all(threads_);
+    set_slots(threads_);
+}
+
+}  // namespace meshcolors
