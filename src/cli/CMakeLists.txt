@@ -16,6 +16,8 @@ add_executable(meshcolors
     rt_inputs.cpp
     pack.cpp
     render_gl.cpp)
+# Painting (issue 11).
+target_sources(meshcolors PRIVATE paint.cpp)
 target_link_libraries(meshcolors PRIVATE meshcolors::core meshcolors::io meshcolors::subdiv
                       meshcolors::bake meshcolors::rt meshcolors::atlas meshcolors::gl)
 target_compile_options(meshcolors PRIVATE ${MESHCOLORS_WARNINGS})

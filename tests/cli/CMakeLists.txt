@@ -13,4 +13,6 @@ target_compile_definitions(cli_tests PRIVATE
     MESHCOLORS_CLI_PATH="$<TARGET_FILE:meshcolors>"
     MESHCOLORS_TEST_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_tests meshcolors)
+# Painting (issue 11).
+target_sources(cli_tests PRIVATE paint_cli_test.cpp)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
