@@ -28,6 +28,9 @@
 #   out/cracks-righthanded-meshcolors.{json,png}  crack reports and images
 #                                        (crackcheck exit 1 on mesh colors fails the job)
 #   out/cow-embree-displaced.png         Embree render, displaced by mesh colors
+#   out/cow-painted.mcol, out/cow-paint.json  data/paint/cow-strokes.txt painted onto the
+#                                        baked cow (Loop limit surface)
+#   out/cow-gl-painted-close.png         GL render of it (before: cow-gl-meshcolors-close)
 #   out/report.md            all of the above, with the commands and timings, and the
 #                            command that made each picture
 set -euo pipefail
@@ -184,6 +187,15 @@ for view in close:30,20,1.3 far:30,20,8; do
         --out "$out/cow-gl-texture-$label.png" --quiet
 done
 
+# Painting (issue 11): the strokes of data/paint/cow-strokes.txt painted onto the baked cow
+# at the colors' Loop limit positions, and rendered in the close view above (the render
+# before painting is cow-gl-meshcolors-close.png).
+step "$out/cow-paint.json" "$cli" paint "$out/cow-loop16.mcol" --cage "$cow" --scheme loop \
+    --strokes data/paint/cow-strokes.txt --out "$out/cow-painted.mcol" --json --quiet
+step "$out/cow-gl-painted-close.txt" "$cli" render "$cow" --scheme loop --backend gl \
+    --colors "$out/cow-painted.mcol" --size 512x512 --filter trilinear --view 30,20,1.3 \
+    --out "$out/cow-gl-painted-close.png" --quiet
+
 # Displacement and cracks (rt layer): one height field, once as mesh colors and once as a
 # 2D texture, both ways round, on the spot cow (Loop limit surface, real UV seams):
 #   cow-*:       mesh colors filled from 3D noise, and those colors unbaked into a
@@ -335,6 +347,15 @@ fence() {  # fence LANG FILE
     echo "\`$out/cow-gl-texture-{close,far}.png\`."
     echo
     fence json "$out/cow-pack.json"
+    echo
+    echo "## Painting (\`paint\`)"
+    echo
+    echo "The strokes of \`data/paint/cow-strokes.txt\` (a wave, a line, a ring and three dots)"
+    echo "painted onto \`$out/cow-loop16.mcol\` at the colors' Loop limit positions:"
+    echo "\`$out/cow-painted.mcol\`, rendered as \`$out/cow-gl-painted-close.png\` (before:"
+    echo "\`$out/cow-gl-meshcolors-close.png\`). Every color outside the stamps keeps its bytes."
+    echo
+    fence json "$out/cow-paint.json"
     echo
     echo "## Displacement crack test (\`crackcheck\`)"
     echo
