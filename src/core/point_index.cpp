@@ -254,36 +254,45 @@ double box_distance_squared(const float* lo, const float* hi, const glm::vec3& c
 
 }  // namespace
 
+template <typename Visit>
+bool PointIndex::visit_within(const glm::vec3& centre, double r2, const Visit& visit) const {
+    auto test = [&](const Record& rec) {
+        if (rec.id == kDead) return false;
+        const double d2 = distance_squared(glm::vec3(rec.x, rec.y, rec.z), centre);
+        return d2 <= r2 && visit(rec.id, d2);
+    };
+    for (const Record& rec : extra_) {
+        if (test(rec)) return true;
+    }
+    if (records_.empty()) return false;
+    const uint64_t first_leaf = uint64_t(1) << depth_;
+    uint64_t stack[80];  // depth_ < 64, and a descent holds at most one sibling per level
+    int top = 0;
+    stack[top++] = 1;
+    while (top > 0) {
+        const uint64_t node = stack[--top];
+        const Box& box = boxes_[node];
+        if (box_distance_squared(box.lo, box.hi, centre) > r2) continue;
+        if (node >= first_leaf) {
+            const uint64_t leaf = node - first_leaf;
+            for (uint64_t r = leaf_begin(leaf), end = leaf_begin(leaf + 1); r < end; ++r) {
+                if (test(records_[r])) return true;
+            }
+        } else {
+            stack[top++] = 2 * node + 1;
+            stack[top++] = 2 * node;
+        }
+    }
+    return false;
+}
+
 void PointIndex::query(const glm::vec3& centre, float radius, std::vector<PointHit>& out) const {
     out.clear();
     if (!(radius >= 0.0f) || !finite(centre)) return;
-    const double r2 = double(radius) * double(radius);
-    auto test = [&](const Record& rec) {
-        if (rec.id == kDead) return;
-        const double d2 = distance_squared(glm::vec3(rec.x, rec.y, rec.z), centre);
-        if (d2 <= r2) out.push_back({rec.id, std::sqrt(d2)});
-    };
-    if (!records_.empty()) {
-        const uint64_t first_leaf = uint64_t(1) << depth_;
-        uint64_t stack[80];
-        int top = 0;
-        stack[top++] = 1;
-        while (top > 0) {
-            const uint64_t node = stack[--top];
-            const Box& box = boxes_[node];
-            if (box_distance_squared(box.lo, box.hi, centre) > r2) continue;
-            if (node >= first_leaf) {
-                const uint64_t leaf = node - first_leaf;
-                for (uint64_t r = leaf_begin(leaf), end = leaf_begin(leaf + 1); r < end; ++r) {
-                    test(records_[r]);
-                }
-            } else {
-                stack[top++] = 2 * node + 1;
-                stack[top++] = 2 * node;
-            }
-        }
-    }
-    for (const Record& rec : extra_) test(rec);
+    visit_within(centre, double(radius) * double(radius), [&](uint32_t id, double d2) {
+        out.push_back({id, std::sqrt(d2)});
+        return false;
+    });
     std::sort(out.begin(), out.end(),
               [](const PointHit& a, const PointHit& b) { return a.index < b.index; });
 }
@@ -296,33 +305,8 @@ std::vector<PointHit> PointIndex::query(const glm::vec3& centre, float radius) c
 
 bool PointIndex::any_within(const glm::vec3& centre, float radius) const {
     if (!(radius >= 0.0f) || !finite(centre)) return false;
-    const double r2 = double(radius) * double(radius);
-    auto hit = [&](const Record& rec) {
-        return rec.id != kDead && distance_squared(glm::vec3(rec.x, rec.y, rec.z), centre) <= r2;
-    };
-    for (const Record& rec : extra_) {
-        if (hit(rec)) return true;
-    }
-    if (records_.empty()) return false;
-    const uint64_t first_leaf = uint64_t(1) << depth_;
-    uint64_t stack[80];
-    int top = 0;
-    stack[top++] = 1;
-    while (top > 0) {
-        const uint64_t node = stack[--top];
-        const Box& box = boxes_[node];
-        if (box_distance_squared(box.lo, box.hi, centre) > r2) continue;
-        if (node >= first_leaf) {
-            const uint64_t leaf = node - first_leaf;
-            for (uint64_t r = leaf_begin(leaf), end = leaf_begin(leaf + 1); r < end; ++r) {
-                if (hit(records_[r])) return true;
-            }
-        } else {
-            stack[top++] = 2 * node + 1;
-            stack[top++] = 2 * node;
-        }
-    }
-    return false;
+    return visit_within(centre, double(radius) * double(radius),
+                        [](uint32_t, double) { return true; });
 }
 
 glm::vec3 PointIndex::position(uint64_t i) const {

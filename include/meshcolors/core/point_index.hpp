@@ -122,6 +122,10 @@ class PointIndex {
     };
     static constexpr uint32_t kDead = 0xffffffffu;
 
+    // Calls visit(id, distance squared) for the points within sqrt(r2) of centre (pending
+    // points first, then the tree in depth-first order) until it returns true.
+    template <typename Visit>
+    bool visit_within(const glm::vec3& centre, double r2, const Visit& visit) const;
     uint64_t leaf_begin(uint64_t leaf) const;  // first record of leaf (0 .. 2^depth)
     uint64_t leaf_of(uint64_t record) const;   // the leaf holding a record
     void build_tree(const PointIndexOptions& options);
