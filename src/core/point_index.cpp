@@ -102,19 +102,6 @@ void PointIndex::build_tree(const PointIndexOptions& options) {
     const Box empty{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}};
     boxes_.assign(size_t(2) << depth_, empty);
 
-    auto range_box = [&](uint64_t first, uint64_t last) {
-        Box box = empty;
-        for (uint64_t r = first; r < last; ++r) {
-            const Record& rec = records_[r];
-            if (rec.id == kDead) continue;
-            const float p[3] = {rec.x, rec.y, rec.z};
-            for (int a = 0; a < 3; ++a) {
-                box.lo[a] = std::min(box.lo[a], p[a]);
-                box.hi[a] = std::max(box.hi[a], p[a]);
-            }
-        }
-        return box;
-    };
     const uint32_t levels = depth_ + 1;
     for (uint32_t d = 0; d < depth_; ++d) {
         const uint64_t nodes = uint64_t(1) << d;
@@ -122,7 +109,7 @@ void PointIndex::build_tree(const PointIndexOptions& options) {
             for (uint64_t k = b; k < e; ++k) {
                 const uint64_t first = level_begin(n, d, k);
                 const uint64_t last = level_begin(n, d, k + 1);
-                const Box box = range_box(first, last);
+                const Box box = box_of(first, last);
                 boxes_[nodes + k] = box;
                 int axis = 0;
                 for (int a = 1; a < 3; ++a) {
@@ -148,8 +135,7 @@ void PointIndex::build_tree(const PointIndexOptions& options) {
     const uint64_t leaves = uint64_t(1) << depth_;
     detail::parallel_chunks(leaves, 256, options.threads, [&](uint64_t b, uint64_t e) {
         for (uint64_t k = b; k < e; ++k) {
-            boxes_[leaves + k] =
-                range_box(level_begin(n, depth_, k), level_begin(n, depth_, k + 1));
+            refit_leaf(k);
         }
     });
     if (options.progress && !options.progress(levels, levels)) {
@@ -171,9 +157,9 @@ void PointIndex::set_slots(uint32_t threads) {
     }
 }
 
-void PointIndex::refit_leaf(uint64_t leaf) {
-    Box box{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}};
-    for (uint64_t r = leaf_begin(leaf), end = leaf_begin(leaf + 1); r < end; ++r) {
+PointIndex::Box PointIndex::box_of(uint64_t first, uint64_t last) const {
+    Box box{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}};  // empty: every distance infinite
+    for (uint64_t r = first; r < last; ++r) {
         const Record& rec = records_[r];
         if (rec.id == kDead) continue;
         const float p[3] = {rec.x, rec.y, rec.z};
@@ -182,7 +168,11 @@ void PointIndex::refit_leaf(uint64_t leaf) {
             box.hi[a] = std::max(box.hi[a], p[a]);
         }
     }
-    boxes_[(uint64_t(1) << depth_) + leaf] = box;
+    return box;
+}
+
+void PointIndex::refit_leaf(uint64_t leaf) {
+    boxes_[(uint64_t(1) << depth_) + leaf] = box_of(leaf_begin(leaf), leaf_begin(leaf + 1));
 }
 
 namespace {

@@ -129,6 +129,7 @@ class PointIndex {
     uint64_t leaf_begin(uint64_t leaf) const;  // first record of leaf (0 .. 2^depth)
     uint64_t leaf_of(uint64_t record) const;   // the leaf holding a record
     void build_tree(const PointIndexOptions& options);
+    Box box_of(uint64_t first, uint64_t last) const;  // of the live records in [first, last)
     void refit_leaf(uint64_t leaf);
     void refit_all(uint32_t threads);
     void refit_paths(std::vector<uint64_t> leaves);
