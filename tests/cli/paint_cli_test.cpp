@@ -161,6 +161,16 @@ TEST_F(PaintCliTest, BadOptionsAndFiles) {
     EXPECT_FALSE(fs::exists(path("out.mcol")));
 }
 
+TEST_F(PaintCliTest, UnwritableOutputFailsBeforeAnyWork) {
+    write_text(path("strokes.txt"), "stamp 0 -1.414214 1 0.5 1 1 1\n");
+    const RunResult r = run({"paint", path("cube.mcol"), "--cage", cube(), "--strokes",
+                             path("strokes.txt"), "--out", path("none/out.mcol")});
+    EXPECT_EQ(r.status, 4) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.find("%"), std::string::npos) << "work began: " << r.err;
+    EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+}
+
 TEST_F(PaintCliTest, LimitSurfacePositionsWithAScheme) {
     // On the Catmull-Clark limit surface the cube's corners pull inwards: a small stamp at
     // a cage corner is off the surface, one at the limit corner reaches colors.
