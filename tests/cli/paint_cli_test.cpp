@@ -1,6 +1,7 @@
-// Tests of `meshcolors paint`: the colors a strokes file reaches are exactly those within
-// each stamp's radius (brute force over the cage positions of every color, computed here
-// from the files), every other color keeps its bytes; each malformed line, a point off the
+// Tests of `meshcolors paint`: only colors within a stamp's radius change, those a stamp
+// surely reaches take its value (brute force over the cage positions of every color,
+// computed here from the files; the exact sets are the core tests' job), every other color
+// keeps its bytes; each malformed line, a point off the
 // surface and a bad option is one line naming it, a non-zero exit and no output file.
 
 #include <gtest/gtest.h>
@@ -67,7 +68,7 @@ class PaintCliTest : public CliFixture {
     }
 };
 
-TEST_F(PaintCliTest, ReachesExactlyTheColorsWithinTheRadius) {
+TEST_F(PaintCliTest, ChangesOnlyTheColorsWithinTheStamps) {
     // Vertex 0 of the cube is (0, -1.414214, 1); a stamp there and a stroke along an edge.
     const RunResult r = paint(
         "# two commands\n"
