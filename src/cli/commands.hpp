@@ -50,6 +50,7 @@ Command render_command();
 Command crackcheck_command();
 Command pack_command();
 Command edit_command();
+Command paint_command();
 
 /// Every subcommand, in the order `meshcolors --help` lists them.
 std::vector<Command> all_commands();

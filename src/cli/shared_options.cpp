@@ -17,8 +17,19 @@
 namespace meshcolors::cli {
 
 std::vector<Command> all_commands() {
-    return {info_command(), new_command(), sample_command(), bake_command(), unbake_command(),
-            render_command(), crackcheck_command(), pack_command(), edit_command()};
+    // One command a line, in the order --help lists them.
+    std::vector<Command> commands;
+    commands.push_back(info_command());
+    commands.push_back(new_command());
+    commands.push_back(sample_command());
+    commands.push_back(bake_command());
+    commands.push_back(unbake_command());
+    commands.push_back(render_command());
+    commands.push_back(crackcheck_command());
+    commands.push_back(pack_command());
+    commands.push_back(edit_command());
+    commands.push_back(paint_command());
+    return commands;
 }
 
 OptionSpec resolution_option() {
