@@ -20,4 +20,5 @@ meshcolors_add_layer(core
         topology.cpp
         view.cpp
         wrap.cpp
-    PUBLIC_DEPENDS glm::glm)
+    PUBLIC_DEPENDS glm::glm
+    PRIVATE_DEPENDS TBB::tbb)
