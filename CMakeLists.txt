@@ -29,6 +29,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Every layer the top-level build makes needs its dependencies found.
 set(MESHCOLORS_NEED_IO ON)
+set(MESHCOLORS_NEED_ATLAS ON)
 set(MESHCOLORS_NEED_SUBDIV ON)
 set(MESHCOLORS_NEED_RT ON)
 set(MESHCOLORS_NEED_GL ON)

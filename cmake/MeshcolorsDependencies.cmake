@@ -7,7 +7,7 @@
 #   OpenMeshCore                  io
 #   OpenImageIO::OpenImageIO      io
 #   OpenSubdiv::osdCPU            subdiv
-#   TBB::tbb                      subdiv, rt
+#   TBB::tbb                      subdiv, atlas, rt
 #   embree                        rt
 #   OpenGL::EGL OpenGL::OpenGL    gl
 #   GTest::gtest benchmark::benchmark   tests / benchmarks (only when enabled)
@@ -63,6 +63,10 @@ endif()
 
 if(MESHCOLORS_NEED_SUBDIV)
     meshcolors_find_package(OpenSubdiv 3.5 MODULE)
+    meshcolors_find_package(TBB CONFIG)
+endif()
+
+if(MESHCOLORS_NEED_ATLAS)
     meshcolors_find_package(TBB CONFIG)
 endif()
 

@@ -2,72 +2,134 @@
 // (Filter::linear) at the block's lattice point; a lone triangle's texels just beyond its
 // diagonal are interpolated, c3 = c1 + c2 - c0, and kept in [0, 1] for 8-bit textures by
 // shifting c0 (docs/atlas.md, "Interpolated texels").
+//
+// Parallel and deterministic: blocks are taken in chunks; within a chunk every block is
+// computed on TBB into its own (B+1)^2 texels, then the chunk is copied into the level in
+// block order. Each texel's value depends only on its block, and where blocks share texels
+// (shared edge columns, which both write with the same value) the later block's copy wins,
+// exactly as a serial loop over the blocks would: the level is bit-identical for any
+// thread count.
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstring>
 
 #include "block_geometry.hpp"
 #include "meshcolors/core/evaluate.hpp"
 
 namespace meshcolors::atlas::detail {
 
-void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks, uint32_t level,
-                bool unit_range, AtlasLevel& out) {
+namespace {
+
+/// Texels of one chunk's blocks at most (floats: texels x channels); bounds the scratch
+/// memory independently of the atlas size.
+constexpr size_t kChunkValues = size_t(1) << 22;
+
+/// Block b's texels at `level` into `local` ((B+1)^2 x C floats, canonical (i, j) at
+/// (j (B+1) + i) C) and which of them it writes into `written`.
+void fill_block(const MeshColors& colors, const AtlasBlock& b, uint32_t level, bool unit_range,
+                float* local, uint8_t* written) {
     const ColorLayout& layout = colors.layout();
     const ColorBuffer& buf = colors.colors();
     const uint32_t C = colors.channels();
+    const uint32_t B = b.resolution >> level;
+    const size_t side = size_t(B) + 1;
+    std::memset(written, 0, side * side);
+    auto texel = [&](uint32_t i, uint32_t j) { return local + (size_t(j) * side + i) * C; };
+    const bool tri = b.shape == FaceShape::triangle;
+    ColorWeights w;
+    for (uint32_t j = 0; j <= B; ++j) {
+        for (uint32_t i = 0; i <= B; ++i) {
+            if (tri && (b.half == 0 ? i + j > B : i + j <= B)) continue;
+            color_weights(layout, lattice_point(b, i, j, B), Filter::linear, w);
+            float* px = texel(i, j);
+            for (uint32_t c = 0; c < C; ++c) px[c] = 0.0f;
+            for (uint32_t k = 0; k < w.count; ++k) {
+                const float weight = w.weight[k];
+                for (uint32_t c = 0; c < C; ++c) px[c] += weight * buf.get(w.index[k], c);
+            }
+            written[size_t(j) * side + i] = 1;
+        }
+    }
+    if (!tri || b.partner != kInvalidIndex) return;
+    // Lone triangle: the cell (i-1, j-1) .. (i, j) straddles the diagonal (i + j = B + 1);
+    // c1 = (i, j-1) and c2 = (i-1, j) lie on it, c0 = (i-1, j-1) inside, c3 = (i, j)
+    // beyond. With c3 = c1 + c2 - c0 the bilinear filter is linear in the whole cell, so
+    // on the diagonal it is the linear interpolation of c1 and c2.
+    for (uint32_t i = 1; i <= B; ++i) {
+        const uint32_t j = B + 1 - i;
+        float* c3 = texel(i, j);
+        float* c0 = texel(i - 1, j - 1);
+        const float* c1 = texel(i, j - 1);
+        const float* c2 = texel(i - 1, j);
+        written[size_t(j) * side + i] = 1;
+        const bool c0_inside = i >= 2 && j >= 2;  // else c0 is on a shared block border
+        for (uint32_t c = 0; c < C; ++c) {
+            const float v = c1[c] + c2[c] - c0[c];
+            if (!unit_range || (v >= 0.0f && v <= 1.0f)) {
+                c3[c] = v;
+                continue;
+            }
+            const float clamped = std::clamp(v, 0.0f, 1.0f);
+            c3[c] = clamped;
+            // c0 absorbs the whole excess: c0' = c1 + c2 - c3 keeps c0' + c3 = c1 + c2
+            // and lies in [0, 1] whenever c1, c2 do.
+            if (c0_inside) c0[c] = std::clamp(c1[c] + c2[c] - clamped, 0.0f, 1.0f);
+        }
+    }
+}
+
+}  // namespace
+
+void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks, uint32_t level,
+                bool unit_range, AtlasLevel& out) {
+    const uint32_t C = colors.channels();
     const uint32_t W = out.width;
     out.texels.assign(size_t(out.width) * out.height * C, 0.0f);
-    ColorWeights w;
-    for (const AtlasBlock& b : blocks) {
-        const uint32_t B = b.resolution >> level;
-        const uint32_t ox = (b.origin_s.x >> level) + b.origin_d.x;
-        const uint32_t oy = (b.origin_s.y >> level) + b.origin_d.y;
-        const uint8_t t = transform_of(b);
-        auto texel = [&](uint32_t i, uint32_t j) {
-            const uint32_t a = (t & kTranspose) ? j : i, c = (t & kTranspose) ? i : j;
-            const uint32_t x = (t & kMirrorX) ? B - a : a, y = (t & kMirrorY) ? B - c : c;
-            return out.texels.data() + (size_t(oy + y) * W + ox + x) * C;
-        };
-        const bool tri = b.shape == FaceShape::triangle;
-        for (uint32_t j = 0; j <= B; ++j) {
-            for (uint32_t i = 0; i <= B; ++i) {
-                if (tri && (b.half == 0 ? i + j > B : i + j <= B)) continue;
-                color_weights(layout, lattice_point(b, i, j, B), Filter::linear, w);
-                // Shared columns are written by both blocks, with the same value (core:
-                // bit-identical on shared edges): assign, never accumulate across blocks.
-                float* px = texel(i, j);
-                for (uint32_t c = 0; c < C; ++c) px[c] = 0.0f;
-                for (uint32_t k = 0; k < w.count; ++k) {
-                    const float weight = w.weight[k];
-                    for (uint32_t c = 0; c < C; ++c) px[c] += weight * buf.get(w.index[k], c);
+    std::vector<size_t> offset;  // first texel of each block of the chunk in the scratch
+    std::vector<float> values;
+    std::vector<uint8_t> written;
+    for (size_t first = 0; first < blocks.size();) {
+        // The chunk: blocks [first, last), at least one, at most kChunkValues floats.
+        offset.assign(1, 0);
+        size_t last = first;
+        while (last < blocks.size()) {
+            const size_t side = size_t(blocks[last].resolution >> level) + 1;
+            if (last > first && (offset.back() + side * side) * C > kChunkValues) break;
+            offset.push_back(offset.back() + side * side);
+            ++last;
+        }
+        values.resize(offset.back() * C);
+        written.resize(offset.back());
+        tbb::parallel_for(tbb::blocked_range<size_t>(first, last, 16),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                              for (size_t n = r.begin(); n != r.end(); ++n) {
+                                  const size_t at = offset[n - first];
+                                  fill_block(colors, blocks[n], level, unit_range,
+                                             values.data() + at * C, written.data() + at);
+                              }
+                          });
+        for (size_t n = first; n < last; ++n) {
+            const AtlasBlock& b = blocks[n];
+            const uint32_t B = b.resolution >> level;
+            const uint32_t ox = (b.origin_s.x >> level) + b.origin_d.x;
+            const uint32_t oy = (b.origin_s.y >> level) + b.origin_d.y;
+            const uint8_t t = transform_of(b);
+            const size_t at = offset[n - first];
+            for (uint32_t j = 0; j <= B; ++j) {
+                for (uint32_t i = 0; i <= B; ++i) {
+                    const size_t k = at + size_t(j) * (B + 1) + i;
+                    if (!written[k]) continue;
+                    const uint32_t a = (t & kTranspose) ? j : i, c = (t & kTranspose) ? i : j;
+                    const uint32_t x = (t & kMirrorX) ? B - a : a, y = (t & kMirrorY) ? B - c : c;
+                    std::memcpy(out.texels.data() + (size_t(oy + y) * W + ox + x) * C,
+                                values.data() + k * C, C * sizeof(float));
                 }
             }
         }
-        if (!tri || b.partner != kInvalidIndex) continue;
-        // Lone triangle: the cell (i-1, j-1) .. (i, j) straddles the diagonal (i + j = B + 1);
-        // c1 = (i, j-1) and c2 = (i-1, j) lie on it, c0 = (i-1, j-1) inside, c3 = (i, j)
-        // beyond. With c3 = c1 + c2 - c0 the bilinear filter is linear in the whole cell, so
-        // on the diagonal it is the linear interpolation of c1 and c2.
-        for (uint32_t i = 1; i <= B; ++i) {
-            const uint32_t j = B + 1 - i;
-            float* c3 = texel(i, j);
-            float* c0 = texel(i - 1, j - 1);
-            const float* c1 = texel(i, j - 1);
-            const float* c2 = texel(i - 1, j);
-            const bool c0_inside = i >= 2 && j >= 2;  // else c0 is on a shared block border
-            for (uint32_t c = 0; c < C; ++c) {
-                const float v = c1[c] + c2[c] - c0[c];
-                if (!unit_range || (v >= 0.0f && v <= 1.0f)) {
-                    c3[c] = v;
-                    continue;
-                }
-                const float clamped = std::clamp(v, 0.0f, 1.0f);
-                c3[c] = clamped;
-                // c0 absorbs the whole excess: c0' = c1 + c2 - c3 keeps c0' + c3 = c1 + c2
-                // and lies in [0, 1] whenever c1, c2 do.
-                if (c0_inside) c0[c] = std::clamp(c1[c] + c2[c] - clamped, 0.0f, 1.0f);
-            }
-        }
+        first = last;
     }
 }
 

@@ -8,11 +8,13 @@
 #include "commands.hpp"
 #include "json.hpp"
 #include "meshcolors/atlas/atlas.hpp"
+#include "meshcolors/atlas/atlas_file.hpp"
 #include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
 #include "meshcolors/io/image.hpp"
 #include "progress.hpp"
+#include "rt_inputs.hpp"
 
 namespace meshcolors::cli {
 namespace {
@@ -48,6 +50,25 @@ std::string atlas_json(const atlas::MeshColorAtlas& atlas, const std::string& ex
     return json.str();
 }
 
+/// The scheme `render --atlas` draws the atlas with: --scheme when given ("none": the cage's
+/// polygons), else the one `render CAGE --colors FILE` would choose (rt_scheme), or none
+/// when the colors' face division fits no limit surface that rule offers.
+std::string drawing_scheme(const Args& args, const LoadedCage& loaded,
+                           const std::string& colors_path, const MeshColors& colors) {
+    const SchemeChoice asked = choose_scheme(args, loaded.cage.name);
+    if (args.has("scheme") && !asked.scheme) return "none";
+    const SchemeChoice choice = rt_scheme(args, loaded, &colors_path);
+    try {
+        check_division(colors_path, colors, *choice.scheme);
+    } catch (const Error&) {
+        if (args.has("scheme")) throw;
+        warn(args, "pack: " + colors_path + "'s face division fits no limit surface of " +
+                       choice.describe() + "; render --atlas draws the cage's polygons (--scheme)");
+        return "none";
+    }
+    return choice.name();
+}
+
 int run_pack(const Args& args) {
     const std::string& colors_path = args.single_positional("FILE");
     const std::string& cage_path = args.required("cage");
@@ -62,10 +83,12 @@ int run_pack(const Args& args) {
 
     const LoadedCage loaded = load_cage(cage_path, args);
     const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
+    const std::string scheme = drawing_scheme(args, loaded, colors_path, colors);
     // The texel format follows the data: float and half colors go to float OpenEXR levels
     // (8-bit PNG would clip and quantise them), 8-bit colors to PNG unless --float.
     const bool as_float = args.has("float") || colors.type() != ColorType::u8;
-    const std::string extension = as_float ? ".exr" : ".png";
+    const std::string extension =
+        atlas::level_extension(as_float ? atlas::LevelFormat::f32 : atlas::LevelFormat::u8);
     atlas::MeshColorAtlas atlas;
     {
         ProgressLine progress("pack", args.has("quiet"));
@@ -90,16 +113,13 @@ int run_pack(const Args& args) {
         }
     } created{out_dir, existed};
     AtomicFileSet files;
-    for (uint32_t l = 0; l < atlas.levels.size(); ++l) {
-        io::Image image;
-        image.width = atlas.levels[l].width;
-        image.height = atlas.levels[l].height;
-        image.channels = atlas.channels;
-        image.pixels = atlas::level_top_down(atlas, l);
-        io::write_image(
-            (std::filesystem::path(out_dir) / ("level" + std::to_string(l) + extension)).string(),
-            image, as_float ? io::PixelFormat::f32 : io::PixelFormat::u8, &files);
-    }
+    // The atlas directory (atlas/atlas_file.hpp): level images, cage.obj and atlas.mca, so
+    // that `render --atlas DIR` draws it without the .mcol.
+    atlas::AtlasDescription description = atlas::describe_atlas(
+        atlas, colors, options, as_float ? atlas::LevelFormat::f32 : atlas::LevelFormat::u8,
+        topology_options(args));
+    description.scheme = scheme;
+    atlas::write_atlas_directory(out_dir, loaded.cage, description, files);
     const std::string json = atlas_json(atlas, extension);
     write_file_atomically(files.add((std::filesystem::path(out_dir) / "atlas.json").string()),
                           json.data(), json.size());
@@ -130,8 +150,11 @@ Command pack_command() {
     spec.description =
         "Pack the mesh colors of FILE (.mcol, on CAGE) into a mesh color texture atlas "
         "(Yuksel, HPG 2017): one image per mip level, DIR/level<N>.png (8-bit colors) or "
-        "DIR/level<N>.exr (f16 and f32 colors, which 8-bit would clip, or --float), and "
-        "DIR/atlas.json with its size, texels, unique colors and waste, per level too. The "
+        "DIR/level<N>.exr (f16 and f32 colors, which 8-bit would clip, or --float), "
+        "DIR/atlas.mca (block table, 4D corner coordinates, layout, scheme, texel format: "
+        "docs/atlas.md, \"On disk\") with DIR/cage.obj, so that `render --atlas DIR` draws "
+        "it without FILE, and DIR/atlas.json with its size, texels, unique colors and "
+        "waste, per level too. The "
         "files are written as one set: all of them or, on any error, none. Resolutions must "
         "be powers of two.";
     spec.options = {
@@ -139,6 +162,7 @@ Command pack_command() {
         {"out", "DIR", "directory for the level images and atlas.json (created if missing)"},
         {"max-width", "W", "largest level-0 width in texels (default 4096)"},
         {"no-share", "", "give every face its own block (no shared edge texels)"},
+        scheme_option(),
         {"float", "", "write float OpenEXR levels for 8-bit colors too (float colors always are)"},
         {"json", "", "print atlas.json to stdout"},
         allow_non_manifold_option(),

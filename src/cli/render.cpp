@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "meshcolors/atlas/atlas_file.hpp"
 #include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
@@ -31,6 +32,7 @@ struct RenderJob {
     std::shared_ptr<const MeshColors> colors;                 // --colors (or null)
     std::shared_ptr<const rt::Texture> texture;               // --texture (or null)
     std::shared_ptr<const rt::DisplacementMap> displacement;  // --displacement (or null)
+    std::shared_ptr<const atlas::AtlasDirectory> atlas;       // --atlas (or null)
     double scale = 1.0;
     uint32_t width = 512, height = 512;
     rt::View view;
@@ -100,6 +102,11 @@ RenderOutput render_gl_backend(const RenderJob& job) {
     in.cage = &job.cage.cage;
     in.surface = job.surface.get();
     in.colors = job.colors.get();
+    if (job.atlas) {
+        in.atlas = &job.atlas->description.atlas;
+        in.atlas_layout = &job.atlas->layout;
+        in.float_texels = job.atlas->description.format == atlas::LevelFormat::f32;
+    }
     if (job.texture) {
         const rt::TextureImage& level0 = job.texture->level(0);
         in.texture_width = level0.width;
@@ -132,14 +139,82 @@ Backend backend_named(const std::string& name) {
                                  {{"embree", render_embree}, {"gl", render_gl_backend}});
 }
 
-int run_render(const Args& args) {
+/// `render --atlas DIR`: the packed atlas, its cage and its scheme, all from DIR
+/// (atlas/atlas_file.hpp); nothing else may name what to draw.
+void load_atlas_job(const Args& args, RenderJob& job) {
+    if (!args.positionals().empty())
+        throw UsageError("render: --atlas DIR holds its cage; give no CAGE (got '" +
+                         args.positionals()[0] + "')");
+    for (const char* option : {"colors", "texture", "displacement", "scheme"})
+        if (args.has(option))
+            throw UsageError(std::string("render: --atlas DIR draws what DIR holds; --") + option +
+                             " does not apply");
+    if (args.value_or("backend", "gl") != "gl")
+        throw UsageError(
+            "render: --atlas needs --backend gl (a mesh color texture is a GPU "
+            "texture)");
+    auto loaded = std::make_shared<atlas::AtlasDirectory>(
+        atlas::read_atlas_directory(args.required("atlas")));
+    job.cage.cage = loaded->cage;
+    job.cage.topology = loaded->topology;
+    const std::string& scheme = loaded->description.scheme;
+    if (scheme != "none") {
+        subdiv::SurfaceOptions options;
+        try {
+            options.scheme = subdiv::parse_scheme(scheme);
+        } catch (const Error&) {
+            throw Error(ErrorCode::corrupt_file,
+                        args.required("atlas") + "/atlas.mca: unknown scheme '" + scheme + "'");
+        }
+        options.topology.allow_non_manifold_edges = loaded->description.allow_non_manifold_edges;
+        options.topology.allow_inconsistent_orientation =
+            loaded->description.allow_inconsistent_orientation;
+        job.surface = std::make_unique<subdiv::LimitSurface>(
+            subdiv::LimitSurface::build(loaded->cage, options));
+        if (job.surface->division() != loaded->layout.division())
+            throw Error(ErrorCode::corrupt_file,
+                        args.required("atlas") + "/atlas.mca: scheme " + scheme +
+                            " divides faces " + to_string(job.surface->division()) +
+                            ", the atlas " + to_string(loaded->layout.division()));
+    }
+    job.atlas = std::move(loaded);
+}
+
+/// `render CAGE (--colors FILE | --texture TEX)`: the cage, its limit surface and what
+/// colors it; `drawn` gets the scheme chosen and why.
+void load_cage_job(const Args& args, RenderJob& job, std::string& drawn) {
     const std::string& cage_path = args.single_positional("CAGE");
-    const Backend backend = backend_named(args.value_or("backend", "embree"));
+    job.cage = load_cage(cage_path, args);
+    const std::string* mcol =
+        args.value("colors") ? args.value("colors") : args.value("displacement");
+    const SchemeChoice choice = rt_scheme(args, job.cage, mcol);
+    drawn = choice.describe();
+    const subdiv::Scheme scheme = *choice.scheme;
+    job.surface = std::make_unique<subdiv::LimitSurface>(build_surface(job.cage, scheme, args));
+    if (const std::string* path = args.value("colors")) {
+        job.colors = std::make_shared<const MeshColors>(read_mesh_colors(*path, job.cage.topology));
+        check_division(*path, *job.colors, scheme);
+    } else {
+        job.texture = std::make_shared<const rt::Texture>(
+            to_texture(io::read_image(args.required("texture")), parse_wrap(args)));
+    }
+    if (const std::string* path = args.value("displacement"))
+        job.displacement = load_displacement(
+            *path, job.cage, *job.surface, scheme, parse_displacement_channel(args),
+            parse_wrap(args), [&job](const std::string& text) {
+                if (!job.quiet) std::fputs(("render: " + text + "\n").c_str(), stderr);
+            });
+}
+
+int run_render(const Args& args) {
+    const bool from_atlas = args.has("atlas");
+    const Backend backend = backend_named(args.value_or("backend", from_atlas ? "gl" : "embree"));
     RenderJob job;
     job.out_path = args.required("out");
     job.quiet = args.has("quiet");
-    if (args.has("colors") == args.has("texture"))
-        throw UsageError("render: give exactly one of --colors FILE and --texture TEX");
+    if (!from_atlas && args.has("colors") == args.has("texture"))
+        throw UsageError(
+            "render: give exactly one of --colors FILE, --texture TEX and --atlas DIR");
     const auto size = parse_size("--size", args.value_or("size", "512x512"));
     job.width = size.first;
     job.height = size.second;
@@ -162,25 +237,14 @@ int run_render(const Args& args) {
     check_output_file("--out", job.out_path);
     if (!job.id_pass_path.empty()) check_output_file("--id-pass", job.id_pass_path);
 
-    job.cage = load_cage(cage_path, args);
-    const std::string* mcol =
-        args.value("colors") ? args.value("colors") : args.value("displacement");
-    const SchemeChoice choice = rt_scheme(args, job.cage, mcol);
-    const subdiv::Scheme scheme = *choice.scheme;
-    job.surface = std::make_unique<subdiv::LimitSurface>(build_surface(job.cage, scheme, args));
-    if (const std::string* path = args.value("colors")) {
-        job.colors = std::make_shared<const MeshColors>(read_mesh_colors(*path, job.cage.topology));
-        check_division(*path, *job.colors, scheme);
+    std::string drawn;  // what the summary line says the image shows
+    if (from_atlas) {
+        load_atlas_job(args, job);
+        drawn = "the atlas " + args.required("atlas") +
+                ", scheme: " + job.atlas->description.scheme + " (recorded in the atlas)";
     } else {
-        job.texture = std::make_shared<const rt::Texture>(
-            to_texture(io::read_image(args.required("texture")), parse_wrap(args)));
+        load_cage_job(args, job, drawn);
     }
-    if (const std::string* path = args.value("displacement"))
-        job.displacement = load_displacement(
-            *path, job.cage, *job.surface, scheme, parse_displacement_channel(args),
-            parse_wrap(args), [&job](const std::string& text) {
-                if (!job.quiet) std::fputs(("render: " + text + "\n").c_str(), stderr);
-            });
 
     const RenderOutput out = backend(job);
     // The image and its ID pass are one set: both are renamed into place, or neither.
@@ -193,7 +257,7 @@ int run_render(const Args& args) {
         std::snprintf(line, sizeof line, "render: wrote %s (%ux%u, %.3f s, %.2f Mrays/s); ",
                       job.out_path.c_str(), job.width, job.height, out.seconds,
                       out.seconds > 0.0 ? double(out.rays) / out.seconds * 1e-6 : 0.0);
-        std::fputs((line + choice.describe() + "\n").c_str(), stderr);
+        std::fputs((line + drawn + "\n").c_str(), stderr);
     }
     return 0;
 }
@@ -203,7 +267,7 @@ int run_render(const Args& args) {
 Command render_command() {
     CommandSpec spec;
     spec.name = "render";
-    spec.usage = "CAGE (--colors FILE | --texture TEX) --out IMG [options]";
+    spec.usage = "(CAGE (--colors FILE | --texture TEX) | --atlas DIR) --out IMG [options]";
     spec.summary = "render a limit surface with mesh colors or a texture";
     spec.description =
         "Render the limit surface of CAGE colored by the mesh colors in FILE (.mcol) or by "
@@ -214,6 +278,9 @@ Command render_command() {
     spec.options = {
         {"colors", "FILE", "mesh colors (.mcol) made for CAGE with the same --scheme"},
         {"texture", "TEX", "a 2D texture image, sampled through the cage's UVs"},
+        {"atlas", "DIR",
+         "a mesh color texture written by `pack --out DIR`, drawn as it is (gl backend, no "
+         "CAGE: DIR holds the cage, the scheme and the texel format)"},
         {"out", "IMG", "the image to write (.png, .exr, ...)"},
         {"backend", "B",
          "embree (default): ray-traced reference; gl: OpenGL 4.5 through headless EGL "

@@ -15,7 +15,10 @@
 namespace meshcolors::cli {
 
 GlRenderOutput render_gl(const GlRenderInput& input) {
-    if (input.cage == nullptr || (input.colors == nullptr) == (input.texture_pixels == nullptr)) {
+    const int sources =
+        (input.colors != nullptr) + (input.atlas != nullptr) + (input.texture_pixels != nullptr);
+    if (input.cage == nullptr || sources != 1 ||
+        (input.atlas != nullptr && input.atlas_layout == nullptr)) {
         throw Error(ErrorCode::internal, "render_gl: a cage and one color source");
     }
     const Cage& cage = *input.cage;
@@ -38,6 +41,12 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
         // in rgba32f (rgba8 would clip them to [0, 1] and quantise them).
         renderer.set_atlas(atlas, input.colors->type() == ColorType::u8 ? gl::TexelFormat::rgba8
                                                                         : gl::TexelFormat::rgba32f);
+        options.texture = gl::TextureKind::mesh_colors;
+    } else if (input.atlas != nullptr) {
+        // An atlas from disk: drawn as packed, in the texel format of its level files.
+        mesh = gl::tessellate(cage, *input.atlas_layout, input.surface, input.atlas, tessellation);
+        renderer.set_atlas(*input.atlas,
+                           input.float_texels ? gl::TexelFormat::rgba32f : gl::TexelFormat::rgba8);
         options.texture = gl::TextureKind::mesh_colors;
     } else {
         // The render mesh of a 2D texture: the lattice of resolution 4 on every face.

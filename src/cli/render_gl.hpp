@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "meshcolors/atlas/atlas.hpp"
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
 #include "meshcolors/core/texture_filter.hpp"
@@ -16,11 +17,16 @@
 
 namespace meshcolors::cli {
 
-/// What the gl backend draws. Exactly one of `colors` and `texture_pixels` is set.
+/// What the gl backend draws. Exactly one of `colors`, `atlas` and `texture_pixels` is set.
 struct GlRenderInput {
     const Cage* cage = nullptr;
     const subdiv::LimitSurface* surface = nullptr;  ///< null: the cage polygons
-    const MeshColors* colors = nullptr;     ///< drawn as a mesh color texture
+    const MeshColors* colors = nullptr;             ///< packed (default options) and drawn
+    /// A packed atlas as it is (render --atlas: read from disk), on `atlas_layout`, its
+    /// levels uploaded as rgba32f when `float_texels`, else rgba8.
+    const atlas::MeshColorAtlas* atlas = nullptr;
+    const ColorLayout* atlas_layout = nullptr;
+    bool float_texels = false;
     /// A 2D texture (rows top-down, v = 0 at the bottom), drawn through the cage's UVs.
     uint32_t texture_width = 0, texture_height = 0, texture_channels = 0;
     const float* texture_pixels = nullptr;

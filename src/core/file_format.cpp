@@ -58,11 +58,15 @@ constexpr std::array<uint32_t, 256> make_crc_table() {
 
 constexpr std::array<uint32_t, 256> kCrcTable = make_crc_table();
 
+}  // namespace
+
 uint32_t crc32(const uint8_t* data, size_t size) {
     uint32_t c = 0xFFFFFFFFu;
     for (size_t i = 0; i < size; ++i) c = kCrcTable[(c ^ data[i]) & 0xFFu] ^ (c >> 8);
     return c ^ 0xFFFFFFFFu;
 }
+
+namespace {
 
 // ---- little-endian encoding, independent of the host's byte order ---------------------
 
@@ -404,8 +408,6 @@ MeshColors decode_mesh_colors(const uint8_t* data, size_t size,
 
 // ---- files ----------------------------------------------------------------------------
 
-namespace {
-
 std::vector<uint8_t> read_whole_file(const std::string& path) {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) throw Error(ErrorCode::io, "cannot open " + path + ": " + std::strerror(errno));
@@ -422,8 +424,6 @@ std::vector<uint8_t> read_whole_file(const std::string& path) {
     if (failed) throw Error(ErrorCode::io, "cannot read " + path + ": " + std::strerror(saved));
     return bytes;
 }
-
-}  // namespace
 
 void write_mesh_colors(const std::string& path, const MeshColors& colors) {
     const std::vector<uint8_t> bytes = encode_mesh_colors(colors);

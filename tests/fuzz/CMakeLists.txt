@@ -2,6 +2,7 @@
 #
 #   obj_fuzz   OBJ parser (meshcolors::io)       seeds: tests/fuzz/corpus/obj
 #   mcol_fuzz  .mcol reader (meshcolors::core)   seeds: tests/fuzz/corpus/mcol
+#   atlas_fuzz atlas.mca reader (meshcolors::atlas) seeds: tests/fuzz/corpus/atlas
 #
 # The fuzzers do not link the ordinary layer libraries: those carry no coverage
 # instrumentation, so libFuzzer would see only the fuzz entry point. Each layer a fuzzer
@@ -138,3 +139,4 @@ endif()
 
 meshcolors_add_fuzzer(obj_fuzz obj core io)
 meshcolors_add_fuzzer(mcol_fuzz mcol core)
+meshcolors_add_fuzzer(atlas_fuzz atlas core io atlas)

@@ -37,6 +37,13 @@ MeshColors decode_mesh_colors(const uint8_t* data, size_t size,
 MeshColorsFileInfo decode_mesh_colors_info(const uint8_t* data, size_t size,
                                            const std::string& name = "<memory>");
 
+/// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320; equal to zlib's crc32) of
+/// `size` bytes: the checksum of .mcol files and of other binary files of the project.
+uint32_t crc32(const uint8_t* data, size_t size);
+/// The whole contents of a file. Throws Error(io) naming `path` when it cannot be opened
+/// or read.
+std::vector<uint8_t> read_whole_file(const std::string& path);
+
 /// Writes atomically (temporary file + rename). Throws Error(io).
 void write_mesh_colors(const std::string& path, const MeshColors& colors);
 /// Reads and checks against `topology`. Throws Error(io) or Error(corrupt_file).
