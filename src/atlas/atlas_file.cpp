@@ -367,7 +367,7 @@ AtlasDescription decode_atlas_description(const uint8_t* data, size_t size,
     const uint8_t type = body.u8(), range = body.u8(), format = body.u8();
     const uint8_t positioning = body.u8(), division = body.u8(), flags = body.u8();
     const uint8_t scheme_size = body.u8();
-    body.skip(1);
+    if (body.u8() != 0) body.fail("reserved byte at offset 71 is not zero");
     check_enum(body, "color type", type, uint8_t(ColorType::f32));
     check_enum(body, "texel range", range, uint8_t(TexelRange::unit));
     check_enum(body, "level format", format, uint8_t(LevelFormat::f32));
@@ -391,6 +391,8 @@ AtlasDescription decode_atlas_description(const uint8_t* data, size_t size,
     d.scheme.assign(reinterpret_cast<const char*>(body.here()), scheme_size);
     for (char c : d.scheme)
         if (c < 'a' || c > 'z') body.fail("scheme name '" + d.scheme + "' is not lower-case a-z");
+    for (uint32_t k = scheme_size; k < kMaxSchemeName; ++k)
+        if (body.here()[k] != 0) body.fail("scheme name padding is not zero");
     body.skip(kMaxSchemeName);
     if (a.channels == 0 || a.channels > kMaxChannels)
         body.fail("channels " + str(a.channels) + " outside [1, " + str(kMaxChannels) + "]");

@@ -7,7 +7,7 @@
 // (every field is serialised, nothing is lost or invented). Each input is also decoded with
 // its checksum corrected, so that mutations reach the checks behind the CRC.
 //
-// The cage is mcol_fuzz.cpp's (13 vertices, 6 faces: quads, a triangle and a pentagon).
+// The cage is fuzz_support.hpp's (13 vertices, 6 faces: quads, a triangle and a pentagon).
 //
 // Seeds (tests/fuzz/corpus/atlas/*.mca) were written by this very file, compiled as a
 // program instead of a fuzz target:
@@ -24,25 +24,13 @@
 #include <memory>
 #include <vector>
 
+#include "fuzz_support.hpp"
 #include "meshcolors/atlas/atlas_file.hpp"
 #include "meshcolors/core/error.hpp"
-#include "meshcolors/core/file_format.hpp"
 
 namespace {
 
-using meshcolors::Topology;
-
-std::shared_ptr<const Topology> make_fuzz_cage() {
-    const std::vector<uint32_t> sizes = {4, 4, 4, 4, 3, 5};
-    const std::vector<uint32_t> corners = {0, 1, 4, 3, 1, 2, 5, 4, 3,  4,  7,  6,
-                                           4, 5, 8, 7, 2, 9, 5, 7, 12, 11, 10, 6};
-    return std::make_shared<const Topology>(Topology::build(13, sizes, corners));
-}
-
-const std::shared_ptr<const Topology>& fuzz_cage() {
-    static const std::shared_ptr<const Topology> cage = make_fuzz_cage();
-    return cage;
-}
+using meshcolors::fuzz::fuzz_cage;
 
 void decode_and_round_trip(const uint8_t* data, size_t size) {
     meshcolors::atlas::AtlasDescription d;
@@ -62,13 +50,7 @@ void decode_and_round_trip(const uint8_t* data, size_t size) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    decode_and_round_trip(data, size);
-    if (size >= 4) {
-        std::vector<uint8_t> fixed(data, data + size);
-        const uint32_t crc = meshcolors::crc32(fixed.data(), size - 4);
-        for (int k = 0; k < 4; ++k) fixed[size - 4 + k] = uint8_t(crc >> (8 * k));
-        decode_and_round_trip(fixed.data(), fixed.size());
-    }
+    meshcolors::fuzz::decode_as_is_and_with_crc(data, size, decode_and_round_trip);
     return 0;
 }
 
@@ -86,16 +68,13 @@ int main(int argc, char** argv) {
     std::mt19937 rng(20261216);
     const auto write = [&](const std::string& name, ColorLayout layout, uint32_t channels,
                            ColorType type) {
-        MeshColors colors(std::move(layout), channels, type);
-        for (uint64_t i = 0; i < colors.num_colors(); ++i)
-            for (uint32_t c = 0; c < channels; ++c)
-                colors.colors().set(i, c, float(rng() % 1000) / 999.0f);
+        const MeshColors colors = fuzz::random_seed_colors(std::move(layout), channels, type, rng);
         const atlas::AtlasOptions options;
         const atlas::MeshColorAtlas packed = atlas::pack_atlas(colors, options);
         atlas::AtlasDescription d = atlas::describe_atlas(
             packed, colors, options,
             type == ColorType::u8 ? atlas::LevelFormat::u8 : atlas::LevelFormat::f32);
-        d.scheme = layout.division() == FaceDivision::quads ? "catmark" : "loop";
+        d.scheme = colors.layout().division() == FaceDivision::quads ? "catmark" : "loop";
         const std::vector<uint8_t> bytes = atlas::encode_atlas_description(d);
         write_file_atomically(dir + "/" + name, bytes.data(), bytes.size());
     };

@@ -9,16 +9,7 @@
 // the CRC. Run it with a small -malloc_limit_mb (e.g. 64) to catch allocations that a
 // forged header asks for.
 //
-// The cage (13 vertices, 6 faces, so quads, triangles and N-gons are all covered): a 2x2
-// grid of quads on vertices 0..8 (rows 0 1 2 / 3 4 5 / 6 7 8), a triangle on the grid's
-// right side (new vertex 9) and a pentagon below the grid's bottom-left quad (new vertices
-// 10, 11, 12):
-//
-//   face 0: 0 1 4 3     face 2: 3 4 7 6     face 4 (triangle): 2 9 5
-//   face 1: 1 2 5 4     face 3: 4 5 8 7     face 5 (pentagon): 7 12 11 10 6
-//
-// tests/core/file_format_test.cpp (FuzzSeedCorpusDecodesForTheFuzzCage) builds the same
-// cage and checks that every seed decodes and re-encodes to the same bytes.
+// The cage is fuzz_support.hpp's (13 vertices, 6 faces: quads, a triangle and a pentagon).
 //
 // Seeds (tests/fuzz/corpus/mcol/*.mcol) were written by this very file, compiled as a
 // program instead of a fuzz target:
@@ -35,24 +26,13 @@
 #include <memory>
 #include <vector>
 
+#include "fuzz_support.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
 
 namespace {
 
-using meshcolors::Topology;
-
-std::shared_ptr<const Topology> make_fuzz_cage() {
-    const std::vector<uint32_t> sizes = {4, 4, 4, 4, 3, 5};
-    const std::vector<uint32_t> corners = {0, 1, 4, 3, 1, 2, 5, 4, 3,  4,  7,  6,
-                                           4, 5, 8, 7, 2, 9, 5, 7, 12, 11, 10, 6};
-    return std::make_shared<const Topology>(Topology::build(13, sizes, corners));
-}
-
-const std::shared_ptr<const Topology>& fuzz_cage() {
-    static const std::shared_ptr<const Topology> cage = make_fuzz_cage();
-    return cage;
-}
+using meshcolors::fuzz::fuzz_cage;
 
 bool same(const meshcolors::MeshColors& a, const meshcolors::MeshColors& b) {
     return a.layout().face_resolutions() == b.layout().face_resolutions() &&
@@ -75,16 +55,6 @@ void decode_and_round_trip(const uint8_t* data, size_t size) {
     if (!same(colors, again)) std::abort();
 }
 
-/// Bit-by-bit CRC-32 (IEEE 802.3), independent of the library's table-driven one.
-uint32_t crc32(const uint8_t* data, size_t size) {
-    uint32_t c = 0xFFFFFFFFu;
-    for (size_t i = 0; i < size; ++i) {
-        c ^= data[i];
-        for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
-    }
-    return ~c;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -92,16 +62,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         (void)meshcolors::decode_mesh_colors_info(data, size, "fuzz input");
     } catch (const meshcolors::Error&) {
     }
-    decode_and_round_trip(data, size);
-    // The checksum rejects almost every mutation, so the checks behind it (resolutions,
-    // counts, layout) would hardly be reached: decode a copy with the trailer rewritten to
-    // the correct CRC-32 of everything before it, too.
-    if (size >= 4) {
-        std::vector<uint8_t> fixed(data, data + size);
-        const uint32_t crc = crc32(fixed.data(), size - 4);
-        for (int k = 0; k < 4; ++k) fixed[size - 4 + k] = uint8_t(crc >> (8 * k));
-        decode_and_round_trip(fixed.data(), fixed.size());
-    }
+    meshcolors::fuzz::decode_as_is_and_with_crc(data, size, decode_and_round_trip);
     return 0;
 }
 
@@ -119,11 +80,8 @@ int main(int argc, char** argv) {
     std::mt19937 rng(20240601);
     const auto write = [&](const std::string& name, ColorLayout layout, uint32_t channels,
                            ColorType type) {
-        MeshColors colors(std::move(layout), channels, type);
-        for (uint64_t i = 0; i < colors.num_colors(); ++i)
-            for (uint32_t c = 0; c < channels; ++c)
-                colors.colors().set(i, c, float(rng() % 1000) / 999.0f);
-        write_mesh_colors(dir + "/" + name, colors);
+        write_mesh_colors(dir + "/" + name,
+                          fuzz::random_seed_colors(std::move(layout), channels, type, rng));
     };
     const auto& cage = fuzz_cage();
     // Uniform faces, default edges: header, one resolution, colors.
