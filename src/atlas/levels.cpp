@@ -14,7 +14,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <cstring>
 
 #include "block_geometry.hpp"
 #include "meshcolors/core/evaluate.hpp"
@@ -27,16 +26,24 @@ namespace {
 /// memory independently of the atlas size.
 constexpr size_t kChunkValues = size_t(1) << 22;
 
+/// Whether block b (of resolution B at this level) writes its canonical texel (i, j): its
+/// lattice (a triangle's half of it) and, for a lone triangle, the interpolated texels
+/// just beyond its diagonal.
+bool writes_texel(const AtlasBlock& b, uint32_t B, uint32_t i, uint32_t j) {
+    if (b.shape != FaceShape::triangle) return true;
+    if (b.half == 0 ? i + j <= B : i + j > B) return true;
+    return b.partner == kInvalidIndex && i + j == B + 1;
+}
+
 /// Block b's texels at `level` into `local` ((B+1)^2 x C floats, canonical (i, j) at
-/// (j (B+1) + i) C) and which of them it writes into `written`.
+/// (j (B+1) + i) C); only those writes_texel names are set.
 void fill_block(const MeshColors& colors, const AtlasBlock& b, uint32_t level, bool unit_range,
-                float* local, uint8_t* written) {
+                float* local) {
     const ColorLayout& layout = colors.layout();
     const ColorBuffer& buf = colors.colors();
     const uint32_t C = colors.channels();
     const uint32_t B = b.resolution >> level;
     const size_t side = size_t(B) + 1;
-    std::memset(written, 0, side * side);
     auto texel = [&](uint32_t i, uint32_t j) { return local + (size_t(j) * side + i) * C; };
     const bool tri = b.shape == FaceShape::triangle;
     ColorWeights w;
@@ -50,7 +57,6 @@ void fill_block(const MeshColors& colors, const AtlasBlock& b, uint32_t level, b
                 const float weight = w.weight[k];
                 for (uint32_t c = 0; c < C; ++c) px[c] += weight * buf.get(w.index[k], c);
             }
-            written[size_t(j) * side + i] = 1;
         }
     }
     if (!tri || b.partner != kInvalidIndex) return;
@@ -64,7 +70,6 @@ void fill_block(const MeshColors& colors, const AtlasBlock& b, uint32_t level, b
         float* c0 = texel(i - 1, j - 1);
         const float* c1 = texel(i, j - 1);
         const float* c2 = texel(i - 1, j);
-        written[size_t(j) * side + i] = 1;
         const bool c0_inside = i >= 2 && j >= 2;  // else c0 is on a shared block border
         for (uint32_t c = 0; c < C; ++c) {
             const float v = c1[c] + c2[c] - c0[c];
@@ -90,7 +95,6 @@ void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks,
     out.texels.assign(size_t(out.width) * out.height * C, 0.0f);
     std::vector<size_t> offset;  // first texel of each block of the chunk in the scratch
     std::vector<float> values;
-    std::vector<uint8_t> written;
     for (size_t first = 0; first < blocks.size();) {
         // The chunk: blocks [first, last), at least one, at most kChunkValues floats.
         offset.assign(1, 0);
@@ -102,13 +106,12 @@ void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks,
             ++last;
         }
         values.resize(offset.back() * C);
-        written.resize(offset.back());
         tbb::parallel_for(tbb::blocked_range<size_t>(first, last, 16),
                           [&](const tbb::blocked_range<size_t>& r) {
                               for (size_t n = r.begin(); n != r.end(); ++n) {
                                   const size_t at = offset[n - first];
                                   fill_block(colors, blocks[n], level, unit_range,
-                                             values.data() + at * C, written.data() + at);
+                                             values.data() + at * C);
                               }
                           });
         for (size_t n = first; n < last; ++n) {
@@ -120,12 +123,12 @@ void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks,
             const size_t at = offset[n - first];
             for (uint32_t j = 0; j <= B; ++j) {
                 for (uint32_t i = 0; i <= B; ++i) {
-                    const size_t k = at + size_t(j) * (B + 1) + i;
-                    if (!written[k]) continue;
+                    if (!writes_texel(b, B, i, j)) continue;
                     const uint32_t a = (t & kTranspose) ? j : i, c = (t & kTranspose) ? i : j;
                     const uint32_t x = (t & kMirrorX) ? B - a : a, y = (t & kMirrorY) ? B - c : c;
-                    std::memcpy(out.texels.data() + (size_t(oy + y) * W + ox + x) * C,
-                                values.data() + k * C, C * sizeof(float));
+                    const float* from = values.data() + (at + size_t(j) * (B + 1) + i) * C;
+                    float* to = out.texels.data() + (size_t(oy + y) * W + ox + x) * C;
+                    for (uint32_t k = 0; k < C; ++k) to[k] = from[k];
                 }
             }
         }
