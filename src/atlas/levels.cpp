@@ -106,14 +106,13 @@ void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks,
             ++last;
         }
         values.resize(offset.back() * C);
-        tbb::parallel_for(tbb::blocked_range<size_t>(first, last, 16),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                              for (size_t n = r.begin(); n != r.end(); ++n) {
-                                  const size_t at = offset[n - first];
-                                  fill_block(colors, blocks[n], level, unit_range,
-                                             values.data() + at * C);
-                              }
-                          });
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(first, last, 16), [&](const tbb::blocked_range<size_t>& r) {
+                for (size_t n = r.begin(); n != r.end(); ++n) {
+                    const size_t at = offset[n - first];
+                    fill_block(colors, blocks[n], level, unit_range, values.data() + at * C);
+                }
+            });
         for (size_t n = first; n < last; ++n) {
             const AtlasBlock& b = blocks[n];
             const uint32_t B = b.resolution >> level;

@@ -137,7 +137,8 @@ struct MeshColorAtlas {
 /// Packs `colors` (power-of-two resolutions; build_mip_chain supplies the levels, each
 /// level's texels come from that level's mesh colors, never from downsampling images).
 /// Throws Error naming the face for a non-power-of-two resolution, a block wider than
-/// max_width, or more levels than the blocks allow. O(texels of all levels).
+/// max_width, or more levels than the blocks allow. O(texels of all levels). Levels are
+/// filled on TBB, bit-identically for any thread count; the placement is serial.
 MeshColorAtlas pack_atlas(const MeshColors& colors, const AtlasOptions& options = {});
 
 /// What a GPU's bilinear filter returns at level `level` for face point p, emulated in
