@@ -3,11 +3,11 @@
 # reduced form, by the installed meshcolorsConfig.cmake.
 #
 # Targets after inclusion:
-#   glm::glm                      core
+#   glm::glm TBB::tbb             core (TBB private: parallel loops)
 #   OpenMeshCore                  io
 #   OpenImageIO::OpenImageIO      io
 #   OpenSubdiv::osdCPU            subdiv
-#   TBB::tbb                      subdiv, atlas, rt
+#   TBB::tbb                      also subdiv, atlas, rt
 #   embree                        rt
 #   OpenGL::EGL OpenGL::OpenGL    gl
 #   GTest::gtest benchmark::benchmark   tests / benchmarks (only when enabled)
@@ -31,6 +31,8 @@ meshcolors_find_package(glm CONFIG)
 if(NOT TARGET glm::glm AND TARGET glm)
     add_library(glm::glm ALIAS glm)
 endif()
+# Every layer's parallel loops (core's included) run on TBB.
+meshcolors_find_package(TBB CONFIG)
 
 if(MESHCOLORS_NEED_IO)
     # OpenMesh ships no version file, so find_package(OpenMesh 9.0) fails: ask without one
