@@ -10,6 +10,7 @@
 #   TBB::tbb                      subdiv, rt
 #   embree                        rt
 #   OpenGL::EGL OpenGL::OpenGL    gl
+#   TinyGLTF::TinyGLTF            exchange (Debian's shared libtinygltf)
 #   GTest::gtest benchmark::benchmark   tests / benchmarks (only when enabled)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_LIST_DIR}")
@@ -73,4 +74,10 @@ endif()
 
 if(MESHCOLORS_NEED_GL)
     meshcolors_find_package(OpenGL MODULE COMPONENTS OpenGL EGL)
+endif()
+
+if(MESHCOLORS_NEED_EXCHANGE)
+    # Debian ships tinygltf as a shared library with a CMake config (README.Debian): no
+    # TINYGLTF_IMPLEMENTATION, no nlohmann-json or stb headers needed here.
+    meshcolors_find_package(TinyGLTF 2.7 CONFIG)
 endif()

@@ -25,6 +25,8 @@ packages=(
     libembree-dev
     # gl layer: headless OpenGL 4.5 through EGL on Mesa (llvmpipe)
     libegl-dev libegl-mesa0 libgl1-mesa-dri libopengl-dev libgl-dev
+    # exchange layer: glTF 2.0 (a shared library in Debian, with its JSON and stb inside)
+    libtinygltf-dev
     # tests and benchmarks
     libgtest-dev libgmock-dev libbenchmark-dev
 )

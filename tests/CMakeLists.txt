@@ -31,6 +31,10 @@ meshcolors_add_test_binary(atlas meshcolors::atlas meshcolors::io)
 meshcolors_add_test_binary(bake meshcolors::bake meshcolors::io meshcolors::subdiv TBB::tbb)
 meshcolors_add_test_binary(rt meshcolors::rt meshcolors::io meshcolors::subdiv)
 meshcolors_add_test_binary(gl meshcolors::gl meshcolors::io meshcolors::subdiv meshcolors::atlas)
+# The exchange tests read exported assets back with their own OBJ reader, OpenImageIO (io)
+# and tinygltf.
+meshcolors_add_test_binary(exchange meshcolors::exchange meshcolors::io meshcolors::subdiv
+                           meshcolors::atlas TinyGLTF::TinyGLTF TBB::tbb)
 if(MESHCOLORS_BUILD_CLI)
     add_subdirectory(cli)
     add_subdirectory(docs)

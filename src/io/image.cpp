@@ -4,6 +4,7 @@
 
 #include "meshcolors/io/image.hpp"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <stdlib.h>
 #include <sys/stat.h>
@@ -174,6 +175,49 @@ void write_image(const std::string& path, const Image& image, PixelFormat format
         throw Error(ErrorCode::io, "cannot write image " + path + ": " +
                                        oiio_message(output->geterror(), "close failed"));
     if (set == nullptr) own.commit();
+}
+
+std::vector<uint8_t> encode_image(const std::string& extension, const Image& image,
+                                  PixelFormat format, const std::string& name) {
+    if (image.width == 0 || image.height == 0 || image.channels == 0 ||
+        image.width > uint32_t(std::numeric_limits<int>::max()) ||
+        image.height > uint32_t(std::numeric_limits<int>::max()) ||
+        image.channels > uint32_t(std::numeric_limits<int>::max()) ||
+        image.pixels.size() != uint64_t(image.width) * image.height * image.channels)
+        throw Error(ErrorCode::invalid_argument,
+                    "cannot encode image " + name + ": size " + std::to_string(image.width) + "x" +
+                        std::to_string(image.height) + "x" + std::to_string(image.channels) + ", " +
+                        std::to_string(image.pixels.size()) + " samples");
+    OIIO::ImageOutput::unique_ptr output = OIIO::ImageOutput::create("image" + extension);
+    if (!output || !output->supports("ioproxy")) {
+        const std::string message = oiio_message(OIIO::geterror(), "no in-memory writer has it");
+        throw Error(ErrorCode::unsupported,
+                    "cannot encode image " + name + ": extension '" + extension + "': " + message);
+    }
+    const OIIO::TypeDesc type = type_of(format);
+    OIIO::ImageSpec spec(int(image.width), int(image.height), int(image.channels), type);
+    spec.attribute("oiio:UnassociatedAlpha", 1);  // as write_image: samples as given
+    if (image.channels > 4 && !output->supports("nchannels"))
+        throw Error(ErrorCode::unsupported,
+                    "cannot encode image " + name + ": " + std::string(output->format_name()) +
+                        " files hold at most 4 channels, not " + std::to_string(image.channels));
+    std::vector<uint8_t> bytes;
+    OIIO::Filesystem::IOVecOutput proxy(bytes);
+    output->set_ioproxy(&proxy);
+    if (!output->open("image" + extension, spec))
+        throw Error(ErrorCode::io, "cannot encode image " + name + ": " +
+                                       oiio_message(output->geterror(), "open failed"));
+    const bool stored = output->spec().format == type;
+    const bool written = output->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data());
+    const bool closed = output->close();
+    const std::string message = oiio_message(output->geterror(), "write failed");
+    if (!stored)
+        throw Error(ErrorCode::unsupported,
+                    "cannot encode image " + name + ": " + std::string(output->format_name()) +
+                        " files cannot hold " + name_of(format) + " pixels");
+    if (!written || !closed)
+        throw Error(ErrorCode::io, "cannot encode image " + name + ": " + message);
+    return bytes;
 }
 
 }  // namespace meshcolors::io

@@ -40,5 +40,11 @@ Image read_image(const std::string& path);
 /// a format that holds 4).
 void write_image(const std::string& path, const Image& image, PixelFormat format = PixelFormat::u8,
                  AtomicFileSet* set = nullptr);
+/// The bytes of `image` as a file of the format `extension` names (".png"), in memory: for
+/// containers that embed images (a glTF .glb). Same checks and errors as write_image, with
+/// `name` in the messages.
+std::vector<uint8_t> encode_image(const std::string& extension, const Image& image,
+                                  PixelFormat format = PixelFormat::u8,
+                                  const std::string& name = "<memory>");
 
 }  // namespace meshcolors::io

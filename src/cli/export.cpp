@@ -1,0 +1,145 @@
+// `meshcolors export`: mesh colors as a standard asset (OBJ + MTL + PNG, glTF binary) whose
+// ordinary texture mapping shows the mesh colors in other tools (the exchange layer).
+
+#include "meshcolors/exchange/export.hpp"
+
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "commands.hpp"
+#include "json.hpp"
+#include "meshcolors/atlas/atlas.hpp"
+#include "meshcolors/core/error.hpp"
+#include "meshcolors/core/file_format.hpp"
+#include "progress.hpp"
+
+namespace meshcolors::cli {
+namespace {
+
+int run_export(const Args& args) {
+    const std::string& colors_path = args.single_positional("FILE");
+    const std::string& cage_path = args.required("cage");
+    const std::string& out = args.required("out");
+    // The format first: an unknown extension or USD fails before any work.
+    const exchange::AssetFormat format = exchange::asset_format(out);
+    if (format == exchange::AssetFormat::usda || format == exchange::AssetFormat::usdc) {
+        throw Error(ErrorCode::unsupported,
+                    out +
+                        ": USD export needs the meshcolors Python package with usd-core (the "
+                        "pxr module), which is not available yet; export .obj or .glb instead");
+    }
+    exchange::ExportOptions options;
+    options.all_levels =
+        parse_choice<bool>("--levels", args.value_or("levels", "0"), {{"0", false}, {"all", true}});
+    if (const std::string* k = args.value("subdivisions")) {
+        options.subdivisions = parse_uint32("--subdivisions", *k, 1, 16);
+    }
+    check_output_file("--out", out);
+
+    const SchemeChoice choice = choose_scheme(args, cage_path);
+    const LoadedCage loaded = load_cage(cage_path, args);
+    const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
+    // OBJ writes the cage's polygons, which take either division; glTF's render mesh is
+    // the scheme's limit surface.
+    std::optional<subdiv::LimitSurface> surface;
+    if (choice.scheme) {
+        check_scheme_fits(colors_path, colors.layout().division(), choice.scheme, true);
+        if (format == exchange::AssetFormat::glb)
+            surface.emplace(build_surface(loaded, *choice.scheme, args));
+    }
+    // 8-bit PNG textures: colors in [0, 1], interpolated texels kept there by shifting c0
+    // (docs/atlas.md, "Interpolated texels").
+    atlas::AtlasOptions packing;
+    packing.range = atlas::TexelRange::unit;
+    if (const std::string* width = args.value("max-width")) {
+        packing.max_width = parse_uint32("--max-width", *width, 2, 65536);
+    }
+    atlas::MeshColorAtlas atlas;
+    exchange::ExportResult result;
+    const bool quiet = args.has("quiet") || args.has("json");
+    {
+        ProgressLine progress("pack", quiet);
+        packing.progress = progress.callback();
+        atlas = atlas::pack_atlas(colors, packing);
+    }
+    {
+        ProgressLine progress("export", quiet);
+        options.progress = progress.callback();
+        result = exchange::export_asset(out, loaded.cage, colors, surface ? &*surface : nullptr,
+                                        atlas, options);
+    }
+
+    if (args.has("json")) {
+        JsonWriter json;
+        json.begin_object();
+        json.field("format", exchange::to_string(result.format));
+        json.key("files").begin_array();
+        for (const std::string& file : result.files) json.value(file);
+        json.end_array();
+        json.field("vertices", result.vertices);
+        json.field("faces", result.faces);
+        json.field("texcoords", result.texcoords);
+        json.field("levels", result.levels);
+        json.field("width", result.width);
+        json.field("height", result.height);
+        json.field("waste", atlas.stats.at(0).waste);
+        json.field("scheme", choice.name());
+        json.field("scheme_source", choice.source);
+        json.end_object();
+        print(json.str());
+    } else if (!args.has("quiet")) {
+        char line[512];
+        std::snprintf(line, sizeof line,
+                      "%s\nwrote %s: %llu vertices, %llu %s, level-0 texture %ux%u, %u level%s "
+                      "(%zu files)\n",
+                      choice.describe().c_str(), out.c_str(), (unsigned long long)result.vertices,
+                      (unsigned long long)result.faces,
+                      format == exchange::AssetFormat::obj ? "faces" : "triangles", result.width,
+                      result.height, result.levels, result.levels == 1 ? "" : "s",
+                      result.files.size());
+        print(line);
+    }
+    return 0;
+}
+
+}  // namespace
+
+Command export_command() {
+    CommandSpec spec;
+    spec.name = "export";
+    spec.usage = "FILE --cage CAGE --out OUT.obj|OUT.glb|OUT.usda|OUT.usdc [options]";
+    spec.summary = "export mesh colors as an OBJ or glTF asset with a texture";
+    spec.description =
+        "Pack the mesh colors of FILE (.mcol, on CAGE) into a mesh color texture and write an "
+        "asset whose ordinary UV texture shows them in any renderer (docs/atlas.md, "
+        "\"Exporting\"). OUT.obj: the cage's faces in its order (divided faces as their quad "
+        "sub-faces) with one vt per face corner, OpenSubdiv tags kept, OUT.mtl and the level-0 "
+        "texture OUT.png, written as one set. OUT.glb: glTF 2.0 binary, the tessellated limit "
+        "surface (the cage's polygons with --scheme none), TEXCOORD_0 on the texture, the PNG "
+        "embedded. --levels all adds every mip level for shaders: OUT_level<N>.png and "
+        "OUT.levels.json (t_delta per OBJ face), or in the .glb TEXCOORD_1 = t_delta and the "
+        "level images. USD (.usda, .usdc) needs the Python package with usd-core, not "
+        "available yet: exit 2. Colors must lie in [0, 1] (8-bit textures).";
+    spec.options = {
+        {"cage", "CAGE", "the cage the colors belong to (.obj, .ply, .off)"},
+        {"out", "OUT", "the asset: .obj (with .mtl and .png beside it) or .glb"},
+        {"levels", "all|0", "export every mip level for shaders (all) or level 0 (0, default)"},
+        scheme_option(),
+        {"subdivisions", "K", "glTF: render-mesh cells per lattice cell, 1 to 16 (default 1)"},
+        {"max-width", "W", "largest texture width in texels (default 4096)"},
+        {"json", "", "print what was written as JSON"},
+        allow_non_manifold_option(),
+        allow_inconsistent_orientation_option(),
+        strict_option(),
+        quiet_option(),
+    };
+    spec.details = scheme_rule_help() +
+                   "\nExample:\n"
+                   "  meshcolors export cow.mcol --cage data/spot/cow.obj --out cow.obj\n"
+                   "  meshcolors export cow.mcol --cage data/spot/cow.obj --out cow.glb --levels "
+                   "all\n";
+    return {spec, run_export};
+}
+
+}  // namespace meshcolors::cli
