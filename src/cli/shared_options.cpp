@@ -17,9 +17,8 @@
 namespace meshcolors::cli {
 
 std::vector<Command> all_commands() {
-    return {info_command(),       new_command(),    sample_command(),
-            bake_command(),       unbake_command(), render_command(),
-            crackcheck_command(), pack_command(),   export_command()};
+    return {info_command(), new_command(), sample_command(), bake_command(), unbake_command(),
+            render_command(), crackcheck_command(), pack_command(), export_command()};
 }
 
 OptionSpec resolution_option() {
