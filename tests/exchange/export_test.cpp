@@ -678,6 +678,32 @@ TEST(ExportGlb, CagePolygonsLevelZero) {
         const std::string path = dir + "/" + c.name + ".glb";
         const exchange::ExportResult r = exchange::export_glb(path, c.cage, colors, nullptr, a);
         check_glb(path, a, 1, r);
+        // On the cage polygons with one grid cell per lattice cell every vertex is a lattice
+        // point: the embedded texture at its TEXCOORD_0 (glTF: v = 0 at the top row) holds
+        // the color there, 0.25 + 0.5 (position - box min) / box size.
+        const tinygltf::Model m = load_glb(path);
+        const tinygltf::Primitive& p = m.meshes[0].primitives[0];
+        const std::vector<float> xyz = accessor_floats(m, p.attributes.at("POSITION"), 3);
+        const std::vector<float> uv = accessor_floats(m, p.attributes.at("TEXCOORD_0"), 2);
+        const tinygltf::Image& image = m.images[0];
+        ASSERT_EQ(image.bits, 8);
+        glm::vec3 lo(1e30f), hi(-1e30f);
+        for (const glm::vec3& q : c.cage.positions) {
+            lo = glm::min(lo, q);
+            hi = glm::max(hi, q);
+        }
+        float worst = 0.0f;
+        for (size_t i = 0; i < uv.size() / 2; ++i) {
+            const size_t x = size_t(uv[2 * i] * float(image.width));
+            const size_t y = size_t(uv[2 * i + 1] * float(image.height));
+            const unsigned char* texel =
+                &image.image[(y * size_t(image.width) + x) * size_t(image.component)];
+            for (int k = 0; k < 3; ++k) {
+                const float want = 0.25f + 0.5f * (xyz[3 * i + size_t(k)] - lo[k]) / (hi[k] - lo[k]);
+                worst = std::max(worst, std::fabs(float(texel[k]) / 255.0f - want));
+            }
+        }
+        EXPECT_LE(worst, 1.5f / 255.0f) << c.name;
     }
 }
 
