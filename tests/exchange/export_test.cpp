@@ -699,7 +699,8 @@ TEST(ExportGlb, CagePolygonsLevelZero) {
             const unsigned char* texel =
                 &image.image[(y * size_t(image.width) + x) * size_t(image.component)];
             for (int k = 0; k < 3; ++k) {
-                const float want = 0.25f + 0.5f * (xyz[3 * i + size_t(k)] - lo[k]) / (hi[k] - lo[k]);
+                const float want =
+                    0.25f + 0.5f * (xyz[3 * i + size_t(k)] - lo[k]) / (hi[k] - lo[k]);
                 worst = std::max(worst, std::fabs(float(texel[k]) / 255.0f - want));
             }
         }
