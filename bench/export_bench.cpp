@@ -3,7 +3,7 @@
 // Loop limit surface, one grid cell per lattice cell), and a closed 1024 x 1024 quad torus
 // (1M quads) to OBJ at R = 4 and to .glb at R = 1 (the cage polygons: four vertices per
 // quad; at R = 4 its render mesh would hold 26M vertices). Numbers go to
-// docs/performance.md ("Export").
+// docs/performance.md ("Export"), beside the same cages written as plain OBJ.
 //
 //   build/bench/export_bench --benchmark_min_time=1
 
@@ -121,5 +121,19 @@ void BM_ExportTorusGlbCage(benchmark::State& state) {
     report(state, r);
 }
 BENCHMARK(BM_ExportTorusGlbCage)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// For comparison: the same cages written as plain OBJ (positions and faces, no texture
+// coordinates, no texture) by the io layer.
+void BM_PlainObjCow(benchmark::State& state) {
+    const Input& in = cow();
+    for (auto _ : state) io::write_obj(out_path("mc_bench_plain_cow.obj"), in.cage);
+}
+BENCHMARK(BM_PlainObjCow)->Unit(benchmark::kMillisecond);
+
+void BM_PlainObjTorus(benchmark::State& state) {
+    const Cage cage = torus_cage(1024);
+    for (auto _ : state) io::write_obj(out_path("mc_bench_plain_torus.obj"), cage);
+}
+BENCHMARK(BM_PlainObjTorus)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
