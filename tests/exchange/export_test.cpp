@@ -387,14 +387,45 @@ TEST(ExportObj, TrianglePairPositioningWithinTheTwistBound) {
     }
 }
 
+// The largest distance outside [0, 1] of the interpolated texels c3 = c1 + c2 - c0 along
+// the diagonal of lone triangle f (block b, resolution B): what the 8-bit shift of c0 costs
+// (docs/atlas.md, "Exporting"). Lattice points from the block's corners (AtlasBlock).
+float lone_diagonal_excess(const MeshColors& colors, const atlas::AtlasBlock& b) {
+    const uint32_t B = b.resolution;
+    auto point = [&](uint32_t i, uint32_t j) {  // half 0: weights of corners[0], [1], [2]
+        float w[3];
+        w[b.corners[0]] = float(B - i - j) / float(B);
+        w[b.corners[1]] = float(i) / float(B);
+        w[b.corners[2]] = float(j) / float(B);
+        return FacePoint{b.face, 0, w[1], w[2]};
+    };
+    float excess = 0.0f;
+    for (uint32_t i = 1; i <= B; ++i) {
+        const uint32_t j = B + 1 - i;
+        const FacePoint at[3] = {point(i, j - 1), point(i - 1, j), point(i - 1, j - 1)};
+        const std::vector<float> v = evaluate(colors, Span<const FacePoint>(at, 3));
+        const uint32_t C = colors.channels();
+        for (uint32_t c = 0; c < C; ++c) {
+            const float c3 = v[c] + v[C + c] - v[2 * C + c];
+            excess = std::max({excess, -c3, c3 - 1.0f});
+        }
+    }
+    return excess;
+}
+
 // With sharp colors (random, 8-bit) lone triangles need c0 shifted where c3 = c1 + c2 - c0
-// leaves [0, 1]; the OBJ lookup still gives what sample_atlas gives everywhere.
-TEST(ExportObj, ShiftedTexelsStillMatchTheGpuLookup) {
+// leaves [0, 1]. The OBJ lookup still gives what sample_atlas gives everywhere, and on a
+// lone triangle differs from the mesh colors by at most the excess e (plus the twist term
+// inside cells); paired triangles are not shifted (no interpolated texels).
+TEST(ExportObj, ShiftedTexelsWithinTheExcess) {
     const std::string dir = scratch_dir("ExportObjShifted");
     std::mt19937 rng(3);
-    for (const ExportCase& c : export_cases()) {
-        if (c.name != "loop_triangle_edgeonly" && c.name != "loop_icosahedron") continue;
-        const ColorLayout layout = ColorLayout::uniform(c.topology, 4);
+    size_t lone = 0, shifted = 0;
+    float worst_lattice = 0.0f;
+    for (const char* name : {"loop_triangle_edgeonly", "loop_triangle_edgenone", "loop_icosahedron"}) {
+        const ExportCase* c = find_case(name);
+        ASSERT_NE(c, nullptr) << name;
+        const ColorLayout layout = ColorLayout::uniform(c->topology, 4);
         MeshColors colors(layout, 3, ColorType::u8);
         std::uniform_real_distribution<float> r(0.0f, 1.0f);
         std::vector<float> value(3);
@@ -405,18 +436,40 @@ TEST(ExportObj, ShiftedTexelsStillMatchTheGpuLookup) {
         atlas::AtlasOptions packing;
         packing.range = atlas::TexelRange::unit;
         const atlas::MeshColorAtlas a = atlas::pack_atlas(colors, packing);
-        const std::string path = dir + "/" + c.name + ".obj";
-        exchange::export_obj(path, c.cage, colors, a);
+        const std::string path = dir + "/" + c->name + ".obj";
+        exchange::export_obj(path, c->cage, colors, a);
         const ObjText obj = read_obj_text(path);
-        const io::Image image = io::read_image(dir + "/" + c.name + ".png");
-        std::vector<float> got(3), gpu(3);
-        for (uint32_t f = 0; f < c.topology->num_faces(); ++f)
+        const io::Image image = io::read_image(dir + "/" + c->name + ".png");
+        std::vector<float> got(3), gpu(3), exact(3);
+        for (uint32_t f = 0; f < c->topology->num_faces(); ++f) {
+            const atlas::AtlasBlock& b = a.blocks[a.face_block[f]];
+            const bool alone = b.partner == kInvalidIndex;
+            const float e = alone ? lone_diagonal_excess(colors, b) : 0.0f;
+            lone += alone;
+            shifted += e > 0.0f;
             for (const CheckPoint& q : check_points(layout, a, f, 0, rng)) {
-                sample_gl(image, interpolate_uv(obj, f, q.p.u, q.p.v), got.data());
+                float twist = 0.0f;
+                sample_gl(image, interpolate_uv(obj, f, q.p.u, q.p.v), got.data(), &twist);
                 atlas::sample_atlas(a, q.p, 0, gpu.data());
-                for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(got[ch], gpu[ch], kTol) << c.name;
+                evaluate(colors, Span<const FacePoint>(&q.p, 1), Filter::linear, exact.data());
+                for (int ch = 0; ch < 3; ++ch) {
+                    EXPECT_NEAR(got[ch], gpu[ch], kTol) << c->name;
+                    if (!alone) continue;
+                    const float d = std::fabs(got[ch] - exact[ch]);
+                    if (q.on_lattice_or_border) {
+                        worst_lattice = std::max(worst_lattice, d);
+                        EXPECT_LE(d, e + kTol) << c->name << " face " << f;
+                    } else {
+                        EXPECT_LE(d, e + 0.25f * twist + kTol + kEightBit) << c->name << " face " << f;
+                    }
+                }
             }
+        }
     }
+    EXPECT_GT(shifted, 0u);  // the case this test is about happens
+    std::printf("%zu lone triangles, %zu with shifted texels; worst |obj - mesh colors| at "
+                "their lattice and edge points %.3f\n",
+                lone, shifted, double(worst_lattice));
 }
 
 // Divided faces: one OBJ quad per sub-face around a centroid vertex, midpoints shared by
