@@ -422,7 +422,8 @@ TEST(ExportObj, ShiftedTexelsWithinTheExcess) {
     std::mt19937 rng(3);
     size_t lone = 0, shifted = 0;
     float worst_lattice = 0.0f;
-    for (const char* name : {"loop_triangle_edgeonly", "loop_triangle_edgenone", "loop_icosahedron"}) {
+    for (const char* name :
+         {"loop_triangle_edgeonly", "loop_triangle_edgenone", "loop_icosahedron"}) {
         const ExportCase* c = find_case(name);
         ASSERT_NE(c, nullptr) << name;
         const ColorLayout layout = ColorLayout::uniform(c->topology, 4);
@@ -460,16 +461,18 @@ TEST(ExportObj, ShiftedTexelsWithinTheExcess) {
                         worst_lattice = std::max(worst_lattice, d);
                         EXPECT_LE(d, e + kTol) << c->name << " face " << f;
                     } else {
-                        EXPECT_LE(d, e + 0.25f * twist + kTol + kEightBit) << c->name << " face " << f;
+                        EXPECT_LE(d, e + 0.25f * twist + kTol + kEightBit)
+                            << c->name << " face " << f;
                     }
                 }
             }
         }
     }
     EXPECT_GT(shifted, 0u);  // the case this test is about happens
-    std::printf("%zu lone triangles, %zu with shifted texels; worst |obj - mesh colors| at "
-                "their lattice and edge points %.3f\n",
-                lone, shifted, double(worst_lattice));
+    std::printf(
+        "%zu lone triangles, %zu with shifted texels; worst |obj - mesh colors| at "
+        "their lattice and edge points %.3f\n",
+        lone, shifted, double(worst_lattice));
 }
 
 // Divided faces: one OBJ quad per sub-face around a centroid vertex, midpoints shared by
