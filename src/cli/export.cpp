@@ -22,13 +22,7 @@ int run_export(const Args& args) {
     const std::string& cage_path = args.required("cage");
     const std::string& out = args.required("out");
     // The format first: an unknown extension or USD fails before any work.
-    const exchange::AssetFormat format = exchange::asset_format(out);
-    if (format == exchange::AssetFormat::usda || format == exchange::AssetFormat::usdc) {
-        throw Error(ErrorCode::unsupported,
-                    out +
-                        ": USD export needs the meshcolors Python package with usd-core (the "
-                        "pxr module), which is not available yet; export .obj or .glb instead");
-    }
+    const exchange::AssetFormat format = exchange::writable_format(out);
     exchange::ExportOptions options;
     options.all_levels =
         parse_choice<bool>("--levels", args.value_or("levels", "0"), {{"0", false}, {"all", true}});

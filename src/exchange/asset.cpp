@@ -87,22 +87,22 @@ void check_eight_bit(const MeshColors& colors, const atlas::MeshColorAtlas& atla
     }
 }
 
+AssetFormat writable_format(const std::string& path) {
+    const AssetFormat format = asset_format(path);
+    if (format == AssetFormat::usda || format == AssetFormat::usdc)
+        throw Error(ErrorCode::unsupported,
+                    path + ": USD export needs the meshcolors Python package with usd-core (the "
+                           "pxr module), which is not available yet; export .obj or .glb "
+                           "instead");
+    return format;
+}
+
 ExportResult export_asset(const std::string& path, const Cage& cage, const MeshColors& colors,
                           const subdiv::LimitSurface* surface, const atlas::MeshColorAtlas& atlas,
                           const ExportOptions& options) {
-    switch (asset_format(path)) {
-        case AssetFormat::obj:
-            return export_obj(path, cage, colors, atlas, options);
-        case AssetFormat::glb:
-            return export_glb(path, cage, colors, surface, atlas, options);
-        case AssetFormat::usda:
-        case AssetFormat::usdc:
-            break;
-    }
-    throw Error(ErrorCode::unsupported,
-                path +
-                    ": USD export needs the meshcolors Python package with usd-core (the "
-                    "pxr module), which is not available yet; export .obj or .glb instead");
+    if (writable_format(path) == AssetFormat::glb)
+        return export_glb(path, cage, colors, surface, atlas, options);
+    return export_obj(path, cage, colors, atlas, options);
 }
 
 namespace detail {

@@ -49,6 +49,11 @@ const char* to_string(AssetFormat format) noexcept;
 /// Error(unsupported) naming the path and the known extensions for anything else.
 AssetFormat asset_format(const std::string& path);
 
+/// The format of `path` when this build can write it: as asset_format, and for USD throws
+/// Error(unsupported) saying why (the Python package with usd-core does not exist yet).
+/// Callers check it before any work.
+AssetFormat writable_format(const std::string& path);
+
 /// Export options (one struct, a comment per field).
 struct ExportOptions {
     /// Export every level of the atlas for shader-based renderers (level images, t_delta
@@ -96,7 +101,7 @@ ExportResult export_glb(const std::string& path, const Cage& cage, const MeshCol
                         const subdiv::LimitSurface* surface, const atlas::MeshColorAtlas& atlas,
                         const ExportOptions& options = {});
 
-/// Dispatches on asset_format(path); USD throws Error(unsupported) saying why.
+/// Dispatches on writable_format(path).
 ExportResult export_asset(const std::string& path, const Cage& cage, const MeshColors& colors,
                           const subdiv::LimitSurface* surface, const atlas::MeshColorAtlas& atlas,
                           const ExportOptions& options = {});
