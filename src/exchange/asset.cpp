@@ -91,9 +91,10 @@ AssetFormat writable_format(const std::string& path) {
     const AssetFormat format = asset_format(path);
     if (format == AssetFormat::usda || format == AssetFormat::usdc)
         throw Error(ErrorCode::unsupported,
-                    path + ": USD export needs the meshcolors Python package with usd-core (the "
-                           "pxr module), which is not available yet; export .obj or .glb "
-                           "instead");
+                    path +
+                        ": USD export needs the meshcolors Python package with usd-core (the "
+                        "pxr module), which is not available yet; export .obj or .glb "
+                        "instead");
     return format;
 }
 
