@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -85,6 +86,28 @@ TEST(Image, EightBitPngRoundTripsToTheNearestLevel) {
     expect_close(image, back, 0.5f / 255.0f + 1e-6f);
     for (const float v : back.pixels) EXPECT_FLOAT_EQ(v * 255.0f, std::round(v * 255.0f));
     EXPECT_FLOAT_EQ(back.at(8, 5, 3), std::round(image.at(8, 5, 3) * 255.0f) / 255.0f);
+}
+
+// encode_image: the bytes write_image would write, in memory (for the .glb of the exchange
+// layer): the same file, read back to the same pixels; errors as write_image's.
+TEST(Image, EncodedPngIsTheFileWriteImageWrites) {
+    const std::string dir = testing::scratch_dir("Image.EncodePng");
+    const Image image = test_image(9, 6, 3, false);
+    const std::vector<uint8_t> bytes = encode_image(".png", image);
+    ASSERT_GT(bytes.size(), 8u);
+    EXPECT_EQ(std::string(bytes.begin() + 1, bytes.begin() + 4), "PNG");
+    {
+        std::FILE* f = std::fopen((dir + "/mem.png").c_str(), "wb");
+        ASSERT_NE(f, nullptr);
+        EXPECT_EQ(std::fwrite(bytes.data(), 1, bytes.size(), f), bytes.size());
+        std::fclose(f);
+    }
+    write_image(dir + "/file.png", image);
+    expect_close(read_image(dir + "/mem.png"), read_image(dir + "/file.png"), 0.0f);
+    EXPECT_THROW(encode_image(".png", image, PixelFormat::f32), meshcolors::Error);
+    EXPECT_THROW(encode_image(".nosuchformat", image), meshcolors::Error);
+    Image empty;
+    EXPECT_THROW(encode_image(".png", empty), meshcolors::Error);
 }
 
 TEST(Image, SixteenBitPngRoundTrips) {
