@@ -687,6 +687,18 @@ void check_glb(const std::string& path, const atlas::MeshColorAtlas& a, uint32_t
     EXPECT_EQ(uint32_t(image.height), a.height(0));
     EXPECT_EQ(m.samplers[0].minFilter, TINYGLTF_TEXTURE_FILTER_LINEAR);
     for (uint32_t l = 1; l < levels; ++l) EXPECT_EQ(uint32_t(m.images[l].width), a.width(l));
+    // With every level, the material's extras say where each level and t_delta are.
+    if (levels > 1) {
+        const tinygltf::Value& table = m.materials[0].extras.Get("meshcolors").Get("levels");
+        ASSERT_TRUE(table.IsArray());
+        ASSERT_EQ(table.ArrayLen(), size_t(levels));
+        for (uint32_t l = 0; l < levels; ++l) {
+            EXPECT_EQ(table.Get(int(l)).Get("texture").GetNumberAsInt(), int(l));
+            EXPECT_EQ(table.Get(int(l)).Get("width").GetNumberAsInt(), int(a.width(l)));
+            EXPECT_EQ(table.Get(int(l)).Get("height").GetNumberAsInt(), int(a.height(l)));
+        }
+        EXPECT_EQ(m.materials[0].extras.Get("meshcolors").Get("td_texcoord").GetNumberAsInt(), 1);
+    }
     // Every UV inside the texture, at least half a texel from its borders (texel centres).
     const std::vector<float> uv = accessor_floats(m, p.attributes.at("TEXCOORD_0"), 2);
     for (size_t i = 0; i < V; ++i) {
