@@ -20,6 +20,8 @@
 #   out/cow-unbaked.png, out/cow-diff.png  baked back into a texture, and |difference| x 4
 #   out/cow-loop*.{mcol,json,png}        the same through the Loop limit surface's UVs
 #   out/cow-atlas/, out/cow-pack.json     mesh color texture levels and statistics
+#   out/cow-export/cow.{obj,mtl,png,glb}, out/cow-export-{obj,glb}.json  the same mesh colors
+#                                        as OBJ + MTL + PNG and glTF binary (export)
 #   out/cow-gl-{meshcolors,texture}-{close,far}.png  GL renders, mesh colors vs 2D texture
 #   out/cow-height.{mcol,exr}           a height field: noise mesh colors, and unbaked
 #   out/cow-noise-height.{exr,mcol}     another: a noise texture, and baked
@@ -174,6 +176,14 @@ step "$out/cow-loop16-bake.json" "$cli" bake "$cow" --texture "$cow_texture" --s
     --resolution 16 --out "$out/cow-loop16.mcol" --json --quiet
 step "$out/cow-pack.json" "$cli" pack "$out/cow-loop16.mcol" --cage "$cow" --out "$out/cow-atlas" \
     --json
+# Exchange assets (exchange layer): the same mesh colors as an ordinary textured OBJ (the
+# cage, one vt per face corner, the level-0 PNG) and as glTF binary (the Loop limit surface,
+# every level embedded), for other tools.
+mkdir -p "$out/cow-export"
+step "$out/cow-export-obj.json" "$cli" export "$out/cow-loop16.mcol" --cage "$cow" --scheme loop \
+    --out "$out/cow-export/cow.obj" --json
+step "$out/cow-export-glb.json" "$cli" export "$out/cow-loop16.mcol" --cage "$cow" --scheme loop \
+    --out "$out/cow-export/cow.glb" --levels all --json
 for view in close:30,20,1.3 far:30,20,8; do
     label=${view%%:*}
     step "$out/cow-gl-meshcolors-$label.txt" "$cli" render "$cow" --scheme loop --backend gl \
@@ -335,6 +345,14 @@ fence() {  # fence LANG FILE
     echo "\`$out/cow-gl-texture-{close,far}.png\`."
     echo
     fence json "$out/cow-pack.json"
+    echo
+    echo "## Exchange assets (\`export\`)"
+    echo
+    echo "\`$out/cow-export/cow.{obj,mtl,png}\` (the cage with one \`vt\` per face corner and the"
+    echo "level-0 texture) and \`$out/cow-export/cow.glb\` (Loop limit surface, every level):"
+    echo
+    fence json "$out/cow-export-obj.json"
+    fence json "$out/cow-export-glb.json"
     echo
     echo "## Displacement crack test (\`crackcheck\`)"
     echo
