@@ -628,6 +628,43 @@ TEST(ExportObj, ErrorsWriteNothing) {
     EXPECT_EQ(exchange::asset_format("A.GLB"), exchange::AssetFormat::glb);
 }
 
+// Progress: increasing reports up to done == total; a callback that says stop cancels the
+// export before any file appears (OBJ set and .glb alike).
+TEST(ExportProgress, ReportsIncreaseAndCancelWritesNothing) {
+    const std::string dir = scratch_dir("ExportProgress");
+    const ExportCase* cow = find_case("cow");
+    ASSERT_NE(cow, nullptr);
+    const MeshColors colors = smooth_colors(*cow, ColorLayout::uniform(cow->topology, 2));
+    const atlas::MeshColorAtlas a = atlas::pack_atlas(colors);
+    for (const char* name : {"cow.obj", "cow.glb"}) {
+        std::vector<std::pair<uint64_t, uint64_t>> reports;
+        exchange::ExportOptions options;
+        options.progress = [&](uint64_t done, uint64_t total) {
+            reports.emplace_back(done, total);
+            return true;
+        };
+        exchange::export_asset(dir + "/" + name, cow->cage, colors, nullptr, a, options);
+        ASSERT_FALSE(reports.empty()) << name;
+        for (size_t k = 1; k < reports.size(); ++k) {
+            EXPECT_GE(reports[k].first, reports[k - 1].first) << name;
+            EXPECT_EQ(reports[k].second, reports[0].second) << name;
+        }
+        EXPECT_EQ(reports.back().first, reports.back().second) << name;
+
+        const std::string cancelled = dir + "/stop_" + name;
+        options.progress = [](uint64_t, uint64_t) { return false; };
+        try {
+            exchange::export_asset(cancelled, cow->cage, colors, nullptr, a, options);
+            ADD_FAILURE() << "not cancelled: " << name;
+        } catch (const Error& e) {
+            EXPECT_EQ(e.code(), ErrorCode::cancelled);
+        }
+        EXPECT_FALSE(std::filesystem::exists(cancelled)) << name;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir + "/stop_cow.png"));
+    EXPECT_FALSE(std::filesystem::exists(dir + "/stop_cow.mtl"));
+}
+
 // --- glTF ---------------------------------------------------------------------------
 
 tinygltf::Model load_glb(const std::string& path) {
