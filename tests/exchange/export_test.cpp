@@ -186,9 +186,8 @@ const std::vector<ExportCase>& export_cases() {
                 c.name.rfind("catmark_", 0) == 0 || c.name.rfind("bilinear_", 0) == 0;
             c.division = quads ? FaceDivision::quads : FaceDivision::natural;
             out.push_back(c);
-            const bool non_quads =
-                std::any_of(c.cage.face_sizes.begin(), c.cage.face_sizes.end(),
-                            [](uint32_t n) { return n != 4; });
+            const bool non_quads = std::any_of(c.cage.face_sizes.begin(), c.cage.face_sizes.end(),
+                                               [](uint32_t n) { return n != 4; });
             if (quads && non_quads) {  // the cage's own polygons: triangles kept, N-gons divided
                 c.name += "-natural";
                 c.division = FaceDivision::natural;
