@@ -17,9 +17,11 @@ add_executable(meshcolors
     pack.cpp
     render_gl.cpp
     edit.cpp
-    paint.cpp)
+    paint.cpp
+    export.cpp)
 target_link_libraries(meshcolors PRIVATE meshcolors::core meshcolors::io meshcolors::subdiv
-                      meshcolors::bake meshcolors::rt meshcolors::atlas meshcolors::gl)
+                      meshcolors::bake meshcolors::rt meshcolors::atlas meshcolors::gl
+                      meshcolors::exchange)
 target_compile_options(meshcolors PRIVATE ${MESHCOLORS_WARNINGS})
 target_compile_definitions(meshcolors PRIVATE MESHCOLORS_VERSION="${PROJECT_VERSION}")
 # A stable place for the command, whatever the generator: build/bin/meshcolors (README,

@@ -51,6 +51,7 @@ Command crackcheck_command();
 Command pack_command();
 Command edit_command();
 Command paint_command();
+Command export_command();
 
 /// Every subcommand, in the order `meshcolors --help` lists them.
 std::vector<Command> all_commands();

@@ -27,6 +27,7 @@ std::vector<Command> all_commands() {
     commands.push_back(render_command());
     commands.push_back(crackcheck_command());
     commands.push_back(pack_command());
+    commands.push_back(export_command());
     commands.push_back(edit_command());
     commands.push_back(paint_command());
     return commands;

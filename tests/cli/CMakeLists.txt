@@ -11,6 +11,7 @@ add_executable(cli_tests
     robustness_cli_test.cpp
     edit_cli_test.cpp
     paint_cli_test.cpp
+    export_cli_test.cpp
     ${PROJECT_SOURCE_DIR}/tests/support/test_data.cpp)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 # meshcolors::io only to compute expected values (cage positions) independently of the CLI.
