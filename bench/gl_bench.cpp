@@ -4,7 +4,11 @@
 //
 //   build/bench/gl_bench --benchmark_min_time=2
 //
-// BM_SideBySide draws both in every iteration and reports their ratio.
+// BM_SideBySide draws both in every iteration and reports their ratio. BM_AnisotropicSideBySide
+// does the same with anisotropic filtering (argument: N samples; the mesh color texture's own
+// samples with the 4D coordinates against the hardware's GL_TEXTURE_MAX_ANISOTROPY = N), at
+// the default view and at a grazing one (second argument 1: azimuth 60, elevation 4,
+// distance 1.3 bounding radii), both textures trilinear at N = 1.
 
 #include <benchmark/benchmark.h>
 
@@ -67,9 +71,11 @@ Fixture& fixture() {
     return f;
 }
 
-void draw(gl::TextureKind kind) {
+void draw(gl::TextureKind kind, uint32_t anisotropy = 1, View view = View{}) {
     Fixture& f = fixture();
     f.options.texture = kind;
+    f.options.anisotropy = anisotropy;
+    f.options.view = view;
     f.renderer->draw(f.options);
 }
 
@@ -106,5 +112,31 @@ void BM_SideBySide(benchmark::State& state) {
     state.counters["ratio"] = mesh_colors / texture;
 }
 BENCHMARK(BM_SideBySide)->Unit(benchmark::kMillisecond);
+
+void BM_AnisotropicSideBySide(benchmark::State& state) {
+    const uint32_t anisotropy = uint32_t(state.range(0));
+    const View view = state.range(1) ? View{60.0, 4.0, 1.3} : View{};
+    draw(gl::TextureKind::mesh_colors, anisotropy, view);
+    draw(gl::TextureKind::texture_2d, anisotropy, view);
+    double mesh_colors = 0.0, texture = 0.0;
+    for (auto _ : state) {
+        auto t0 = std::chrono::steady_clock::now();
+        draw(gl::TextureKind::mesh_colors, anisotropy, view);
+        auto t1 = std::chrono::steady_clock::now();
+        draw(gl::TextureKind::texture_2d, anisotropy, view);
+        auto t2 = std::chrono::steady_clock::now();
+        mesh_colors += std::chrono::duration<double, std::milli>(t1 - t0).count();
+        texture += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    }
+    const double n = double(state.iterations());
+    state.counters["mesh_color_ms"] = mesh_colors / n;
+    state.counters["texture_2d_ms"] = texture / n;
+    state.counters["ratio"] = mesh_colors / texture;
+    state.counters["hw_max_aniso"] = double(fixture().renderer->max_texture_anisotropy());
+}
+BENCHMARK(BM_AnisotropicSideBySide)
+    ->ArgNames({"N", "grazing"})
+    ->ArgsProduct({{1, 8, 16}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,9 +1,11 @@
 #version 450 core
-// Mesh color textures (Yuksel, HPG 2017): every atlas level is one layer of u_atlas, each
-// layer as large as level 0 with level l's texels in its lower-left corner. The texel
-// coordinate of level l is ts / 2^l + td (in texels, texel centres at +0.5), normalised by
-// the layer size. No sampler arrays: indexing one with a non-constant index returns wrong
-// texels on Mesa's llvmpipe (docs/design.md section 9); the level is a texture coordinate here.
+// Mesh color textures (Yuksel, HPG 2017): every atlas level sits in its own region of one
+// 2D texture u_atlas (level 0 at the origin, the coarser levels in a strip beside it; each
+// region as large as its level). The texel coordinate of level l is ts / 2^l + td (in
+// texels, texel centres at +0.5), clamped to level l's own texel centres, moved by the
+// level's origin and normalised by the texture size. No sampler arrays: indexing one with
+// a non-constant index returns wrong texels on Mesa's llvmpipe (docs/design.md section 9);
+// the level is a region of one texture here.
 
 in vec3 v_position;
 in vec3 v_normal;
@@ -13,13 +15,16 @@ in vec2 v_uv;
 in vec2 v_face_uv;
 flat in uvec2 v_face_sub;
 flat in float v_max_level;
+flat in float v_triangle;
 
-uniform sampler2DArray u_atlas;
-uniform vec2 u_layer_size;          // level 0 size in texels (every layer's size)
+uniform sampler2D u_atlas;
+uniform vec2 u_atlas_size;          // the whole texture in texels
+uniform vec2 u_level_origin[16];    // each level's lower-left texel in the texture
 uniform vec2 u_level_size[16];      // each level's own size in texels
 uniform int u_num_levels;
 uniform int u_filter;               // 0 nearest, 1 bilinear, 2 trilinear
 uniform int u_level;                // the level of nearest and bilinear
+uniform int u_anisotropy;           // trilinear: at most this many samples (1: isotropic)
 uniform int u_shading;              // 0 unlit, 1 headlight
 uniform vec3 u_eye;
 uniform float u_ambient;  // headlight lighting as the rt layer shades (rt/shading.hpp)
@@ -28,33 +33,83 @@ uniform float u_diffuse;
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out vec4 o_id;
 
-// Level l at the fragment: bilinear (or nearest) inside level l's own region.
-vec4 sample_level(int l) {
-    vec2 t = v_ts / exp2(float(l)) + v_td;
-    vec2 size = u_level_size[l];  // constant-size uniform array: ordinary indexing is fine
+// Level l at level-0 coordinate ts: bilinear (or nearest) inside level l's own region.
+vec4 sample_level(vec2 ts, int l) {
+    vec2 t = ts / exp2(float(l)) + v_td;
+    vec2 size = u_level_size[l];  // constant-size uniform arrays: ordinary indexing is fine
+    vec2 origin = u_level_origin[l];
     if (u_filter == 0) {
-        ivec2 texel = ivec2(clamp(floor(t), vec2(0.0), size - 1.0));
-        return texelFetch(u_atlas, ivec3(texel, l), 0);
+        ivec2 texel = ivec2(clamp(floor(t), vec2(0.0), size - 1.0) + origin);
+        return texelFetch(u_atlas, texel, 0);
     }
     t = clamp(t, vec2(0.5), size - 0.5);
-    return textureLod(u_atlas, vec3(t / u_layer_size, float(l)), 0.0);
+    return textureLod(u_atlas, (t + origin) / u_atlas_size, 0.0);
+}
+
+// Levels floor(lambda) and floor(lambda) + 1 at ts, blended by the fraction.
+vec4 sample_trilinear(vec2 ts, float lambda, int coarsest) {
+    lambda = clamp(lambda, 0.0, float(coarsest));
+    int l0 = int(floor(lambda));
+    int l1 = min(l0 + 1, coarsest);
+    return mix(sample_level(ts, l0), sample_level(ts, l1), lambda - float(l0));
+}
+
+// Largest s in [0, 1] with face_uv + s d inside the face's domain: [0, 1]^2 for quads and
+// sub-faces, u, v >= 0 and u + v <= 1 for triangles. Samples beyond it would read another
+// face's block.
+float inside_fraction(vec2 uv, vec2 d) {
+    float s = 1.0;
+    if (d.x < 0.0) s = min(s, uv.x / -d.x);
+    if (d.y < 0.0) s = min(s, uv.y / -d.y);
+    if (v_triangle > 0.5) {
+        float along = d.x + d.y;
+        if (along > 0.0) s = min(s, (1.0 - uv.x - uv.y) / along);
+    } else {
+        if (d.x > 0.0) s = min(s, (1.0 - uv.x) / d.x);
+        if (d.y > 0.0) s = min(s, (1.0 - uv.y) / d.y);
+    }
+    return max(s, 0.0);
 }
 
 void main() {
-    // Derivatives first, in uniform control flow.
+    // Derivatives first, in uniform control flow. Within one render triangle ts is an
+    // affine function of the face's (u, v), so a step of f (dx or dy) in screen space
+    // moves ts by f dFdx(ts) and (u, v) by f dFdx(face_uv).
     vec2 dx = dFdx(v_ts);
     vec2 dy = dFdy(v_ts);
+    vec2 duv_dx = dFdx(v_face_uv);
+    vec2 duv_dy = dFdy(v_face_uv);
     int coarsest = min(u_num_levels - 1, int(v_max_level));
     vec4 color;
     if (u_filter == 2) {
-        float lambda = log2(max(max(length(dx), length(dy)), 1e-30));
-        lambda = clamp(lambda, 0.0, float(coarsest));
-        int l0 = int(floor(lambda));
-        int l1 = min(l0 + 1, coarsest);
-        float w = lambda - float(l0);
-        color = mix(sample_level(l0), sample_level(l1), w);
+        float px = length(dx), py = length(dy);
+        float major = max(px, py);
+        // Isotropic trilinear: the level of the longer axis. Anisotropic (the
+        // EXT_texture_filter_anisotropic rule): n = min(ceil(major / minor), N) samples
+        // spread over the major axis, each at level log2(major / n) (about the minor axis).
+        float n = min(ceil(major / max(min(px, py), 1e-30)), float(u_anisotropy));
+        float lambda = log2(max(major / n, 1e-30));
+        if (n <= 1.0) {
+            color = sample_trilinear(v_ts, lambda, coarsest);
+        } else {
+            vec2 axis_ts = px >= py ? dx : dy;
+            vec2 axis_uv = px >= py ? duv_dx : duv_dy;
+            // Keep every sample on the fragment's own face (its block): clamp the offsets
+            // to the part of the axis inside the face's domain. Its border texels are
+            // shared with the neighbour, so the clamped footprint stays seam-free.
+            float reach_plus = 0.5 * inside_fraction(v_face_uv, 0.5 * axis_uv);
+            float reach_minus = 0.5 * inside_fraction(v_face_uv, -0.5 * axis_uv);
+            color = vec4(0.0);
+            int count = int(n);
+            for (int i = 0; i < 16; ++i) {
+                if (i >= count) break;
+                float f = clamp((float(i) + 0.5) / n - 0.5, -reach_minus, reach_plus);
+                color += sample_trilinear(v_ts + f * axis_ts, lambda, coarsest);
+            }
+            color /= n;
+        }
     } else {
-        color = sample_level(min(u_level, coarsest));
+        color = sample_level(v_ts, min(u_level, coarsest));
     }
     if (u_shading == 1) {
         vec3 n = normalize(v_normal);

@@ -10,6 +10,7 @@ layout(location = 4) in vec2 a_uv;         // face-varying UV for 2D textures
 layout(location = 5) in vec2 a_face_uv;    // face point (u, v)
 layout(location = 6) in uvec2 a_face_sub;  // face point (face, sub)
 layout(location = 7) in float a_max_level; // coarsest level of the vertex's atlas block
+layout(location = 8) in float a_triangle;  // 1: a triangle's (u, v) domain, 0: [0, 1]^2
 
 uniform mat4 u_view;
 uniform mat4 u_projection;
@@ -22,6 +23,7 @@ out vec2 v_uv;
 out vec2 v_face_uv;
 flat out uvec2 v_face_sub;
 flat out float v_max_level;
+flat out float v_triangle;
 
 void main() {
     v_position = a_position;
@@ -32,5 +34,6 @@ void main() {
     v_face_uv = a_face_uv;
     v_face_sub = a_face_sub;
     v_max_level = a_max_level;
+    v_triangle = a_triangle;
     gl_Position = u_projection * u_view * vec4(a_position, 1.0);
 }

@@ -1,6 +1,7 @@
 #version 450 core
 // An ordinary UV-mapped 2D texture, for comparison with mesh color textures: the sampler's
-// own filtering (nearest, bilinear, or trilinear over glGenerateMipmap's levels) decides.
+// own filtering (nearest, bilinear, or trilinear over glGenerateMipmap's levels, anisotropic
+// when the renderer sets GL_TEXTURE_MAX_ANISOTROPY) decides.
 
 in vec3 v_position;
 in vec3 v_normal;
@@ -10,6 +11,7 @@ in vec2 v_uv;
 in vec2 v_face_uv;
 flat in uvec2 v_face_sub;
 flat in float v_max_level;
+flat in float v_triangle;
 
 uniform sampler2D u_texture;
 uniform int u_filter;   // 0 nearest, 1 bilinear (level u_level), 2 trilinear

@@ -30,7 +30,10 @@ meshcolors_add_test_binary(subdiv meshcolors::subdiv meshcolors::io OpenSubdiv::
 meshcolors_add_test_binary(atlas meshcolors::atlas meshcolors::io)
 meshcolors_add_test_binary(bake meshcolors::bake meshcolors::io meshcolors::subdiv TBB::tbb)
 meshcolors_add_test_binary(rt meshcolors::rt meshcolors::io meshcolors::subdiv)
-meshcolors_add_test_binary(gl meshcolors::gl meshcolors::io meshcolors::subdiv meshcolors::atlas)
+# gl also links rt and bake: the anisotropic test compares with a supersampled Embree
+# reference (bake::psnr).
+meshcolors_add_test_binary(gl meshcolors::gl meshcolors::rt meshcolors::bake meshcolors::io
+    meshcolors::subdiv meshcolors::atlas)
 if(MESHCOLORS_BUILD_CLI)
     add_subdirectory(cli)
     add_subdirectory(docs)

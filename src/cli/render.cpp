@@ -35,6 +35,7 @@ struct RenderJob {
     uint32_t width = 512, height = 512;
     rt::View view;
     TextureFilter filter = TextureFilter::bilinear;
+    uint32_t anisotropy = 1;  // --filter anisotropic[:N]: trilinear with N samples (gl)
     uint32_t tessellation = 16;
     std::string out_path;
     std::string id_pass_path;  // empty: none
@@ -115,6 +116,7 @@ RenderOutput render_gl_backend(const RenderJob& job) {
     in.elevation = job.view.elevation_degrees;
     in.distance = job.view.distance;
     in.filter = job.filter;
+    in.anisotropy = job.anisotropy;
     in.id_pass = !job.id_pass_path.empty();
     GlRenderOutput gl = render_gl(in);
     RenderOutput out;
@@ -147,10 +149,18 @@ int run_render(const Args& args) {
     const std::string filter = args.value_or("filter", "bilinear");
     if (const std::optional<TextureFilter> f = parse_texture_filter(filter)) {
         job.filter = *f;
+    } else if (filter == "anisotropic" || filter.rfind("anisotropic:", 0) == 0) {
+        // Trilinear samples along the footprint's major axis (gl::RenderOptions::anisotropy).
+        job.filter = TextureFilter::trilinear;
+        job.anisotropy = filter == "anisotropic"
+                             ? 8
+                             : parse_uint32("--filter anisotropic:N", filter.substr(12), 2, 16);
     } else {
         throw UsageError("--filter: unknown value '" + filter +
-                         "' (expected one of: nearest, bilinear, trilinear)");
+                         "' (expected one of: nearest, bilinear, trilinear, anisotropic[:N])");
     }
+    if (job.anisotropy > 1 && backend != render_gl_backend)
+        throw UsageError("--filter " + filter + ": only --backend gl filters anisotropically");
     job.tessellation = parse_uint32("--tessellation", args.value_or("tessellation", "16"), 1, 256);
     if (const std::string* v = args.value("id-pass")) job.id_pass_path = *v;
     if (args.has("scale") && !args.has("displacement"))
@@ -222,7 +232,9 @@ Command render_command() {
         {"view", "AZ,EL[,DIST]",
          "azimuth and elevation in degrees, distance in bounding radii (default 30,20 and "
          "a distance that frames the model)"},
-        {"filter", "F", "nearest, bilinear (default) or trilinear (mip-maps)"},
+        {"filter", "F",
+         "nearest, bilinear (default), trilinear (mip-maps) or anisotropic[:N] (--backend gl: "
+         "N trilinear samples along the pixel footprint, 2 to 16, default 8)"},
         scheme_option(),
         {"displacement", "FILE|TEX",
          "displace along the limit normal by mesh colors (.mcol) or a texture (through the "

@@ -24,6 +24,7 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
     options.height = input.height;
     options.view = View{input.azimuth, input.elevation, input.distance};
     options.filter = input.filter;
+    options.anisotropy = input.anisotropy;
     options.shading = input.lit ? gl::Shading::headlight : gl::Shading::unlit;
     options.id_pass = input.id_pass;
     gl::TessellationOptions tessellation;

@@ -28,6 +28,7 @@ struct GlRenderInput {
     uint32_t width = 512, height = 512;
     double azimuth = 30.0, elevation = 20.0, distance = 0.0;  ///< rt/camera.hpp's View
     TextureFilter filter = TextureFilter::bilinear;
+    uint32_t anisotropy = 1;  ///< gl::RenderOptions::anisotropy (with trilinear)
     bool lit = true;  ///< the rt layer's headlight (else unlit texture colors)
     bool id_pass = false;
     uint32_t subdivisions = 2;  ///< render-mesh cells per lattice cell

@@ -1,6 +1,6 @@
-// GPU renders: the render mesh drawn with a mesh color texture or a 2D texture into an
-// offscreen framebuffer (RGBA32F color, so that float colors are never clipped; 24-bit depth;
-// RGBA32F IDs), read back as floats.
+// GPU renders: the render mesh drawn with a mesh color texture (every level in its own region
+// of one 2D texture) or a 2D texture into an offscreen framebuffer (RGBA32F color, so that
+// float colors are never clipped; 24-bit depth; RGBA32F IDs), read back as floats.
 
 #include "meshcolors/gl/renderer.hpp"
 
@@ -9,6 +9,7 @@
 #include <cstring>
 #include <glm/gtc/type_ptr.hpp>
 #include <string>
+#include <vector>
 
 #include "gl_api.hpp"
 #include "meshcolors/core/error.hpp"
@@ -20,6 +21,8 @@ namespace {
 
 /// Largest number of atlas levels (the shader's u_level_size array).
 constexpr uint32_t kMaxAtlasLevels = 16;
+/// Most samples of anisotropic filtering (the shader's loop bound).
+constexpr uint32_t kMaxAnisotropy = 16;
 
 GLint get_integer(GLenum name) {
     GLint value = 0;
@@ -63,6 +66,64 @@ GLenum internal_format(TexelFormat format) {
     return format == TexelFormat::rgba32f ? GL_RGBA32F : GL_RGBA8;
 }
 
+/// Where every atlas level sits in the one 2D texture that holds them all.
+struct LevelPlacement {
+    uint32_t width = 0, height = 0;  ///< the texture
+    std::vector<glm::uvec2> origin;  ///< lower-left texel of each level
+};
+
+/// Level 0 at the origin; levels 1.. on shelves beside it, `below` it (shelves as wide as
+/// level 0, or level 1 if that is wider) or to its right (the same, transposed).
+LevelPlacement place_levels(const std::vector<atlas::AtlasLevel>& levels, bool below) {
+    // Along: the shelf direction; across: the stacking direction (x, y when below).
+    auto along = [below](const atlas::AtlasLevel& l) { return below ? l.width : l.height; };
+    auto across = [below](const atlas::AtlasLevel& l) { return below ? l.height : l.width; };
+    uint32_t limit = along(levels[0]);
+    if (levels.size() > 1) limit = std::max(limit, along(levels[1]));
+    LevelPlacement placement;
+    placement.origin.assign(levels.size(), glm::uvec2(0));
+    uint32_t shelf_start = across(levels[0]), shelf_depth = 0, position = 0, extent = limit;
+    for (size_t l = 1; l < levels.size(); ++l) {
+        if (position > 0 && position + along(levels[l]) > limit) {
+            shelf_start += shelf_depth;
+            shelf_depth = 0;
+            position = 0;
+        }
+        placement.origin[l] =
+            below ? glm::uvec2(position, shelf_start) : glm::uvec2(shelf_start, position);
+        position += along(levels[l]);
+        extent = std::max(extent, position);
+        shelf_depth = std::max(shelf_depth, across(levels[l]));
+    }
+    const uint32_t depth = shelf_start + shelf_depth;
+    placement.width = below ? extent : depth;
+    placement.height = below ? depth : extent;
+    return placement;
+}
+
+/// The smaller of the two placements that fits in max_size x max_size texels. Level 1 is
+/// about a quarter of level 0, so the texture is about 1.5 x level 0 (the least a rectangle
+/// holding level 0 and level 1 beside it can be), of which the levels fill about 4/3.
+/// Throws Error(unsupported) when neither fits.
+LevelPlacement place_levels(const std::vector<atlas::AtlasLevel>& levels, uint32_t max_size) {
+    const LevelPlacement candidates[2] = {place_levels(levels, true), place_levels(levels, false)};
+    const LevelPlacement* best = nullptr;
+    for (const LevelPlacement& c : candidates) {
+        if (c.width > max_size || c.height > max_size) continue;
+        if (!best || uint64_t(c.width) * c.height < uint64_t(best->width) * best->height) best = &c;
+    }
+    if (!best) {
+        throw Error(ErrorCode::unsupported,
+                    "set_atlas: its " + std::to_string(levels.size()) + " levels need a " +
+                        std::to_string(candidates[0].width) + "x" +
+                        std::to_string(candidates[0].height) + " or a " +
+                        std::to_string(candidates[1].width) + "x" +
+                        std::to_string(candidates[1].height) + " texture, beyond the GPU's " +
+                        std::to_string(max_size) + " texels");
+    }
+    return *best;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -76,10 +137,12 @@ struct Renderer::Impl {
 
     GLuint atlas = 0;
     uint32_t atlas_levels = 0;
-    float layer_size[2] = {0.0f, 0.0f};
+    float atlas_size[2] = {0.0f, 0.0f};
+    float level_origin[2 * kMaxAtlasLevels] = {};
     float level_size[2 * kMaxAtlasLevels] = {};
 
     GLuint texture = 0;
+    float max_anisotropy = 1.0f;  // GL_MAX_TEXTURE_MAX_ANISOTROPY (1: not supported)
 
     GLuint fbo = 0, color_rb = 0, depth_rb = 0, id_rb = 0;
     uint32_t fbo_width = 0, fbo_height = 0;
@@ -140,6 +203,11 @@ struct Renderer::Impl {
         if (!mesh_colors && texture == 0) {
             throw Error(ErrorCode::invalid_argument, "render: no 2D texture (set_texture)");
         }
+        if (options.anisotropy < 1 || options.anisotropy > kMaxAnisotropy) {
+            throw Error(ErrorCode::invalid_argument,
+                        "render: anisotropy " + std::to_string(options.anisotropy) +
+                            " is not in 1.." + std::to_string(kMaxAnisotropy));
+        }
         const Camera camera =
             make_camera(box_min, box_max, options.view, options.width, options.height);
         ensure_framebuffer(options.width, options.height);
@@ -183,9 +251,12 @@ struct Renderer::Impl {
         if (mesh_colors) {
             glBindTextureUnit(0, atlas);
             glUniform1i(program.uniform("u_atlas"), 0);
-            glUniform2fv(program.uniform("u_layer_size"), 1, layer_size);
+            glUniform2fv(program.uniform("u_atlas_size"), 1, atlas_size);
+            glUniform2fv(program.uniform("u_level_origin"), GLsizei(kMaxAtlasLevels), level_origin);
             glUniform2fv(program.uniform("u_level_size"), GLsizei(kMaxAtlasLevels), level_size);
             glUniform1i(program.uniform("u_num_levels"), int(atlas_levels));
+            glUniform1i(program.uniform("u_anisotropy"),
+                        options.filter == TextureFilter::trilinear ? int(options.anisotropy) : 1);
         } else {
             glBindTextureUnit(0, texture);
             GLint min_filter = GL_LINEAR_MIPMAP_LINEAR, mag_filter = GL_LINEAR;
@@ -197,6 +268,12 @@ struct Renderer::Impl {
             }
             glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, min_filter);
             glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, mag_filter);
+            if (max_anisotropy > 1.0f) {
+                const float anisotropy = options.filter == TextureFilter::trilinear
+                                             ? std::min(float(options.anisotropy), max_anisotropy)
+                                             : 1.0f;
+                glTextureParameterf(texture, GL_TEXTURE_MAX_ANISOTROPY, anisotropy);
+            }
             glUniform1i(program.uniform("u_texture"), 0);
         }
         glBindVertexArray(vao);
@@ -232,11 +309,29 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
         std::make_unique<detail::ShaderProgram>("render_mesh.vert", "mesh_color_texture.frag");
     impl_->texture_program =
         std::make_unique<detail::ShaderProgram>("render_mesh.vert", "texture_2d.frag");
+    // Anisotropic filtering of 2D textures: core in OpenGL 4.6, an extension before.
+    GLint extensions = 0;
+    glGetIntegerv(GL_NUM_EXTENSIONS, &extensions);
+    for (GLint i = 0; i < extensions; ++i) {
+        const char* name = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, GLuint(i)));
+        if (name != nullptr && (std::strcmp(name, "GL_EXT_texture_filter_anisotropic") == 0 ||
+                                std::strcmp(name, "GL_ARB_texture_filter_anisotropic") == 0)) {
+            glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &impl_->max_anisotropy);
+            break;
+        }
+    }
+    check_gl("renderer setup");
 }
 
 Renderer::~Renderer() = default;
 
 const Context& Renderer::context() const { return *impl_->context; }
+
+float Renderer::max_texture_anisotropy() const { return impl_->max_anisotropy; }
+
+glm::uvec2 Renderer::atlas_texture_size() const {
+    return glm::uvec2(uint32_t(impl_->atlas_size[0]), uint32_t(impl_->atlas_size[1]));
+}
 
 void Renderer::set_mesh(const RenderMesh& mesh) {
     Impl& m = *impl_;
@@ -265,6 +360,7 @@ void Renderer::set_mesh(const RenderMesh& mesh) {
             {5, 2, offsetof(RenderVertex, face_uv), false},
             {6, 2, offsetof(RenderVertex, face), true},  // face, sub: adjacent uint32s
             {7, 1, offsetof(RenderVertex, max_level), false},
+            {8, 1, offsetof(RenderVertex, triangle), false},
         };
         static_assert(offsetof(RenderVertex, sub) == offsetof(RenderVertex, face) + 4,
                       "face and sub must be adjacent for the uvec2 attribute");
@@ -303,36 +399,34 @@ void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format)
                                                      " levels, at most " +
                                                      std::to_string(kMaxAtlasLevels));
     }
-    const uint32_t width = atlas.levels[0].width, height = atlas.levels[0].height;
-    const GLint max_size = get_integer(GL_MAX_TEXTURE_SIZE);
-    const GLint max_layers = get_integer(GL_MAX_ARRAY_TEXTURE_LAYERS);
-    if (width == 0 || height == 0 || width > uint32_t(max_size) || height > uint32_t(max_size) ||
-        levels > uint32_t(max_layers)) {
-        throw Error(ErrorCode::unsupported,
-                    "set_atlas: " + std::to_string(width) + "x" + std::to_string(height) + "x" +
-                        std::to_string(levels) + " exceeds the GPU's texture limits (" +
-                        std::to_string(max_size) + " texels, " + std::to_string(max_layers) +
-                        " layers)");
-    }
-    if (m.atlas != 0) glDeleteTextures(1, &m.atlas);
-    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &m.atlas);
-    glTextureStorage3D(m.atlas, 1, internal_format(format), GLsizei(width), GLsizei(height),
-                       GLsizei(levels));
-    const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-    glClearTexImage(m.atlas, 0, GL_RGBA, GL_FLOAT, zero);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    std::fill(std::begin(m.level_size), std::end(m.level_size), 1.0f);
     for (uint32_t l = 0; l < levels; ++l) {
         const atlas::AtlasLevel& level = atlas.levels[l];
-        if (level.width > width || level.height > height ||
+        if (level.width == 0 || level.height == 0 ||
             level.texels.size() != size_t(level.width) * level.height * atlas.channels) {
             throw Error(ErrorCode::invalid_argument,
                         "set_atlas: level " + std::to_string(l) + " has a bad size");
         }
+    }
+    const LevelPlacement placement =
+        place_levels(atlas.levels, uint32_t(get_integer(GL_MAX_TEXTURE_SIZE)));
+    if (m.atlas != 0) glDeleteTextures(1, &m.atlas);
+    glCreateTextures(GL_TEXTURE_2D, 1, &m.atlas);
+    glTextureStorage2D(m.atlas, 1, internal_format(format), GLsizei(placement.width),
+                       GLsizei(placement.height));
+    const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    glClearTexImage(m.atlas, 0, GL_RGBA, GL_FLOAT, zero);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    std::fill(std::begin(m.level_size), std::end(m.level_size), 1.0f);
+    std::fill(std::begin(m.level_origin), std::end(m.level_origin), 0.0f);
+    for (uint32_t l = 0; l < levels; ++l) {
+        const atlas::AtlasLevel& level = atlas.levels[l];
         const std::vector<float> rgba =
             to_rgba(level.width, level.height, atlas.channels, level.texels.data(), false);
-        glTextureSubImage3D(m.atlas, 0, 0, 0, GLint(l), GLsizei(level.width), GLsizei(level.height),
-                            1, GL_RGBA, GL_FLOAT, rgba.data());
+        glTextureSubImage2D(m.atlas, 0, GLint(placement.origin[l].x), GLint(placement.origin[l].y),
+                            GLsizei(level.width), GLsizei(level.height), GL_RGBA, GL_FLOAT,
+                            rgba.data());
+        m.level_origin[2 * l] = float(placement.origin[l].x);
+        m.level_origin[2 * l + 1] = float(placement.origin[l].y);
         m.level_size[2 * l] = float(level.width);
         m.level_size[2 * l + 1] = float(level.height);
     }
@@ -342,8 +436,8 @@ void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format)
     glTextureParameteri(m.atlas, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     check_gl("set_atlas");
     m.atlas_levels = levels;
-    m.layer_size[0] = float(width);
-    m.layer_size[1] = float(height);
+    m.atlas_size[0] = float(placement.width);
+    m.atlas_size[1] = float(placement.height);
 }
 
 void Renderer::set_texture(uint32_t width, uint32_t height, uint32_t channels, const float* pixels,

@@ -125,6 +125,7 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
                     vertex.face = f;
                     vertex.sub = s;
                     vertex.max_level = max_level;
+                    vertex.triangle = triangle ? 1.0f : 0.0f;
                     mesh.vertices.push_back(vertex);
                 }
             }

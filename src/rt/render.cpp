@@ -10,7 +10,10 @@
 #include <chrono>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <glm/vec4.hpp>
 #include <mutex>
+#include <string>
+#include <vector>
 
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
@@ -43,6 +46,12 @@ RenderResult render(const Scene& scene, const ColorSource& colors, const RenderO
         throw Error(ErrorCode::invalid_argument,
                     "trilinear filtering needs mesh colors whose resolutions are all powers of "
                     "two (for their mip-maps)");
+    if (o.samples_per_axis < 1 || o.samples_per_axis > 64)
+        throw Error(ErrorCode::invalid_argument,
+                    "samples_per_axis " + std::to_string(o.samples_per_axis) + " is not in 1..64");
+    const uint32_t S = o.samples_per_axis;
+    const double step = 1.0 / S;  // sub-pixel spacing
+    const float sample_weight = 1.0f / float(S * S);
     const auto start = std::chrono::steady_clock::now();
     RenderResult result;
     result.width = o.width;
@@ -79,20 +88,38 @@ RenderResult render(const Scene& scene, const ColorSource& colors, const RenderO
                     if (!o.progress(done, num_tiles)) cancelled = true;
                 }
             };
-            std::vector<uint32_t> pixel;
+            // Samples of the tile's pixels, pixel after pixel: the sum per pixel is then
+            // taken in one fixed order, whatever the thread count.
+            const uint32_t tile_width = r.cols().end() - r.cols().begin();
+            std::vector<glm::vec4> sum(size_t(tile_width) * (r.rows().end() - r.rows().begin()),
+                                       glm::vec4(0.0f));
+            std::vector<uint32_t> pixel, slot;
+            std::vector<uint8_t> central;  // the sample the ID pass records
+            std::vector<glm::dvec2> position;
             std::vector<Hit> hit;
             std::vector<glm::dvec3> dir;
             for (uint32_t y = r.rows().begin(); y != r.rows().end(); ++y)
-                for (uint32_t x = r.cols().begin(); x != r.cols().end(); ++x) {
-                    const glm::dvec3 d = camera.ray_direction(x + 0.5, y + 0.5);
-                    const Hit h = scene.intersect(camera.eye, d);
-                    if (!h.hit) continue;
-                    pixel.push_back(y * o.width + x);
-                    hit.push_back(h);
-                    dir.push_back(d);
-                }
+                for (uint32_t x = r.cols().begin(); x != r.cols().end(); ++x)
+                    for (uint32_t sy = 0; sy < S; ++sy)
+                        for (uint32_t sx = 0; sx < S; ++sx) {
+                            const glm::dvec2 at(x + (sx + 0.5) * step, y + (sy + 0.5) * step);
+                            const glm::dvec3 d = camera.ray_direction(at.x, at.y);
+                            const Hit h = scene.intersect(camera.eye, d);
+                            const uint32_t s =
+                                (y - r.rows().begin()) * tile_width + (x - r.cols().begin());
+                            if (!h.hit) {
+                                sum[s] += o.background;
+                                continue;
+                            }
+                            pixel.push_back(y * o.width + x);
+                            slot.push_back(s);
+                            central.push_back(sx == S / 2 && sy == S / 2);
+                            position.push_back(at);
+                            hit.push_back(h);
+                            dir.push_back(d);
+                        }
             const size_t n = hit.size();
-            if (n == 0) {
+            if (n == 0 && S == 1) {
                 tile_done();
                 return;
             }
@@ -108,9 +135,9 @@ RenderResult render(const Scene& scene, const ColorSource& colors, const RenderO
                 ddx.resize(n);
                 ddy.resize(n);
                 for (size_t k = 0; k < n; ++k) {
-                    const uint32_t px = pixel[k] % o.width, py = pixel[k] / o.width;
-                    const glm::dvec3 dx = camera.ray_direction(px + 1.5, py + 0.5);
-                    const glm::dvec3 dy = camera.ray_direction(px + 0.5, py + 1.5);
+                    const glm::dvec2 at = position[k];
+                    const glm::dvec3 dx = camera.ray_direction(at.x + step, at.y);
+                    const glm::dvec3 dy = camera.ray_direction(at.x, at.y + step);
                     ddx[k] = param_differential(limit[k], hit[k].normal, camera.eye, dx,
                                                 hit[k].position);
                     ddy[k] = param_differential(limit[k], hit[k].normal, camera.eye, dy,
@@ -129,12 +156,8 @@ RenderResult render(const Scene& scene, const ColorSource& colors, const RenderO
                 }
                 const double lambert = std::abs(glm::dot(normal, dir[k]));
                 const float shade = o.lighting.ambient + o.lighting.diffuse * float(lambert);
-                float* out = &result.rgba[size_t(pixel[k]) * 4];
-                out[0] = albedo[k].x * shade;
-                out[1] = albedo[k].y * shade;
-                out[2] = albedo[k].z * shade;
-                out[3] = 1.0f;
-                if (o.id_pass) {
+                sum[slot[k]] += glm::vec4(albedo[k] * shade, 1.0f);
+                if (o.id_pass && central[k]) {
                     result.id.face[pixel[k]] = points[k].face;
                     result.id.sub[pixel[k]] = points[k].sub;
                     result.id.u[pixel[k]] = points[k].u;
@@ -142,11 +165,19 @@ RenderResult render(const Scene& scene, const ColorSource& colors, const RenderO
                     result.id.hit[pixel[k]] = 1;
                 }
             }
+            for (uint32_t y = r.rows().begin(); y != r.rows().end(); ++y)
+                for (uint32_t x = r.cols().begin(); x != r.cols().end(); ++x) {
+                    const glm::vec4 c =
+                        sum[(y - r.rows().begin()) * tile_width + (x - r.cols().begin())] *
+                        sample_weight;
+                    float* out = &result.rgba[(size_t(y) * o.width + x) * 4];
+                    for (int ch = 0; ch < 4; ++ch) out[ch] = c[ch];
+                }
             hits.fetch_add(n);
             tile_done();
         });
     if (cancelled) throw Error(ErrorCode::cancelled, "render cancelled");
-    result.rays = pixels;
+    result.rays = uint64_t(pixels) * S * S;
     result.hits = hits.load();
     result.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

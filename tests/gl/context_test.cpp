@@ -62,10 +62,11 @@ TEST(Shaders, EmbeddedFromShadersDirectory) {
 
 TEST(Shaders, NoSamplerArrays) {
     // docs/design.md section 9: sampler arrays indexed by a variable return wrong texels on
-    // llvmpipe; the mesh color shader must use one sampler2DArray instead.
+    // llvmpipe; the mesh color shader keeps every level in its region of one 2D texture.
     const std::string text = shader_source("mesh_color_texture.frag");
-    EXPECT_NE(text.find("sampler2DArray u_atlas;"), std::string::npos);
+    EXPECT_NE(text.find("uniform sampler2D u_atlas;"), std::string::npos);
     EXPECT_EQ(text.find("sampler2D level["), std::string::npos);
+    EXPECT_EQ(text.find("sampler2DArray"), std::string::npos);
 }
 
 }  // namespace

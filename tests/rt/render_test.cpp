@@ -3,7 +3,9 @@
 #include "meshcolors/rt/render.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -141,6 +143,56 @@ TEST(RenderTest, DisplacedRendersAndErrors) {
     } catch (const Error& e) {
         EXPECT_EQ(e.code(), ErrorCode::cancelled) << e.what();
     }
+}
+
+// Supersampling (samples_per_axis S): every pixel is the mean of its S x S sub-pixel rays,
+// so each pixel equals the mean of the S x S block of a one-ray render S times larger
+// (the same rays), silhouette pixels get partial coverage, and the image is the same for
+// 1 and 2 threads.
+TEST(RenderTest, SupersampledPixelsAverageTheirSubPixelRays) {
+    const auto s = shape("catmark_torus");
+    const auto colors = testing::noise_colors(*s, 8);
+    const rt::Scene scene = rt::Scene::build(s->cage, *s->surface, {});
+    const rt::ColorSource source = rt::ColorSource::from_mesh_colors(colors);
+    constexpr uint32_t S = 4, W = 48, H = 32;
+    rt::RenderOptions o;
+    o.width = W;
+    o.height = H;
+    o.samples_per_axis = S;
+    o.id_pass = true;
+    const rt::RenderResult r = rt::render(scene, source, o);
+    EXPECT_EQ(r.rays, uint64_t(W) * H * S * S);
+    rt::RenderOptions big = o;
+    big.width = W * S;
+    big.height = H * S;
+    big.samples_per_axis = 1;
+    const rt::RenderResult one = rt::render(scene, source, big);
+    uint64_t partial = 0;
+    double worst = 0.0;
+    for (uint32_t y = 0; y < H; ++y)
+        for (uint32_t x = 0; x < W; ++x)
+            for (uint32_t c = 0; c < 4; ++c) {
+                double mean = 0.0;
+                for (uint32_t j = 0; j < S; ++j)
+                    for (uint32_t i = 0; i < S; ++i)
+                        mean += one.rgba[(size_t(y * S + j) * W * S + x * S + i) * 4 + c];
+                mean /= S * S;
+                const float value = r.rgba[(size_t(y) * W + x) * 4 + c];
+                worst = std::max(worst, std::fabs(mean - value));
+                if (c == 3 && value > 0.0f && value < 1.0f) ++partial;
+            }
+    EXPECT_LT(worst, 1e-5);
+    EXPECT_GT(partial, 20u);
+    {
+        tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+        EXPECT_EQ(rt::render(scene, source, o).rgba, r.rgba);
+    }
+    {
+        tbb::global_control two_threads(tbb::global_control::max_allowed_parallelism, 2);
+        EXPECT_EQ(rt::render(scene, source, o).rgba, r.rgba);
+    }
+    o.samples_per_axis = 0;
+    EXPECT_THROW(rt::render(scene, source, o), Error);
 }
 
 }  // namespace

@@ -4,14 +4,20 @@
 /// ordinary 2D texture, offscreen into an RGBA8 color buffer, a depth buffer and an
 /// optional RGBA32F ID buffer, read back into float images.
 ///
-/// Mesh color textures: every atlas level is one layer of a sampler2DArray (each layer as
-/// large as level 0, level l's texels in its lower-left corner), sampled at
-/// (ts / 2^l + td) / size_0 with the coordinate clamped to level l's own texel centres
-/// (docs/design.md section 9: sampler arrays indexed by a non-constant index return wrong
-/// texels on llvmpipe, so there are none). Trilinear picks
+/// Mesh color textures: every atlas level sits in its own region of one 2D texture, as
+/// large as the level (level 0 at the origin, levels 1.. on shelves beside it: about 1.5 x
+/// level 0 in all, of which the levels fill about 4/3), sampled at (ts / 2^l + td) with the
+/// coordinate clamped to level l's own texel centres, moved by the level's origin and
+/// normalised by the texture size (docs/design.md section 9: sampler arrays indexed by a
+/// non-constant index return wrong texels on llvmpipe, so there are none). Trilinear picks
 /// lambda = log2(max(|dFdx(ts)|, |dFdy(ts)|)), clamped to [0, min(levels - 1, log2 B)],
-/// and blends levels floor(lambda) and floor(lambda) + 1. Ordinary 2D textures use the
-/// hardware's own mip-maps (glGenerateMipmap) and GL_LINEAR_MIPMAP_LINEAR.
+/// and blends levels floor(lambda) and floor(lambda) + 1. Anisotropic (trilinear with
+/// RenderOptions::anisotropy N > 1) follows EXT_texture_filter_anisotropic with the 4D
+/// coordinates: n = min(ceil(P_max / P_min), N) trilinear samples spread over the
+/// footprint's major axis, each at lambda = log2(P_max / n), the samples clamped to the
+/// fragment's own face (its block) so that no sample reads another face. Ordinary 2D
+/// textures use the hardware's own mip-maps (glGenerateMipmap), GL_LINEAR_MIPMAP_LINEAR and
+/// GL_TEXTURE_MAX_ANISOTROPY.
 ///
 /// Lighting (Shading::headlight) is the rt layer's (rt/shading.hpp): a headlight, Lambert,
 /// two-sided, color * (ambient + diffuse * |n . l|), l the direction from the surface
@@ -20,6 +26,7 @@
 /// below 2^24).
 
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 #include <memory>
 #include <vector>
@@ -54,6 +61,11 @@ struct RenderOptions {
     uint32_t width = 512, height = 512;  ///< image size in pixels
     View view;                           ///< camera (camera.hpp); default frames the model
     TextureFilter filter = TextureFilter::trilinear;
+    /// With trilinear: at most this many samples along the pixel footprint's major axis
+    /// (1 to 16; 1: isotropic trilinear). Mesh color textures take them in the shader with
+    /// the 4D coordinates (file comment); 2D textures get GL_TEXTURE_MAX_ANISOTROPY, at
+    /// most Renderer::max_texture_anisotropy().
+    uint32_t anisotropy = 1;
     /// Level used by nearest and bilinear (clamped to each block's coarsest level).
     uint32_t level = 0;
     glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f};  ///< RGBA of uncovered pixels
@@ -92,11 +104,17 @@ class Renderer {
     Renderer& operator=(const Renderer&) = delete;
 
     const Context& context() const;
+    /// The hardware's largest anisotropy for 2D textures (GL_MAX_TEXTURE_MAX_ANISOTROPY of
+    /// GL_EXT/ARB_texture_filter_anisotropic), 1 when the driver has neither.
+    float max_texture_anisotropy() const;
+    /// Size in texels of the 2D texture holding every level of the last set_atlas (0, 0
+    /// before one).
+    glm::uvec2 atlas_texture_size() const;
 
     /// Uploads the mesh (replacing the previous one).
     void set_mesh(const RenderMesh& mesh);
-    /// Uploads every atlas level into one texture array. Colors of 1 channel become gray,
-    /// 3 channels get alpha 1. Throws invalid_argument for an empty atlas or more than 16
+    /// Uploads every atlas level into its region of one 2D texture. Colors of 1 channel become
+    /// gray, 3 channels get alpha 1. Throws invalid_argument for an empty atlas or more than 16
     /// levels, Error(unsupported) when it exceeds the GPU's texture limits.
     void set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format = TexelFormat::rgba8);
     /// Uploads a 2D texture of width x height x channels (1 to 4) floats, rows top-down as
@@ -106,8 +124,9 @@ class Renderer {
     void set_texture(uint32_t width, uint32_t height, uint32_t channels, const float* pixels,
                      TexelFormat format = TexelFormat::rgba8, WrapMode wrap = WrapMode::repeat);
 
-    /// Renders and reads back. Throws invalid_argument when the mesh or the texture the
-    /// options ask for is missing, or for an image size beyond the GPU's limits.
+    /// Renders and reads back. Throws invalid_argument for an anisotropy outside 1..16, when
+    /// the mesh or the texture the options ask for is missing, or for an image size beyond
+    /// the GPU's limits.
     RenderResult render(const RenderOptions& options);
     /// Draws without reading back and waits for the GPU (glFinish): for benchmarks.
     void draw(const RenderOptions& options);

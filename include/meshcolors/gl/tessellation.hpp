@@ -51,6 +51,9 @@ struct RenderVertex {
     uint32_t sub = 0;         ///< FacePoint sub
     /// Coarsest mip level the vertex's block has (log2 B); the shader clamps to it.
     float max_level = 0.0f;
+    /// 1 on triangles (face (u, v) domain u, v >= 0, u + v <= 1), 0 on quads and sub-faces
+    /// ([0, 1]^2): anisotropic filtering keeps its samples inside the domain.
+    float triangle = 0.0f;
 };
 
 struct RenderMesh {
