@@ -163,4 +163,33 @@ TEST_F(GlCliTest, GlRendersATexture) {
     EXPECT_GT(opaque, 1000u);
 }
 
+// --filter anisotropic[:N]: trilinear with N samples along the footprint, gl only; a bad N
+// or the Embree backend is a usage error (exit 2) that writes nothing.
+TEST_F(GlCliTest, AnisotropicFilterIsGlOnlyWithNFromTwoToSixteen) {
+    const std::string plane = data_path("plane/bilinear_plane.obj");
+    run_ok({"new", plane, "--scheme", "bilinear", "--resolution", "16", "--fill", "checker",
+            "--out", path("plane.mcol"), "--quiet"});
+    for (const char* filter : {"anisotropic", "anisotropic:2", "anisotropic:16"}) {
+        const RunResult r = run({"render", plane, "--colors", path("plane.mcol"), "--backend",
+                                 "gl", "--size", "64x32", "--view", "20,5,1.0", "--filter",
+                                 filter, "--out", path("plane.png"), "--quiet"});
+        EXPECT_EQ(r.status, 0) << filter << ": " << r.err;
+        EXPECT_TRUE(fs::exists(path("plane.png"))) << filter;
+        fs::remove(path("plane.png"));
+    }
+    for (const char* filter : {"anisotropic:1", "anisotropic:17", "anisotropic:", "anisotropic8"}) {
+        const RunResult r = run({"render", plane, "--colors", path("plane.mcol"), "--backend",
+                                 "gl", "--size", "64x32", "--filter", filter, "--out",
+                                 path("bad.png"), "--quiet"});
+        EXPECT_EQ(r.status, 2) << filter;
+        EXPECT_NE(r.err.find("--filter"), std::string::npos) << filter << ": " << r.err;
+        EXPECT_FALSE(fs::exists(path("bad.png"))) << filter;
+    }
+    const RunResult embree = run({"render", plane, "--colors", path("plane.mcol"), "--size",
+                                  "64x32", "--filter", "anisotropic:4", "--out", path("bad.png")});
+    EXPECT_EQ(embree.status, 2);
+    EXPECT_NE(embree.err.find("only --backend gl"), std::string::npos) << embree.err;
+    EXPECT_FALSE(fs::exists(path("bad.png")));
+}
+
 }  // namespace

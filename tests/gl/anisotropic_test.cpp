@@ -31,7 +31,7 @@ constexpr uint32_t kWidth = 160, kHeight = 120;
 const View kGrazing{20.0, 7.0, 1.1};  // low over the plane: footprints 5-30x longer than wide
 
 /// data/plane/bilinear_plane.obj (8 x 8 quads on y = 0), or each of its quads split into
-/// two triangles.
+/// two triangles (UVs too).
 Cage plane(bool triangles) {
     Cage quads = io::read_cage(testing::data_path("plane/bilinear_plane.obj"));
     if (!triangles) return quads;
@@ -43,6 +43,11 @@ Cage plane(bool triangles) {
         const uint32_t* q = &quads.face_vertices[4 * f];
         cage.face_sizes.insert(cage.face_sizes.end(), {3, 3});
         cage.face_vertices.insert(cage.face_vertices.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+    }
+    cage.uv_indices.clear();
+    for (size_t f = 0; f < quads.face_sizes.size() && quads.has_uvs(); ++f) {
+        const uint32_t* q = &quads.uv_indices[4 * f];
+        cage.uv_indices.insert(cage.uv_indices.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
     }
     return cage;
 }
