@@ -93,29 +93,8 @@ void BM_Texture2D(benchmark::State& state) {
 }
 BENCHMARK(BM_Texture2D)->Unit(benchmark::kMillisecond);
 
-void BM_SideBySide(benchmark::State& state) {
-    draw(gl::TextureKind::mesh_colors);
-    draw(gl::TextureKind::texture_2d);
-    double mesh_colors = 0.0, texture = 0.0;
-    for (auto _ : state) {
-        auto t0 = std::chrono::steady_clock::now();
-        draw(gl::TextureKind::mesh_colors);
-        auto t1 = std::chrono::steady_clock::now();
-        draw(gl::TextureKind::texture_2d);
-        auto t2 = std::chrono::steady_clock::now();
-        mesh_colors += std::chrono::duration<double, std::milli>(t1 - t0).count();
-        texture += std::chrono::duration<double, std::milli>(t2 - t1).count();
-    }
-    const double n = double(state.iterations());
-    state.counters["mesh_color_ms"] = mesh_colors / n;
-    state.counters["texture_2d_ms"] = texture / n;
-    state.counters["ratio"] = mesh_colors / texture;
-}
-BENCHMARK(BM_SideBySide)->Unit(benchmark::kMillisecond);
-
-void BM_AnisotropicSideBySide(benchmark::State& state) {
-    const uint32_t anisotropy = uint32_t(state.range(0));
-    const View view = state.range(1) ? View{60.0, 4.0, 1.3} : View{};
+// Both textures drawn alternately in every iteration; their mean frame times and ratio.
+void side_by_side(benchmark::State& state, uint32_t anisotropy, View view) {
     draw(gl::TextureKind::mesh_colors, anisotropy, view);
     draw(gl::TextureKind::texture_2d, anisotropy, view);
     double mesh_colors = 0.0, texture = 0.0;
@@ -132,6 +111,14 @@ void BM_AnisotropicSideBySide(benchmark::State& state) {
     state.counters["mesh_color_ms"] = mesh_colors / n;
     state.counters["texture_2d_ms"] = texture / n;
     state.counters["ratio"] = mesh_colors / texture;
+}
+
+void BM_SideBySide(benchmark::State& state) { side_by_side(state, 1, View{}); }
+BENCHMARK(BM_SideBySide)->Unit(benchmark::kMillisecond);
+
+void BM_AnisotropicSideBySide(benchmark::State& state) {
+    side_by_side(state, uint32_t(state.range(0)),
+                 state.range(1) ? View{60.0, 4.0, 1.3} : View{});
     state.counters["hw_max_aniso"] = double(fixture().renderer->max_texture_anisotropy());
 }
 BENCHMARK(BM_AnisotropicSideBySide)

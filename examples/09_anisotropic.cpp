@@ -36,18 +36,6 @@
 
 namespace mc = meshcolors;
 
-// An RGBA float image (rows top-down) as an io::Image with its RGB channels.
-static mc::io::Image rgb(uint32_t width, uint32_t height, const std::vector<float>& rgba) {
-    mc::io::Image image;
-    image.width = width;
-    image.height = height;
-    image.channels = 3;
-    image.pixels.resize(size_t(width) * height * 3);
-    for (size_t i = 0; i < size_t(width) * height; ++i)
-        for (uint32_t c = 0; c < 3; ++c) image.pixels[3 * i + c] = rgba[4 * i + c];
-    return image;
-}
-
 int main(int argc, char** argv) {
     try {
         const std::string out_dir =
@@ -113,19 +101,18 @@ int main(int argc, char** argv) {
         std::vector<uint8_t> covered(size_t(width) * height);
         for (size_t i = 0; i < covered.size(); ++i)
             covered[i] = trilinear.id.pixels[4 * i] > 0.0f && reference.rgba[4 * i + 3] >= 1.0f;
-        const mc::io::Image ref = rgb(width, height, reference.rgba);
-        const double db_trilinear =
-            mc::bake::psnr(rgb(width, height, trilinear.color.pixels), ref, covered);
-        const double db_anisotropic =
-            mc::bake::psnr(rgb(width, height, anisotropic.color.pixels), ref, covered);
+        const mc::io::Image ref{width, height, 4, reference.rgba};
+        const mc::io::Image tri{width, height, 4, trilinear.color.pixels};
+        const mc::io::Image aniso{width, height, 4, anisotropic.color.pixels};
+        const double db_trilinear = mc::bake::psnr(tri, ref, covered, 3);     // RGB
+        const double db_anisotropic = mc::bake::psnr(aniso, ref, covered, 3);
         std::printf("renderer: %s (hardware anisotropy for 2D textures: up to %.0f)\n",
                     renderer.context().description().c_str(), renderer.max_texture_anisotropy());
         std::printf("PSNR against the 64-ray reference: trilinear %.2f dB, anisotropic:8 %.2f dB\n",
                     db_trilinear, db_anisotropic);
 
-        mc::io::write_image(out_dir + "/trilinear.png", rgb(width, height, trilinear.color.pixels));
-        mc::io::write_image(out_dir + "/anisotropic.png",
-                            rgb(width, height, anisotropic.color.pixels));
+        mc::io::write_image(out_dir + "/trilinear.png", tri);  // RGBA: the background transparent
+        mc::io::write_image(out_dir + "/anisotropic.png", aniso);
         mc::io::write_image(out_dir + "/reference.png", ref);
         std::printf("wrote trilinear.png, anisotropic.png and reference.png in %s\n",
                     out_dir.c_str());

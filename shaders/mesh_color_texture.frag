@@ -24,7 +24,7 @@ uniform vec2 u_level_size[16];      // each level's own size in texels
 uniform int u_num_levels;
 uniform int u_filter;               // 0 nearest, 1 bilinear, 2 trilinear
 uniform int u_level;                // the level of nearest and bilinear
-uniform int u_anisotropy;           // trilinear: at most this many samples (1: isotropic)
+uniform int u_anisotropy;           // MESHCOLORS_ANISOTROPIC: at most this many samples
 uniform int u_shading;              // 0 unlit, 1 headlight
 uniform vec3 u_eye;
 uniform float u_ambient;  // headlight lighting as the rt layer shades (rt/shading.hpp)
@@ -84,30 +84,33 @@ void main() {
     if (u_filter == 2) {
         float px = length(dx), py = length(dy);
         float major = max(px, py);
-        // Isotropic trilinear: the level of the longer axis. Anisotropic (the
-        // EXT_texture_filter_anisotropic rule): n = min(ceil(major / minor), N) samples
-        // spread over the major axis, each at level log2(major / n) (about the minor axis).
+#ifndef MESHCOLORS_ANISOTROPIC
+        // Isotropic trilinear: the level of the longer axis.
+        color = sample_trilinear(v_ts, log2(max(major, 1e-30)), coarsest);
+#else
+        // Anisotropic (the EXT_texture_filter_anisotropic rule): n = min(ceil(major /
+        // minor), N) samples spread over the major axis, each at level log2(major / n)
+        // (about the minor axis). A program of its own (the renderer compiles this file
+        // twice): llvmpipe runs both sides of a branch, even on a uniform, so the samples
+        // would slow down trilinear renders.
         float n = min(ceil(major / max(min(px, py), 1e-30)), float(u_anisotropy));
         float lambda = log2(max(major / n, 1e-30));
-        if (n <= 1.0) {
-            color = sample_trilinear(v_ts, lambda, coarsest);
-        } else {
-            vec2 axis_ts = px >= py ? dx : dy;
-            vec2 axis_uv = px >= py ? duv_dx : duv_dy;
-            // Keep every sample on the fragment's own face (its block): clamp the offsets
-            // to the part of the axis inside the face's domain. Its border texels are
-            // shared with the neighbour, so the clamped footprint stays seam-free.
-            float reach_plus = 0.5 * inside_fraction(v_face_uv, 0.5 * axis_uv);
-            float reach_minus = 0.5 * inside_fraction(v_face_uv, -0.5 * axis_uv);
-            color = vec4(0.0);
-            int count = int(n);
-            for (int i = 0; i < 16; ++i) {
-                if (i >= count) break;
-                float f = clamp((float(i) + 0.5) / n - 0.5, -reach_minus, reach_plus);
-                color += sample_trilinear(v_ts + f * axis_ts, lambda, coarsest);
-            }
-            color /= n;
+        vec2 axis_ts = px >= py ? dx : dy;
+        vec2 axis_uv = px >= py ? duv_dx : duv_dy;
+        // Keep every sample on the fragment's own face (its block): clamp the offsets to
+        // the part of the axis inside the face's domain. Its border texels are shared with
+        // the neighbour, so the clamped footprint stays seam-free.
+        float reach_plus = 0.5 * inside_fraction(v_face_uv, 0.5 * axis_uv);
+        float reach_minus = 0.5 * inside_fraction(v_face_uv, -0.5 * axis_uv);
+        color = vec4(0.0);
+        int count = int(n);
+        for (int i = 0; i < 16; ++i) {
+            if (i >= count) break;
+            float f = clamp((float(i) + 0.5) / n - 0.5, -reach_minus, reach_plus);
+            color += sample_trilinear(v_ts + f * axis_ts, lambda, coarsest);
         }
+        color /= n;
+#endif
     } else {
         color = sample_level(v_ts, min(u_level, coarsest));
     }

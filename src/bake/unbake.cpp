@@ -394,7 +394,8 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     return result;
 }
 
-double psnr(const io::Image& a, const io::Image& b, const std::vector<uint8_t>& mask) {
+double psnr(const io::Image& a, const io::Image& b, const std::vector<uint8_t>& mask,
+            uint32_t first_channels) {
     if (a.width != b.width || a.height != b.height)
         throw Error(ErrorCode::invalid_argument,
                     "psnr: images of different sizes (" + std::to_string(a.width) + "x" +
@@ -405,7 +406,12 @@ double psnr(const io::Image& a, const io::Image& b, const std::vector<uint8_t>& 
         throw Error(ErrorCode::invalid_argument, "psnr: the mask has " +
                                                      std::to_string(mask.size()) + " entries for " +
                                                      std::to_string(texels) + " texels");
-    const uint32_t channels = std::min(a.channels, b.channels);
+    const uint32_t common = std::min(a.channels, b.channels);
+    if (first_channels > common)
+        throw Error(ErrorCode::invalid_argument,
+                    "psnr: " + std::to_string(first_channels) + " channels asked, the images have " +
+                        std::to_string(a.channels) + " and " + std::to_string(b.channels));
+    const uint32_t channels = first_channels == 0 ? common : first_channels;
     if (channels == 0) throw Error(ErrorCode::invalid_argument, "psnr: an image has no channels");
     double sum = 0.0;
     uint64_t count = 0;

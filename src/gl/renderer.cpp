@@ -129,6 +129,7 @@ LevelPlacement place_levels(const std::vector<atlas::AtlasLevel>& levels, uint32
 struct Renderer::Impl {
     std::unique_ptr<Context> context;
     std::unique_ptr<detail::ShaderProgram> mesh_color_program;
+    std::unique_ptr<detail::ShaderProgram> anisotropic_program;  // MESHCOLORS_ANISOTROPIC
     std::unique_ptr<detail::ShaderProgram> texture_program;
     GLuint vao = 0, vbo = 0, ibo = 0;
     GLsizei index_count = 0;
@@ -159,6 +160,7 @@ struct Renderer::Impl {
         glDeleteRenderbuffers(3, renderbuffers);
         glDeleteFramebuffers(1, &fbo);
         mesh_color_program.reset();
+        anisotropic_program.reset();
         texture_program.reset();
     }
 
@@ -235,7 +237,11 @@ struct Renderer::Impl {
         const float depth_one = 1.0f;
         glClearBufferfv(GL_DEPTH, 0, &depth_one);
 
-        const detail::ShaderProgram& program = mesh_colors ? *mesh_color_program : *texture_program;
+        const bool anisotropic = options.filter == TextureFilter::trilinear && options.anisotropy > 1;
+        const detail::ShaderProgram& program =
+            !mesh_colors  ? *texture_program
+            : anisotropic ? *anisotropic_program
+                          : *mesh_color_program;
         glUseProgram(program.id());
         glUniformMatrix4fv(program.uniform("u_view"), 1, GL_FALSE,
                            glm::value_ptr(camera.view_matrix));
@@ -255,8 +261,7 @@ struct Renderer::Impl {
             glUniform2fv(program.uniform("u_level_origin"), GLsizei(kMaxAtlasLevels), level_origin);
             glUniform2fv(program.uniform("u_level_size"), GLsizei(kMaxAtlasLevels), level_size);
             glUniform1i(program.uniform("u_num_levels"), int(atlas_levels));
-            glUniform1i(program.uniform("u_anisotropy"),
-                        options.filter == TextureFilter::trilinear ? int(options.anisotropy) : 1);
+            glUniform1i(program.uniform("u_anisotropy"), int(options.anisotropy));
         } else {
             glBindTextureUnit(0, texture);
             GLint min_filter = GL_LINEAR_MIPMAP_LINEAR, mag_filter = GL_LINEAR;
@@ -307,6 +312,8 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
     impl_->context = Context::create();
     impl_->mesh_color_program =
         std::make_unique<detail::ShaderProgram>("render_mesh.vert", "mesh_color_texture.frag");
+    impl_->anisotropic_program = std::make_unique<detail::ShaderProgram>(
+        "render_mesh.vert", "mesh_color_texture.frag", "#define MESHCOLORS_ANISOTROPIC 1\n");
     impl_->texture_program =
         std::make_unique<detail::ShaderProgram>("render_mesh.vert", "texture_2d.frag");
     // Anisotropic filtering of 2D textures: core in OpenGL 4.6, an extension before.

@@ -33,10 +33,15 @@ const char* shader_source(const std::string& name) {
 namespace detail {
 namespace {
 
-GLuint compile(GLenum stage, const std::string& name) {
+// `defines` go right after the #version line (GLSL wants it first).
+GLuint compile(GLenum stage, const std::string& name, const std::string& defines) {
     const char* text = shader_source(name);
+    const char* body = std::strchr(text, '\n');
+    body = body ? body + 1 : text + std::strlen(text);
+    const std::string version(text, body);
+    const char* parts[3] = {version.c_str(), defines.c_str(), body};
     const GLuint shader = glCreateShader(stage);
-    glShaderSource(shader, 1, &text, nullptr);
+    glShaderSource(shader, 3, parts, nullptr);
     glCompileShader(shader);
     GLint ok = GL_FALSE;
     glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
@@ -54,11 +59,12 @@ GLuint compile(GLenum stage, const std::string& name) {
 
 }  // namespace
 
-ShaderProgram::ShaderProgram(const std::string& vertex_name, const std::string& fragment_name) {
-    const GLuint vs = compile(GL_VERTEX_SHADER, vertex_name);
+ShaderProgram::ShaderProgram(const std::string& vertex_name, const std::string& fragment_name,
+                             const std::string& fragment_defines) {
+    const GLuint vs = compile(GL_VERTEX_SHADER, vertex_name, "");
     GLuint fs = 0;
     try {
-        fs = compile(GL_FRAGMENT_SHADER, fragment_name);
+        fs = compile(GL_FRAGMENT_SHADER, fragment_name, fragment_defines);
     } catch (...) {
         glDeleteShader(vs);
         throw;

@@ -10,9 +10,11 @@ namespace meshcolors::gl::detail {
 
 class ShaderProgram {
   public:
-    /// Compiles and links; throws Error(unsupported) with the shader's name and the
-    /// driver's log on failure.
-    ShaderProgram(const std::string& vertex_name, const std::string& fragment_name);
+    /// Compiles and links; `fragment_defines` (e.g. "#define X 1\n") go right after the
+    /// fragment shader's #version line. Throws Error(unsupported) with the shader's name and
+    /// the driver's log on failure.
+    ShaderProgram(const std::string& vertex_name, const std::string& fragment_name,
+                  const std::string& fragment_defines = "");
     ~ShaderProgram();
     ShaderProgram(const ShaderProgram&) = delete;
     ShaderProgram& operator=(const ShaderProgram&) = delete;

@@ -76,18 +76,6 @@ testing::Scene plane_scene(bool triangles) {
     return scene;
 }
 
-/// The RGB channels of a width x height RGBA image.
-io::Image rgb(uint32_t width, uint32_t height, const std::vector<float>& rgba) {
-    io::Image image;
-    image.width = width;
-    image.height = height;
-    image.channels = 3;
-    image.pixels.resize(size_t(width) * height * 3);
-    for (size_t i = 0; i < size_t(width) * height; ++i)
-        for (uint32_t c = 0; c < 3; ++c) image.pixels[3 * i + c] = rgba[4 * i + c];
-    return image;
-}
-
 /// PSNR (bake::psnr) of `image` against `reference` over the pixels both cover entirely
 /// (the GL ID pass names a face, every reference sample hit), RGB.
 double psnr(const RenderImage& image, const RenderImage& id, const rt::RenderResult& reference,
@@ -96,8 +84,9 @@ double psnr(const RenderImage& image, const RenderImage& id, const rt::RenderRes
     for (size_t i = 0; i < mask.size(); ++i)
         mask[i] = id.pixels[4 * i] > 0.0f && reference.rgba[4 * i + 3] >= 1.0f;
     *pixels = uint64_t(std::count(mask.begin(), mask.end(), uint8_t(1)));
-    return bake::psnr(rgb(image.width, image.height, image.pixels),
-                      rgb(reference.width, reference.height, reference.rgba), mask);
+    const io::Image gl{image.width, image.height, 4, image.pixels};
+    const io::Image ref{reference.width, reference.height, 4, reference.rgba};
+    return bake::psnr(gl, ref, mask, 3);
 }
 
 /// The lower half of an image's rows (the near half of the floor).

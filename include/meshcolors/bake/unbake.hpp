@@ -38,7 +38,9 @@ struct UnbakeResult {
 UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOptions& options = {});
 
 /// PSNR in dB of `a` against `b` over the texels where mask != 0 (all when mask is
-/// empty), channels min(a, b), values clamped to [0, 1].
-double psnr(const io::Image& a, const io::Image& b, const std::vector<uint8_t>& mask = {});
+/// empty), the first `channels` channels (0: min(a, b); e.g. 3 for the RGB of RGBA
+/// renders), values clamped to [0, 1].
+double psnr(const io::Image& a, const io::Image& b, const std::vector<uint8_t>& mask = {},
+            uint32_t channels = 0);
 
 }  // namespace meshcolors::bake
