@@ -15,7 +15,8 @@ in vec2 v_uv;
 in vec2 v_face_uv;
 flat in uvec2 v_face_sub;
 flat in float v_max_level;
-flat in float v_triangle;
+flat in vec4 v_block;           // block origin (ts), resolution, open sides (bits)
+flat in float v_lone_triangle;  // 1: also keep to u, v >= 0, u + v <= 1
 
 uniform sampler2D u_atlas;
 uniform vec2 u_atlas_size;          // the whole texture in texels
@@ -54,19 +55,24 @@ vec4 sample_trilinear(vec2 ts, float lambda, int coarsest) {
     return mix(sample_level(ts, l0), sample_level(ts, l1), lambda - float(l0));
 }
 
-// Largest s in [0, 1] with face_uv + s d inside the face's domain: [0, 1]^2 for quads and
-// sub-faces, u, v >= 0 and u + v <= 1 for triangles. Samples beyond it would read another
-// face's block.
-float inside_fraction(vec2 uv, vec2 d) {
+// Largest s in [0, 1] with ts + s d inside where the fragment's samples may go: its
+// block's square of texels, unbounded beyond a side where the neighbouring face continues
+// in the atlas (v_block.w's bits 1, 2, 4, 8: x low, x high, y low, y high); a lone
+// triangle also keeps to its (u, v) domain u, v >= 0, u + v <= 1 (duv: the same step in
+// face coordinates). Samples beyond would read another face's block.
+float inside_fraction(vec2 ts, vec2 d, vec2 uv, vec2 duv) {
     float s = 1.0;
-    if (d.x < 0.0) s = min(s, uv.x / -d.x);
-    if (d.y < 0.0) s = min(s, uv.y / -d.y);
-    if (v_triangle > 0.5) {
-        float along = d.x + d.y;
+    vec2 lo = v_block.xy, hi = v_block.xy + v_block.z;
+    uint open = uint(v_block.w + 0.5);
+    if ((open & 1u) == 0u && d.x < 0.0) s = min(s, (ts.x - lo.x) / -d.x);
+    if ((open & 2u) == 0u && d.x > 0.0) s = min(s, (hi.x - ts.x) / d.x);
+    if ((open & 4u) == 0u && d.y < 0.0) s = min(s, (ts.y - lo.y) / -d.y);
+    if ((open & 8u) == 0u && d.y > 0.0) s = min(s, (hi.y - ts.y) / d.y);
+    if (v_lone_triangle > 0.5) {
+        if (duv.x < 0.0) s = min(s, uv.x / -duv.x);
+        if (duv.y < 0.0) s = min(s, uv.y / -duv.y);
+        float along = duv.x + duv.y;
         if (along > 0.0) s = min(s, (1.0 - uv.x - uv.y) / along);
-    } else {
-        if (d.x > 0.0) s = min(s, (1.0 - uv.x) / d.x);
-        if (d.y > 0.0) s = min(s, (1.0 - uv.y) / d.y);
     }
     return max(s, 0.0);
 }
@@ -97,11 +103,12 @@ void main() {
         float lambda = log2(max(major / n, 1e-30));
         vec2 axis_ts = px >= py ? dx : dy;
         vec2 axis_uv = px >= py ? duv_dx : duv_dy;
-        // Keep every sample on the fragment's own face (its block): clamp the offsets to
-        // the part of the axis inside the face's domain. Its border texels are shared with
-        // the neighbour, so the clamped footprint stays seam-free.
-        float reach_plus = 0.5 * inside_fraction(v_face_uv, 0.5 * axis_uv);
-        float reach_minus = 0.5 * inside_fraction(v_face_uv, -0.5 * axis_uv);
+        // Keep every sample where it reads this face or the neighbour that continues it in
+        // the atlas: clamp the offsets to that part of the axis. Border texels are shared
+        // with the neighbour, so a footprint clamped at a border stays seam-free.
+        float reach_plus = 0.5 * inside_fraction(v_ts, 0.5 * axis_ts, v_face_uv, 0.5 * axis_uv);
+        float reach_minus =
+            0.5 * inside_fraction(v_ts, -0.5 * axis_ts, v_face_uv, -0.5 * axis_uv);
         color = vec4(0.0);
         int count = int(n);
         for (int i = 0; i < 16; ++i) {

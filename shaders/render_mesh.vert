@@ -10,7 +10,10 @@ layout(location = 4) in vec2 a_uv;         // face-varying UV for 2D textures
 layout(location = 5) in vec2 a_face_uv;    // face point (u, v)
 layout(location = 6) in uvec2 a_face_sub;  // face point (face, sub)
 layout(location = 7) in float a_max_level; // coarsest level of the vertex's atlas block
-layout(location = 8) in float a_triangle;  // 1: a triangle's (u, v) domain, 0: [0, 1]^2
+layout(location = 8) in vec2 a_block_origin;      // RenderVertex: where anisotropic
+layout(location = 9) in float a_block_resolution;  // samples may go (ts box, open sides,
+layout(location = 10) in float a_open_sides;       // lone triangles' (u, v) domain)
+layout(location = 11) in float a_lone_triangle;
 
 uniform mat4 u_view;
 uniform mat4 u_projection;
@@ -23,7 +26,8 @@ out vec2 v_uv;
 out vec2 v_face_uv;
 flat out uvec2 v_face_sub;
 flat out float v_max_level;
-flat out float v_triangle;
+flat out vec4 v_block;  // origin, resolution, open sides
+flat out float v_lone_triangle;
 
 void main() {
     v_position = a_position;
@@ -34,6 +38,7 @@ void main() {
     v_face_uv = a_face_uv;
     v_face_sub = a_face_sub;
     v_max_level = a_max_level;
-    v_triangle = a_triangle;
+    v_block = vec4(a_block_origin, a_block_resolution, a_open_sides);
+    v_lone_triangle = a_lone_triangle;
     gl_Position = u_projection * u_view * vec4(a_position, 1.0);
 }

@@ -11,7 +11,8 @@ in vec2 v_uv;
 in vec2 v_face_uv;
 flat in uvec2 v_face_sub;
 flat in float v_max_level;
-flat in float v_triangle;
+flat in vec4 v_block;
+flat in float v_lone_triangle;
 
 uniform sampler2D u_texture;
 uniform int u_filter;   // 0 nearest, 1 bilinear (level u_level), 2 trilinear

@@ -367,7 +367,10 @@ void Renderer::set_mesh(const RenderMesh& mesh) {
             {5, 2, offsetof(RenderVertex, face_uv), false},
             {6, 2, offsetof(RenderVertex, face), true},  // face, sub: adjacent uint32s
             {7, 1, offsetof(RenderVertex, max_level), false},
-            {8, 1, offsetof(RenderVertex, triangle), false},
+            {8, 2, offsetof(RenderVertex, block_origin), false},
+            {9, 1, offsetof(RenderVertex, block_resolution), false},
+            {10, 1, offsetof(RenderVertex, open_sides), false},
+            {11, 1, offsetof(RenderVertex, lone_triangle), false},
         };
         static_assert(offsetof(RenderVertex, sub) == offsetof(RenderVertex, face) + 4,
                       "face and sub must be adjacent for the uvec2 attribute");

@@ -3,9 +3,12 @@
 #include "meshcolors/gl/tessellation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/fill.hpp"
@@ -49,6 +52,54 @@ uint32_t log2_floor(uint32_t x) {
     return l;
 }
 
+/// Whether faces f and g share at least two corner vertices (an edge, for the faces the
+/// packer chains), or are one face (its sub-faces).
+bool neighbours(const Topology& topology, uint32_t f, uint32_t g) {
+    if (f == g) return true;
+    uint32_t shared = 0;
+    for (uint32_t i = 0; i < topology.face_size(f); ++i)
+        for (uint32_t j = 0; j < topology.face_size(g); ++j)
+            shared += topology.face_vertex(f, i) == topology.face_vertex(g, j);
+    return shared >= 2;
+}
+
+/// Per block, the sides of its texel square (bits 1, 2, 4, 8: x low, x high, y low, y high)
+/// beyond which the neighbouring face continues in the atlas: a block of the same
+/// resolution, of a neighbouring face, that shares the side's texel column (row) at every
+/// level (origin_s one resolution apart, the same origin_d), as the packer chains blocks
+/// across shared edges. Lone triangles have none and continue none (beyond their diagonal
+/// lie interpolated texels, and their twin). O(blocks log blocks).
+std::vector<uint8_t> continuing_sides(const atlas::MeshColorAtlas& atlas,
+                                      const Topology& topology) {
+    using Key = std::array<uint32_t, 4>;  // origin_s, origin_d
+    auto lone = [](const atlas::AtlasBlock& b) {
+        return b.shape == FaceShape::triangle && b.partner == kInvalidIndex;
+    };
+    std::map<Key, uint32_t> at;
+    for (uint32_t i = 0; i < atlas.blocks.size(); ++i) {
+        const atlas::AtlasBlock& b = atlas.blocks[i];
+        if (!lone(b)) at.emplace(Key{b.origin_s.x, b.origin_s.y, b.origin_d.x, b.origin_d.y}, i);
+    }
+    std::vector<uint8_t> open(atlas.blocks.size(), 0);
+    for (uint32_t i = 0; i < atlas.blocks.size(); ++i) {
+        const atlas::AtlasBlock& b = atlas.blocks[i];
+        if (lone(b)) continue;
+        const uint32_t B = b.resolution;
+        const int64_t x = b.origin_s.x, y = b.origin_s.y;
+        const int64_t steps[4][2] = {{-int64_t(B), 0}, {B, 0}, {0, -int64_t(B)}, {0, B}};
+        for (uint32_t side = 0; side < 4; ++side) {
+            const int64_t nx = x + steps[side][0], ny = y + steps[side][1];
+            if (nx < 0 || ny < 0) continue;
+            const auto it = at.find(Key{uint32_t(nx), uint32_t(ny), b.origin_d.x, b.origin_d.y});
+            if (it == at.end()) continue;
+            const atlas::AtlasBlock& n = atlas.blocks[it->second];
+            if (n.resolution == B && neighbours(topology, b.face, n.face))
+                open[i] |= uint8_t(1u << side);
+        }
+    }
+    return open;
+}
+
 }  // namespace
 
 RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
@@ -85,6 +136,8 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
     }
 
     const uint32_t k = options.subdivisions;
+    const std::vector<uint8_t> open_sides =
+        atlas != nullptr ? continuing_sides(*atlas, topology) : std::vector<uint8_t>();
     std::vector<FacePoint> points;
     for (uint32_t f = 0; f < topology.num_faces(); ++f) {
         if (surface != nullptr && surface->is_hole(f)) continue;
@@ -100,6 +153,15 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
                                     std::to_string(f) + " sub-face " + std::to_string(s));
                 }
                 block_resolution = atlas->blocks[b].resolution;
+            }
+            glm::vec2 block_origin(0.0f);
+            uint32_t open = 0;
+            bool lone = triangle;
+            if (atlas != nullptr) {
+                const size_t b = size_t(atlas->face_block[f]) + s;
+                block_origin = glm::vec2(atlas->blocks[b].origin_s);
+                open = open_sides[b];
+                lone = triangle && atlas->blocks[b].partner == kInvalidIndex;
             }
             const uint32_t n = block_resolution * k;
             const float max_level = float(log2_floor(block_resolution));
@@ -125,7 +187,10 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
                     vertex.face = f;
                     vertex.sub = s;
                     vertex.max_level = max_level;
-                    vertex.triangle = triangle ? 1.0f : 0.0f;
+                    vertex.block_origin = block_origin;
+                    vertex.block_resolution = float(block_resolution);
+                    vertex.open_sides = float(open);
+                    vertex.lone_triangle = lone ? 1.0f : 0.0f;
                     mesh.vertices.push_back(vertex);
                 }
             }

@@ -171,8 +171,9 @@ TEST_P(Anisotropic, CloserToTheSupersampledReferenceThanTrilinearAndSeamFree) {
             trilinear_psnr = db;
             continue;
         }
-        // Samples along the footprint: closer to the reference than trilinear, clearly.
-        EXPECT_GT(db, trilinear_psnr + 3.0) << "anisotropy " << anisotropy;
+        // Samples along the footprint: far closer to the reference than trilinear (about
+        // 15-20 dB here; samples that stray into other faces' blocks lose 5 dB or more).
+        EXPECT_GT(db, trilinear_psnr + 12.0) << "anisotropy " << anisotropy;
         // No seam: across face borders the color jumps no more than the reference's does,
         // (which has no seams), as inside faces.
         EXPECT_LT(edge.mean, 1.2 * reference_edge.mean + 1.0 / 255) << "anisotropy " << anisotropy;

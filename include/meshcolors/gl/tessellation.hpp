@@ -51,9 +51,17 @@ struct RenderVertex {
     uint32_t sub = 0;         ///< FacePoint sub
     /// Coarsest mip level the vertex's block has (log2 B); the shader clamps to it.
     float max_level = 0.0f;
-    /// 1 on triangles (face (u, v) domain u, v >= 0, u + v <= 1), 0 on quads and sub-faces
-    /// ([0, 1]^2): anisotropic filtering keeps its samples inside the domain.
-    float triangle = 0.0f;
+    /// Where anisotropic filtering may place its samples (in ts): the vertex's block
+    /// [block_origin, block_origin + block_resolution]^2 (AtlasBlock::origin_s and
+    /// resolution; a triangle pair's whole block), beyond the sides flagged in open_sides
+    /// (bits 1, 2, 4, 8: x = low, x = high, y = low, y = high), where the neighbour across
+    /// that edge continues in the atlas (it shares the side's texel column or row).
+    glm::vec2 block_origin{0.0f};
+    float block_resolution = 0.0f;
+    float open_sides = 0.0f;
+    /// 1 on a triangle without a partner (its samples also stay in u, v >= 0, u + v <= 1:
+    /// beyond its diagonal lie interpolated texels), 0 otherwise.
+    float lone_triangle = 0.0f;
 };
 
 struct RenderMesh {
