@@ -15,7 +15,8 @@
 /// RenderOptions::anisotropy N > 1) follows EXT_texture_filter_anisotropic with the 4D
 /// coordinates: n = min(ceil(P_max / P_min), N) trilinear samples spread over the
 /// footprint's major axis, each at lambda = log2(P_max / n), the samples clamped to the
-/// fragment's own face (its block) so that no sample reads another face. Ordinary 2D
+/// fragment's own block except where the neighbouring face continues it in the atlas
+/// (RenderVertex::open_sides), so that no sample reads an unrelated face. Ordinary 2D
 /// textures use the hardware's own mip-maps (glGenerateMipmap), GL_LINEAR_MIPMAP_LINEAR and
 /// GL_TEXTURE_MAX_ANISOTROPY.
 ///
