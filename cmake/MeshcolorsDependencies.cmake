@@ -7,8 +7,8 @@
 #   OpenMeshCore                  io
 #   OpenImageIO::OpenImageIO      io
 #   OpenSubdiv::osdCPU            subdiv
-#   TBB::tbb                      subdiv, rt
-#   embree                        rt
+#   TBB::tbb                      subdiv, rt, transfer
+#   embree                        rt, transfer
 #   OpenGL::EGL OpenGL::OpenGL    gl
 #   GTest::gtest benchmark::benchmark   tests / benchmarks (only when enabled)
 
@@ -67,6 +67,11 @@ if(MESHCOLORS_NEED_SUBDIV)
 endif()
 
 if(MESHCOLORS_NEED_RT)
+    meshcolors_find_package(embree 3.13 CONFIG)
+    meshcolors_find_package(TBB CONFIG)
+endif()
+
+if(MESHCOLORS_NEED_TRANSFER)
     meshcolors_find_package(embree 3.13 CONFIG)
     meshcolors_find_package(TBB CONFIG)
 endif()

@@ -30,6 +30,7 @@ meshcolors_add_test_binary(subdiv meshcolors::subdiv meshcolors::io OpenSubdiv::
 meshcolors_add_test_binary(atlas meshcolors::atlas meshcolors::io)
 meshcolors_add_test_binary(bake meshcolors::bake meshcolors::io meshcolors::subdiv TBB::tbb)
 meshcolors_add_test_binary(rt meshcolors::rt meshcolors::io meshcolors::subdiv)
+meshcolors_add_test_binary(transfer meshcolors::transfer meshcolors::io meshcolors::subdiv TBB::tbb)
 meshcolors_add_test_binary(gl meshcolors::gl meshcolors::io meshcolors::subdiv meshcolors::atlas)
 if(MESHCOLORS_BUILD_CLI)
     add_subdirectory(cli)
