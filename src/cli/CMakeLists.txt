@@ -15,9 +15,11 @@ add_executable(meshcolors
     crackcheck.cpp
     rt_inputs.cpp
     pack.cpp
-    render_gl.cpp)
+    render_gl.cpp
+    transfer.cpp)
 target_link_libraries(meshcolors PRIVATE meshcolors::core meshcolors::io meshcolors::subdiv
-                      meshcolors::bake meshcolors::rt meshcolors::atlas meshcolors::gl)
+                      meshcolors::bake meshcolors::rt meshcolors::atlas meshcolors::gl
+                      meshcolors::transfer)
 target_compile_options(meshcolors PRIVATE ${MESHCOLORS_WARNINGS})
 target_compile_definitions(meshcolors PRIVATE MESHCOLORS_VERSION="${PROJECT_VERSION}")
 # A stable place for the command, whatever the generator: build/bin/meshcolors (README,

@@ -49,6 +49,7 @@ Command unbake_command();
 Command render_command();
 Command crackcheck_command();
 Command pack_command();
+Command transfer_command();
 
 /// Every subcommand, in the order `meshcolors --help` lists them.
 std::vector<Command> all_commands();

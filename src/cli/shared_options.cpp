@@ -17,8 +17,9 @@
 namespace meshcolors::cli {
 
 std::vector<Command> all_commands() {
-    return {info_command(), new_command(), sample_command(), bake_command(), unbake_command(),
-            render_command(), crackcheck_command(), pack_command()};
+    return {info_command(),       new_command(),    sample_command(),
+            bake_command(),       unbake_command(), render_command(),
+            crackcheck_command(), pack_command(),   transfer_command()};
 }
 
 OptionSpec resolution_option() {
