@@ -44,9 +44,11 @@ UvCoverage uv_coverage(const Cage& cage) {
     return coverage;
 }
 
-std::vector<uint32_t> match_texel_density(const Cage& cage, const Topology& topology,
-                                          FaceDivision division, uint32_t width, uint32_t height,
-                                          const ResolutionOptions& options) {
+namespace {
+
+/// Checks shared by match_texel_density and resolutions_for_texture.
+void check_texture_inputs(const Cage& cage, const Topology& topology, uint32_t width,
+                          uint32_t height, const ResolutionOptions& options) {
     const std::string prefix = detail::cage_prefix(cage);
     detail::check_cage_uvs(cage);
     if (topology.num_faces() != cage.num_faces())
@@ -58,17 +60,48 @@ std::vector<uint32_t> match_texel_density(const Cage& cage, const Topology& topo
                                                      std::to_string(height) + " is empty");
     if (options.max_resolution < 1)
         throw Error(ErrorCode::invalid_argument, "max_resolution must be at least 1");
-    const uint32_t max_r = options.max_resolution;
+}
+
+/// The resolution giving face f about as many colors as the texels its UV polygon covers.
+uint32_t texel_resolution(const Cage& cage, const std::vector<uint32_t>& offsets, uint32_t f,
+                          FaceDivision division, double texels_per_uv, uint32_t max_r) {
+    const uint32_t n = cage.face_sizes[f];
+    const double texels = std::abs(detail::uv_polygon_area(cage, offsets[f], n)) * texels_per_uv;
+    return resolution_for_color_count(n, division, texels, max_r);
+}
+
+}  // namespace
+
+std::vector<uint32_t> resolutions_for_texture(const Cage& cage, const Topology& topology,
+                                              FaceDivision division, Span<const uint32_t> faces,
+                                              uint32_t width, uint32_t height,
+                                              const ResolutionOptions& options) {
+    check_texture_inputs(cage, topology, width, height, options);
+    for (uint32_t f : faces)
+        if (f >= cage.num_faces())
+            throw Error(ErrorCode::invalid_argument,
+                        detail::cage_prefix(cage) + "face " + std::to_string(f) +
+                            " is out of range (the cage has " + std::to_string(cage.num_faces()) +
+                            " faces)");
     const std::vector<uint32_t> offsets = detail::corner_offsets(cage);
     const double texels_per_uv = double(width) * double(height);
+    std::vector<uint32_t> res(faces.size());
+    for (size_t i = 0; i < faces.size(); ++i)
+        res[i] = texel_resolution(cage, offsets, faces[i], division, texels_per_uv,
+                                  options.max_resolution);
+    return res;
+}
 
+std::vector<uint32_t> match_texel_density(const Cage& cage, const Topology& topology,
+                                          FaceDivision division, uint32_t width, uint32_t height,
+                                          const ResolutionOptions& options) {
+    check_texture_inputs(cage, topology, width, height, options);
+    const std::vector<uint32_t> offsets = detail::corner_offsets(cage);
+    const double texels_per_uv = double(width) * double(height);
     std::vector<uint32_t> res(cage.num_faces(), 1);
-    for (uint32_t f = 0; f < cage.num_faces(); ++f) {
-        const uint32_t n = cage.face_sizes[f];
-        const double texels =
-            std::abs(detail::uv_polygon_area(cage, offsets[f], n)) * texels_per_uv;
-        res[f] = resolution_for_color_count(n, division, texels, max_r);
-    }
+    for (uint32_t f = 0; f < cage.num_faces(); ++f)
+        res[f] =
+            texel_resolution(cage, offsets, f, division, texels_per_uv, options.max_resolution);
     if (options.budget_colors == 0) return res;
 
     // A non-owning handle: the layouts below live only inside this function.

@@ -155,5 +155,30 @@ TEST(MatchTexelDensity, NeedsUvs) {
     EXPECT_THROW(match_texel_density(cage, *cow().topology, FaceDivision::natural, 64, 64), Error);
 }
 
+TEST(ResolutionsForTexture, TheTexelRuleOnASelection) {
+    // Every face of a selection gets what texel matching gives it on the whole cage (no
+    // budget), in the selection's order.
+    const auto& c = cow();
+    for (uint32_t size : {64u, 1024u, 4096u}) {
+        const auto all =
+            match_texel_density(c.cage, *c.topology, FaceDivision::natural, size, size);
+        std::vector<uint32_t> faces;
+        for (uint32_t f = c.cage.num_faces(); f-- > 0;)
+            if (f % 5 == 2) faces.push_back(f);
+        const auto some =
+            resolutions_for_texture(c.cage, *c.topology, FaceDivision::natural, faces, size, size);
+        ASSERT_EQ(some.size(), faces.size());
+        for (size_t i = 0; i < faces.size(); ++i) ASSERT_EQ(some[i], all[faces[i]]) << faces[i];
+    }
+    const std::vector<uint32_t> bad = {c.cage.num_faces()};
+    try {
+        (void)resolutions_for_texture(c.cage, *c.topology, FaceDivision::natural, bad, 64, 64);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("face " + std::to_string(c.cage.num_faces())),
+                  std::string::npos);
+    }
+}
+
 }  // namespace
 }  // namespace meshcolors::bake

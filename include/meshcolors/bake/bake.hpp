@@ -77,4 +77,14 @@ std::vector<uint32_t> match_texel_density(const Cage& cage, const Topology& topo
                                           FaceDivision division, uint32_t width, uint32_t height,
                                           const ResolutionOptions& options = {});
 
+/// match_texel_density's rule for a selection (local resolution from a texture's detail):
+/// one resolution per listed face, each from the texels its UV polygon covers
+/// (options.max_resolution applies; budget_colors does not: a selection has no budget of
+/// its own). Feed the result to set_face_resolutions (core/resample.hpp). Throws
+/// invalid_argument naming a face out of range, and as match_texel_density does.
+std::vector<uint32_t> resolutions_for_texture(const Cage& cage, const Topology& topology,
+                                              FaceDivision division, Span<const uint32_t> faces,
+                                              uint32_t width, uint32_t height,
+                                              const ResolutionOptions& options = {});
+
 }  // namespace meshcolors::bake
