@@ -90,6 +90,7 @@ bool query_triangle(RTCPointQueryFunctionArguments* args) {
     h.distance2 =
         closest_point_on_triangle(q.p, glm::dvec3(q.vertices[ix[0]]), glm::dvec3(q.vertices[ix[1]]),
                                   glm::dvec3(q.vertices[ix[2]]), h.s, h.t);
+    if (h.distance2 > double(args->query->radius) * double(args->query->radius)) return false;
     const uint32_t group = q.groups[tri];
     int same = -1;
     for (int i = 0; i < q.count; ++i)
@@ -161,7 +162,7 @@ ClosestPointIndex::~ClosestPointIndex() {
     if (device_) rtcReleaseDevice(static_cast<RTCDevice>(device_));
 }
 
-int ClosestPointIndex::closest(const glm::vec3& p, Hit* out, int count) const {
+int ClosestPointIndex::closest(const glm::vec3& p, Hit* out, int count, float radius) const {
     Query q;
     q.vertices = vertices_.data();
     q.indices = indices_.data();
@@ -173,7 +174,7 @@ int ClosestPointIndex::closest(const glm::vec3& p, Hit* out, int count) const {
     query.y = p.y;
     query.z = p.z;
     query.time = 0.0f;
-    query.radius = 1e30f;  // everything: the radius shrinks with the first triangles
+    query.radius = radius;  // shrinks to the worst kept candidate once there are enough
     RTCPointQueryContext context;
     rtcInitPointQueryContext(&context);
     rtcPointQuery(static_cast<RTCScene>(scene_), &query, &context, query_triangle, &q);

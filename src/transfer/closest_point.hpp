@@ -33,9 +33,10 @@ class ClosestPointIndex {
     };
     /// Most candidates closest() returns.
     static constexpr int kMaxCandidates = 4;
-    /// The closest points of the mesh to p in up to `count` (<= kMaxCandidates) distinct
-    /// groups, nearest first (ties: the lower triangle index); returns how many.
-    int closest(const glm::vec3& p, Hit* out, int count) const;
+    /// The closest points of the mesh to p within `radius` in up to `count` (<=
+    /// kMaxCandidates) distinct groups, nearest first (ties: the lower triangle index);
+    /// returns how many (0: nothing within the radius).
+    int closest(const glm::vec3& p, Hit* out, int count, float radius) const;
 
     size_t num_triangles() const { return indices_.size() / 3; }
 

@@ -185,6 +185,15 @@ TransferResult transfer_colors(const MeshColors& old_colors, const Cage& old_cag
     surface.evaluate(seeds.points, grid.data());
     std::vector<glm::vec3> grid_positions(grid.size());
     for (size_t i = 0; i < grid.size(); ++i) grid_positions[i] = glm::vec3(grid[i].position);
+    // Search radius: a point of the old surface within the distance limit has a
+    // tessellation triangle within the limit plus the chord error, which is below the
+    // longest triangle edge; nothing farther can match, so the queries need not look.
+    double longest = 0.0;
+    for (size_t t = 0; t < seeds.triangles.size(); t += 3)
+        for (int k = 0; k < 3; ++k)
+            longest = std::max(longest, glm::length(grid[seeds.triangles[t + k]].position -
+                                                    grid[seeds.triangles[t + (k + 1) % 3]].position));
+    const float search_radius = float(report.max_distance + longest) * 1.01f;
     const detail::ClosestPointIndex index(std::move(grid_positions), seeds.triangles, seeds.groups);
 
     MeshColors out(new_layout, C, old_colors.type());
@@ -216,7 +225,12 @@ TransferResult transfer_colors(const MeshColors& old_colors, const Cage& old_cag
             tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& r) {
                 detail::ClosestPointIndex::Hit hits[detail::ClosestPointIndex::kMaxCandidates];
                 for (size_t i = r.begin(); i != r.end(); ++i) {
-                    const int found = index.closest(targets[begin + i], hits, int(K));
+                    const int found =
+                        index.closest(targets[begin + i], hits, int(K), search_radius);
+                    if (found == 0) {  // nothing near: unmatched; any valid point will do
+                        for (uint32_t c = 0; c < K; ++c) current[i * K + c] = seeds.points[0];
+                        continue;
+                    }
                     for (uint32_t c = 0; c < K; ++c) {
                         const auto& hit = hits[std::min<int>(int(c), found - 1)];
                         const uint32_t* tri = seeds.triangles.data() + 3 * hit.triangle;

@@ -33,7 +33,7 @@ struct TransferOptions {
     /// The limit as a fraction of the old model's size, when max_distance <= 0.
     double relative_max_distance = 0.01;
     /// Grid intervals per side of each old (sub-)face in the seed tessellation (1 .. 64).
-    uint32_t seed_tessellation = 8;
+    uint32_t seed_tessellation = 4;
     /// Seeds refined per color, on distinct old (sub-)faces (1 .. 4): near a face border
     /// the closest point may be on the neighbour even where the face's own chords are
     /// nearer; the closest refined point wins.
