@@ -21,8 +21,8 @@ namespace {
 const MeshColors& cow_colors() {
     static const MeshColors mc = [] {
         const Cage cage = io::read_cage(std::string(MESHCOLORS_DATA_DIR) + "/spot/cow.obj");
-        MeshColors m(ColorLayout::uniform(std::make_shared<const Topology>(cage.topology()), 4),
-                     3, ColorType::u8);
+        MeshColors m(ColorLayout::uniform(std::make_shared<const Topology>(cage.topology()), 4), 3,
+                     ColorType::u8);
         std::mt19937 rng(1);
         for (uint64_t i = 0; i < m.num_colors(); ++i)
             for (uint32_t c = 0; c < 3; ++c) m.colors().set(i, c, float(rng() % 256) / 255.0f);
@@ -34,7 +34,8 @@ const MeshColors& cow_colors() {
 // Every k-th face.
 std::vector<uint32_t> every(uint32_t k) {
     std::vector<uint32_t> faces;
-    for (uint32_t f = 0; f < cow_colors().layout().topology().num_faces(); f += k) faces.push_back(f);
+    for (uint32_t f = 0; f < cow_colors().layout().topology().num_faces(); f += k)
+        faces.push_back(f);
     return faces;
 }
 

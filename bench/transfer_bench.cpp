@@ -53,9 +53,9 @@ void BM_Transfer(benchmark::State& state) {
     o.candidates = uint32_t(state.range(2));
     uint64_t unmatched = 0;
     for (auto _ : state) {
-        const auto r = transfer::transfer_colors(old_colors, f.old_cage,
-                                                 limit ? &f.old_surface : nullptr, new_l,
-                                                 f.new_cage, limit ? &f.new_surface : nullptr, o);
+        const auto r =
+            transfer::transfer_colors(old_colors, f.old_cage, limit ? &f.old_surface : nullptr,
+                                      new_l, f.new_cage, limit ? &f.new_surface : nullptr, o);
         unmatched = r.report.unmatched;
         benchmark::DoNotOptimize(r.colors);
     }

@@ -191,8 +191,9 @@ TransferResult transfer_colors(const MeshColors& old_colors, const Cage& old_cag
     double longest = 0.0;
     for (size_t t = 0; t < seeds.triangles.size(); t += 3)
         for (int k = 0; k < 3; ++k)
-            longest = std::max(longest, glm::length(grid[seeds.triangles[t + k]].position -
-                                                    grid[seeds.triangles[t + (k + 1) % 3]].position));
+            longest =
+                std::max(longest, glm::length(grid[seeds.triangles[t + k]].position -
+                                              grid[seeds.triangles[t + (k + 1) % 3]].position));
     const float search_radius = float(report.max_distance + longest) * 1.01f;
     const detail::ClosestPointIndex index(std::move(grid_positions), seeds.triangles, seeds.groups);
 
