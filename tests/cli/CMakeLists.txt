@@ -2,6 +2,7 @@
 # and checks its stdout, stderr, exit status and files. Labelled `cli`.
 include(GoogleTest)
 add_executable(cli_tests cli_harness.cpp cli_test.cpp bake_cli_test.cpp gl_cli_test.cpp rt_cli_test.cpp robustness_cli_test.cpp
+    transfer_cli_test.cpp
     ${PROJECT_SOURCE_DIR}/tests/support/test_data.cpp)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 # meshcolors::io only to compute expected values (cage positions) independently of the CLI.
