@@ -137,6 +137,8 @@ void check_output_directory(const std::string& option, const std::string& path);
 
 /// Writes `text` to stdout.
 void print(const std::string& text);
+/// A number for text output: six significant digits ("%.6g").
+std::string format_number(double x);
 
 // --- texture wrap (core wrap.hpp) ----------------------------------------------------
 

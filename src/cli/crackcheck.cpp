@@ -27,12 +27,6 @@ void note(bool quiet, const std::string& text) {
     if (!quiet) std::fputs(("crackcheck: " + text + "\n").c_str(), stderr);
 }
 
-std::string fixed(double x) {
-    char s[64];
-    std::snprintf(s, sizeof s, "%.6g", x);
-    return s;
-}
-
 int run_crackcheck(const Args& args) {
     const std::string& cage_path = args.single_positional("CAGE");
     const bool quiet = args.has("quiet");
@@ -227,21 +221,21 @@ int run_crackcheck(const Args& args) {
         text += "displacement:              " + direction_name + " (the cage is " + handedness +
                 ")\n";
         text += "edges checked:             " + std::to_string(edges.edges_checked) + "\n";
-        text += "max gap:                   " + fixed(edges.max_gap) + " (" +
-                fixed(edges.max_gap_relative) + " of the bbox diagonal)\n";
+        text += "max gap:                   " + format_number(edges.max_gap) + " (" +
+                format_number(edges.max_gap_relative) + " of the bbox diagonal)\n";
         if (sharp_normals) {
-            text += "max gap on smooth edges:   " + fixed(edges.max_smooth_gap) + " (" +
-                    fixed(edges.max_smooth_gap_relative) + " of the bbox diagonal)\n";
+            text += "max gap on smooth edges:   " + format_number(edges.max_smooth_gap) + " (" +
+                    format_number(edges.max_smooth_gap_relative) + " of the bbox diagonal)\n";
             text += "sharp edges:               " + std::to_string(edges.sharp_edges) +
-                    " (normal angle up to " + fixed(edges.max_normal_angle_degrees) +
+                    " (normal angle up to " + format_number(edges.max_normal_angle_degrees) +
                     " degrees: the normal, not the map, opens their gap; exempt from the gap "
                     "criterion):";
             for (const uint32_t e : edges.sharp_edge_ids) text += " " + std::to_string(e);
             if (edges.sharp_edges > edges.sharp_edge_ids.size()) text += " ...";
             text += "\n";
         }
-        text += "max displacement mismatch: " + fixed(edges.max_displacement_mismatch) + " on " +
-                std::to_string(edges.mismatched_edges) + " edges (" +
+        text += "max displacement mismatch: " + format_number(edges.max_displacement_mismatch) +
+                " on " + std::to_string(edges.mismatched_edges) + " edges (" +
                 std::to_string(edges.uv_seam_edges) + " UV seam edges)\n";
         if (image_test == "done") {
             text += "crack pixels:              " + std::to_string(images.crack_pixels) + " of " +
@@ -255,8 +249,8 @@ int run_crackcheck(const Args& args) {
         }
         for (const rt::EdgeCrack& e : edges.worst_edges)
             text += "  edge " + std::to_string(e.edge) + " (" + std::to_string(e.v0) + "-" +
-                    std::to_string(e.v1) + "): gap " + fixed(e.gap) + ", mismatch " +
-                    fixed(e.displacement_mismatch) + (e.uv_seam ? ", UV seam" : "") +
+                    std::to_string(e.v1) + "): gap " + format_number(e.gap) + ", mismatch " +
+                    format_number(e.displacement_mismatch) + (e.uv_seam ? ", UV seam" : "") +
                     (e.sharp ? ", sharp" : "") + "\n";
         text += cracks ? "CRACKS FOUND\n"
                 : folds ? "watertight, but the displaced surface intersects itself\n"

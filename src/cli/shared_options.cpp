@@ -252,6 +252,12 @@ void check_output_directory(const std::string& option, const std::string& path) 
 
 void print(const std::string& text) { std::fwrite(text.data(), 1, text.size(), stdout); }
 
+std::string format_number(double x) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.6g", x);
+    return text;
+}
+
 // --- texture wrap ----------------------------------------------------------------------
 
 OptionSpec wrap_option() {

@@ -18,12 +18,6 @@
 namespace meshcolors::cli {
 namespace {
 
-std::string number(double x) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.6g", x);
-    return text;
-}
-
 int run_transfer(const Args& args) {
     const std::string& colors_path = args.single_positional("FILE");
     // Every option value is checked before anything is read.
@@ -100,8 +94,8 @@ int run_transfer(const Args& args) {
         if (r.unmatched_faces.size() > 10) faces += ", ...";
         print("wrote " + out_path + ": " + std::to_string(r.colors) + " colors at resolution " +
               std::to_string(R) + ", " + std::to_string(r.matched) + " matched (largest distance " +
-              number(r.largest_distance) + ", limit " + number(r.max_distance) + "), " +
-              std::to_string(r.unmatched) + " unmatched" +
+              format_number(r.largest_distance) + ", limit " + format_number(r.max_distance) +
+              "), " + std::to_string(r.unmatched) + " unmatched" +
               (r.unmatched
                    ? " on " + std::to_string(r.unmatched_faces.size()) + " faces (" + faces + ")"
                    : std::string()) +

@@ -74,15 +74,6 @@ const std::vector<Built>& built() {
     return all;
 }
 
-double diagonal(const Cage& c) {
-    glm::dvec3 lo(1e300), hi(-1e300);
-    for (const auto& p : c.positions) {
-        lo = glm::min(lo, glm::dvec3(p));
-        hi = glm::max(hi, glm::dvec3(p));
-    }
-    return glm::length(hi - lo);
-}
-
 // Random valid points on non-hole faces.
 std::vector<FacePoint> random_points(const LimitSurface& s, std::mt19937& rng, size_t count) {
     const Topology& t = *s.topology();
@@ -195,7 +186,7 @@ TEST(LimitSurface, AgreesWithOpenSubdivLimitStencils) {
         std::vector<double> cvs;
         for (const auto& p : cage.positions) { cvs.push_back(p.x); cvs.push_back(p.y); cvs.push_back(p.z); }
         const auto ours = b.surface.evaluate(pts);
-        const double tol = 1e-9 * std::max(1.0, diagonal(cage));
+        const double tol = 1e-9 * std::max(1.0, testing::bounding_diagonal(cage));
         for (size_t k = 0; k < pts.size(); ++k) {
             const auto st = stencils->GetLimitStencil(Far::Index(k));
             glm::dvec3 P(0.0), Du(0.0), Dv(0.0);
@@ -246,7 +237,7 @@ TEST(LimitSurface, DerivativesMatchFiniteDifferences) {
     size_t checked = 0;
     for (const Built& b : built()) {
         SCOPED_TRACE(b.shape->name);
-        const double scale = diagonal(b.shape->cage);
+        const double scale = testing::bounding_diagonal(b.shape->cage);
         for (FacePoint p : random_points(b.surface, rng, 16)) {
             const float h = 1e-3f;
             p.u = std::min(std::max(p.u, 2 * h), 1.0f - 2 * h);
@@ -274,7 +265,7 @@ TEST(LimitSurface, EdgesAgreeFromBothFaces) {
     for (const Built& b : built()) {
         SCOPED_TRACE(b.shape->name);
         const Topology& t = *b.surface.topology();
-        const double tol = 1e-6 * diagonal(b.shape->cage);
+        const double tol = 1e-6 * testing::bounding_diagonal(b.shape->cage);
         for (uint32_t e = 0; e < t.num_edges(); ++e) {
             std::vector<FacePoint> pts;
             std::vector<uint32_t> sizes;

@@ -1,14 +1,28 @@
 #include "test_data.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <string>
 
-#include <unistd.h>
+#include "meshcolors/core/cage.hpp"
 
 namespace fs = std::filesystem;
 
 namespace meshcolors::testing {
+
+double bounding_diagonal(const Cage& cage) {
+    if (cage.positions.empty()) return 0.0;
+    glm::dvec3 lo(cage.positions[0]), hi(cage.positions[0]);
+    for (const auto& p : cage.positions) {
+        lo = glm::min(lo, glm::dvec3(p));
+        hi = glm::max(hi, glm::dvec3(p));
+    }
+    return glm::length(hi - lo);
+}
 
 std::string data_path(const std::string& relative) {
     return (fs::path(MESHCOLORS_DATA_DIR) / relative).string();

@@ -4,7 +4,14 @@
 #include <string>
 #include <vector>
 
+namespace meshcolors {
+struct Cage;
+}
+
 namespace meshcolors::testing {
+
+/// Length of the diagonal of the cage's bounding box (its size, for relative tolerances).
+double bounding_diagonal(const Cage& cage);
 
 /// Absolute path of a file under data/.
 std::string data_path(const std::string& relative);

@@ -35,21 +35,12 @@ subdiv::SurfaceOptions options_for(Scheme s) {
     return o;
 }
 
-double diagonal(const Cage& c) {
-    glm::dvec3 lo(1e300), hi(-1e300);
-    for (const auto& p : c.positions) {
-        lo = glm::min(lo, glm::dvec3(p));
-        hi = glm::max(hi, glm::dvec3(p));
-    }
-    return glm::length(hi - lo);
-}
-
 // A smooth function of position with values in about [0, 1] over the cage, |gradient|
 // = sqrt(14) / (6 diagonal).
 struct Smooth {
     glm::dvec3 lo;
     double diag;
-    explicit Smooth(const Cage& c) : lo(1e300), diag(diagonal(c)) {
+    explicit Smooth(const Cage& c) : lo(1e300), diag(testing::bounding_diagonal(c)) {
         for (const auto& p : c.positions) lo = glm::min(lo, glm::dvec3(p));
     }
     float operator()(const glm::vec3& p) const {
@@ -130,7 +121,7 @@ TEST(Transfer, IdentityIsExactUpToRoundingOnEveryShape) {
                 off_surface += hole;
             }
             EXPECT_LE(r.report.unmatched, off_surface);
-            EXPECT_LT(r.report.largest_distance, 1e-4 * diagonal(cage));
+            EXPECT_LT(r.report.largest_distance, 1e-4 * testing::bounding_diagonal(cage));
             // Random colors: any slip in (u, v) shows. Positions are floats (the new colors'
             // positions and the cage's), a few 1e-7 of the model's coordinates: on the
             // smallest faces (the bishop's crown) that is ~1e-3 of their (u, v); 5e-3 is
@@ -153,7 +144,7 @@ TEST(Transfer, IdentityIsExactUpToRoundingOnEveryShape) {
 Cage remodel(const Cage& old, double jitter, bool far_part, std::mt19937& rng) {
     Cage c;
     c.name = old.name + " (re-modelled)";
-    const double diag = diagonal(old);
+    const double diag = testing::bounding_diagonal(old);
     std::uniform_real_distribution<float> d(-1.0f, 1.0f);
     for (const auto& p : old.positions)
         c.positions.push_back(p + float(jitter * diag) * glm::vec3(d(rng), d(rng), d(rng)));
@@ -268,7 +259,7 @@ TEST(Transfer, RemodelledCopyKeepsTheColorsAndReportsTheFarPart) {
             worst = std::max(worst, std::abs(got - f(new_pos[i])));
         }
         EXPECT_LT(worst, 0.01f);
-        EXPECT_LT(r.report.largest_distance, 0.01 * diagonal(old_cage));
+        EXPECT_LT(r.report.largest_distance, 0.01 * testing::bounding_diagonal(old_cage));
     }
 }
 
