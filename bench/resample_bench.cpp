@@ -45,23 +45,17 @@ void counters(benchmark::State& state, const std::vector<uint32_t>& faces) {
         benchmark::Counter(double(faces.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// Arg: every k-th face selected. Resolution 4 -> 8.
-void BM_SetFaceResolutions_Double(benchmark::State& state) {
+// Args: every k-th face selected, its new resolution (from 4: 8 doubles, sampling the
+// old surface; 2 halves, with the mip-map filter on the lowered faces and edges).
+void BM_SetFaceResolutions(benchmark::State& state) {
     const std::vector<uint32_t> faces = every(uint32_t(state.range(0)));
-    const std::vector<uint32_t> r = {8};
+    const std::vector<uint32_t> r = {uint32_t(state.range(1))};
     for (auto _ : state) benchmark::DoNotOptimize(set_face_resolutions(cow_colors(), faces, r));
     counters(state, faces);
 }
-BENCHMARK(BM_SetFaceResolutions_Double)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
-
-// Resolution 4 -> 2 (the mip-map filter on the lowered faces and edges).
-void BM_SetFaceResolutions_Halve(benchmark::State& state) {
-    const std::vector<uint32_t> faces = every(uint32_t(state.range(0)));
-    const std::vector<uint32_t> r = {2};
-    for (auto _ : state) benchmark::DoNotOptimize(set_face_resolutions(cow_colors(), faces, r));
-    counters(state, faces);
-}
-BENCHMARK(BM_SetFaceResolutions_Halve)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SetFaceResolutions)
+    ->ArgsProduct({{1, 10, 100}, {8, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 // The same doubling of every 100th face (59 faces), one set_face_resolution per face.
 void BM_SetFaceResolution_OneByOne(benchmark::State& state) {
