@@ -9,6 +9,8 @@
 #   OpenSubdiv::osdCPU            subdiv
 #   TBB::tbb                      also subdiv, atlas, rt
 #   embree                        rt
+#   TBB::tbb                      subdiv, rt, transfer
+#   embree                        rt, transfer
 #   OpenGL::EGL OpenGL::OpenGL    gl
 #   TinyGLTF::TinyGLTF            exchange (Debian's shared libtinygltf)
 #   GTest::gtest benchmark::benchmark   tests / benchmarks (only when enabled)
@@ -74,6 +76,11 @@ if(MESHCOLORS_NEED_ATLAS)
 endif()
 
 if(MESHCOLORS_NEED_RT)
+    meshcolors_find_package(embree 3.13 CONFIG)
+    meshcolors_find_package(TBB CONFIG)
+endif()
+
+if(MESHCOLORS_NEED_TRANSFER)
     meshcolors_find_package(embree 3.13 CONFIG)
     meshcolors_find_package(TBB CONFIG)
 endif()

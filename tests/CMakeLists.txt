@@ -38,6 +38,7 @@ meshcolors_add_test_binary(gl meshcolors::gl meshcolors::rt meshcolors::bake mes
 # and tinygltf.
 meshcolors_add_test_binary(exchange meshcolors::exchange meshcolors::io meshcolors::subdiv
                            meshcolors::atlas TinyGLTF::TinyGLTF TBB::tbb)
+meshcolors_add_test_binary(transfer meshcolors::transfer meshcolors::io meshcolors::subdiv TBB::tbb)
 if(MESHCOLORS_BUILD_CLI)
     add_subdirectory(cli)
     add_subdirectory(docs)

@@ -52,6 +52,7 @@ Command pack_command();
 Command edit_command();
 Command paint_command();
 Command export_command();
+Command transfer_command();
 
 /// Every subcommand, in the order `meshcolors --help` lists them.
 std::vector<Command> all_commands();
@@ -139,6 +140,8 @@ void check_output_directory(const std::string& option, const std::string& path);
 
 /// Writes `text` to stdout.
 void print(const std::string& text);
+/// A number for text output: six significant digits ("%.6g").
+std::string format_number(double x);
 
 // --- texture wrap (core wrap.hpp) ----------------------------------------------------
 

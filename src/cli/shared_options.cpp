@@ -29,6 +29,7 @@ std::vector<Command> all_commands() {
     commands.push_back(pack_command());
     commands.push_back(export_command());
     commands.push_back(edit_command());
+    commands.push_back(transfer_command());
     commands.push_back(paint_command());
     return commands;
 }
@@ -262,6 +263,12 @@ void check_output_directory(const std::string& option, const std::string& path) 
 }
 
 void print(const std::string& text) { std::fwrite(text.data(), 1, text.size(), stdout); }
+
+std::string format_number(double x) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.6g", x);
+    return text;
+}
 
 // --- texture wrap ----------------------------------------------------------------------
 
