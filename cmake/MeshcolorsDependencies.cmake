@@ -7,9 +7,7 @@
 #   OpenMeshCore                  io
 #   OpenImageIO::OpenImageIO      io
 #   OpenSubdiv::osdCPU            subdiv
-#   TBB::tbb                      also subdiv, atlas, rt
-#   embree                        rt
-#   TBB::tbb                      subdiv, rt, transfer
+#   TBB::tbb                      also subdiv, atlas, rt, transfer
 #   embree                        rt, transfer
 #   OpenGL::EGL OpenGL::OpenGL    gl
 #   TinyGLTF::TinyGLTF            exchange (Debian's shared libtinygltf)

@@ -366,6 +366,7 @@ fence() {  # fence LANG FILE
     echo "\`$out/cow-gl-meshcolors-close.png\`). Every color outside the stamps keeps its bytes."
     echo
     fence json "$out/cow-paint.json"
+    echo
     echo "## Exchange assets (\`export\`)"
     echo
     echo "\`$out/cow-export/cow.{obj,mtl,png}\` (the cage with one \`vt\` per face corner and the"
