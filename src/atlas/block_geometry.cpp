@@ -186,8 +186,9 @@ float diagonal_excess(const MeshColors& colors, uint32_t f, uint32_t k, uint32_t
 
 }  // namespace
 
-uint32_t build_blocks(const MeshColors& colors, bool unit_range, std::vector<AtlasBlock>& blocks,
-                      std::vector<uint32_t>& face_block, std::vector<Node>& nodes) {
+uint32_t build_blocks(const MeshColors& colors, bool unit_range, PairingSeed seed,
+                      std::vector<AtlasBlock>& blocks, std::vector<uint32_t>& face_block,
+                      std::vector<Node>& nodes) {
     const ColorLayout& layout = colors.layout();
     const Topology& t = layout.topology();
     const uint32_t F = t.num_faces(), E = t.num_edges();
@@ -206,7 +207,7 @@ uint32_t build_blocks(const MeshColors& colors, bool unit_range, std::vector<Atl
             tri_res[f] = block_resolution(layout, f, 0);
     std::vector<uint32_t> partner;
     std::vector<uint8_t> partner_edge;
-    pair_triangles(layout, tri_res, partner, partner_edge);
+    pair_triangles(layout, tri_res, seed, partner, partner_edge);
 
     blocks.clear();
     face_block.assign(F, 0);

@@ -74,37 +74,62 @@ void texel_position(const MeshColorAtlas& atlas, const FacePoint& p, uint32_t le
 /// along its sides).
 uint32_t block_resolution(const ColorLayout& layout, uint32_t f, uint32_t sub);
 
+/// How triangle pairing starts, before greedy matching and augmenting paths complete it.
+enum class PairingSeed : uint8_t {
+    none,         ///< greedy only (fewest free neighbours first)
+    grid,         ///< grown pair by pair so that pairs continue a regular grid
+    consecutive,  ///< faces 2i and 2i + 1 where they share an edge (quads triangulated in order)
+};
+constexpr PairingSeed kPairingSeeds[] = {PairingSeed::grid, PairingSeed::consecutive,
+                                         PairingSeed::none};
+
 /// Blocks (in face order, sub-faces in order) and the nodes that hold them; lone triangles
 /// of equal block resolution become twins, two per node. Returns the number of segment ids
 /// the nodes use.
 /// With unit_range, a lone triangle's diagonal is the edge whose interpolated texels leave
 /// [0, 1] least (at level 0), so that the fewest colors next to it need shifting.
-uint32_t build_blocks(const MeshColors& colors, bool unit_range, std::vector<AtlasBlock>& blocks,
-                      std::vector<uint32_t>& face_block, std::vector<Node>& nodes);
+uint32_t build_blocks(const MeshColors& colors, bool unit_range, PairingSeed seed,
+                      std::vector<AtlasBlock>& blocks, std::vector<uint32_t>& face_block,
+                      std::vector<Node>& nodes);
 
 /// Triangle pairing: partner[t] for every face (kInvalidIndex: none or not a triangle),
-/// and across which edge of t (partner_edge[t]). Greedy maximal matching, fewest free
-/// neighbours first.
+/// and across which edge of t (partner_edge[t]). Seeded (see PairingSeed), then a greedy
+/// maximal matching, fewest free neighbours first, then bounded augmenting paths.
 void pair_triangles(const ColorLayout& layout, const std::vector<uint32_t>& tri_resolution,
-                    std::vector<uint32_t>& partner, std::vector<uint8_t>& partner_edge);
+                    PairingSeed seed, std::vector<uint32_t>& partner,
+                    std::vector<uint8_t>& partner_edge);
 
-/// A strip: nodes side by side, each one's right column the next one's left column.
+/// A strip or ribbon: a rectangle of `rows` x columns nodes, row-major with row 0 at the
+/// bottom. Side by side, each node's right column is the next one's left column; stacked,
+/// each node's top row is the bottom row of the node above (rows > 1: every node of the
+/// rectangle is one of the four around each shared corner, so corner texels agree too).
+/// Twins only ever lie in one-row strips (their top and bottom are not shared).
 struct Strip {
     std::vector<uint32_t> nodes;
     std::vector<uint8_t> transforms;
+    uint32_t rows = 1;
+    size_t columns() const { return nodes.size() / rows; }
 };
-/// Level-0 width of a strip in one piece: 1 + sum over its nodes of B + extra_width.
+/// Level-0 width of a strip in one piece: 1 + sum over its columns of B + extra_width.
 inline uint64_t strip_width(const std::vector<Node>& nodes, const Strip& strip) {
     uint64_t width = 1;
-    for (uint32_t n : strip.nodes) width += nodes[n].resolution + extra_width(nodes[n]);
+    for (size_t c = 0; c < strip.columns(); ++c)
+        width += nodes[strip.nodes[c]].resolution + extra_width(nodes[strip.nodes[c]]);
     return width;
 }
-/// Chains nodes into strips across shared segments of equal block resolution.
+/// Level-0 height of a strip: rows B + 1.
+inline uint64_t strip_height(const std::vector<Node>& nodes, const Strip& strip) {
+    return uint64_t(strip.rows) * nodes[strip.nodes[0]].resolution + 1;
+}
+/// Chains nodes into strips across shared segments of equal block resolution, and stacks
+/// strips into ribbons where the nodes form a regular grid (four nodes around every shared
+/// corner), at most max_rows rows (0: no limit) and at most max_height texels high.
 std::vector<Strip> build_strips(const std::vector<Node>& nodes, uint32_t num_segments,
-                                bool share_edges);
+                                bool share_edges, uint32_t max_rows, uint32_t max_height);
 
-/// Shelf packing of strips (cut where a shelf is full) into at most max_width level-0
-/// texels; fills the placement of every node and the size of every level. Returns the
+/// Shelf packing of strips and ribbons (cut between columns where a shelf is full) into
+/// at most max_width level-0 texels; a shelf holds ribbons of one resolution and one
+/// number of rows. Fills the placement of every node and the size of every level. Returns the
 /// number of strip pieces.
 uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& strips,
                       uint32_t max_width, uint32_t num_levels, std::vector<Placement>& placement,

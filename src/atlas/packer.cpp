@@ -1,4 +1,4 @@
-// pack_atlas: blocks, triangle pairs, strips and shelves (level-0 placement, shared by
+// pack_atlas: blocks, triangle pairs, strips and ribbons, shelves (level-0 placement, shared by
 // every level), then one texture per mip level filled from that level's mesh colors.
 
 #include <algorithm>
@@ -52,47 +52,76 @@ MeshColorAtlas pack_atlas(const MeshColors& colors, const AtlasOptions& options)
 
     const bool unit = options.range == TexelRange::unit ||
                       (options.range == TexelRange::automatic && colors.type() == ColorType::u8);
-    std::vector<Node> nodes;
-    const uint32_t num_segments = build_blocks(colors, unit, atlas.blocks, atlas.face_block, nodes);
+    bool triangles = false;
+    for (uint32_t f = 0; f < layout.topology().num_faces() && !triangles; ++f)
+        triangles = layout.face_shape(f) == FaceShape::triangle;
 
-    // How many levels every block allows: B / 2^l >= 1 for all of them.
-    uint32_t max_levels = 0;
-    uint32_t limiting = kInvalidIndex;
-    for (const AtlasBlock& b : atlas.blocks) {
-        const uint32_t block_width = b.resolution + 1 + (b.twin != kInvalidIndex ? kTwinOffset : 0);
-        if (block_width > options.max_width)
-            fail("face " + std::to_string(b.face) + " needs a block of " +
-                 std::to_string(block_width) + " texels, wider than max_width " +
-                 std::to_string(options.max_width));
-        const uint32_t l = log2_floor(b.resolution) + 1;
-        if (limiting == kInvalidIndex || l < max_levels) {
-            max_levels = l;
-            limiting = b.face;
-        }
-    }
-    uint32_t num_levels = max_levels;
-    if (options.levels > 0) {
-        if (options.levels > max_levels)
-            fail(std::to_string(options.levels) + " levels requested, but face " +
-                 std::to_string(limiting) + " (block resolution " +
-                 std::to_string(atlas.blocks[atlas.face_block[limiting]].resolution) +
-                 ") allows only " + std::to_string(max_levels));
-        num_levels = options.levels;
-    }
-
-    const std::vector<Strip> strips = build_strips(nodes, num_segments, options.share_edges);
-    std::vector<Placement> placement;
+    // One placement per triangle pairing seed (one seed without triangles), each with
+    // ribbons and with one-row strips; the smallest level-0 texture wins (ties: the first).
+    uint32_t num_levels = 0;
     std::vector<glm::uvec2> level_size;
-    atlas.strips =
-        pack_shelves(nodes, strips, options.max_width, num_levels, placement, level_size);
-    for (uint32_t n = 0; n < nodes.size(); ++n) {
-        for (uint32_t k = 0; k < nodes[n].block_count; ++k) {
-            AtlasBlock& b = atlas.blocks[nodes[n].block[k]];
-            const Placement p = block_placement(nodes[n], placement[n], k);
-            b.origin_s = p.origin_s;
-            b.origin_d = p.origin_d;
-            set_transform(b, p.transform);
+    uint64_t best_texels = ~uint64_t(0);
+    for (const PairingSeed seed : kPairingSeeds) {
+        if (!triangles && seed != PairingSeed::none) continue;
+        std::vector<AtlasBlock> blocks;
+        std::vector<uint32_t> face_block;
+        std::vector<Node> nodes;
+        const uint32_t num_segments = build_blocks(colors, unit, seed, blocks, face_block, nodes);
+
+        // How many levels every block allows: B / 2^l >= 1 for all of them.
+        uint32_t max_levels = 0;
+        uint32_t limiting = kInvalidIndex;
+        for (const AtlasBlock& b : blocks) {
+            const uint32_t block_width =
+                b.resolution + 1 + (b.twin != kInvalidIndex ? kTwinOffset : 0);
+            if (block_width > options.max_width)
+                fail("face " + std::to_string(b.face) + " needs a block of " +
+                     std::to_string(block_width) + " texels, wider than max_width " +
+                     std::to_string(options.max_width));
+            const uint32_t l = log2_floor(b.resolution) + 1;
+            if (limiting == kInvalidIndex || l < max_levels) {
+                max_levels = l;
+                limiting = b.face;
+            }
         }
+        num_levels = max_levels;
+        if (options.levels > 0) {
+            if (options.levels > max_levels)
+                fail(std::to_string(options.levels) + " levels requested, but face " +
+                     std::to_string(limiting) + " (block resolution " +
+                     std::to_string(blocks[face_block[limiting]].resolution) + ") allows only " +
+                     std::to_string(max_levels));
+            num_levels = options.levels;
+        }
+
+        // Ribbons, and one-row strips: on small cages ribbons of many heights can leave more
+        // of their shelves empty than they save.
+        auto try_placement = [&](uint32_t max_rows) {
+            const std::vector<Strip> strips =
+                build_strips(nodes, num_segments, options.share_edges, max_rows, options.max_width);
+            std::vector<Placement> placement;
+            std::vector<glm::uvec2> sizes;
+            const uint32_t pieces =
+                pack_shelves(nodes, strips, options.max_width, num_levels, placement, sizes);
+            const uint64_t texels = sizes.empty() ? 0 : uint64_t(sizes[0].x) * sizes[0].y;
+            if (texels >= best_texels) return;
+            best_texels = texels;
+            level_size = std::move(sizes);
+            atlas.strips = pieces;
+            for (uint32_t n = 0; n < nodes.size(); ++n) {
+                for (uint32_t k = 0; k < nodes[n].block_count; ++k) {
+                    AtlasBlock& b = blocks[nodes[n].block[k]];
+                    const Placement p = block_placement(nodes[n], placement[n], k);
+                    b.origin_s = p.origin_s;
+                    b.origin_d = p.origin_d;
+                    set_transform(b, p.transform);
+                }
+            }
+            atlas.blocks = blocks;
+            atlas.face_block = face_block;
+        };
+        try_placement(options.max_rows);
+        if (options.max_rows != 1) try_placement(1);
     }
 
     uint64_t all_texels = 0, filled = 0;

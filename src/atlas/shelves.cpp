@@ -1,6 +1,7 @@
-// Shelf packing: strips of equal block resolution B go onto shelves B + 1 texels high,
-// left to right; a strip that does not fit in what is left of a shelf is cut there (the cut
-// costs one column) and goes on in the next shelf. Every position is kept as a pair
+// Shelf packing: strips and ribbons of equal block resolution B and equal rows h go onto
+// shelves h B + 1 texels high, left to right; one that does not fit in what is left of a
+// shelf is cut there, between two columns (the cut costs one column), and goes on in the
+// next shelf. Every position is kept as a pair
 // (s, d): s sums block resolutions (it scales by 1/2^l), d counts shelves and strip pieces
 // (one extra texel each; it does not scale), so every block origin is origin_s / 2^l +
 // origin_d at every level. The width of level l is the widest shelf at that level,
@@ -28,35 +29,41 @@ struct Result {
 };
 
 // Packs at shelf width W (>= largest B + 1); writes placements when `placement` is set.
+// With `mixed`, a shelf also takes the lower ribbons of its resolution that follow (bottom
+// aligned, the texels above them unused) instead of closing.
 Result pack_at(const std::vector<Node>& nodes, const std::vector<Strip>& strips,
-               const std::vector<uint32_t>& order, uint32_t W, std::vector<Placement>* placement) {
+               const std::vector<uint32_t>& order, uint32_t W, bool mixed,
+               std::vector<Placement>* placement) {
     Result r;
     uint64_t y_s = 0, y_d = 0;
-    uint32_t group_B = 0;
+    uint32_t group_B = 0, group_rows = 0;
     bool open = false;
     uint64_t cs = 0, cd = 0, shelf_s = 0, shelf_d = 0;
     for (uint32_t si : order) {
         const Strip& strip = strips[si];
         const uint32_t B = nodes[strip.nodes[0]].resolution;
-        if (B != group_B) {  // every resolution starts its own shelves
-            open = false;
+        const size_t columns = strip.columns();
+        if (B != group_B || (strip.rows != group_rows && !mixed)) {
+            open = false;  // each resolution (and each number of rows) its own shelves
             group_B = B;
+            group_rows = strip.rows;
         }
         size_t k = 0;
-        while (k < strip.nodes.size()) {
+        while (k < columns) {
             if (!open) {
                 r.shelf_width.push_back({0, 0});
                 shelf_s = y_s;
                 shelf_d = y_d;
-                y_s += B;
+                y_s += uint64_t(strip.rows) * B;
                 y_d += 1;
+                group_rows = strip.rows;
                 cs = cd = 0;
                 open = true;
             }
-            // As many nodes as fit: a piece is 1 + sum of (B + extra) texels wide.
+            // As many columns as fit: a piece is 1 + sum of (B + extra) texels wide.
             uint64_t used = cs + cd + 1;
             size_t take = 0;
-            while (k + take < strip.nodes.size() &&
+            while (k + take < columns &&
                    used + B + extra_width(nodes[strip.nodes[k + take]]) <= W) {
                 used += B + extra_width(nodes[strip.nodes[k + take]]);
                 ++take;
@@ -66,11 +73,12 @@ Result pack_at(const std::vector<Node>& nodes, const std::vector<Strip>& strips,
                 continue;
             }
             for (size_t q = 0; q < take; ++q) {
-                if (placement) {
-                    Placement& p = (*placement)[strip.nodes[k + q]];
-                    p.origin_s = glm::uvec2(uint32_t(cs), uint32_t(shelf_s));
+                for (uint32_t row = 0; placement && row < strip.rows; ++row) {
+                    const size_t i = row * columns + k + q;
+                    Placement& p = (*placement)[strip.nodes[i]];
+                    p.origin_s = glm::uvec2(uint32_t(cs), uint32_t(shelf_s + uint64_t(row) * B));
                     p.origin_d = glm::uvec2(uint32_t(cd), uint32_t(shelf_d));
-                    p.transform = strip.transforms[k + q];
+                    p.transform = strip.transforms[i];
                 }
                 cs += B;
                 cd += extra_width(nodes[strip.nodes[k + q]]);
@@ -95,13 +103,14 @@ uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& 
     placement.assign(nodes.size(), Placement{});
     level_size.assign(num_levels, glm::uvec2(0));
     if (strips.empty()) return 0;
-    // Largest resolution first; within one resolution, longest strips first.
+    // Largest resolution first; within one resolution, most rows first, then longest first.
     std::vector<uint32_t> order(strips.size());
     for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
     auto res = [&](uint32_t i) { return nodes[strips[i].nodes[0]].resolution; };
     std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
         if (res(a) != res(b)) return res(a) > res(b);
-        return strips[a].nodes.size() > strips[b].nodes.size();
+        if (strips[a].rows != strips[b].rows) return strips[a].rows > strips[b].rows;
+        return strips[a].columns() > strips[b].columns();
     });
     uint32_t min_width = 0;  // the widest node (pack_atlas checked it fits max_width)
     for (const Node& n : nodes) min_width = std::max(min_width, n.resolution + 1 + extra_width(n));
@@ -110,13 +119,23 @@ uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& 
     // divisions into k shelves (with room for the cuts).
     std::vector<uint32_t> candidates = {max_width};
     {
-        std::vector<std::pair<uint32_t, uint64_t>> groups;  // (B, total width)
+        struct Group {
+            uint32_t B, rows;
+            uint64_t total;  // width of all its strips
+        };
+        std::vector<Group> groups;  // per (B, rows), and per B alone (rows 0: mixed shelves)
         for (uint32_t si : order) {
-            const uint32_t B = res(si);
-            if (groups.empty() || groups.back().first != B) groups.push_back({B, 0});
-            groups.back().second += strip_width(nodes, strips[si]);
+            const uint32_t B = res(si), rows = strips[si].rows;
+            if (groups.empty() || groups.back().B != B || groups.back().rows != rows)
+                groups.push_back({B, rows, 0});
+            groups.back().total += strip_width(nodes, strips[si]);
         }
-        for (const auto& [B, total] : groups) {
+        for (uint32_t si : order) {  // strips of one B are consecutive in `order`
+            const uint32_t B = res(si);
+            if (groups.back().rows != 0 || groups.back().B != B) groups.push_back({B, 0, 0});
+            groups.back().total += strip_width(nodes, strips[si]);
+        }
+        for (const auto& [B, rows, total] : groups) {
             const uint64_t fewest = (total + max_width - 1) / max_width;  // shelves at least
             for (uint64_t k = std::max<uint64_t>(1, fewest); k < fewest + 12; ++k) {
                 for (uint64_t slack : {uint64_t(0), uint64_t(B + 1), uint64_t(2 * (B + 1))}) {
@@ -129,16 +148,24 @@ uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& 
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
 
+    // The fewest texels wins, among the packings at most max_width high where there are
+    // any (tall, narrow ribbons would otherwise win with one narrow, very high texture).
     uint32_t best_w = max_width;
+    bool best_mixed = false, best_fits = false;
     uint64_t best_texels = ~uint64_t(0);
     for (uint32_t w : candidates) {
-        const Result r = pack_at(nodes, strips, order, w, nullptr);
-        if (r.texels < best_texels) {
-            best_texels = r.texels;
-            best_w = w;
+        for (bool mixed : {false, true}) {
+            const Result r = pack_at(nodes, strips, order, w, mixed, nullptr);
+            const bool fits = r.height_s + r.height_d <= max_width;
+            if ((fits && !best_fits) || (fits == best_fits && r.texels < best_texels)) {
+                best_texels = r.texels;
+                best_w = w;
+                best_mixed = mixed;
+                best_fits = fits;
+            }
         }
     }
-    const Result r = pack_at(nodes, strips, order, best_w, &placement);
+    const Result r = pack_at(nodes, strips, order, best_w, best_mixed, &placement);
     for (uint32_t l = 0; l < num_levels; ++l)
         level_size[l] = glm::uvec2(uint32_t(r.width(l)), uint32_t((r.height_s >> l) + r.height_d));
     return r.pieces;

@@ -4,7 +4,15 @@
 // from half an edge to a spoke; triangle pairs: from one triangle's edge to the other's),
 // transposing and mirroring each block so the shared segment runs in the same direction.
 // Greedy: starts from the blocks with the fewest shareable sides, tries both axes of the
-// start block and keeps the longer strip. O(blocks).
+// start block and keeps the longer strip.
+//
+// Ribbons: a strip then grows rows above and below it where the nodes form a regular grid
+// (the node across each top side, in a transform whose bottom side is that side, and
+// consecutive ones joined side by side): each extra row shares the previous row's top
+// texels, so a ribbon of h rows of B stores h B unique rows in h B + 1 texel rows instead of
+// h B in h (B + 1) (docs/atlas.md, "Ribbons"). A row that is regular over part of the
+// ribbon only trims the ribbon to its longest regular run when that costs fewer texels
+// than stopping; trimmed nodes start strips of their own. O(blocks).
 
 #include <algorithm>
 #include <numeric>
@@ -68,6 +76,44 @@ struct StripBuilder {
         return false;
     }
 
+    // Whether node m placed with u continues node n placed with t to the right: n's right
+    // side is m's left side (the same segment, the same two corner points).
+    bool joins_right(uint32_t n, uint8_t t, uint32_t m, uint8_t u) const {
+        const Node& a = nodes[n];
+        const Node& b = nodes[m];
+        const int a1 = canonical_corner(t, 1), a2 = canonical_corner(t, 2);
+        const int b0 = canonical_corner(u, 0), b3 = canonical_corner(u, 3);
+        const uint32_t seg = a.segment[side_between(a1, a2)];
+        return seg != kInvalidIndex && b.segment[side_between(b0, b3)] == seg &&
+               a.corner[a1] == b.corner[b0] && a.corner[a2] == b.corner[b3];
+    }
+
+    // The node above node n placed with transform t (its bottom side is n's top side), and
+    // its transform. Twins never stack.
+    bool above(uint32_t n, uint8_t t, uint32_t stamp, uint32_t& m_out, uint8_t& t_out) const {
+        const Node& a = nodes[n];
+        if (a.twins) return false;
+        const int c3 = canonical_corner(t, 3), c2 = canonical_corner(t, 2);
+        const uint32_t seg = a.segment[side_between(c3, c2)];
+        if (seg == kInvalidIndex) return false;
+        for (uint32_t k = seg_offset[seg]; k < seg_offset[seg + 1]; ++k) {
+            const uint32_t m = seg_nodes[k];
+            if (m == n || mark[m] == kDone || mark[m] == stamp) continue;
+            const Node& b = nodes[m];
+            if (b.twins || b.resolution != a.resolution) continue;
+            for (uint8_t u = 0; u < 8; ++u) {
+                const int b0 = canonical_corner(u, 0), b1 = canonical_corner(u, 1);
+                if (b.corner[b0] == a.corner[c3] && b.corner[b1] == a.corner[c2] &&
+                    b.segment[side_between(b0, b1)] == seg) {
+                    m_out = m;
+                    t_out = u;
+                    return true;
+                }
+            }
+        }
+        return false;
+    }
+
     // Grows to the right from (n, t), marking with `stamp`; appends to out (n excluded).
     // With stop_per_1024 > 0 each step ends the strip with that probability.
     void grow(uint32_t n, uint8_t t, uint32_t stamp, Strip* out, uint32_t& count,
@@ -92,14 +138,49 @@ struct StripBuilder {
 
 namespace {
 
-// Greedy strips over `order` (nodes of one component); marks them done.
+// Turns a ribbon about its diagonal: node (row r, column c) goes to (c, r), and each
+// transform gets the transpose bit flipped and its two mirrors swapped (transposing after
+// mirroring x is mirroring y after transposing). Never twins: they lie in one-row strips.
+void transpose(Strip& strip) {
+    const size_t rows = strip.rows, columns = strip.columns();
+    Strip out;
+    out.rows = uint32_t(columns);
+    out.nodes.resize(strip.nodes.size());
+    out.transforms.resize(strip.nodes.size());
+    for (size_t r = 0; r < rows; ++r)
+        for (size_t c = 0; c < columns; ++c) {
+            const uint8_t t = strip.transforms[r * columns + c];
+            out.nodes[c * rows + r] = strip.nodes[r * columns + c];
+            out.transforms[c * rows + r] = uint8_t((t ^ kTranspose) & kTranspose) |
+                                           ((t & kMirrorX) ? kMirrorY : 0) |
+                                           ((t & kMirrorY) ? kMirrorX : 0);
+        }
+    strip = std::move(out);
+}
+
+// Texels of a ribbon of w x h blocks of resolution B (in one piece).
+int64_t ribbon_texels(int64_t w, int64_t h, int64_t B) { return (w * B + 1) * (h * B + 1); }
+
+// Greedy ribbons over `order` (nodes of one component); marks them done.
 void greedy_strips(StripBuilder& sb, const std::vector<uint32_t>& order, uint32_t seed,
-                   uint32_t& stamp, std::vector<Strip>& strips) {
+                   uint32_t& stamp, uint32_t max_rows, uint32_t max_height,
+                   std::vector<Strip>& strips) {
     // Seeded variants end strips early at random: on small cages one long strip (a ring
     // around a cube) can strand single blocks that shorter strips would have taken.
     std::mt19937 rng(seed);
     const uint32_t stop_per_1024 = seed == 0 ? 0 : 64u * (1 + seed % 4);
-    for (uint32_t start : order) {
+    std::vector<uint32_t> retry;  // nodes a trimmed ribbon gave back: starts, next
+    size_t next_start = 0;
+    for (;;) {
+        uint32_t start;
+        if (!retry.empty()) {
+            start = retry.back();
+            retry.pop_back();
+        } else if (next_start < order.size()) {
+            start = order[next_start++];
+        } else {
+            break;
+        }
         if (sb.mark[start] == StripBuilder::kDone) continue;
         // Dry runs along both axes of the start block.
         uint32_t best_len = 0;
@@ -119,24 +200,117 @@ void greedy_strips(StripBuilder& sb, const std::vector<uint32_t>& order, uint32_
                 best_t = t0;
             }
         }
+        // Row 0: the strip through the start block, its nodes marked with this ribbon's stamp.
+        const uint32_t rs = ++stamp;
         Strip forward, backward;
         uint32_t len = 1;
-        sb.mark[start] = StripBuilder::kDone;
-        sb.grow(start, best_t, StripBuilder::kDone, &forward, len, &rng, stop_per_1024);
-        sb.grow(start, uint8_t(best_t ^ kMirrorX), StripBuilder::kDone, &backward, len, &rng,
-                stop_per_1024);
-        Strip strip;
-        strip.nodes.reserve(len);
-        strip.transforms.reserve(len);
+        sb.mark[start] = rs;
+        sb.grow(start, best_t, rs, &forward, len, &rng, stop_per_1024);
+        sb.grow(start, uint8_t(best_t ^ kMirrorX), rs, &backward, len, &rng, stop_per_1024);
+        struct Row {
+            std::vector<uint32_t> nodes;
+            std::vector<uint8_t> transforms;
+        };
+        Row row0;
+        row0.nodes.reserve(len);
+        row0.transforms.reserve(len);
         for (size_t k = backward.nodes.size(); k-- > 0;) {
-            strip.nodes.push_back(backward.nodes[k]);
-            strip.transforms.push_back(uint8_t(backward.transforms[k] ^ kMirrorX));
+            row0.nodes.push_back(backward.nodes[k]);
+            row0.transforms.push_back(uint8_t(backward.transforms[k] ^ kMirrorX));
         }
-        strip.nodes.push_back(start);
-        strip.transforms.push_back(best_t);
-        strip.nodes.insert(strip.nodes.end(), forward.nodes.begin(), forward.nodes.end());
-        strip.transforms.insert(strip.transforms.end(), forward.transforms.begin(),
-                                forward.transforms.end());
+        row0.nodes.push_back(start);
+        row0.transforms.push_back(best_t);
+        row0.nodes.insert(row0.nodes.end(), forward.nodes.begin(), forward.nodes.end());
+        row0.transforms.insert(row0.transforms.end(), forward.transforms.begin(),
+                               forward.transforms.end());
+
+        // Rows above (then below) while the grid stays regular and stacking saves texels.
+        const size_t m = row0.nodes.size();
+        const int64_t B = sb.nodes[start].resolution;
+        uint32_t row_limit = uint32_t(std::max<int64_t>(1, (int64_t(max_height) - 1) / B));
+        if (max_rows) row_limit = std::min(row_limit, max_rows);
+        std::vector<Row> up, down;  // every row m long; columns outside [c0, c1) unused
+        size_t c0 = 0, c1 = m;
+        uint32_t h = 1;
+        auto release = [&](Row& r, size_t a, size_t b) {  // frees columns outside [a, b)
+            for (size_t c = c0; c < c1; ++c)
+                if ((c < a || c >= b) && r.nodes[c] != kInvalidIndex) {
+                    sb.mark[r.nodes[c]] = 0;
+                    retry.push_back(r.nodes[c]);
+                    r.nodes[c] = kInvalidIndex;
+                }
+        };
+        Row next;
+        for (std::vector<Row>* side : {&up, &down}) {
+            const uint8_t flip = side == &down ? kMirrorY : 0;  // below = above, mirrored
+            while (h < row_limit) {
+                const Row& edge = side->empty() ? row0 : side->back();
+                next.nodes.assign(m, kInvalidIndex);
+                next.transforms.assign(m, 0);
+                for (size_t c = c0; c < c1; ++c) {
+                    uint32_t n;
+                    uint8_t u;
+                    if (!sb.above(edge.nodes[c], uint8_t(edge.transforms[c] ^ flip), rs, n, u))
+                        continue;
+                    next.nodes[c] = n;
+                    next.transforms[c] = uint8_t(u ^ flip);
+                    sb.mark[n] = rs;
+                }
+                // The longest run of present, side-by-side joined columns.
+                size_t a = c0, b = c0;
+                for (size_t r0 = c0; r0 < c1;) {
+                    if (next.nodes[r0] == kInvalidIndex) {
+                        ++r0;
+                        continue;
+                    }
+                    size_t r1 = r0 + 1;
+                    while (r1 < c1 && next.nodes[r1] != kInvalidIndex &&
+                           sb.joins_right(next.nodes[r1 - 1], next.transforms[r1 - 1],
+                                          next.nodes[r1], next.transforms[r1]))
+                        ++r1;
+                    if (r1 - r0 > b - a) {
+                        a = r0;
+                        b = r1;
+                    }
+                    r0 = r1;
+                }
+                // Stacking the run (and trimming to it) against leaving the row to a strip.
+                const int64_t w = int64_t(c1 - c0), w2 = int64_t(b - a);
+                const int64_t strip_texels = B * (B + 1);  // per node of a long strip
+                const int64_t pieces = int64_t(a > c0) + int64_t(b < c1);
+                const int64_t stacked = ribbon_texels(w2, h + 1, B) + (w - w2) * h * strip_texels +
+                                        pieces * h * (B + 1);
+                const int64_t apart = ribbon_texels(w, h, B) + w2 * strip_texels + (B + 1);
+                if (w2 == 0 || stacked >= apart) {
+                    for (size_t c = c0; c < c1; ++c)
+                        if (next.nodes[c] != kInvalidIndex) sb.mark[next.nodes[c]] = 0;
+                    break;
+                }
+                release(next, a, b);
+                release(row0, a, b);
+                for (Row& r : up) release(r, a, b);
+                for (Row& r : down) release(r, a, b);
+                c0 = a;
+                c1 = b;
+                side->push_back(std::move(next));
+                ++h;
+            }
+        }
+        Strip strip;
+        strip.rows = h;
+        strip.nodes.reserve(size_t(h) * (c1 - c0));
+        strip.transforms.reserve(size_t(h) * (c1 - c0));
+        auto emit = [&](const Row& r) {
+            for (size_t c = c0; c < c1; ++c) {
+                strip.nodes.push_back(r.nodes[c]);
+                strip.transforms.push_back(r.transforms[c]);
+                sb.mark[r.nodes[c]] = StripBuilder::kDone;
+            }
+        };
+        for (size_t k = down.size(); k-- > 0;) emit(down[k]);
+        emit(row0);
+        for (const Row& r : up) emit(r);
+        if (strip.rows > strip.columns()) transpose(strip);  // shelves take wide ribbons
         strips.push_back(std::move(strip));
     }
 }
@@ -149,7 +323,7 @@ uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
 }  // namespace
 
 std::vector<Strip> build_strips(const std::vector<Node>& nodes, uint32_t num_segments,
-                                bool share_edges) {
+                                bool share_edges, uint32_t max_rows, uint32_t max_height) {
     std::vector<Strip> strips;
     if (!share_edges) {
         strips.resize(nodes.size());
@@ -202,11 +376,9 @@ std::vector<Strip> build_strips(const std::vector<Node>& nodes, uint32_t num_seg
                 std::shuffle(starts.begin(), starts.end(), shuffle_rng);
             }
             std::vector<Strip> trial;
-            greedy_strips(sb, starts, seed, stamp, trial);
+            greedy_strips(sb, starts, seed, stamp, max_rows, max_height, trial);
             uint64_t area = 0;
-            for (const Strip& st : trial) {
-                area += strip_width(nodes, st) * (nodes[st.nodes[0]].resolution + 1);
-            }
+            for (const Strip& st : trial) area += strip_width(nodes, st) * strip_height(nodes, st);
             if (area < best_area) {
                 best_area = area;
                 best = std::move(trial);

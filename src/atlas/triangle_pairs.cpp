@@ -1,7 +1,9 @@
 // Triangle pairing: a matching of the triangles' dual graph (triangles of equal block
-// resolution that share an edge). First greedy, always matching a triangle with the fewest
-// free neighbours (to its free neighbour with the fewest free neighbours); then, from every
-// triangle still alone, a bounded breadth-first search for an augmenting path (alone ->
+// resolution that share an edge). Pairs of a triangulated quad grid should be its quads, so
+// that the pairs form a regular grid again and stack into ribbons; two seeds aim at that
+// (PairingSeed): grid propagation, and consecutive faces. Then greedy, always matching a triangle
+// with the fewest free neighbours (to its free neighbour with the fewest free neighbours); then,
+// from every triangle still alone, a bounded breadth-first search for an augmenting path (alone ->
 // matched -> its partner -> ... -> alone), flipped when found. O(triangles).
 
 #include <algorithm>
@@ -11,7 +13,8 @@
 namespace meshcolors::atlas::detail {
 
 void pair_triangles(const ColorLayout& layout, const std::vector<uint32_t>& tri_resolution,
-                    std::vector<uint32_t>& partner, std::vector<uint8_t>& partner_edge) {
+                    PairingSeed seed, std::vector<uint32_t>& partner,
+                    std::vector<uint8_t>& partner_edge) {
     const Topology& t = layout.topology();
     const uint32_t F = t.num_faces();
     partner.assign(F, kInvalidIndex);
@@ -27,16 +30,75 @@ void pair_triangles(const ColorLayout& layout, const std::vector<uint32_t>& tri_
             return kInvalidIndex;
         return g;
     };
+    auto free_triangle = [&](uint32_t g) {
+        return g != kInvalidIndex && partner[g] == kInvalidIndex;
+    };
+    auto edge_index = [&](uint32_t f, uint32_t e) -> uint32_t {
+        for (uint32_t k = 0; k < 3; ++k)
+            if (t.face_edge(f, k) == e) return k;
+        return 0;  // unreachable: e is an edge of f
+    };
+
+    if (seed == PairingSeed::consecutive) {
+        // Faces 2i and 2i + 1 as a pair where they share an edge: how a quad mesh
+        // triangulated in order lists each quad's two triangles.
+        for (uint32_t f = 0; f + 1 < F; f += 2) {
+            if (tri_resolution[f] == 0) continue;
+            for (uint32_t k = 0; k < 3; ++k)
+                if (neighbour(f, k) == f + 1) {
+                    partner[f] = f + 1;
+                    partner[f + 1] = f;
+                    break;
+                }
+        }
+    } else if (seed == PairingSeed::grid) {
+        // Grown from seeds: across each side of a pair (f, g) with diagonal (p, q) lies a
+        // triangle h = (a, b, c) with a the side's end off the diagonal; h pairs with its
+        // neighbour across (a, c). On a quad grid triangulated with parallel diagonals (and on
+        // any regular triangle grid) that is the next quad of the grid, in every direction.
+        std::vector<uint32_t> queue;
+        auto grow_from = [&](uint32_t f) {  // f is paired: visit the two sides of f's half
+            const uint32_t g = partner[f];
+            uint32_t kd = 0;
+            for (uint32_t k = 0; k < 3; ++k)
+                if (neighbour(f, k) == g) kd = k;
+            const uint32_t x = t.face_vertex(f, (kd + 2) % 3);  // f's corner off the diagonal
+            for (uint32_t k : {(kd + 1) % 3, (kd + 2) % 3}) {
+                const uint32_t h = neighbour(f, k);
+                if (!free_triangle(h)) continue;
+                const uint32_t side = t.face_edge(f, k);
+                const uint32_t ks = edge_index(h, side);
+                // h's edges at x: ks and the one before or after it; take the other one.
+                const uint32_t kx = t.face_vertex(h, ks) == x ? (ks + 2) % 3 : (ks + 1) % 3;
+                const uint32_t w = neighbour(h, kx);
+                if (!free_triangle(w)) continue;
+                partner[h] = w;
+                partner[w] = h;
+                queue.push_back(h);
+                queue.push_back(w);
+            }
+        };
+        for (uint32_t s0 = 0; s0 < F; ++s0) {
+            if (tri_resolution[s0] == 0 || partner[s0] != kInvalidIndex) continue;
+            uint32_t first = kInvalidIndex;
+            for (uint32_t k = 0; k < 3 && first == kInvalidIndex; ++k)
+                if (free_triangle(neighbour(s0, k))) first = neighbour(s0, k);
+            if (first == kInvalidIndex) continue;
+            partner[s0] = first;
+            partner[first] = s0;
+            queue.assign({s0, first});
+            for (size_t q = 0; q < queue.size(); ++q) grow_from(queue[q]);
+        }
+    }
+
     std::vector<uint8_t> degree(F, 0);
     std::vector<uint32_t> stack[4];
     for (uint32_t f = 0; f < F; ++f) {
         if (tri_resolution[f] == 0) continue;
-        for (uint32_t k = 0; k < 3; ++k) degree[f] += neighbour(f, k) != kInvalidIndex;
+        if (partner[f] != kInvalidIndex) continue;
+        for (uint32_t k = 0; k < 3; ++k) degree[f] += free_triangle(neighbour(f, k));
         stack[degree[f]].push_back(f);
     }
-    auto free_triangle = [&](uint32_t g) {
-        return g != kInvalidIndex && partner[g] == kInvalidIndex;
-    };
     auto release = [&](uint32_t f) {  // f is matched: its free neighbours lose a neighbour
         for (uint32_t k = 0; k < 3; ++k) {
             const uint32_t g = neighbour(f, k);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/io/mesh_file.hpp"
 #include "test_data.hpp"
@@ -36,6 +38,23 @@ const AtlasCage& atlas_cage(const std::string& name) {
     ADD_FAILURE() << "no bundled cage named " << name;
     static const AtlasCage none;
     return none;
+}
+
+std::shared_ptr<const Topology> jittered_torus(uint32_t n, uint32_t m, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::vector<uint32_t> vertex(size_t(n) * m), face(size_t(n) * m);
+    for (uint32_t i = 0; i < vertex.size(); ++i) vertex[i] = face[i] = i;
+    std::shuffle(vertex.begin(), vertex.end(), rng);
+    std::shuffle(face.begin(), face.end(), rng);
+    auto id = [&](uint32_t x, uint32_t y) { return vertex[(y % m) * n + (x % n)]; };
+    std::vector<uint32_t> sizes(face.size(), 4), verts;
+    for (uint32_t f : face) {
+        const uint32_t x = f % n, y = f / n;
+        const uint32_t c[4] = {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)};
+        const uint32_t r = rng() % 4;
+        for (uint32_t k = 0; k < 4; ++k) verts.push_back(c[(k + r) % 4]);
+    }
+    return std::make_shared<const Topology>(Topology::build(uint32_t(vertex.size()), sizes, verts));
 }
 
 MeshColors random_mesh_colors(const ColorLayout& layout, uint32_t channels, ColorType type,

@@ -24,6 +24,11 @@ const std::vector<AtlasCage>& atlas_cages();
 /// One cage by name ("catmark_cube", "cow"); fails the test when missing.
 const AtlasCage& atlas_cage(const std::string& name);
 
+/// A closed torus of n x m quads, "jittered" so that no packer can lean on the order of its
+/// data: faces in random order, vertex numbers permuted, and each face's corner list rotated
+/// by a random amount (orientation kept). Deterministic for a seed.
+std::shared_ptr<const Topology> jittered_torus(uint32_t n, uint32_t m, uint32_t seed = 1);
+
 /// Mesh colors with uniformly random colors in [lo, hi].
 MeshColors random_mesh_colors(const ColorLayout& layout, uint32_t channels, ColorType type,
                               std::mt19937& rng, float lo = 0.0f, float hi = 1.0f);

@@ -110,6 +110,28 @@ TEST(AtlasWaste, HeadlineModelsMeetTarget) {
     }
 }
 
+// Ribbons (strips stacked where the faces form a regular grid, sharing their rows) go below
+// the floor of one-row strips, 1 - B / (B + 1) = 11.1% at R = 8: at most 10% at level 0 on
+// the jittered quad torus (768 quads) and on the cow (5856 triangles, paired), where
+// one-row strips (max_rows = 1, the packer before ribbons) stay above that floor.
+TEST(AtlasWaste, RibbonsBeatTheOneRowFloor) {
+    const std::pair<const char*, std::shared_ptr<const Topology>> models[] = {
+        {"jittered torus 32 x 24", jittered_torus(32, 24)}, {"cow", atlas_cage("cow").topology}};
+    for (const auto& [name, topology] : models) {
+        ASSERT_TRUE(topology) << name;
+        const MeshColors mc(ColorLayout::uniform(topology, 8), 3, ColorType::u8);
+        const atlas::MeshColorAtlas ribbons = atlas::pack_atlas(mc);
+        atlas::AtlasOptions one_row;
+        one_row.max_rows = 1;
+        const atlas::MeshColorAtlas strips = atlas::pack_atlas(mc, one_row);
+        std::printf("%s: ribbons %ux%u %.1f%%, one-row strips %ux%u %.1f%%\n", name,
+                    ribbons.stats[0].width, ribbons.stats[0].height, 100.0 * ribbons.stats[0].waste,
+                    strips.stats[0].width, strips.stats[0].height, 100.0 * strips.stats[0].waste);
+        EXPECT_LE(ribbons.stats[0].waste, 0.10) << name;
+        EXPECT_GT(strips.stats[0].waste, 1.0 / 9.0) << name;
+    }
+}
+
 TEST(AtlasWaste, SharingBeatsSeparateBlocks) {
     const AtlasCage& c = atlas_cage("catmark_car");
     const MeshColors mc(ColorLayout::uniform(c.topology, 8), 1, ColorType::f32);

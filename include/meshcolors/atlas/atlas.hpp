@@ -16,7 +16,9 @@
 /// a turn (AtlasBlock::twin). A face whose edges have other resolutions uses
 /// B = max(R_face, R_edges) (two resolutions per face). Blocks are chained into strips across
 /// shared edges of equal block resolution (transposed and mirrored so the shared edge is one common
-/// texel column), and strips are cut into shelves of at most max_width texels.
+/// texel column); where the faces form a regular grid, strips are stacked into ribbons that
+/// also share their rows (four blocks around each shared corner texel), and strips and
+/// ribbons are cut into shelves of at most max_width texels.
 ///
 /// What the GPU's bilinear filter reproduces exactly (docs/atlas.md, "Exactness"): quads
 /// with Positioning::quad and sub-faces everywhere; triangles at every lattice point and on
@@ -58,6 +60,10 @@ struct AtlasOptions {
     uint32_t max_width = 4096;
     /// Place neighbouring faces so they share edge texels (off: every block separate).
     bool share_edges = true;
+    /// Most block rows a ribbon (strips stacked where the faces form a regular grid, sharing
+    /// their rows) may have: 0 as many as fit in max_width texels of height, 1 one-row strips
+    /// only (the packer before ribbons).
+    uint32_t max_rows = 0;
     /// Number of mip levels to build (0: every level down to the one where the smallest
     /// block reaches resolution 1). More than that is an error naming the limiting face.
     uint32_t levels = 0;
@@ -124,7 +130,7 @@ struct MeshColorAtlas {
     std::vector<uint32_t> face_block;    ///< first block of each face (sub-faces follow)
     std::vector<AtlasLevel> levels;      ///< level 0 first
     std::vector<AtlasLevelStats> stats;  ///< per level
-    uint32_t strips = 0;                 ///< number of strip pieces the packer placed
+    uint32_t strips = 0;                 ///< number of strip (and ribbon) pieces placed
 
     /// Size of level `level` in texels (levels[level].width / height; 0 beyond the last).
     /// height(l) = height_s / 2^l + height_d; width(l) = max over shelves of the same form.
