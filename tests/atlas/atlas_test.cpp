@@ -217,6 +217,24 @@ TEST(AtlasRoundTrip, QuadsNonUniformFacesAndEdges) {
     }
 }
 
+// Ribbons (blocks sharing rows as well as columns): the jittered torus packs as one regular
+// grid; the emulated lookup still reproduces the mesh colors on every level, uniform and with
+// random face and edge resolutions (where only the regular runs of equal B stack).
+TEST(AtlasRoundTrip, RibbonsOnTheJitteredTorus) {
+    std::mt19937 rng(12);
+    const auto torus = jittered_torus(32, 24);
+    const MeshColors mc =
+        random_mesh_colors(ColorLayout::uniform(torus, 8), 3, ColorType::f32, rng);
+    const RoundTrip n = check_round_trip(mc, {}, rng, true);
+    EXPECT_GT(n.exact, 50000u);
+    EXPECT_LT(atlas::pack_atlas(mc).stats[0].waste, 1.0 / 9.0) << "one-row strips' floor";
+    for (bool random_edges : {false, true}) {
+        const ColorLayout layout = random_pow2_layout(torus, rng, 1, 3, random_edges,
+                                                      Positioning::quad, FaceDivision::natural);
+        check_round_trip(random_mesh_colors(layout, 2, ColorType::f32, rng), {}, rng, false);
+    }
+}
+
 TEST(AtlasRoundTrip, TrianglesOfTheCow) {
     std::mt19937 rng(3);
     const AtlasCage& c = atlas_cage("cow");
