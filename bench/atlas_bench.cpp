@@ -1,7 +1,8 @@
 // Atlas benchmarks: pack_atlas (blocks, triangle pairs, strips, shelves and every mip
 // level's texels, mesh mip-maps included) on a closed 1024 x 1024 quad torus at R = 4 and
 // on the spot cow at R = 8; placement alone (levels = 1 on a one-channel layout) for
-// comparison. Numbers go to docs/atlas.md ("Performance").
+// comparison, with ribbons (the default) and with one-row strips (max_rows = 1). Numbers go
+// to docs/atlas.md ("Performance") and docs/performance.md.
 //
 //   build/bench/atlas_bench --benchmark_min_time=1
 
@@ -62,11 +63,13 @@ void report(benchmark::State& state, const MeshColors& mc, const atlas::MeshColo
         faces / 1e6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-// range(0): levels (1: level 0 only, 0: all); range(1): 0 the 1024² torus, 1 the cow.
+// range(0): levels (1: level 0 only, 0: all); range(1): 0 the 1024² torus, 1 the cow;
+// range(2): AtlasOptions::max_rows (0: ribbons, the default; 1: one-row strips only).
 void BM_Pack(benchmark::State& state) {
     const MeshColors& mc = state.range(1) ? cow_colors() : torus_colors();
     atlas::AtlasOptions o;
     o.levels = uint32_t(state.range(0));
+    o.max_rows = uint32_t(state.range(2));
     atlas::MeshColorAtlas a;
     for (auto _ : state) {
         a = atlas::pack_atlas(mc, o);
@@ -75,7 +78,13 @@ void BM_Pack(benchmark::State& state) {
     report(state, mc, a);
 }
 BENCHMARK(BM_Pack)
-    ->Args({1, 0})->Args({0, 0})->Args({1, 1})->Args({0, 1})
-    ->ArgNames({"levels", "cow"})->Unit(benchmark::kMillisecond);
+    ->Args({1, 0, 0})
+    ->Args({1, 0, 1})
+    ->Args({0, 0, 0})
+    ->Args({1, 1, 0})
+    ->Args({1, 1, 1})
+    ->Args({0, 1, 0})
+    ->ArgNames({"levels", "cow", "max_rows"})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

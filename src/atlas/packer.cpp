@@ -121,7 +121,12 @@ MeshColorAtlas pack_atlas(const MeshColors& colors, const AtlasOptions& options)
             atlas.face_block = face_block;
         };
         try_placement(options.max_rows);
-        if (options.max_rows != 1) try_placement(1);
+        // One-row strips store each node in at least B (B + 1) texels (twins: (B + 4)
+        // (B + 1)); skip them where the ribbons already need fewer texels than that.
+        uint64_t strip_floor = 0;
+        for (const Node& n : nodes)
+            strip_floor += uint64_t(n.resolution + extra_width(n)) * (n.resolution + 1);
+        if (options.max_rows != 1 && best_texels > strip_floor) try_placement(1);
     }
 
     uint64_t all_texels = 0, filled = 0;

@@ -132,6 +132,57 @@ TEST(AtlasWaste, RibbonsBeatTheOneRowFloor) {
     }
 }
 
+// Every model (the bundled cages under both divisions where they differ, the cow, the
+// jittered torus) at R = 4, 8 and 16: never more waste than one-row strips (pack_atlas keeps
+// the smaller of the two), less on a good share of them, and the table of
+// docs/atlas-waste.md, printed as its rows (columns: model, division, faces, R, one-row
+// strips' level-0 waste, level-0 size, waste of levels 0 to 4).
+TEST(AtlasWaste, EveryModelAtResolutions4To16) {
+    struct Model {
+        std::string name;
+        std::shared_ptr<const Topology> topology;
+        bool has_non_quads;
+    };
+    std::vector<Model> models;
+    for (const AtlasCage& c : atlas_cages())
+        models.push_back({c.name, c.topology, c.has_non_quads});
+    models.push_back({"jittered_torus_32x24", jittered_torus(32, 24), false});
+    size_t better = 0, packings = 0;
+    for (const Model& m : models) {
+        for (FaceDivision division : {FaceDivision::natural, FaceDivision::quads}) {
+            if (division == FaceDivision::quads && !m.has_non_quads) continue;
+            for (uint32_t R : {4u, 8u, 16u}) {
+                const MeshColors mc(
+                    ColorLayout::uniform(m.topology, R, Positioning::quad, division), 1,
+                    ColorType::f32);
+                const atlas::MeshColorAtlas a = atlas::pack_atlas(mc);
+                atlas::AtlasOptions one_row;
+                one_row.max_rows = 1;
+                one_row.levels = 1;
+                const double strips = atlas::pack_atlas(mc, one_row).stats[0].waste;
+                EXPECT_LE(a.stats[0].waste, strips) << m.name << " R " << R;
+                better += a.stats[0].waste < strips;
+                ++packings;
+                std::printf("| %s | %s | %u | %u | %.1f%% |", m.name.c_str(), to_string(division),
+                            m.topology->num_faces(), R, 100.0 * strips);
+                for (size_t l = 0; l < 5; ++l) {
+                    if (l >= a.stats.size())
+                        std::printf(" |");
+                    else if (l == 0)
+                        std::printf(" %u x %u | **%.1f%%** |", a.stats[0].width, a.stats[0].height,
+                                    100.0 * a.stats[0].waste);
+                    else
+                        std::printf(" %.1f%% |", 100.0 * a.stats[l].waste);
+                }
+                std::printf("\n");
+            }
+        }
+    }
+    std::printf("ribbons: %zu of %zu packings waste less than one-row strips\n", better, packings);
+    // Measured 191 of 495: the small and irregular cages keep one-row strips.
+    EXPECT_GE(better, 180u);
+}
+
 TEST(AtlasWaste, SharingBeatsSeparateBlocks) {
     const AtlasCage& c = atlas_cage("catmark_car");
     const MeshColors mc(ColorLayout::uniform(c.topology, 8), 1, ColorType::f32);
