@@ -3,7 +3,8 @@
 // A GPU filters ordinary 2D textures. To draw mesh colors at texture speed, pack_atlas
 // copies them into one 2D texture per mip level: every triangle pair (or quad) becomes a
 // (B+1) x (B+1) block of texels, neighbouring blocks share their common edge's texel
-// column, and each render vertex gets a 4D texture coordinate (ts, td) whose texel
+// column (and, in ribbons where the faces form a regular grid, their common texel rows),
+// and each render vertex gets a 4D texture coordinate (ts, td) whose texel
 // coordinate at mip level l is ts / 2^l + td. This example colors the spot cow (5856
 // triangles) with a procedural pattern at resolution R = 8, packs it, prints the
 // statistics of every level and writes each level as a PNG.
