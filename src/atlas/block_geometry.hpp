@@ -127,6 +127,11 @@ inline uint64_t strip_height(const std::vector<Node>& nodes, const Strip& strip)
 std::vector<Strip> build_strips(const std::vector<Node>& nodes, uint32_t num_segments,
                                 bool share_edges, uint32_t max_rows, uint32_t max_height);
 
+/// The strips with every ribbon of more than max_rows rows cut between its rows into
+/// ribbons of max_rows rows (the last one keeps the rest): each cut costs one texel row,
+/// and fewer different heights can fill shelves better.
+std::vector<Strip> cut_rows(const std::vector<Strip>& strips, uint32_t max_rows);
+
 /// Shelf packing of strips and ribbons (cut between columns where a shelf is full) into
 /// at most max_width level-0 texels; a shelf holds ribbons of one resolution and one
 /// number of rows. Fills the placement of every node and the size of every level. Returns the

@@ -96,15 +96,14 @@ MeshColorAtlas pack_atlas(const MeshColors& colors, const AtlasOptions& options)
 
         // Ribbons, and one-row strips: on small cages ribbons of many heights can leave more
         // of their shelves empty than they save.
-        auto try_placement = [&](uint32_t max_rows) {
-            const std::vector<Strip> strips =
-                build_strips(nodes, num_segments, options.share_edges, max_rows, options.max_width);
+        // Shelves for `strips`; keeps them when the smallest yet. Returns its texels.
+        auto try_shelves = [&](const std::vector<Strip>& strips) -> uint64_t {
             std::vector<Placement> placement;
             std::vector<glm::uvec2> sizes;
             const uint32_t pieces =
                 pack_shelves(nodes, strips, options.max_width, num_levels, placement, sizes);
             const uint64_t texels = sizes.empty() ? 0 : uint64_t(sizes[0].x) * sizes[0].y;
-            if (texels >= best_texels) return;
+            if (texels >= best_texels) return texels;
             best_texels = texels;
             level_size = std::move(sizes);
             atlas.strips = pieces;
@@ -119,6 +118,19 @@ MeshColorAtlas pack_atlas(const MeshColors& colors, const AtlasOptions& options)
             }
             atlas.blocks = blocks;
             atlas.face_block = face_block;
+            return texels;
+        };
+        auto try_placement = [&](uint32_t max_rows) {
+            const std::vector<Strip> ribbons =
+                build_strips(nodes, num_segments, options.share_edges, max_rows, options.max_width);
+            const uint64_t texels = try_shelves(ribbons);
+            // Ribbons cut to at most 2, 3 or 4 rows: fewer heights can fill shelves better,
+            // where shelves leave more than 1% of the ribbons' own texels empty.
+            uint64_t area = 0;
+            for (const Strip& st : ribbons)
+                area += strip_width(nodes, st) * strip_height(nodes, st);
+            if (max_rows == 1 || texels * 100 <= area * 101) return;
+            for (uint32_t cut : {2u, 3u, 4u}) try_shelves(cut_rows(ribbons, cut));
         };
         try_placement(options.max_rows);
         // One-row strips store each node in at least B (B + 1) texels (twins: (B + 4)

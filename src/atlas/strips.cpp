@@ -392,4 +392,27 @@ std::vector<Strip> build_strips(const std::vector<Node>& nodes, uint32_t num_seg
     return strips;
 }
 
+std::vector<Strip> cut_rows(const std::vector<Strip>& strips, uint32_t max_rows) {
+    std::vector<Strip> out;
+    out.reserve(strips.size());
+    for (const Strip& st : strips) {
+        if (st.rows <= max_rows) {
+            out.push_back(st);
+            continue;
+        }
+        const size_t columns = st.columns();
+        for (uint32_t r0 = 0; r0 < st.rows; r0 += max_rows) {
+            Strip piece;
+            piece.rows = std::min(max_rows, st.rows - r0);
+            piece.nodes.assign(st.nodes.begin() + std::ptrdiff_t(r0 * columns),
+                               st.nodes.begin() + std::ptrdiff_t((r0 + piece.rows) * columns));
+            piece.transforms.assign(
+                st.transforms.begin() + std::ptrdiff_t(r0 * columns),
+                st.transforms.begin() + std::ptrdiff_t((r0 + piece.rows) * columns));
+            out.push_back(std::move(piece));
+        }
+    }
+    return out;
+}
+
 }  // namespace meshcolors::atlas::detail

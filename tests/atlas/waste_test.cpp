@@ -179,7 +179,7 @@ TEST(AtlasWaste, EveryModelAtResolutions4To16) {
         }
     }
     std::printf("ribbons: %zu of %zu packings waste less than one-row strips\n", better, packings);
-    // Measured 191 of 495: the small and irregular cages keep one-row strips.
+    // Measured 195 of 495: the small and irregular cages keep one-row strips.
     EXPECT_GE(better, 180u);
 }
 
