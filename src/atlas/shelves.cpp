@@ -16,6 +16,9 @@ namespace meshcolors::atlas::detail {
 
 namespace {
 
+// Packings of at most this many nodes try every shelf width in a range (pack_shelves).
+constexpr size_t kEveryWidthNodes = 2048;
+
 struct Result {
     uint64_t texels = 0;
     uint32_t pieces = 0;
@@ -144,6 +147,15 @@ uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& 
                 }
             }
         }
+    }
+    // Small packings (few nodes) try every width from the widest node up to twice the
+    // side of a square of the strips' texels: a few texels of width can decide a shelf.
+    if (nodes.size() <= kEveryWidthNodes) {
+        uint64_t area = 0;
+        for (const Strip& st : strips) area += strip_width(nodes, st) * strip_height(nodes, st);
+        const uint64_t widest =
+            std::min<uint64_t>(max_width, 2 * uint64_t(std::ceil(std::sqrt(double(area)))));
+        for (uint64_t w = min_width; w <= widest; ++w) candidates.push_back(uint32_t(w));
     }
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
