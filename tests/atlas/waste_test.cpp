@@ -11,6 +11,8 @@
 // (B + 1)-row blocks stores B unique rows, floor 1/(B+1) = 20%, and the sub-face mesh has no
 // regular region larger than 2 x 2 to stack strips with), and small cages whose few strips
 // are mostly ends.
+// Issue 12's tighter target, at most 10% at level 0, holds on every quad and triangle cage
+// (no divided faces) of more than 100 faces: ribbons and shelf widths (docs/atlas.md).
 
 #include <gtest/gtest.h>
 
@@ -41,7 +43,7 @@ double block_floor(const atlas::MeshColorAtlas& atlas, uint64_t unique) {
 }
 
 TEST(AtlasWaste, EveryModelAtResolution8) {
-    size_t models = 0, at_target = 0, targeted = 0;
+    size_t models = 0, at_target = 0, targeted = 0, ribbon_targeted = 0;
     for (const AtlasCage& c : atlas_cages()) {
         for (FaceDivision division : {FaceDivision::natural, FaceDivision::quads}) {
             if (division == FaceDivision::quads && !c.has_non_quads) continue;
@@ -71,15 +73,23 @@ TEST(AtlasWaste, EveryModelAtResolution8) {
             // 17.3 below (bilinear_nonquads0, 2 faces).
             const uint32_t faces = c.topology->num_faces();
             const double over = faces >= 48 ? 0.08 : faces >= 8 ? 0.15 : 0.18;
-            const double limit = reachable ? (known_miss ? 0.16 : 0.15) : floor + over;
+            // Issue 12's target: at most 10% on every quad and triangle cage (no divided
+            // faces) of more than 100 faces, where ribbons go below the one-row floor.
+            const bool ribbon_target = !divided && faces > 100;
+            const double limit = ribbon_target ? 0.10
+                                 : reachable   ? (known_miss ? 0.16 : 0.15)
+                                               : floor + over;
             std::printf("waste %-26s %-7s faces %5u blocks %5zu lone %3zu strips %4u floor %4.1f%%",
                         c.name.c_str(), to_string(division), c.topology->num_faces(),
                         atlas.blocks.size(), lone, atlas.strips, 100.0 * floor);
             for (size_t l = 0; l < atlas.stats.size(); ++l)
                 std::printf("  L%zu %ux%u %.1f%%", l, atlas.stats[l].width, atlas.stats[l].height,
                             100.0 * atlas.stats[l].waste);
-            std::printf("%s\n", reachable ? "" : "  (not targeted)");
+            std::printf("%s\n", ribbon_target ? "  (10% target)"
+                                : reachable   ? ""
+                                              : "  (not targeted)");
             ++models;
+            ribbon_targeted += ribbon_target;
             targeted += reachable;
             at_target += atlas.stats[0].waste <= 0.15;
             EXPECT_LE(atlas.stats[0].waste, limit) << c.name << " " << to_string(division);
@@ -97,6 +107,9 @@ TEST(AtlasWaste, EveryModelAtResolution8) {
                 models, targeted);
     EXPECT_GT(models, 100u);
     EXPECT_GE(targeted, 60u);
+    // bishop, car, lefthanded, pawn, pole360, pole64, righthanded, rook (Catmark), pole360,
+    // pole64 (Loop) and the cow; the jittered torus: RibbonsBeatTheOneRowFloor.
+    EXPECT_EQ(ribbon_targeted, 11u);
 }
 
 // The headline models meet the 15% target outright.
