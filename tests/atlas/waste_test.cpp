@@ -192,7 +192,7 @@ TEST(AtlasWaste, EveryModelAtResolutions4To16) {
         }
     }
     std::printf("ribbons: %zu of %zu packings waste less than one-row strips\n", better, packings);
-    // Measured 195 of 495: the small and irregular cages keep one-row strips.
+    // Measured 194 of 495: the small and irregular cages keep one-row strips.
     EXPECT_GE(better, 180u);
 }
 
