@@ -121,6 +121,12 @@ inline uint64_t strip_width(const std::vector<Node>& nodes, const Strip& strip) 
 inline uint64_t strip_height(const std::vector<Node>& nodes, const Strip& strip) {
     return uint64_t(strip.rows) * nodes[strip.nodes[0]].resolution + 1;
 }
+/// Level-0 texels of strips and ribbons, each in one piece: sum of width x height.
+inline uint64_t strips_texels(const std::vector<Node>& nodes, const std::vector<Strip>& strips) {
+    uint64_t texels = 0;
+    for (const Strip& st : strips) texels += strip_width(nodes, st) * strip_height(nodes, st);
+    return texels;
+}
 /// Chains nodes into strips across shared segments of equal block resolution, and stacks
 /// strips into ribbons where the nodes form a regular grid (four nodes around every shared
 /// corner), at most max_rows rows (0: no limit) and at most max_height texels high.

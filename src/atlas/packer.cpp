@@ -126,9 +126,7 @@ MeshColorAtlas pack_atlas(const MeshColors& colors, const AtlasOptions& options)
             const uint64_t texels = try_shelves(ribbons);
             // Ribbons cut to at most 2, 3 or 4 rows: fewer heights can fill shelves better,
             // where shelves leave more than 1% of the ribbons' own texels empty.
-            uint64_t area = 0;
-            for (const Strip& st : ribbons)
-                area += strip_width(nodes, st) * strip_height(nodes, st);
+            const uint64_t area = strips_texels(nodes, ribbons);
             if (max_rows == 1 || texels * 100 <= area * 101) return;
             for (uint32_t cut : {2u, 3u, 4u}) try_shelves(cut_rows(ribbons, cut));
         };

@@ -151,8 +151,7 @@ uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& 
     // Small packings (few nodes) try every width from the widest node up to twice the
     // side of a square of the strips' texels: a few texels of width can decide a shelf.
     if (nodes.size() <= kEveryWidthNodes) {
-        uint64_t area = 0;
-        for (const Strip& st : strips) area += strip_width(nodes, st) * strip_height(nodes, st);
+        const uint64_t area = strips_texels(nodes, strips);
         const uint64_t widest =
             std::min<uint64_t>(max_width, 2 * uint64_t(std::ceil(std::sqrt(double(area)))));
         for (uint64_t w = min_width; w <= widest; ++w) candidates.push_back(uint32_t(w));

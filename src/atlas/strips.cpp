@@ -377,8 +377,7 @@ std::vector<Strip> build_strips(const std::vector<Node>& nodes, uint32_t num_seg
             }
             std::vector<Strip> trial;
             greedy_strips(sb, starts, seed, stamp, max_rows, max_height, trial);
-            uint64_t area = 0;
-            for (const Strip& st : trial) area += strip_width(nodes, st) * strip_height(nodes, st);
+            const uint64_t area = strips_texels(nodes, trial);
             if (area < best_area) {
                 best_area = area;
                 best = std::move(trial);
