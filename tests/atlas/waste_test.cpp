@@ -11,6 +11,8 @@
 // (B + 1)-row blocks stores B unique rows, floor 1/(B+1) = 20%, and the sub-face mesh has no
 // regular region larger than 2 x 2 to stack strips with), and small cages whose few strips
 // are mostly ends.
+// Issue 12's tighter target, at most 10% at level 0, holds on every quad and triangle cage
+// (no divided faces) of more than 100 faces: ribbons and shelf widths (docs/atlas.md).
 
 #include <gtest/gtest.h>
 
@@ -41,7 +43,7 @@ double block_floor(const atlas::MeshColorAtlas& atlas, uint64_t unique) {
 }
 
 TEST(AtlasWaste, EveryModelAtResolution8) {
-    size_t models = 0, at_target = 0, targeted = 0;
+    size_t models = 0, at_target = 0, targeted = 0, ribbon_targeted = 0;
     for (const AtlasCage& c : atlas_cages()) {
         for (FaceDivision division : {FaceDivision::natural, FaceDivision::quads}) {
             if (division == FaceDivision::quads && !c.has_non_quads) continue;
@@ -71,15 +73,23 @@ TEST(AtlasWaste, EveryModelAtResolution8) {
             // 17.3 below (bilinear_nonquads0, 2 faces).
             const uint32_t faces = c.topology->num_faces();
             const double over = faces >= 48 ? 0.08 : faces >= 8 ? 0.15 : 0.18;
-            const double limit = reachable ? (known_miss ? 0.16 : 0.15) : floor + over;
+            // Issue 12's target: at most 10% on every quad and triangle cage (no divided
+            // faces) of more than 100 faces, where ribbons go below the one-row floor.
+            const bool ribbon_target = !divided && faces > 100;
+            const double limit = ribbon_target ? 0.10
+                                 : reachable   ? (known_miss ? 0.16 : 0.15)
+                                               : floor + over;
             std::printf("waste %-26s %-7s faces %5u blocks %5zu lone %3zu strips %4u floor %4.1f%%",
                         c.name.c_str(), to_string(division), c.topology->num_faces(),
                         atlas.blocks.size(), lone, atlas.strips, 100.0 * floor);
             for (size_t l = 0; l < atlas.stats.size(); ++l)
                 std::printf("  L%zu %ux%u %.1f%%", l, atlas.stats[l].width, atlas.stats[l].height,
                             100.0 * atlas.stats[l].waste);
-            std::printf("%s\n", reachable ? "" : "  (not targeted)");
+            std::printf("%s\n", ribbon_target ? "  (10% target)"
+                                : reachable   ? ""
+                                              : "  (not targeted)");
             ++models;
+            ribbon_targeted += ribbon_target;
             targeted += reachable;
             at_target += atlas.stats[0].waste <= 0.15;
             EXPECT_LE(atlas.stats[0].waste, limit) << c.name << " " << to_string(division);
@@ -97,6 +107,9 @@ TEST(AtlasWaste, EveryModelAtResolution8) {
                 models, targeted);
     EXPECT_GT(models, 100u);
     EXPECT_GE(targeted, 60u);
+    // bishop, car, lefthanded, pawn, pole360, pole64, righthanded, rook (Catmark), pole360,
+    // pole64 (Loop) and the cow; the jittered torus: RibbonsBeatTheOneRowFloor.
+    EXPECT_EQ(ribbon_targeted, 11u);
 }
 
 // The headline models meet the 15% target outright.
@@ -108,6 +121,79 @@ TEST(AtlasWaste, HeadlineModelsMeetTarget) {
         const MeshColors mc(ColorLayout::uniform(c.topology, 8), 3, ColorType::u8);
         EXPECT_LE(atlas::pack_atlas(mc).stats[0].waste, 0.15) << name;
     }
+}
+
+// Ribbons (strips stacked where the faces form a regular grid, sharing their rows) go below
+// the floor of one-row strips, 1 - B / (B + 1) = 11.1% at R = 8: at most 10% at level 0 on
+// the jittered quad torus (768 quads) and on the cow (5856 triangles, paired), where
+// one-row strips (max_rows = 1, the packer before ribbons) stay above that floor.
+TEST(AtlasWaste, RibbonsBeatTheOneRowFloor) {
+    const std::pair<const char*, std::shared_ptr<const Topology>> models[] = {
+        {"jittered torus 32 x 24", jittered_torus(32, 24)}, {"cow", atlas_cage("cow").topology}};
+    for (const auto& [name, topology] : models) {
+        ASSERT_TRUE(topology) << name;
+        const MeshColors mc(ColorLayout::uniform(topology, 8), 3, ColorType::u8);
+        const atlas::MeshColorAtlas ribbons = atlas::pack_atlas(mc);
+        atlas::AtlasOptions one_row;
+        one_row.max_rows = 1;
+        const atlas::MeshColorAtlas strips = atlas::pack_atlas(mc, one_row);
+        std::printf("%s: ribbons %ux%u %.1f%%, one-row strips %ux%u %.1f%%\n", name,
+                    ribbons.stats[0].width, ribbons.stats[0].height, 100.0 * ribbons.stats[0].waste,
+                    strips.stats[0].width, strips.stats[0].height, 100.0 * strips.stats[0].waste);
+        EXPECT_LE(ribbons.stats[0].waste, 0.10) << name;
+        EXPECT_GT(strips.stats[0].waste, 1.0 / 9.0) << name;
+    }
+}
+
+// Every model (the bundled cages under both divisions where they differ, the cow, the
+// jittered torus) at R = 4, 8 and 16: never more waste than one-row strips (pack_atlas keeps
+// the smaller of the two), less on a good share of them, and the table of
+// docs/atlas-waste.md, printed as its rows (columns: model, division, faces, R, one-row
+// strips' level-0 waste, level-0 size, waste of levels 0 to 4).
+TEST(AtlasWaste, EveryModelAtResolutions4To16) {
+    struct Model {
+        std::string name;
+        std::shared_ptr<const Topology> topology;
+        bool has_non_quads;
+    };
+    std::vector<Model> models;
+    for (const AtlasCage& c : atlas_cages())
+        models.push_back({c.name, c.topology, c.has_non_quads});
+    models.push_back({"jittered_torus_32x24", jittered_torus(32, 24), false});
+    size_t better = 0, packings = 0;
+    for (const Model& m : models) {
+        for (FaceDivision division : {FaceDivision::natural, FaceDivision::quads}) {
+            if (division == FaceDivision::quads && !m.has_non_quads) continue;
+            for (uint32_t R : {4u, 8u, 16u}) {
+                const MeshColors mc(
+                    ColorLayout::uniform(m.topology, R, Positioning::quad, division), 1,
+                    ColorType::f32);
+                const atlas::MeshColorAtlas a = atlas::pack_atlas(mc);
+                atlas::AtlasOptions one_row;
+                one_row.max_rows = 1;
+                one_row.levels = 1;
+                const double strips = atlas::pack_atlas(mc, one_row).stats[0].waste;
+                EXPECT_LE(a.stats[0].waste, strips) << m.name << " R " << R;
+                better += a.stats[0].waste < strips;
+                ++packings;
+                std::printf("| %s | %s | %u | %u | %.1f%% |", m.name.c_str(), to_string(division),
+                            m.topology->num_faces(), R, 100.0 * strips);
+                for (size_t l = 0; l < 5; ++l) {
+                    if (l >= a.stats.size())
+                        std::printf(" |");
+                    else if (l == 0)
+                        std::printf(" %u x %u | **%.1f%%** |", a.stats[0].width, a.stats[0].height,
+                                    100.0 * a.stats[0].waste);
+                    else
+                        std::printf(" %.1f%% |", 100.0 * a.stats[l].waste);
+                }
+                std::printf("\n");
+            }
+        }
+    }
+    std::printf("ribbons: %zu of %zu packings waste less than one-row strips\n", better, packings);
+    // Measured 194 of 495: the small and irregular cages keep one-row strips.
+    EXPECT_GE(better, 180u);
 }
 
 TEST(AtlasWaste, SharingBeatsSeparateBlocks) {
