@@ -16,22 +16,11 @@
 #include "meshcolors/core/topology.hpp"
 #include "meshcolors/io/mesh_file.hpp"
 
+#include "bench_torus.hpp"
+
 using namespace meshcolors;
 
 namespace {
-
-// Closed torus grid of n x n quads (as bench/core_bench.cpp).
-std::shared_ptr<const Topology> torus(uint32_t n) {
-    std::vector<uint32_t> sizes, verts;
-    auto id = [n](uint32_t x, uint32_t y) { return (y % n) * n + (x % n); };
-    for (uint32_t y = 0; y < n; ++y)
-        for (uint32_t x = 0; x < n; ++x) {
-            for (uint32_t v : {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)})
-                verts.push_back(v);
-            sizes.push_back(4);
-        }
-    return std::make_shared<const Topology>(Topology::build(n * n, sizes, verts));
-}
 
 MeshColors random_colors(std::shared_ptr<const Topology> t, uint32_t R, uint32_t channels) {
     MeshColors mc(ColorLayout::uniform(std::move(t), R), channels, ColorType::u8);
@@ -42,7 +31,7 @@ MeshColors random_colors(std::shared_ptr<const Topology> t, uint32_t R, uint32_t
 }
 
 const MeshColors& torus_colors() {
-    static const MeshColors mc = random_colors(torus(1024), 4, 3);
+    static const MeshColors mc = random_colors(bench::torus_topology(1024), 4, 3);
     return mc;
 }
 

@@ -18,21 +18,11 @@
 #include "meshcolors/core/topology.hpp"
 #include "meshcolors/io/mesh_file.hpp"
 
+#include "bench_torus.hpp"
+
 using namespace meshcolors;
 
 namespace {
-
-std::shared_ptr<const Topology> torus(uint32_t n) {
-    std::vector<uint32_t> sizes, verts;
-    auto id = [n](uint32_t x, uint32_t y) { return (y % n) * n + (x % n); };
-    for (uint32_t y = 0; y < n; ++y)
-        for (uint32_t x = 0; x < n; ++x) {
-            for (uint32_t v : {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)})
-                verts.push_back(v);
-            sizes.push_back(4);
-        }
-    return std::make_shared<const Topology>(Topology::build(n * n, sizes, verts));
-}
 
 MeshColors random_colors(std::shared_ptr<const Topology> t, uint32_t R) {
     MeshColors mc(ColorLayout::uniform(std::move(t), R), 3, ColorType::u8);
@@ -54,7 +44,7 @@ const MeshColors& cow_colors() {
 }
 
 const MeshColors& torus_colors() {
-    static const MeshColors mc = random_colors(torus(256), 4);
+    static const MeshColors mc = random_colors(bench::torus_topology(256), 4);
     return mc;
 }
 

@@ -15,28 +15,13 @@
 #include "meshcolors/core/edit.hpp"
 #include "meshcolors/core/layout.hpp"
 
+#include "bench_torus.hpp"
+
 using namespace meshcolors;
 
 namespace {
 
 constexpr uint32_t kN = 512;
-
-// Closed torus of n x n quads with 3D positions.
-Cage torus(uint32_t n) {
-    Cage cage;
-    cage.name = "torus";
-    auto id = [n](uint32_t x, uint32_t y) { return (y % n) * n + (x % n); };
-    for (uint32_t y = 0; y < n; ++y)
-        for (uint32_t x = 0; x < n; ++x) {
-            const float a = 6.2831853f * float(x) / float(n), b = 6.2831853f * float(y) / float(n);
-            cage.positions.push_back({(2.0f + std::cos(b)) * std::cos(a),
-                                      (2.0f + std::cos(b)) * std::sin(a), std::sin(b)});
-            for (uint32_t v : {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)})
-                cage.face_vertices.push_back(v);
-            cage.face_sizes.push_back(4);
-        }
-    return cage;
-}
 
 struct Painted {
     Cage cage;
@@ -46,7 +31,7 @@ struct Painted {
 const Painted& painted() {
     static const Painted p = [] {
         Painted out;
-        out.cage = torus(kN);
+        out.cage = bench::torus_cage(kN, kN);
         auto t = std::make_shared<const Topology>(out.cage.topology());
         out.colors = MeshColors(ColorLayout::uniform(t, 4), 3, ColorType::u8);
         std::mt19937 rng(11);

@@ -20,30 +20,11 @@
 #include "meshcolors/io/mesh_file.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
+#include "bench_torus.hpp"
+
 using namespace meshcolors;
 
 namespace {
-
-// A closed torus of n x n quads with its positions.
-Cage torus_cage(uint32_t n) {
-    Cage cage;
-    cage.name = "torus";
-    const double pi = 3.14159265358979323846;
-    for (uint32_t y = 0; y < n; ++y)
-        for (uint32_t x = 0; x < n; ++x) {
-            const double a = 2 * pi * x / n, b = 2 * pi * y / n;
-            cage.positions.emplace_back(float((2 + std::cos(b)) * std::cos(a)),
-                                        float((2 + std::cos(b)) * std::sin(a)), float(std::sin(b)));
-        }
-    auto id = [n](uint32_t x, uint32_t y) { return (y % n) * n + (x % n); };
-    for (uint32_t y = 0; y < n; ++y)
-        for (uint32_t x = 0; x < n; ++x) {
-            for (uint32_t v : {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)})
-                cage.face_vertices.push_back(v);
-            cage.face_sizes.push_back(4);
-        }
-    return cage;
-}
 
 struct Input {
     Cage cage;
@@ -104,7 +85,7 @@ void BM_ExportCowGlbLimit(benchmark::State& state) {
 BENCHMARK(BM_ExportCowGlbLimit)->Unit(benchmark::kMillisecond);
 
 void BM_ExportTorusObj(benchmark::State& state) {
-    static const Input in = make_input(torus_cage(1024), 4);
+    static const Input in = make_input(bench::torus_cage(1024, 1024), 4);
     exchange::ExportResult r;
     for (auto _ : state)
         r = exchange::export_obj(out_path("mc_bench_torus.obj"), in.cage, in.colors, in.atlas);
@@ -113,7 +94,7 @@ void BM_ExportTorusObj(benchmark::State& state) {
 BENCHMARK(BM_ExportTorusObj)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_ExportTorusGlbCage(benchmark::State& state) {
-    static const Input in = make_input(torus_cage(1024), 1);
+    static const Input in = make_input(bench::torus_cage(1024, 1024), 1);
     exchange::ExportResult r;
     for (auto _ : state)
         r = exchange::export_glb(out_path("mc_bench_torus.glb"), in.cage, in.colors, nullptr,
@@ -131,7 +112,7 @@ void BM_PlainObjCow(benchmark::State& state) {
 BENCHMARK(BM_PlainObjCow)->Unit(benchmark::kMillisecond);
 
 void BM_PlainObjTorus(benchmark::State& state) {
-    const Cage cage = torus_cage(1024);
+    const Cage cage = bench::torus_cage(1024, 1024);
     for (auto _ : state) io::write_obj(out_path("mc_bench_plain_torus.obj"), cage);
 }
 BENCHMARK(BM_PlainObjTorus)->Unit(benchmark::kMillisecond)->Iterations(1);

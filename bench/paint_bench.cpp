@@ -20,37 +20,14 @@
 #include "meshcolors/core/paint.hpp"
 #include "meshcolors/core/point_index.hpp"
 
+#include "bench_torus.hpp"
+
 using namespace meshcolors;
 
 namespace {
 
 constexpr uint32_t kGrid = 1024;  // faces per side: 1,048,576 quads
 constexpr uint32_t kResolution = 4;
-
-/// A closed torus of n x n quads in 3D (major radius 1, minor radius 0.4), so that the
-/// color positions lie on a curved surface as a model's do.
-Cage torus_cage(uint32_t n) {
-    Cage cage;
-    cage.name = "torus";
-    const double pi = 3.14159265358979323846;
-    for (uint32_t y = 0; y < n; ++y) {
-        for (uint32_t x = 0; x < n; ++x) {
-            const double u = 2 * pi * x / n, v = 2 * pi * y / n;
-            cage.positions.push_back(glm::vec3(float((1 + 0.4 * std::cos(v)) * std::cos(u)),
-                                               float((1 + 0.4 * std::cos(v)) * std::sin(u)),
-                                               float(0.4 * std::sin(v))));
-        }
-    }
-    auto id = [n](uint32_t x, uint32_t y) { return (y % n) * n + (x % n); };
-    for (uint32_t y = 0; y < n; ++y) {
-        for (uint32_t x = 0; x < n; ++x) {
-            cage.face_sizes.push_back(4);
-            for (uint32_t v : {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)})
-                cage.face_vertices.push_back(v);
-        }
-    }
-    return cage;
-}
 
 struct Model {
     Cage cage;
@@ -61,7 +38,7 @@ struct Model {
 const Model& model() {
     static const Model m = [] {
         Model out;
-        out.cage = torus_cage(kGrid);
+        out.cage = bench::torus_cage(kGrid, kGrid, 1.0, 0.4);
         out.layout = ColorLayout::uniform(std::make_shared<const Topology>(out.cage.topology()),
                                           kResolution);
         out.positions = color_positions(out.cage, out.layout);

@@ -20,30 +20,13 @@
 #include "meshcolors/io/mesh_file.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
+#include "bench_torus.hpp"
+
 using namespace meshcolors;
 namespace Far = OpenSubdiv::Far;
 namespace Sdc = OpenSubdiv::Sdc;
 
 namespace {
-
-// A closed, all-regular Catmull-Clark torus of n x n quads (the spot cow, under Loop,
-// covers extraordinary vertices).
-Cage torus(uint32_t n) {
-    Cage c;
-    c.name = "torus";
-    for (uint32_t y = 0; y < n; ++y)
-        for (uint32_t x = 0; x < n; ++x) {
-            const float a = 6.2831853f * float(x) / float(n), b = 6.2831853f * float(y) / float(n);
-            c.positions.push_back({(2.0f + std::cos(b)) * std::cos(a), (2.0f + std::cos(b)) * std::sin(a), std::sin(b)});
-        }
-    auto id = [n](uint32_t x, uint32_t y) { return (y % n) * n + (x % n); };
-    for (uint32_t y = 0; y < n; ++y)
-        for (uint32_t x = 0; x < n; ++x) {
-            c.face_sizes.push_back(4);
-            for (uint32_t v : {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)}) c.face_vertices.push_back(v);
-        }
-    return c;
-}
 
 struct Fixture {
     Cage cage;
@@ -112,7 +95,7 @@ struct Fixture {
 };
 
 Fixture& torus_fixture() {
-    static Fixture f(torus(256), subdiv::Scheme::catmark);
+    static Fixture f(bench::torus_cage(256, 256), subdiv::Scheme::catmark);
     return f;
 }
 Fixture& cow_fixture() {
