@@ -47,14 +47,7 @@ class BakeCliTest : public CliFixture {
     /// stdout, one line "meshcolors: ..." containing every needle.
     void run_error(const std::vector<std::string>& args, const std::vector<std::string>& needles,
                    int status = 2) {
-        const RunResult r = run(args);
-        EXPECT_EQ(r.status, status) << r.out << r.err;
-        EXPECT_EQ(r.out, "");
-        EXPECT_EQ(r.err.rfind("meshcolors: ", 0), 0u) << r.err;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-        for (const auto& needle : needles)
-            EXPECT_NE(r.err.find(needle), std::string::npos)
-                << "stderr lacks '" << needle << "': " << r.err;
+        expect_one_line_error(run(args), status, needles);
     }
 };
 

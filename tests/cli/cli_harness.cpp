@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -91,6 +92,18 @@ void CliFixture::SetUp() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = scratch_dir(std::string("cli_") + info->test_suite_name() + "_" + info->name());
     std::filesystem::create_directories(dir_ + "/run");
+}
+
+void expect_one_line_error(const RunResult& r, int status,
+                           const std::vector<std::string>& needles) {
+    EXPECT_EQ(r.status, status) << r.out << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err.rfind("meshcolors: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    if (!r.err.empty()) EXPECT_EQ(r.err.back(), '\n');
+    for (const auto& needle : needles)
+        EXPECT_NE(r.err.find(needle), std::string::npos)
+            << "stderr lacks '" << needle << "': " << r.err;
 }
 
 }  // namespace meshcolors::testing

@@ -33,6 +33,11 @@ double json_real(const std::string& json, const std::string& key);
 /// First string value of `"key": "..."`, or "".
 std::string json_string(const std::string& json, const std::string& key);
 
+/// The error contract: exit `status`, nothing on stdout, one line "meshcolors: ..." on
+/// stderr that contains every needle.
+void expect_one_line_error(const RunResult& r, int status,
+                           const std::vector<std::string>& needles = {});
+
 /// A scratch directory per test and the command run in it.
 class CliFixture : public ::testing::Test {
   protected:

@@ -83,15 +83,7 @@ class CliTest : public CliFixture {
                             const std::vector<std::string>& needles,
                             const std::string& input = "") {
         const RunResult r = run(args, input);
-        EXPECT_EQ(r.status, status) << r.out << r.err;
-        EXPECT_EQ(r.out, "");
-        EXPECT_EQ(r.err.rfind("meshcolors: ", 0), 0u) << r.err;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-        if (!r.err.empty()) EXPECT_EQ(r.err.back(), '\n');
-        for (const auto& needle : needles) {
-            EXPECT_NE(r.err.find(needle), std::string::npos)
-                << "stderr lacks '" << needle << "': " << r.err;
-        }
+        expect_one_line_error(r, status, needles);
         return r.err;
     }
 

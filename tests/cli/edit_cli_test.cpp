@@ -59,14 +59,7 @@ class EditCli : public CliFixture {
         std::vector<std::string> args{"edit",       colors,          "--cage", cage,
                                       "--out-cage", path("bad.obj"), "--out",  path("bad.mcol")};
         args.insert(args.end(), extra.begin(), extra.end());
-        const RunResult r = run(args);
-        EXPECT_EQ(r.status, 2) << r.out << r.err;
-        EXPECT_EQ(r.out, "");
-        EXPECT_EQ(r.err.rfind("meshcolors: ", 0), 0u) << r.err;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-        for (const auto& needle : needles)
-            EXPECT_NE(r.err.find(needle), std::string::npos)
-                << "stderr lacks '" << needle << "': " << r.err;
+        expect_one_line_error(run(args), 2, needles);
         EXPECT_FALSE(fs::exists(path("bad.obj")));
         EXPECT_FALSE(fs::exists(path("bad.mcol")));
     }

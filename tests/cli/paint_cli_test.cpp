@@ -56,14 +56,7 @@ class PaintCliTest : public CliFixture {
     void expect_error(const std::string& strokes, const std::vector<std::string>& needles,
                       std::vector<std::string> extra = {}, int status = 2) {
         extra.push_back("--quiet");
-        const RunResult r = paint(strokes, extra);
-        EXPECT_EQ(r.status, status) << r.out << r.err;
-        EXPECT_EQ(r.out, "");
-        EXPECT_EQ(r.err.rfind("meshcolors: ", 0), 0u) << r.err;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-        for (const auto& needle : needles) {
-            EXPECT_NE(r.err.find(needle), std::string::npos) << "'" << needle << "': " << r.err;
-        }
+        expect_one_line_error(paint(strokes, extra), status, needles);
         EXPECT_FALSE(fs::exists(path("out.mcol")));
     }
 };
