@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "json.hpp"
+#include "meshcolors/bake/bake.hpp"
 #include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/file_format.hpp"
 #include "meshcolors/core/resample.hpp"
@@ -112,7 +113,7 @@ uint32_t chosen_edge(const Args& args, const Topology& t) {
 void refuse_unused(const Args& args, const std::string& op,
                    std::initializer_list<const char*> used) {
     for (const char* option :
-         {"faces", "edge", "vertices", "t", "split", "resolution", "density", "scheme"}) {
+         {"faces", "edge", "vertices", "t", "split", "resolution", "density", "texture", "scheme"}) {
         if (!args.has(option)) continue;
         if (std::find_if(used.begin(), used.end(),
                          [&](const char* u) { return std::string(u) == option; }) == used.end())
@@ -226,10 +227,13 @@ int run_edit(const Args& args) {
     FaceSplit how = FaceSplit::quads;
     switch (op) {
         case Op::set_resolution:
-            refuse_unused(args, op_name, {"faces", "resolution", "density", "scheme"});
+            refuse_unused(args, op_name, {"faces", "resolution", "density", "texture", "scheme"});
             args.required("faces");
-            if (args.has("resolution") == args.has("density"))
-                throw UsageError("--op set-resolution needs one of --resolution R and --density D");
+            if (int(args.has("resolution")) + int(args.has("density")) + int(args.has("texture")) !=
+                1)
+                throw UsageError(
+                    "--op set-resolution needs one of --resolution R, --density D and --texture "
+                    "TEX");
             if (args.has("resolution")) (void)parse_resolution(*args.value("resolution"));
             if (args.has("density")) (void)parse_density(*args.value("density"));
             break;
@@ -301,6 +305,12 @@ int run_edit(const Args& args) {
             std::vector<uint32_t> resolutions;
             if (const std::string* text = args.value("resolution")) {
                 resolutions = {parse_resolution(*text)};
+            } else if (const std::string* texture = args.value("texture")) {
+                // As many colors per face as texels its UV polygon covers (bake's rule).
+                const bake::TextureInfo info = bake::texture_info(*texture);
+                resolutions =
+                    bake::resolutions_for_texture(loaded.cage, topology, colors.layout().division(),
+                                                  faces, info.width, info.height);
             } else {
                 // Areas on the limit surface under the scheme rule, or on the cage without one.
                 const SchemeChoice choice = choose_scheme(args, cage_path);
@@ -377,6 +387,9 @@ Command edit_command() {
         {"density", "D",
          "set-resolution: colors per unit area of the limit surface (of the cage with --scheme "
          "none), a power of two per face"},
+        {"texture", "TEX",
+         "set-resolution: about as many colors per face as texels its UVs cover in TEX (the "
+         "cage needs UVs), a power of two per face"},
         scheme_option(),
         {"out-cage", "CAGE2", "the edited cage to write (.obj)"},
         {"out", "FILE2", "the edited mesh colors to write (.mcol)"},
@@ -388,8 +401,9 @@ Command edit_command() {
     };
     spec.details =
         "Operations (docs/cli.md, 'edit'):\n"
-        "  set-resolution   --resolution R or --density D for the faces; only what changes is\n"
-        "                   resampled (raising interpolates, lowering uses the mip-map filter)\n"
+        "  set-resolution   --resolution R, --density D or --texture TEX for the faces; only\n"
+        "                   what changes is resampled (raising interpolates, lowering uses\n"
+        "                   the mip-map filter)\n"
         "  subdivide-faces  one level: quads into 4, triangles into 4 (or 3 quads), N-gons into\n"
         "                   N quads, at half the resolution: every color stays an old color\n"
         "  split-face       --split u|v|quads|triangles\n"

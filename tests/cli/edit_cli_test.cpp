@@ -145,6 +145,20 @@ TEST_F(EditCli, SetResolution) {
     EXPECT_GT(json_number(json, "colors", "\"after\""), 98);
 }
 
+// --texture applies bake's texel-density rule to the selection: over every face it picks
+// the layout `bake --match-texels` picks for the same texture.
+TEST_F(EditCli, SetResolutionFromATextureIsBakesTexelRule) {
+    const std::string cube = shape("catmark_cube");
+    const std::string texture = data_path("spot/cow_texture.png");
+    const std::string json =
+        edit_ok(cube, paint(cube, "c.mcol"),
+                {"--op", "set-resolution", "--faces", "all", "--texture", texture});
+    const std::string baked =
+        run_ok({"bake", cube, "--texture", texture, "--out", path("b.mcol"), "--json", "--quiet"});
+    EXPECT_EQ(json_number(json, "colors", "\"after\""), json_number(baked, "colors"));
+    EXPECT_GT(json_number(json, "colors", "\"after\""), 98);
+}
+
 TEST_F(EditCli, BadInputIsOneLineAndWritesNothing) {
     const std::string cube = shape("catmark_cube");
     const std::string colors = paint(cube, "c.mcol");
@@ -163,7 +177,15 @@ TEST_F(EditCli, BadInputIsOneLineAndWritesNothing) {
     edit_error(cube, colors, {"--op", "merge-triangles", "--edge", "0"}, {"not a triangle"});
     edit_error(cube, colors, {"--op", "split-face", "--faces", "0", "--split", "w"}, {"--split"});
     edit_error(cube, colors, {"--op", "set-resolution", "--faces", "0"},
-               {"--resolution", "--density"});
+               {"--resolution", "--density", "--texture"});
+    edit_error(cube, colors,
+               {"--op", "set-resolution", "--faces", "0", "--resolution", "2", "--density", "9"},
+               {"--resolution", "--density", "--texture"});
+    const std::string plain = shape("catmark_chaikin2");  // a cage without UVs
+    edit_error(
+        plain, paint(plain, "p.mcol"),
+        {"--op", "set-resolution", "--faces", "0", "--texture", data_path("spot/cow_texture.png")},
+        {"no UVs"});
     edit_error(cube, colors, {"--op", "set-resolution", "--faces", "0", "--resolution", "0"},
                {"--resolution"});
     edit_error(cube, colors, {"--op", "set-resolution", "--faces", "0", "--density", "-1"},
