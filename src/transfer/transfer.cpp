@@ -116,7 +116,6 @@ Seeds seed_grid(const ColorLayout& layout, const OldSurface& surface, uint32_t n
         const bool triangle = layout.face_shape(f) == FaceShape::triangle;
         for (uint32_t sub = 0; sub < layout.num_subfaces(f); ++sub) {
             const uint32_t base = uint32_t(s.points.size());
-            const size_t first_triangle = s.triangles.size() / 3;
             for (uint32_t j = 0; j <= n; ++j)
                 for (uint32_t i = 0; i <= n; ++i)
                     s.points.push_back({f, sub, float(i) / float(n), float(j) / float(n)});
@@ -133,7 +132,6 @@ Seeds seed_grid(const ColorLayout& layout, const OldSurface& surface, uint32_t n
                                        {at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
                 }
             s.groups.resize(s.triangles.size() / 3, group);
-            (void)first_triangle;
             ++group;
         }
     }
