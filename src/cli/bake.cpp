@@ -134,15 +134,16 @@ int run_bake(const Args& args) {
                                 "(--resolution R picks resolutions instead)"
                               : ""));
     }
-    if (layout.num_colors() > max_colors)
+    if (layout.num_colors() > max_colors) {
+        const std::vector<uint32_t> res = layout.face_resolutions();
         throw Error(ErrorCode::invalid_argument,
                     "bake: the layout needs " + std::to_string(layout.num_colors()) +
                         " colors (resolution up to " +
-                        std::to_string(*std::max_element(layout.face_resolutions().begin(),
-                                                         layout.face_resolutions().end())) +
+                        std::to_string(*std::max_element(res.begin(), res.end())) +
                         "), more than --max-colors " + std::to_string(max_colors) +
                         ": raise --max-colors, or lower it with --budget, --max-resolution or "
                         "--resolution");
+    }
 
     MeshColors colors;
     {

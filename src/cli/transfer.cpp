@@ -49,9 +49,8 @@ int run_transfer(const Args& args) {
         new_surface.emplace(build_surface(new_cage, *scheme, args));
     }
     // The new layout: --resolution, else FILE's largest face resolution (no detail lost).
-    const uint32_t R = resolution ? *resolution
-                                  : *std::max_element(old_layout.face_resolutions().begin(),
-                                                      old_layout.face_resolutions().end());
+    const std::vector<uint32_t> old_res = old_layout.face_resolutions();
+    const uint32_t R = resolution ? *resolution : *std::max_element(old_res.begin(), old_res.end());
     const ColorLayout new_layout =
         ColorLayout::uniform(new_surface ? new_surface->topology() : new_cage.topology, R,
                              old_layout.positioning(), division_for(scheme));

@@ -318,14 +318,18 @@ std::vector<uint8_t> encode_prefix(const MeshColors& colors) {
                                                      " colors, their layout " +
                                                      str(layout.num_colors()));
 
-    const std::vector<uint32_t>& face_res = layout.face_resolutions();
-    const std::vector<uint32_t>& edge_res = layout.edge_resolutions();
+    // A uniform layout (one resolution, default edges) is one face resolution and no edge
+    // section; it stores no per-element resolutions to copy.
+    const uint32_t uniform = layout.uniform_resolution();
+    const std::vector<uint32_t> face_res =
+        uniform ? std::vector<uint32_t>{uniform} : layout.face_resolutions();
+    const std::vector<uint32_t> edge_res = uniform ? std::vector<uint32_t>{} : layout.edge_resolutions();
     uint16_t flags = 0;
-    if (!face_res.empty() &&
-        std::all_of(face_res.begin(), face_res.end(), [&](uint32_t r) { return r == face_res[0]; }))
+    if (uniform || (!face_res.empty() && std::all_of(face_res.begin(), face_res.end(),
+                                                     [&](uint32_t r) { return r == face_res[0]; })))
         flags |= kFlagUniformFaces;
-    bool default_edges = edge_res.size() == topology.num_edges();
-    for (uint32_t e = 0; default_edges && e < topology.num_edges(); ++e)
+    bool default_edges = uniform || edge_res.size() == topology.num_edges();
+    for (uint32_t e = 0; !uniform && default_edges && e < topology.num_edges(); ++e)
         default_edges = edge_res[e] == default_edge_resolution(topology, face_res, e);
     if (default_edges) flags |= kFlagDefaultEdges;
     if (layout.division() == FaceDivision::quads) flags |= kFlagQuadDivision;

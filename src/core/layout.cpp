@@ -67,11 +67,25 @@ const char* to_string(FaceDivision d) noexcept {
 ColorLayout ColorLayout::uniform(std::shared_ptr<const Topology> topology, uint32_t resolution,
                                  Positioning positioning, FaceDivision division) {
     if (!topology) fail("color layout without a topology");
-    std::vector<uint32_t> res(topology->num_faces(), resolution);
     if (resolution < 1 || resolution > kMaxResolution)
         fail("resolution " + std::to_string(resolution) + " is outside [1, " +
              std::to_string(kMaxResolution) + "]");
-    return build(std::move(topology), res, {}, positioning, division);
+    const Topology& t = *topology;
+    if (t.uniform_face_size() == 0 || (t.num_degenerate_edges() > 0 && resolution > 1)) {
+        const std::vector<uint32_t> res(t.num_faces(), resolution);
+        return build(std::move(topology), res, {}, positioning, division);
+    }
+    if (positioning != Positioning::quad && positioning != Positioning::triangle_pair)
+        fail("unknown positioning " + std::to_string(int(positioning)));
+    if (division != FaceDivision::natural && division != FaceDivision::quads)
+        fail("unknown face division " + std::to_string(int(division)));
+    ColorLayout l;
+    l.division_ = division;
+    l.topology_ = std::move(topology);
+    l.positioning_ = positioning;
+    l.uniform_res_ = resolution;
+    l.finish();
+    return l;
 }
 
 ColorLayout ColorLayout::build(std::shared_ptr<const Topology> topology,
@@ -115,6 +129,17 @@ ColorLayout ColorLayout::build(std::shared_ptr<const Topology> topology,
     // A degenerate edge is one point: no colors of its own, whatever was asked.
     for (uint32_t e = 0; e < t.num_edges(); ++e)
         if (t.is_degenerate_edge(e)) l.edge_res_[e] = 1;
+    // One resolution everywhere on faces of one size: the implicit (uniform) layout.
+    if (t.uniform_face_size() != 0 && t.num_faces() > 0) {
+        const uint32_t r = l.face_res_[0];
+        const auto same = [r](uint32_t x) { return x == r; };
+        if (std::all_of(l.face_res_.begin(), l.face_res_.end(), same) &&
+            std::all_of(l.edge_res_.begin(), l.edge_res_.end(), same)) {
+            l.uniform_res_ = r;
+            l.face_res_ = {};
+            l.edge_res_ = {};
+        }
+    }
     l.finish();
     return l;
 }
@@ -122,14 +147,30 @@ ColorLayout ColorLayout::build(std::shared_ptr<const Topology> topology,
 void ColorLayout::finish() {
     const Topology& t = *topology_;
     const uint32_t E = t.num_edges(), F = t.num_faces();
+    const uint64_t V = t.num_vertices();
+    nonempty_elements_.clear();
+    locate_block_.clear();
+    if (uniform_res_) {
+        const uint64_t R = uniform_res_;
+        uniform_face_count_ = F ? face_interior_count(face_shape(0), t.face_size(0), uniform_res_) : 0;
+        face_colors_begin_ = V + E * (R - 1);
+        num_colors_ = face_colors_begin_ + F * uniform_face_count_;
+        if (uniform_face_count_ && num_colors_ > kMaxColors) {
+            const uint64_t room = kMaxColors > face_colors_begin_ ? kMaxColors - face_colors_begin_ : 0;
+            fail("the layout needs more than " + std::to_string(kMaxColors) +
+                 " colors (reached at face " + std::to_string(room / uniform_face_count_) + ")");
+        }
+        return;
+    }
     edge_offsets_.resize(size_t(E) + 1);
     face_offsets_.resize(size_t(F) + 1);
-    uint64_t next = t.num_vertices();
+    uint64_t next = V;
     for (uint32_t e = 0; e < E; ++e) {
         edge_offsets_[e] = next;
         next += edge_res_[e] - 1;
     }
     edge_offsets_[E] = next;
+    face_colors_begin_ = next;
     for (uint32_t f = 0; f < F; ++f) {
         face_offsets_[f] = next;
         next += face_interior_count(face_shape(f), t.face_size(f), face_res_[f]);
@@ -138,12 +179,15 @@ void ColorLayout::finish() {
                  " colors (reached at face " + std::to_string(f) + ")");
     }
     face_offsets_[F] = next;
+    num_colors_ = next;
 
-    nonempty_elements_.clear();
-    locate_block_.clear();
-    const uint64_t first = t.num_vertices();
+    const uint64_t first = V;
     const uint64_t blocks = (next - first + kLocateBlock - 1) / kLocateBlock;
     locate_block_.reserve(blocks + 1);
+    size_t nonempty = 0;
+    for (uint32_t e = 0; e < E; ++e) nonempty += edge_res_[e] > 1;
+    for (uint32_t f = 0; f < F; ++f) nonempty += face_offsets_[f + 1] > face_offsets_[f];
+    nonempty_elements_.reserve(nonempty);
     auto add = [&](uint32_t element, uint64_t begin, uint64_t end) {
         if (begin == end) return;
         const uint32_t pos = uint32_t(nonempty_elements_.size());
@@ -155,8 +199,26 @@ void ColorLayout::finish() {
     for (uint32_t f = 0; f < F; ++f) add(E + f, face_offsets_[f], face_offsets_[f + 1]);
 }
 
+std::vector<uint32_t> ColorLayout::face_resolutions() const {
+    if (!uniform_res_) return face_res_;
+    return std::vector<uint32_t>(topology_->num_faces(), uniform_res_);
+}
+
+std::vector<uint32_t> ColorLayout::edge_resolutions() const {
+    if (!uniform_res_) return edge_res_;
+    return std::vector<uint32_t>(topology_->num_edges(), uniform_res_);
+}
+
+size_t ColorLayout::memory_bytes() const {
+    return face_res_.capacity() * sizeof(uint32_t) + edge_res_.capacity() * sizeof(uint32_t) +
+           edge_offsets_.capacity() * sizeof(uint64_t) + face_offsets_.capacity() * sizeof(uint64_t) +
+           nonempty_elements_.capacity() * sizeof(uint32_t) +
+           locate_block_.capacity() * sizeof(uint32_t);
+}
+
 uint32_t ColorLayout::lattice_resolution(uint32_t f) const {
-    return face_shape(f) != FaceShape::divided ? face_res_[f] : (face_res_[f] + 1) / 2;
+    const uint32_t r = face_resolution(f);
+    return face_shape(f) != FaceShape::divided ? r : (r + 1) / 2;
 }
 
 uint32_t ColorLayout::num_subfaces(uint32_t f) const {
@@ -164,14 +226,15 @@ uint32_t ColorLayout::num_subfaces(uint32_t f) const {
 }
 
 bool ColorLayout::is_power_of_two() const {
+    if (uniform_res_) return is_pow2(uniform_res_);
     return std::all_of(face_res_.begin(), face_res_.end(), is_pow2) &&
            std::all_of(edge_res_.begin(), edge_res_.end(), is_pow2);
 }
 
 uint64_t ColorLayout::face_color_index(uint32_t f, uint32_t sub, uint32_t i, uint32_t j) const {
     const uint32_t n = topology_->face_size(f);
-    const uint64_t base = face_offsets_[f];
-    const uint64_t R = face_res_[f];
+    const uint64_t base = face_color_offset(f);
+    const uint64_t R = face_resolution(f);
     const FaceShape shape = face_shape(f);
     if (shape == FaceShape::quad) return base + uint64_t(j - 1) * (R - 1) + (i - 1);
     if (shape == FaceShape::triangle) return base + tri_row_offset(R, j - 1) + (i - 1);
@@ -185,7 +248,7 @@ uint64_t ColorLayout::face_color_index(uint32_t f, uint32_t sub, uint32_t i, uin
 LatticeValue ColorLayout::lattice_value(uint32_t f, uint32_t sub, uint32_t i, uint32_t j) const {
     const Topology& t = *topology_;
     const uint32_t n = t.face_size(f);
-    const uint32_t R = face_res_[f];
+    const uint32_t R = face_resolution(f);
     uint32_t k = 0;             // face edge index
     uint64_t num = 0, den = 1;  // face-direction parameter along edge k
     bool on_edge = false;
@@ -246,14 +309,14 @@ LatticeValue ColorLayout::lattice_value(uint32_t f, uint32_t sub, uint32_t i, ui
     const uint32_t e = t.face_edge(f, k);
     if (t.is_degenerate_edge(e)) return {true, t.edge_vertices(e)[0], 0, 0, 1};
     if (t.face_edge_reversed(f, k)) num = den - num;
-    const uint64_t Re = edge_res_[e];
+    const uint64_t Re = edge_resolution(e);
     const uint64_t scaled = num * Re;
     if (scaled % den == 0) {
         const uint64_t q = scaled / den;
         const auto ev = t.edge_vertices(e);
         if (q == 0) return {true, ev[0], 0, 0, 1};
         if (q == Re) return {true, ev[1], 0, 0, 1};
-        return {true, edge_offsets_[e] + q - 1, 0, 0, 1};
+        return {true, edge_color_offset(e) + q - 1, 0, 0, 1};
     }
     return {false, 0, e, num, den};
 }
@@ -262,6 +325,14 @@ ColorSite ColorLayout::locate(uint64_t index) const {
     const Topology& t = *topology_;
     const uint64_t V = t.num_vertices();
     if (index < V) return {SiteKind::vertex, uint32_t(index), 0, 0, 0};
+    if (uniform_res_) {
+        if (index < face_colors_begin_) {
+            const uint64_t per = uniform_res_ - 1;
+            return {SiteKind::edge, uint32_t((index - V) / per), 0, uint32_t((index - V) % per + 1), 0};
+        }
+        const uint64_t k = index - face_colors_begin_;
+        return face_site(uint32_t(k / uniform_face_count_), k % uniform_face_count_);
+    }
     const uint64_t block = (index - V) / kLocateBlock;
     const uint32_t E = t.num_edges();
     auto start = [&](uint32_t element) {
@@ -284,9 +355,13 @@ ColorSite ColorLayout::locate(uint64_t index) const {
         return {SiteKind::edge, element, 0, uint32_t(index - edge_offsets_[element] + 1), 0};
     }
     const uint32_t f = element - E;
-    const uint64_t local = index - face_offsets_[f];
+    return face_site(f, index - face_offsets_[f]);
+}
+
+ColorSite ColorLayout::face_site(uint32_t f, uint64_t local) const {
+    const Topology& t = *topology_;
     const uint32_t n = t.face_size(f);
-    const uint64_t R = face_res_[f];
+    const uint64_t R = face_resolution(f);
     const FaceShape shape = face_shape(f);
     if (shape == FaceShape::quad) {
         return {SiteKind::face, f, 0, uint32_t(local % (R - 1) + 1), uint32_t(local / (R - 1) + 1)};
@@ -326,12 +401,12 @@ uint64_t ColorLayout::index_of(const ColorSite& s) const {
             return s.element;
         case SiteKind::edge:
             if (s.element >= t.num_edges() || s.sub || s.j || s.i < 1 ||
-                s.i >= edge_res_[s.element])
+                s.i >= edge_resolution(s.element))
                 return bad();
-            return edge_offsets_[s.element] + s.i - 1;
+            return edge_color_offset(s.element) + s.i - 1;
         case SiteKind::face: {
             if (s.element >= t.num_faces()) return bad();
-            const uint32_t f = s.element, n = t.face_size(f), R = face_res_[f];
+            const uint32_t f = s.element, n = t.face_size(f), R = face_resolution(f);
             if (face_shape(f) == FaceShape::quad) {
                 if (s.sub || s.i < 1 || s.j < 1 || s.i >= R || s.j >= R) return bad();
             } else if (face_shape(f) == FaceShape::triangle) {
@@ -418,7 +493,7 @@ FacePoint ColorLayout::site_point(const ColorSite& s) const {
         }
         case SiteKind::edge: {
             const FaceCorner fc = t.edge_faces(s.element)[0];
-            return edge_point(fc.face, fc.corner, s.i, edge_res_[s.element]);
+            return edge_point(fc.face, fc.corner, s.i, edge_resolution(s.element));
         }
         case SiteKind::face: {
             const float L = float(lattice_resolution(s.element));

@@ -167,11 +167,10 @@ std::vector<MeshColors> build_mip_chain(const MeshColors& base) {
     chain.push_back(base);
     for (;;) {
         const ColorLayout& l = chain.back().layout();
+        const std::vector<uint32_t> face_res = l.face_resolutions(), edge_res = l.edge_resolutions();
         const bool done =
-            std::all_of(l.face_resolutions().begin(), l.face_resolutions().end(),
-                        [](uint32_t r) { return r == 1; }) &&
-            std::all_of(l.edge_resolutions().begin(), l.edge_resolutions().end(),
-                        [](uint32_t r) { return r == 1; });
+            std::all_of(face_res.begin(), face_res.end(), [](uint32_t r) { return r == 1; }) &&
+            std::all_of(edge_res.begin(), edge_res.end(), [](uint32_t r) { return r == 1; });
         if (done) break;
         chain.push_back(downsample(chain.back()));
     }

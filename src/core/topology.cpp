@@ -1,6 +1,7 @@
 #include "meshcolors/core/topology.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <string>
 
 #include "meshcolors/core/error.hpp"
@@ -34,37 +35,72 @@ uint64_t mix(uint64_t h, uint64_t x) {
 
 }  // namespace
 
+void EdgeList::push_back(uint32_t e) {
+    if (heap_.empty() && size_ == std::size(inline_)) heap_.assign(inline_, inline_ + size_);
+    if (!heap_.empty()) {
+        if (size_ == heap_.size()) heap_.resize(2 * heap_.size());
+        heap_[size_++] = e;
+    } else {
+        inline_[size_++] = e;
+    }
+}
+
+void EdgeList::sort_unique() {
+    uint32_t* d = mutable_data();
+    std::sort(d, d + size_);
+    size_ = size_t(std::unique(d, d + size_) - d);
+}
+
 Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
                          Span<const uint32_t> face_vertices, const TopologyOptions& options) {
+    return build(num_vertices, face_sizes,
+                 std::vector<uint32_t>(face_vertices.begin(), face_vertices.end()), options);
+}
+
+Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
+                         std::vector<uint32_t>&& face_vertices, const TopologyOptions& options) {
     Topology t;
     t.num_vertices_ = num_vertices;
     const size_t num_faces = face_sizes.size();
     if (num_faces >= kInvalidIndex) fail("too many faces: " + std::to_string(num_faces));
+    t.num_faces_ = uint32_t(num_faces);
 
     // Faces: sizes, index ranges, repeated vertices.
-    t.face_offsets_.resize(num_faces + 1);
     uint64_t corners = 0;
+    bool uniform = num_faces > 0;
     for (size_t f = 0; f < num_faces; ++f) {
-        t.face_offsets_[f] = uint32_t(corners);
         const uint32_t n = face_sizes[f];
         if (n < 3)
             fail("face " + std::to_string(f) + " has " + std::to_string(n) +
                  " corners; a face needs at least 3");
+        uniform &= n == face_sizes[0];
         corners += n;
         if (corners > face_vertices.size())
             fail("face " + std::to_string(f) + " needs corners up to " + std::to_string(corners) +
                  " but only " + std::to_string(face_vertices.size()) + " corner vertices are given");
-        if (corners >= kInvalidIndex) fail("too many face corners");
+        if (corners >= kOverflow) fail("too many face corners");
     }
     if (corners != face_vertices.size())
         fail(std::to_string(face_vertices.size()) + " corner vertices given but the face sizes add up to " +
              std::to_string(corners));
-    t.face_offsets_[num_faces] = uint32_t(corners);
-    t.corner_vertices_.assign(face_vertices.begin(), face_vertices.end());
+    if (uniform) {
+        t.uniform_size_ = face_sizes[0];
+    } else {
+        t.face_offsets_.resize(num_faces + 1);
+        t.corner_faces_.resize(corners);
+        uint32_t c = 0;
+        for (size_t f = 0; f < num_faces; ++f) {
+            t.face_offsets_[f] = c;
+            for (uint32_t k = 0; k < face_sizes[f]; ++k) t.corner_faces_[c++] = uint32_t(f);
+        }
+        t.face_offsets_[num_faces] = c;
+    }
+    t.corner_vertices_ = std::move(face_vertices);
+    face_vertices = {};
 
     std::vector<uint32_t> scratch;
     for (size_t f = 0; f < num_faces; ++f) {
-        const uint32_t* verts = t.corner_vertices_.data() + t.face_offsets_[f];
+        const uint32_t* verts = t.corner_vertices_.data() + t.face_offset(uint32_t(f));
         const uint32_t n = face_sizes[f];
         for (uint32_t k = 0; k < n; ++k) {
             if (verts[k] >= num_vertices)
@@ -95,52 +131,63 @@ Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
     }
 
     // Edges: bucket the corners by their lower vertex (counting sort), then sort each bucket
-    // by the higher vertex, so edges come out ordered by (lo, hi) deterministically.
+    // by the higher vertex, so edges come out ordered by (lo, hi) deterministically. A
+    // half-edge is (higher vertex, corner); corners increase with the face.
     struct HalfEdge {
-        uint32_t hi, face, corner;
+        uint32_t hi, corner;
     };
     std::vector<uint32_t> bucket(size_t(num_vertices) + 1, 0);
+    const auto next_vertex = [&](uint32_t f, uint32_t k) {
+        return t.corner_vertices_[t.face_offset(f) + (k + 1 == face_sizes[f] ? 0 : k + 1)];
+    };
     for (size_t f = 0; f < num_faces; ++f) {
         const uint32_t n = face_sizes[f];
-        const uint32_t* verts = t.corner_vertices_.data() + t.face_offsets_[f];
+        const uint32_t* verts = t.corner_vertices_.data() + t.face_offset(uint32_t(f));
         for (uint32_t k = 0; k < n; ++k) ++bucket[std::min(verts[k], verts[(k + 1) % n]) + 1];
     }
     for (size_t v = 0; v < num_vertices; ++v) bucket[v + 1] += bucket[v];
     std::vector<HalfEdge> halves(corners);
     {
         std::vector<uint32_t> fill(bucket.begin(), bucket.end() - 1);
+        uint32_t c = 0;
         for (size_t f = 0; f < num_faces; ++f) {
-            const uint32_t n = face_sizes[f];
-            const uint32_t* verts = t.corner_vertices_.data() + t.face_offsets_[f];
-            for (uint32_t k = 0; k < n; ++k) {
-                const uint32_t a = verts[k], b = verts[(k + 1) % n];
-                halves[fill[std::min(a, b)]++] = {std::max(a, b), uint32_t(f), k};
+            for (uint32_t k = 0; k < face_sizes[f]; ++k, ++c) {
+                const uint32_t a = t.corner_vertices_[c], b = next_vertex(uint32_t(f), k);
+                halves[fill[std::min(a, b)]++] = {std::max(a, b), c};
             }
         }
     }
-    t.corner_edges_.assign(corners, kInvalidIndex);
-    t.edge_vertices_.reserve(corners / 2 + 1);
-    t.edge_faces_.reserve(corners);
-    t.edge_face_offsets_.assign(1, 0);
+    // Sort each bucket and count the edges (one per run of equal (lo, hi); a degenerate
+    // half-edge, hi == lo, is an edge of its own), so the edge array is allocated once.
+    uint64_t num_edges = 0;
     for (uint32_t lo = 0; lo < num_vertices; ++lo) {
         HalfEdge* begin = halves.data() + bucket[lo];
         HalfEdge* end = halves.data() + bucket[lo + 1];
         std::sort(begin, end, [](const HalfEdge& x, const HalfEdge& y) {
-            return x.hi != y.hi ? x.hi < y.hi : x.face < y.face;
+            return x.hi != y.hi ? x.hi < y.hi : x.corner < y.corner;
         });
-        for (HalfEdge* h = begin; h != end;) {
-            // One edge per run of equal (lo, hi); a degenerate half-edge (hi == lo) is an
-            // edge of its own.
+        for (HalfEdge* h = begin; h != end; ++h)
+            if (h->hi == lo || h == begin || h[-1].hi != h->hi) ++num_edges;
+    }
+    if (num_edges >= kOverflow) fail("too many edges");
+    t.num_edges_ = uint32_t(num_edges);
+    t.corner_edges_.assign(corners, kInvalidIndex);
+    t.edge_corners_.resize(2 * num_edges);
+    t.overflow_offsets_.clear();
+    uint32_t e = 0;
+    for (uint32_t lo = 0; lo < num_vertices; ++lo) {
+        HalfEdge* begin = halves.data() + bucket[lo];
+        HalfEdge* end = halves.data() + bucket[lo + 1];
+        for (HalfEdge* h = begin; h != end; ++e) {
             HalfEdge* run = h + 1;
             if (h->hi != lo)
                 while (run != end && run->hi == h->hi) ++run;
-            const uint32_t e = uint32_t(t.edge_vertices_.size());
-            t.edge_vertices_.push_back({lo, h->hi});
             const size_t count = size_t(run - h);
+            const auto face_of = [&](const HalfEdge& x) { return t.corner_face(x.corner).face; };
             if (count > 2) {
                 if (!options.allow_non_manifold_edges) {
                     std::string faces;
-                    for (HalfEdge* x = h; x != run; ++x) faces += " " + std::to_string(x->face);
+                    for (HalfEdge* x = h; x != run; ++x) faces += " " + std::to_string(face_of(*x));
                     fail("edge " + std::to_string(e) + " (vertices " + std::to_string(lo) + " " +
                          std::to_string(h->hi) + ") is non-manifold: shared by " +
                          std::to_string(count) + " faces:" + faces);
@@ -148,55 +195,46 @@ Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
                 ++t.num_non_manifold_edges_;
             }
             if (count == 2 && !options.allow_inconsistent_orientation) {
-                const auto forward = [&](const HalfEdge& x) {
-                    return t.corner_vertices_[t.face_offsets_[x.face] + x.corner] == lo;
-                };
+                const auto forward = [&](const HalfEdge& x) { return t.corner_vertices_[x.corner] == lo; };
                 if (forward(h[0]) == forward(h[1]))
-                    fail("faces " + std::to_string(h[0].face) + " and " + std::to_string(h[1].face) +
+                    fail("faces " + std::to_string(face_of(h[0])) + " and " +
+                         std::to_string(face_of(h[1])) +
                          " have inconsistent orientation: both run along edge " +
                          std::to_string(e) + " from vertex " +
                          std::to_string(forward(h[0]) ? lo : h->hi) + " to vertex " +
                          std::to_string(forward(h[0]) ? h->hi : lo));
             }
             if (count == 1) ++(h->hi == lo ? t.num_degenerate_edges_ : t.num_boundary_edges_);
-            for (HalfEdge* x = h; x != run; ++x) {
-                t.corner_edges_[t.face_offsets_[x->face] + x->corner] = e;
-                t.edge_faces_.push_back({x->face, x->corner});
+            for (HalfEdge* x = h; x != run; ++x) t.corner_edges_[x->corner] = e;
+            if (count <= 2) {
+                t.edge_corners_[2 * size_t(e)] = h[0].corner;
+                t.edge_corners_[2 * size_t(e) + 1] = count == 2 ? h[1].corner : kInvalidIndex;
+            } else {
+                if (t.overflow_offsets_.empty()) t.overflow_offsets_.push_back(0);
+                t.edge_corners_[2 * size_t(e)] = uint32_t(t.overflow_offsets_.size() - 1);
+                t.edge_corners_[2 * size_t(e) + 1] = kOverflow;
+                for (HalfEdge* x = h; x != run; ++x) t.overflow_corners_.push_back(x->corner);
+                t.overflow_offsets_.push_back(uint32_t(t.overflow_corners_.size()));
             }
-            t.edge_face_offsets_.push_back(uint32_t(t.edge_faces_.size()));
             h = run;
         }
     }
-    if (t.edge_vertices_.size() >= kInvalidIndex) fail("too many edges");
+    halves = {};
+    bucket = {};
+    t.overflow_offsets_.shrink_to_fit();
+    t.overflow_corners_.shrink_to_fit();
 
-    // Vertex -> faces (in face order) and vertex -> edges (in edge order).
-    t.vertex_face_offsets_.assign(size_t(num_vertices) + 1, 0);
-    for (uint32_t v : t.corner_vertices_) ++t.vertex_face_offsets_[v + 1];
-    for (size_t v = 0; v < num_vertices; ++v) t.vertex_face_offsets_[v + 1] += t.vertex_face_offsets_[v];
-    t.vertex_faces_.resize(corners);
+    // Vertex -> corners, in corner (so face) order.
+    t.vertex_offsets_.assign(size_t(num_vertices) + 1, 0);
+    for (uint32_t v : t.corner_vertices_) ++t.vertex_offsets_[v + 1];
+    for (size_t v = 0; v < num_vertices; ++v) t.vertex_offsets_[v + 1] += t.vertex_offsets_[v];
+    t.vertex_corners_.resize(corners);
     {
-        std::vector<uint32_t> fill(t.vertex_face_offsets_.begin(), t.vertex_face_offsets_.end() - 1);
-        for (size_t f = 0; f < num_faces; ++f)
-            for (uint32_t k = 0; k < face_sizes[f]; ++k)
-                t.vertex_faces_[fill[t.corner_vertices_[t.face_offsets_[f] + k]]++] = {uint32_t(f), k};
-    }
-    t.vertex_edge_offsets_.assign(size_t(num_vertices) + 1, 0);
-    for (const auto& ev : t.edge_vertices_) {
-        ++t.vertex_edge_offsets_[ev[0] + 1];
-        if (ev[1] != ev[0]) ++t.vertex_edge_offsets_[ev[1] + 1];
-    }
-    for (size_t v = 0; v < num_vertices; ++v) t.vertex_edge_offsets_[v + 1] += t.vertex_edge_offsets_[v];
-    t.vertex_edges_.resize(t.vertex_edge_offsets_[num_vertices]);
-    {
-        std::vector<uint32_t> fill(t.vertex_edge_offsets_.begin(), t.vertex_edge_offsets_.end() - 1);
-        for (uint32_t e = 0; e < t.edge_vertices_.size(); ++e) {
-            t.vertex_edges_[fill[t.edge_vertices_[e][0]]++] = e;
-            if (t.edge_vertices_[e][1] != t.edge_vertices_[e][0])
-                t.vertex_edges_[fill[t.edge_vertices_[e][1]]++] = e;
-        }
+        std::vector<uint32_t> fill(t.vertex_offsets_.begin(), t.vertex_offsets_.end() - 1);
+        for (uint32_t c = 0; c < corners; ++c) t.vertex_corners_[fill[t.corner_vertices_[c]]++] = c;
     }
     for (uint32_t v = 0; v < num_vertices; ++v)
-        if (t.vertex_face_offsets_[v] == t.vertex_face_offsets_[v + 1]) ++t.num_unused_vertices_;
+        if (t.vertex_offsets_[v] == t.vertex_offsets_[v + 1]) ++t.num_unused_vertices_;
 
     uint64_t h = mix(0x6d657368636f6c72ull, num_vertices);  // "meshcolr"
     h = mix(h, num_faces);
@@ -206,17 +244,49 @@ Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
     return t;
 }
 
+std::vector<uint32_t> Topology::face_offsets() const {
+    if (!uniform_size_) return face_offsets_.empty() ? std::vector<uint32_t>{0} : face_offsets_;
+    std::vector<uint32_t> offsets(size_t(num_faces_) + 1);
+    for (uint32_t f = 0; f <= num_faces_; ++f) offsets[f] = f * uniform_size_;
+    return offsets;
+}
+
+size_t Topology::memory_bytes() const {
+    const auto bytes = [](const std::vector<uint32_t>& v) { return v.capacity() * sizeof(uint32_t); };
+    return bytes(face_offsets_) + bytes(corner_faces_) + bytes(corner_vertices_) +
+           bytes(corner_edges_) + bytes(edge_corners_) + bytes(overflow_offsets_) +
+           bytes(overflow_corners_) + bytes(vertex_offsets_) + bytes(vertex_corners_);
+}
+
+EdgeList Topology::vertex_edges(uint32_t v) const {
+    EdgeList edges;
+    for (const FaceCorner fc : vertex_faces(v)) {
+        const uint32_t n = face_size(fc.face);
+        edges.push_back(face_edge(fc.face, fc.corner));
+        edges.push_back(face_edge(fc.face, fc.corner == 0 ? n - 1 : fc.corner - 1));
+    }
+    edges.sort_unique();
+    return edges;
+}
+
 bool Topology::is_boundary_vertex(uint32_t v) const {
-    for (uint32_t e : vertex_edges(v))
-        if (is_boundary_edge(e)) return true;
+    for (const FaceCorner fc : vertex_faces(v)) {
+        const uint32_t n = face_size(fc.face);
+        if (is_boundary_edge(face_edge(fc.face, fc.corner)) ||
+            is_boundary_edge(face_edge(fc.face, fc.corner == 0 ? n - 1 : fc.corner - 1)))
+            return true;
+    }
     return false;
 }
 
 uint32_t Topology::find_edge(uint32_t a, uint32_t b) const {
     if (a >= num_vertices_ || b >= num_vertices_ || a == b) return kInvalidIndex;
-    const uint32_t lo = std::min(a, b), hi = std::max(a, b);
-    for (uint32_t e : vertex_edges(lo))
-        if (edge_vertices_[e][0] == lo && edge_vertices_[e][1] == hi) return e;
+    for (const FaceCorner fc : vertex_faces(a)) {
+        const uint32_t n = face_size(fc.face);
+        const uint32_t prev = fc.corner == 0 ? n - 1 : fc.corner - 1;
+        if (face_vertex(fc.face, (fc.corner + 1) % n) == b) return face_edge(fc.face, fc.corner);
+        if (face_vertex(fc.face, prev) == b) return face_edge(fc.face, prev);
+    }
     return kInvalidIndex;
 }
 

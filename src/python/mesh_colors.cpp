@@ -150,6 +150,14 @@ nb::ndarray<nb::numpy, const T> read_only(nb::handle owner, const std::vector<T>
     return view<const T>(v.data(), {v.size()}, owner);
 }
 
+/// A read-only numpy array owning `v` (for values the layout computes, not stores).
+template <typename T>
+nb::ndarray<nb::numpy, const T> read_only(std::vector<T>&& v) {
+    auto* held = new std::vector<T>(std::move(v));
+    nb::capsule owner(held, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+    return nb::ndarray<nb::numpy, const T>(held->data(), {held->size()}, owner);
+}
+
 nb::dict locate(const PyLayout& self, nb::handle index) {
     const ColorLayout& layout = self.layout;
     const uint64_t total = layout.num_colors();
@@ -316,14 +324,14 @@ nb::class_<PyMeshColors> bind_mesh_colors(nb::module_& m) {
         .def_prop_ro(
             "face_resolutions",
             [](nb::handle self) {
-                return read_only(self, nb::cast<PyLayout&>(self).layout.face_resolutions());
+                return read_only(nb::cast<PyLayout&>(self).layout.face_resolutions());
             },
             nb::sig("def face_resolutions(self) -> numpy.ndarray[numpy.uint32]"),
             "(F,) uint32 resolution of each face (read-only).")
         .def_prop_ro(
             "edge_resolutions",
             [](nb::handle self) {
-                return read_only(self, nb::cast<PyLayout&>(self).layout.edge_resolutions());
+                return read_only(nb::cast<PyLayout&>(self).layout.edge_resolutions());
             },
             nb::sig("def edge_resolutions(self) -> numpy.ndarray[numpy.uint32]"),
             "(E,) uint32 resolution of each edge (read-only).")

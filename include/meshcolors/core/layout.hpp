@@ -161,10 +161,17 @@ class ColorLayout {
         return FaceShape::divided;
     }
 
-    uint32_t face_resolution(uint32_t f) const { return face_res_[f]; }
-    uint32_t edge_resolution(uint32_t e) const { return edge_res_[e]; }
-    const std::vector<uint32_t>& face_resolutions() const { return face_res_; }
-    const std::vector<uint32_t>& edge_resolutions() const { return edge_res_; }
+    uint32_t face_resolution(uint32_t f) const { return uniform_res_ ? uniform_res_ : face_res_[f]; }
+    uint32_t edge_resolution(uint32_t e) const { return uniform_res_ ? uniform_res_ : edge_res_[e]; }
+    /// All face (edge) resolutions, one per face (edge): a copy, since a uniform layout
+    /// stores only its one resolution (see is_uniform()).
+    std::vector<uint32_t> face_resolutions() const;
+    std::vector<uint32_t> edge_resolutions() const;
+    /// True when the layout is implicit: every face and edge has one resolution (returned)
+    /// and every face one size, so offsets are computed, not stored; else 0.
+    uint32_t uniform_resolution() const { return uniform_res_; }
+    /// Heap bytes the layout holds itself (its topology not included).
+    size_t memory_bytes() const;
     /// Resolution of the lattice a face point is evaluated on: R for triangles and quads,
     /// ceil(R/2) for each sub-face of a divided face.
     uint32_t lattice_resolution(uint32_t f) const;
@@ -172,21 +179,29 @@ class ColorLayout {
     uint32_t num_subfaces(uint32_t f) const;
     /// The resolution face f asks of its edges: its own resolution R (N-gons too: each
     /// half edge then gets ceil(R/2) intervals from either side when R is even).
-    uint32_t edge_demand(uint32_t f) const { return face_res_[f]; }
+    uint32_t edge_demand(uint32_t f) const { return face_resolution(f); }
     /// True when every face and edge resolution is a power of two.
     bool is_power_of_two() const;
 
-    uint64_t num_colors() const { return face_offsets_.back(); }
-    uint64_t num_vertex_colors() const { return topology_->num_vertices(); }
-    uint64_t num_edge_colors() const { return edge_offsets_.back() - num_vertex_colors(); }
-    uint64_t num_face_colors() const { return face_offsets_.back() - edge_offsets_.back(); }
+    uint64_t num_colors() const { return num_colors_; }
+    uint64_t num_vertex_colors() const { return topology_ ? topology_->num_vertices() : 0; }
+    uint64_t num_edge_colors() const { return face_colors_begin_ - num_vertex_colors(); }
+    uint64_t num_face_colors() const { return num_colors_ - face_colors_begin_; }
 
     uint64_t vertex_color_index(uint32_t v) const { return v; }
     /// Color k (0 .. R_e-2) of edge e, counted from its lower vertex.
-    uint64_t edge_color_index(uint32_t e, uint32_t k) const { return edge_offsets_[e] + k; }
-    uint64_t edge_color_offset(uint32_t e) const { return edge_offsets_[e]; }
-    uint64_t face_color_offset(uint32_t f) const { return face_offsets_[f]; }
-    uint64_t face_color_count(uint32_t f) const { return face_offsets_[f + 1] - face_offsets_[f]; }
+    uint64_t edge_color_index(uint32_t e, uint32_t k) const { return edge_color_offset(e) + k; }
+    uint64_t edge_color_offset(uint32_t e) const {
+        return uniform_res_ ? num_vertex_colors() + uint64_t(e) * (uniform_res_ - 1)
+                            : edge_offsets_[e];
+    }
+    uint64_t face_color_offset(uint32_t f) const {
+        return uniform_res_ ? face_colors_begin_ + uint64_t(f) * uniform_face_count_
+                            : face_offsets_[f];
+    }
+    uint64_t face_color_count(uint32_t f) const {
+        return uniform_res_ ? uniform_face_count_ : face_offsets_[f + 1] - face_offsets_[f];
+    }
     /// Stored color at an interior lattice point of face f (sub-face `sub` for N-gons,
     /// including its spoke and centroid points). Precondition: the point is not on the
     /// face's outer border.
@@ -219,10 +234,17 @@ class ColorLayout {
 
   private:
     void finish();  // offsets and the inverse table
+    ColorSite face_site(uint32_t f, uint64_t local) const;  // color `local` of face f
 
     std::shared_ptr<const Topology> topology_;
     Positioning positioning_ = Positioning::quad;
     FaceDivision division_ = FaceDivision::natural;
+    // Uniform (implicit) layout: one resolution, every face uniform_face_count_ colors;
+    // the arrays below stay empty. Otherwise uniform_res_ is 0 and they hold it all.
+    uint32_t uniform_res_ = 0;
+    uint64_t uniform_face_count_ = 0;
+    uint64_t face_colors_begin_ = 0;  // vertex and edge colors
+    uint64_t num_colors_ = 0;
     std::vector<uint32_t> face_res_;
     std::vector<uint32_t> edge_res_;
     std::vector<uint64_t> edge_offsets_;  // E+1 entries, first = V
