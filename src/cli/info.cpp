@@ -278,11 +278,15 @@ int run_info(const Args& args) {
     }
     (void)choose_scheme(args, cage_path);  // --scheme checked before reading
 
-    const LoadedCage loaded = load_cage(cage_path, args);
+    LoadedCage loaded = load_cage(cage_path, args);
     const SchemeChoice choice = choose_scheme(args, loaded);  // NURBS: the exact surface
     const FaceDivision division = division_for(choice.scheme);
     InfoReport report;
     if (colors_path) {
+        // The report reads faces from the topology, which holds its own corner array: the
+        // cage's copy goes before the colors are read (peak memory, docs/performance.md).
+        std::vector<uint32_t>().swap(loaded.cage.face_vertices);
+        std::vector<uint32_t>().swap(loaded.cage.face_sizes);
         const MeshColors colors = read_mesh_colors(*colors_path, loaded.topology);
         report = make_report(loaded, colors.layout());
         ColorsFileReport file;

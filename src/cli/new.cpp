@@ -52,10 +52,16 @@ int run_new(const Args& args) {
 
     check_output_file("--out", out_path);
 
-    const LoadedCage loaded = load_cage(cage_path, args);
+    LoadedCage loaded = load_cage(cage_path, args);
     choice = choose_scheme(args, loaded);  // a NURBS cage has its exact surface
     const Cage& cage = loaded.cage;
     const FillFunction function = builtin_fill(fill_name, cage, channels);
+    if (!scheme) {
+        // On the cage polygons the fill reads positions and the topology only, which holds
+        // its own corner array: the cage's copy goes before the colors are allocated.
+        std::vector<uint32_t>().swap(loaded.cage.face_vertices);
+        std::vector<uint32_t>().swap(loaded.cage.face_sizes);
+    }
 
     ColorLayout layout =
         ColorLayout::uniform(loaded.topology, resolution, positioning, division_for(scheme));

@@ -16,6 +16,13 @@ constexpr uint64_t kLocateBlock = 64;
     throw Error(ErrorCode::invalid_argument, message);
 }
 
+void check_modes(Positioning positioning, FaceDivision division) {
+    if (positioning != Positioning::quad && positioning != Positioning::triangle_pair)
+        fail("unknown positioning " + std::to_string(int(positioning)));
+    if (division != FaceDivision::natural && division != FaceDivision::quads)
+        fail("unknown face division " + std::to_string(int(division)));
+}
+
 bool is_pow2(uint32_t x) { return x && !(x & (x - 1)); }
 
 // Interior colors of a face of `n` corners at resolution r.
@@ -75,10 +82,7 @@ ColorLayout ColorLayout::uniform(std::shared_ptr<const Topology> topology, uint3
         const std::vector<uint32_t> res(t.num_faces(), resolution);
         return build(std::move(topology), res, {}, positioning, division);
     }
-    if (positioning != Positioning::quad && positioning != Positioning::triangle_pair)
-        fail("unknown positioning " + std::to_string(int(positioning)));
-    if (division != FaceDivision::natural && division != FaceDivision::quads)
-        fail("unknown face division " + std::to_string(int(division)));
+    check_modes(positioning, division);
     ColorLayout l;
     l.division_ = division;
     l.topology_ = std::move(topology);
@@ -100,10 +104,7 @@ ColorLayout ColorLayout::build(std::shared_ptr<const Topology> topology,
     if (!edge_resolutions.empty() && edge_resolutions.size() != t.num_edges())
         fail(std::to_string(edge_resolutions.size()) + " edge resolutions for " +
              std::to_string(t.num_edges()) + " edges");
-    if (positioning != Positioning::quad && positioning != Positioning::triangle_pair)
-        fail("unknown positioning " + std::to_string(int(positioning)));
-    if (division != FaceDivision::natural && division != FaceDivision::quads)
-        fail("unknown face division " + std::to_string(int(division)));
+    check_modes(positioning, division);
     ColorLayout l;
     l.division_ = division;
     l.topology_ = std::move(topology);

@@ -43,9 +43,10 @@ std::string read_file_contents(const std::string& path) {
     if (S_ISDIR(info.st_mode)) fail_read(path, EISDIR);
 
     std::string contents;
-    // A regular file's size is a hint (it may change while we read); pipes report 0.
-    if (S_ISREG(info.st_mode) && info.st_size > 0) contents.reserve(size_t(info.st_size));
     constexpr size_t kChunk = size_t(1) << 16;
+    // A regular file's size is a hint (it may change while we read); pipes report 0. Room
+    // for one more chunk: the read that finds the end must not grow (double) the string.
+    if (S_ISREG(info.st_mode) && info.st_size > 0) contents.reserve(size_t(info.st_size) + kChunk);
     size_t used = 0;
     for (;;) {
         if (contents.size() < used + kChunk) contents.resize(used + kChunk);
