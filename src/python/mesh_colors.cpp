@@ -151,11 +151,15 @@ nb::ndarray<nb::numpy, const T> read_only(nb::handle owner, const std::vector<T>
 }
 
 /// A read-only numpy array owning `v` (for values the layout computes, not stores).
+/// (An object, so that a property's reference_internal policy does not apply to it.)
 template <typename T>
-nb::ndarray<nb::numpy, const T> read_only(std::vector<T>&& v) {
+nb::object read_only(std::vector<T>&& v) {
     auto* held = new std::vector<T>(std::move(v));
     nb::capsule owner(held, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
-    return nb::ndarray<nb::numpy, const T>(held->data(), {held->size()}, owner);
+    nb::object array = nb::cast(
+        nb::ndarray<nb::numpy, const T>(held->data(), {held->size()}, owner), nb::rv_policy::move);
+    array.attr("setflags")(nb::arg("write") = false);
+    return array;
 }
 
 nb::dict locate(const PyLayout& self, nb::handle index) {
