@@ -33,14 +33,80 @@ void check_cage_fits(const Cage& cage, const ColorLayout& layout) {
                         std::to_string(t.num_vertices()) + " vertices");
 }
 
+// Cage positions of the colors [first, end) of face f into out[index - first], walking
+// the face's lattice in index order (layout.hpp's numbering): one run of consecutive
+// indices per lattice row, the patch corners once per sub-face, no locate per color. The
+// points are site_point's (i / L, j / L) and the interpolation is cage_position's, so the
+// positions are the same bits as theirs.
+uint64_t face_positions(const Cage& cage, const ColorLayout& layout, uint32_t f, uint64_t first,
+                        uint64_t end, glm::vec3* out) {
+    const Topology& t = layout.topology();
+    const uint64_t base = layout.face_color_offset(f);
+    const uint64_t stop = std::min(end, base + layout.face_color_count(f));
+    if (first >= stop) return first;
+    const FaceShape shape = layout.face_shape(f);
+    const bool triangle = shape == FaceShape::triangle;
+    const uint32_t L = layout.lattice_resolution(f);
+    const float Lf = float(L);
+    auto corner = [&](uint32_t k) { return cage.positions[t.face_vertex(f, k)]; };
+    glm::vec3 c[4];
+    uint32_t corners_of = ~0u;  // sub-face whose corners c holds
+    uint64_t index = base;
+    // The run of `count` colors from index `index` at lattice points (i + s di, j + s dj).
+    auto run = [&](uint32_t sub, uint32_t i, uint32_t j, uint32_t di, uint32_t dj, uint64_t count) {
+        const uint64_t run_end = index + count;
+        if (run_end > first && index < stop) {
+            if (corners_of != sub) {
+                detail::patch_corners(layout, f, sub, corner, c);
+                corners_of = sub;
+            }
+            const uint64_t skip = first > index ? first - index : 0;
+            i += uint32_t(skip) * di;
+            j += uint32_t(skip) * dj;
+            for (uint64_t k = index + skip; k < std::min(run_end, stop); ++k, i += di, j += dj)
+                out[k - first] =
+                    detail::interpolate_patch(triangle, c, float(i) / Lf, float(j) / Lf);
+        }
+        index = run_end;
+    };
+    if (shape != FaceShape::divided) {
+        for (uint32_t j = 1; j < (triangle ? L - 1 : L) && index < stop; ++j)
+            run(0, 1, j, 1, 0, triangle ? L - 1 - j : L - 1);
+        return stop;
+    }
+    const uint32_t n = t.face_size(f);
+    run(0, L, L, 0, 0, 1);                                                       // the centroid
+    for (uint32_t k = 0; k < n && index < stop; ++k) run(k, L, 1, 0, 1, L - 1);  // spokes
+    for (uint32_t k = 0; k < n && index < stop; ++k)
+        for (uint32_t j = 1; j < L && index < stop; ++j) run(k, 1, j, 1, 0, L - 1);
+    return stop;
+}
+
+// Cage positions of colors [begin, end) into out[0 .. end - begin), in index order: vertex
+// colors are the cage's positions, edge colors cage_position at site_point, face colors
+// walked face by face (one locate per call, to find where the range starts).
 void positions_unchecked(const Cage& cage, const ColorLayout& layout, uint64_t begin, uint64_t end,
                          glm::vec3* out) {
-    for (uint64_t i = begin; i < end; ++i) {
-        const ColorSite site = layout.locate(i);
-        out[i - begin] = site.kind == SiteKind::vertex
-                             ? cage.positions[site.element]
-                             : cage_position(cage, layout, layout.site_point(site));
+    const Topology& t = layout.topology();
+    uint64_t i = begin;
+    for (; i < end && i < t.num_vertices(); ++i) out[i - begin] = cage.positions[i];
+    if (i >= end) return;
+    const ColorSite start = layout.locate(i);
+    uint32_t f = start.element;
+    if (start.kind == SiteKind::edge) {
+        for (uint32_t e = start.element; e < t.num_edges() && i < end; ++e) {
+            const uint32_t R = layout.edge_resolution(e);
+            if (R <= 1) continue;
+            const FaceCorner fc = t.edge_faces(e)[0];
+            const uint64_t offset = layout.edge_color_offset(e);
+            for (uint32_t k = uint32_t(i - offset) + 1; k < R && i < end; ++k, ++i)
+                out[i - begin] =
+                    cage_position(cage, layout, layout.edge_point(fc.face, fc.corner, k, R));
+        }
+        f = 0;
     }
+    for (; f < t.num_faces() && i < end; ++f)
+        i = face_positions(cage, layout, f, i, end, out + (i - begin));
 }
 
 // Sets colors [begin, end) from fn at positions[0 .. end - begin).

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <glm/common.hpp>
@@ -95,6 +96,60 @@ TEST(Parallel, FillsAndPositionsAreTheSameForAnyThreadCount) {
             // Filling in place (positions computed chunk by chunk) is the same fill.
             EXPECT_TRUE(fill_with(1, true).colors() == reference.colors());
             EXPECT_TRUE(fill_with(2, true).colors() == reference.colors());
+        }
+    }
+}
+
+/// Cage position of color i the plain way: locate its site, take site_point and
+/// cage_position (the cage's own position for vertex colors).
+glm::vec3 located_position(const Cage& cage, const ColorLayout& layout, uint64_t i) {
+    const ColorSite site = layout.locate(i);
+    if (site.kind == SiteKind::vertex) return cage.positions[site.element];
+    return cage_position(cage, layout, layout.site_point(site));
+}
+
+TEST(Parallel, PositionsWalkEveryLatticeAsLocateAndSitePointDo) {
+    // fill_on_cage and color_positions walk each face's lattice instead of locating every
+    // color: the same bits as locate + site_point + cage_position, on every bundled cage
+    // and both divisions, with mixed face resolutions (1 to 6: empty faces, triangles with
+    // one row, divided faces with and without spokes), whole or cut anywhere, 1 or 2 threads.
+    std::mt19937 random(14);
+    for (const Model& m : models()) {
+        for (FaceDivision division : {FaceDivision::natural, FaceDivision::quads}) {
+            SCOPED_TRACE(m.name + (division == FaceDivision::quads ? ", quads" : ", natural"));
+            std::vector<uint32_t> resolutions(m.topology->num_faces());
+            for (uint32_t f = 0; f < resolutions.size(); ++f) resolutions[f] = 1 + (f * 7) % 6;
+            const ColorLayout layout =
+                ColorLayout::build(m.topology, resolutions, {}, Positioning::quad, division);
+            const uint64_t n = layout.num_colors();
+            std::vector<glm::vec3> reference(n);
+            for (uint64_t i = 0; i < n; ++i) reference[i] = located_position(m.cage, layout, i);
+            for (size_t threads : {1, 2}) {
+                const std::vector<glm::vec3> whole =
+                    with_threads(threads, [&] { return color_positions(m.cage, layout); });
+                ASSERT_EQ(whole.size(), n);
+                EXPECT_EQ(std::memcmp(whole.data(), reference.data(), n * sizeof(glm::vec3)), 0);
+            }
+            std::vector<glm::vec3> pieces(n);
+            uint64_t begin = 0;
+            while (begin < n) {
+                const uint64_t end = std::min(n, begin + 1 + random() % 97);
+                color_positions(m.cage, layout, begin, end, pieces.data() + begin);
+                begin = end;
+            }
+            EXPECT_EQ(std::memcmp(pieces.data(), reference.data(), n * sizeof(glm::vec3)), 0);
+
+            const FillFunction position = builtin_fill("position", m.cage, 3);
+            MeshColors expected(layout, 3, ColorType::f32);
+            fill(expected, reference, position);
+            for (size_t threads : {1, 2}) {
+                MeshColors colors(layout, 3, ColorType::f32);
+                with_threads(threads, [&] {
+                    fill_on_cage(colors, m.cage, position);
+                    return 0;
+                });
+                EXPECT_TRUE(colors.colors() == expected.colors()) << threads << " threads";
+            }
         }
     }
 }
