@@ -32,7 +32,9 @@ meshcolors_add_test_binary(nurbs meshcolors::nurbs meshcolors::subdiv TBB::tbb)
 meshcolors_add_test_binary(subdiv meshcolors::subdiv meshcolors::nurbs meshcolors::io OpenSubdiv::osdCPU
                            TBB::tbb)
 meshcolors_add_test_binary(atlas meshcolors::atlas meshcolors::io TBB::tbb)
-meshcolors_add_test_binary(bake meshcolors::bake meshcolors::io meshcolors::subdiv TBB::tbb)
+# bake also links OpenImageIO: a test compares with scalar TextureSystem lookups.
+meshcolors_add_test_binary(bake meshcolors::bake meshcolors::io meshcolors::subdiv TBB::tbb
+                           OpenImageIO::OpenImageIO)
 meshcolors_add_test_binary(rt meshcolors::rt meshcolors::io meshcolors::subdiv)
 # gl also links rt and bake: the anisotropic test compares with a supersampled Embree
 # reference (bake::psnr).

@@ -8,6 +8,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <atomic>
@@ -67,19 +68,24 @@ class PerthreadPool {
     tbb::enumerable_thread_specific<OIIO::TextureSystem::Perthread*> infos_;
 };
 
-/// Colors per batch: the points and UV samples of one batch are held in memory, and
-/// progress is reported (and cancellation checked) between batches.
-constexpr uint64_t kBatchColors = uint64_t(1) << 16;
+/// Colors per chunk: one TBB task gathers the points of a chunk, samples their UVs and looks
+/// them up in batches of Tex::BatchWidth; its scratch arrays are all the bake holds beyond
+/// the colors (the bake streams: nothing per color of the whole model).
+constexpr uint64_t kChunkColors = 1024;
+/// Colors per round: progress is reported (and cancellation checked) between rounds.
+constexpr uint64_t kRoundColors = uint64_t(1) << 18;
 
-/// Where one batch looks up the texture: the points of color i are
-/// points[first[i] .. first[i + 1]).
-struct BatchPoints {
+/// Where one chunk looks up the texture: the points of color i are
+/// points[first[i] .. first[i + 1]), and a worker's scratch for them.
+struct ChunkPoints {
     std::vector<uint32_t> first;
     std::vector<FacePoint> points;
+    std::vector<UvSample> samples;
+    std::vector<float> values;  // points.size() x channels, the lookups
 };
 
 void gather_points(const ColorLayout& layout, const UvMap& uvs, uint64_t begin, uint64_t end,
-                   BatchPoints& out) {
+                   ChunkPoints& out) {
     const Topology& t = layout.topology();
     out.first.clear();
     out.points.clear();
@@ -114,6 +120,51 @@ void gather_points(const ColorLayout& layout, const UvMap& uvs, uint64_t begin, 
         // An unused vertex has no face: no lookup, the color stays zero.
     }
     out.first.push_back(uint32_t(out.points.size()));
+}
+
+/// What every lookup of one bake shares.
+struct Lookup {
+    OIIO::TextureSystem& ts;
+    OIIO::TextureSystem::TextureHandle* handle;
+    OIIO::TextureOptBatch options;  // the per-lane fields: no blur, unit widths
+    int channels;
+};
+
+/// Looks up points [0, n) of `chunk` (UVs sampled) in batches of Tex::BatchWidth lanes into
+/// chunk.values (point-major). The footprint of point p is filter_width / L of its face's
+/// lattice, in (u, v). Returns false when OpenImageIO fails.
+bool look_up(const Lookup& lookup, OIIO::TextureSystem::Perthread* thread,
+             const ColorLayout& layout, float filter_width, ChunkPoints& chunk) {
+    constexpr int W = OIIO::Tex::BatchWidth;
+    const size_t n = chunk.points.size();
+    const int nch = lookup.channels;
+    chunk.values.resize(n * size_t(nch));
+    alignas(OIIO::Tex::BatchAlign) float s[W], t[W], dsdx[W], dtdx[W], dsdy[W], dtdy[W];
+    alignas(OIIO::Tex::BatchAlign) float result[kMaxChannels * W];
+    OIIO::TextureOptBatch options = lookup.options;
+    for (size_t b = 0; b < n; b += W) {
+        const int lanes = int(std::min<size_t>(W, n - b));
+        for (int k = 0; k < lanes; ++k) {
+            const UvSample& u = chunk.samples[b + size_t(k)];
+            const float h =
+                filter_width / float(layout.lattice_resolution(chunk.points[b + size_t(k)].face));
+            s[k] = float(u.uv.x);
+            t[k] = float(1.0 - u.uv.y);  // OpenImageIO's t runs down the image
+            dsdx[k] = float(u.duv_du.x) * h;
+            dtdx[k] = float(-u.duv_du.y) * h;
+            dsdy[k] = float(u.duv_dv.x) * h;
+            dtdy[k] = float(-u.duv_dv.y) * h;
+        }
+        const OIIO::Tex::RunMask mask =
+            lanes == W ? OIIO::Tex::RunMaskOn : (OIIO::Tex::RunMask(1) << lanes) - 1;
+        if (!lookup.ts.texture(lookup.handle, thread, options, mask, s, t, dsdx, dtdx, dsdy, dtdy,
+                               nch, result))
+            return false;
+        for (int k = 0; k < lanes; ++k)  // SOA lanes back to point-major values
+            for (int c = 0; c < nch; ++c)
+                chunk.values[(b + size_t(k)) * size_t(nch) + size_t(c)] = result[c * W + k];
+    }
+    return true;
 }
 
 }  // namespace
@@ -188,61 +239,66 @@ MeshColors bake_texture(const ColorLayout& layout, const UvMap& uvs, const std::
 
     PerthreadPool threads(*ts);
 
-    OIIO::TextureOpt base;
+    Lookup lookup{*ts, handle, {}, int(channels)};
     // OpenImageIO's names: periodic = repeat, clamp = clamp to the border texels (not
     // "black", which reads zero outside), mirror = mirror.
-    base.swrap = base.twrap = options.wrap == WrapMode::clamp    ? OIIO::TextureOpt::WrapClamp
-                              : options.wrap == WrapMode::mirror ? OIIO::TextureOpt::WrapMirror
-                                                                 : OIIO::TextureOpt::WrapPeriodic;
-    base.firstchannel = 0;
+    lookup.options.swrap = lookup.options.twrap =
+        options.wrap == WrapMode::clamp    ? OIIO::Tex::Wrap::Clamp
+        : options.wrap == WrapMode::mirror ? OIIO::Tex::Wrap::Mirror
+                                           : OIIO::Tex::Wrap::Periodic;
+    lookup.options.firstchannel = 0;
+    for (int k = 0; k < OIIO::Tex::BatchWidth; ++k) {
+        lookup.options.sblur[k] = lookup.options.tblur[k] = lookup.options.rblur[k] = 0.0f;
+        lookup.options.swidth[k] = lookup.options.twidth[k] = lookup.options.rwidth[k] = 1.0f;
+    }
 
+    // Chunks of kChunkColors on TBB, each gathering, sampling and looking up its own colors:
+    // every color is the same function of its own lookups whatever thread runs its chunk,
+    // so the colors are the same bytes for any thread count.
     const uint64_t total = layout.num_colors();
-    BatchPoints batch;
-    std::vector<UvSample> samples;
+    tbb::enumerable_thread_specific<ChunkPoints> scratch;
     std::atomic<bool> failed{false};
     std::mutex error_mutex;
     std::string error;
-    for (uint64_t begin = 0; begin < total; begin += kBatchColors) {
-        const uint64_t end = std::min(total, begin + kBatchColors);
-        gather_points(layout, uvs, begin, end, batch);
-        samples.resize(batch.points.size());
-        uvs.sample(batch.points, samples.data());
+    for (uint64_t first = 0; first < total; first += kRoundColors) {
+        const uint64_t last = std::min(total, first + kRoundColors);
+        const uint64_t chunks = (last - first + kChunkColors - 1) / kChunkColors;
         tbb::parallel_for(
-            tbb::blocked_range<uint64_t>(begin, end, 256),
+            tbb::blocked_range<uint64_t>(0, chunks, 1),
             [&](const tbb::blocked_range<uint64_t>& range) {
                 OIIO::TextureSystem::Perthread* thread = threads.local();
-                OIIO::TextureOpt opt = base;
-                float sum[kMaxChannels], value[kMaxChannels];
-                const int nch = int(channels);
-                for (uint64_t i = range.begin(); i != range.end(); ++i) {
-                    const uint32_t p0 = batch.first[i - begin], p1 = batch.first[i - begin + 1];
-                    std::fill(sum, sum + channels, 0.0f);
-                    for (uint32_t p = p0; p < p1; ++p) {
-                        const UvSample& s = samples[p];
-                        const float h = options.filter_width /
-                                        float(layout.lattice_resolution(batch.points[p].face));
-                        const bool ok =
-                            ts->texture(handle, thread, opt, float(s.uv.x), float(1.0 - s.uv.y),
-                                        float(s.duv_du.x) * h, float(-s.duv_du.y) * h,
-                                        float(s.duv_dv.x) * h, float(-s.duv_dv.y) * h, nch, value);
-                        if (!ok) {
-                            if (!failed.exchange(true)) {
-                                std::lock_guard<std::mutex> lock(error_mutex);
-                                error = one_line(ts->geterror(), "texture lookup failed");
-                            }
-                            return;
+                ChunkPoints& chunk = scratch.local();
+                float sum[kMaxChannels];
+                for (uint64_t k = range.begin(); k != range.end() && !failed; ++k) {
+                    const uint64_t begin = first + k * kChunkColors;
+                    const uint64_t end = std::min(last, begin + kChunkColors);
+                    gather_points(layout, uvs, begin, end, chunk);
+                    chunk.samples.resize(chunk.points.size());
+                    uvs.sample(chunk.points, chunk.samples.data());
+                    if (!look_up(lookup, thread, layout, options.filter_width, chunk)) {
+                        if (!failed.exchange(true)) {
+                            std::lock_guard<std::mutex> lock(error_mutex);
+                            error = one_line(ts->geterror(), "texture lookup failed");
                         }
-                        for (uint32_t c = 0; c < channels; ++c) sum[c] += value[c];
+                        return;
                     }
-                    if (p1 > p0) {
-                        const float w = 1.0f / float(p1 - p0);
-                        for (uint32_t c = 0; c < channels; ++c) sum[c] *= w;
+                    for (uint64_t i = begin; i < end; ++i) {
+                        const uint32_t p0 = chunk.first[i - begin], p1 = chunk.first[i - begin + 1];
+                        std::fill(sum, sum + channels, 0.0f);
+                        for (uint32_t p = p0; p < p1; ++p)
+                            for (uint32_t c = 0; c < channels; ++c)
+                                sum[c] += chunk.values[size_t(p) * channels + c];
+                        if (p1 > p0) {
+                            const float w = 1.0f / float(p1 - p0);
+                            for (uint32_t c = 0; c < channels; ++c) sum[c] *= w;
+                        }
+                        colors.colors().set_color(i, sum);  // distinct colors: no data race
                     }
-                    colors.colors().set_color(i, sum);  // distinct colors: no data race
                 }
-            });
+            },
+            tbb::simple_partitioner());
         if (failed) throw Error(ErrorCode::io, "cannot read texture " + texture + ": " + error);
-        if (options.progress && !options.progress(end, total))
+        if (options.progress && !options.progress(last, total))
             throw Error(ErrorCode::cancelled, "bake cancelled");
     }
     return colors;

@@ -3,12 +3,17 @@
 
 #include "meshcolors/bake/bake.hpp"
 
+#include <OpenImageIO/texture.h>
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "fixtures.hpp"
 #include "meshcolors/core/error.hpp"
@@ -303,6 +308,86 @@ TEST(Bake, HoleFacesDoNotEnterSharedColors) {
         ++checked;
     }
     EXPECT_GT(checked, 0u);
+}
+
+/// Bake's colors computed the plain way, for comparison: one scalar OpenImageIO lookup per
+/// face point (TextureSystem::texture with a TextureOpt), the points of every color gathered
+/// here from the topology (every face around a vertex or edge color: cage UVs have no
+/// holes), summed in face order in float and scaled by 1 / count, as bake.hpp says.
+std::vector<float> scalar_lookups(const ColorLayout& layout, const UvMap& uvs,
+                                  const std::string& texture, uint32_t channels) {
+    OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
+    ts->attribute("automip", 1);
+    ts->attribute("autotile", 0);
+    OIIO::TextureSystem::TextureHandle* handle = ts->get_texture_handle(OIIO::ustring(texture));
+    OIIO::TextureSystem::Perthread* thread = ts->create_thread_info();
+    OIIO::TextureOpt opt;
+    opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
+    const Topology& t = layout.topology();
+    std::vector<float> out(layout.num_colors() * channels, 0.0f);
+    for (uint64_t i = 0; i < layout.num_colors(); ++i) {
+        const ColorSite site = layout.locate(i);
+        std::vector<FacePoint> points;
+        if (site.kind == SiteKind::face) {
+            points.push_back(layout.site_point(site));
+        } else if (site.kind == SiteKind::vertex) {
+            for (const FaceCorner& fc : t.vertex_faces(site.element))
+                points.push_back(layout.corner_point(fc.face, fc.corner));
+        } else {
+            for (const FaceCorner& fc : t.edge_faces(site.element))
+                points.push_back(layout.edge_point(fc.face, fc.corner, site.i,
+                                                   layout.edge_resolution(site.element)));
+        }
+        if (points.empty()) continue;
+        const std::vector<UvSample> samples = uvs.sample(points);
+        float sum[4] = {0, 0, 0, 0}, value[4];
+        for (size_t p = 0; p < points.size(); ++p) {
+            const UvSample& s = samples[p];
+            const float h = 1.0f / float(layout.lattice_resolution(points[p].face));
+            EXPECT_TRUE(ts->texture(handle, thread, opt, float(s.uv.x), float(1.0 - s.uv.y),
+                                    float(s.duv_du.x) * h, float(-s.duv_du.y) * h,
+                                    float(s.duv_dv.x) * h, float(-s.duv_dv.y) * h, int(channels),
+                                    value));
+            for (uint32_t c = 0; c < channels; ++c) sum[c] += value[c];
+        }
+        const float w = 1.0f / float(points.size());
+        for (uint32_t c = 0; c < channels; ++c) out[i * channels + c] = sum[c] * w;
+    }
+    ts->destroy_thread_info(thread);
+    OIIO::TextureSystem::destroy(ts, true);
+    return out;
+}
+
+TEST(Bake, ColorsAreTheMeanOfScalarLookupsForAnyThreadCount) {
+    // Batched lookups in TBB chunks are the scalar lookups, bit for bit, at 1 and 2
+    // threads: on the cow (triangles and quads, UV seams) and on every bundled shape with
+    // UVs under the Catmull-Clark division (divided faces, sub-face footprints).
+    std::vector<std::pair<std::string, FaceDivision>> shapes = {
+        {testing::spot_cow(), FaceDivision::natural}};
+    for (const char* name : {"catmark_nonquads", "catmark_fvar_bound1", "loop_fvar_bound0",
+                             "bilinear_nonquads1", "catmark_torus"})
+        shapes.push_back({testing::data_path(std::string("opensubdiv-shapes/") + name + ".obj"),
+                          FaceDivision::quads});
+    const std::string texture = testing::smooth_texture();
+    for (const auto& [path, division] : shapes) {
+        SCOPED_TRACE(path);
+        const testing::BakeCage c = testing::load_bake_cage(path);
+        const UvMap uvs = UvMap::from_cage(c.cage, division);
+        const ColorLayout layout = ColorLayout::uniform(c.topology, path == shapes[0].first ? 3 : 5,
+                                                        Positioning::quad, division);
+        const std::vector<float> reference = scalar_lookups(layout, uvs, texture, 2);
+        for (int threads : {1, 2}) {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+            BakeOptions options;
+            options.type = ColorType::f32;
+            const MeshColors colors = bake_texture(layout, uvs, texture, options);
+            uint64_t differ = 0;
+            for (uint64_t i = 0; i < layout.num_colors(); ++i)
+                for (uint32_t ch = 0; ch < 2; ++ch)
+                    differ += colors.colors().get(i, ch) != reference[i * 2 + ch];
+            EXPECT_EQ(differ, 0u) << threads << " threads, " << layout.num_colors() << " colors";
+        }
+    }
 }
 
 }  // namespace
