@@ -32,3 +32,8 @@ if(TARGET nurbs_bench AND TARGET meshcolors_cad)
     target_link_libraries(nurbs_bench PRIVATE ${MESHCOLORS_OCCT_TEST_LIBRARIES} TBB::tbb)
     target_compile_definitions(nurbs_bench PRIVATE MESHCOLORS_BENCH_OCCT=1)
 endif()
+
+# bake_bench times OpenImageIO's lookups alone beside the bake, on TBB like the bake.
+if(TARGET bake_bench)
+    target_link_libraries(bake_bench PRIVATE OpenImageIO::OpenImageIO TBB::tbb)
+endif()

@@ -1,7 +1,10 @@
 // Bake benchmarks: texture -> mesh colors throughput on the spot cow from a generated
 // 4096^2 texture (R = 1: little more than reading the texture), end-to-end bake of a 262,144-face
 // cage at 9.4M colors, and unbake of the cow into its 1024^2 atlas. Numbers go to docs/bake.md
-// (Performance).
+// (Performance). Side by side at 1 and 2 threads (docs/performance.md, issue 14): the bake
+// of a 128^2 atlas torus at R = 8 against OpenImageIO's lookups alone on the same (s, t)
+// points and filter widths (BM_LookupsOnly: the bake's own overhead is the difference), and
+// the unbake; wall time and the process's CPU time.
 //
 //   build/bench/bake_bench --benchmark_min_time=1
 //
@@ -9,10 +12,17 @@
 // Every bake reads it afresh: bake_texture uses a private TextureSystem, so the timings
 // include decoding the PNG and building its mip-maps (OpenImageIO's automip).
 
+#include <OpenImageIO/texture.h>
 #include <benchmark/benchmark.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -68,8 +78,11 @@ const LoadedCage& cow() {
 /// A closed torus of n x n quads whose faces each have their own UV cell of a regular
 /// n x n atlas (a seam along every edge, so vertex and edge colors average 4 and 2
 /// lookups), cells inset by 1% so charts do not touch.
+/// (One cage per n, made on first use.)
 const LoadedCage& grid(uint32_t n) {
-    static const LoadedCage loaded = [n] {
+    static std::map<uint32_t, LoadedCage> made;
+    if (auto it = made.find(n); it != made.end()) return it->second;
+    return made[n] = [n] {
         LoadedCage c;
         Cage& cage = c.cage;
         cage.name = "torus grid";
@@ -95,7 +108,6 @@ const LoadedCage& grid(uint32_t n) {
         c.topology = std::make_shared<const Topology>(cage.topology());
         return c;
     }();
-    return loaded;
 }
 
 void BM_BakeCow4096(benchmark::State& state) {
@@ -130,12 +142,160 @@ void BM_BakeLargeCage(benchmark::State& state) {
 }
 BENCHMARK(BM_BakeLargeCage)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
-void BM_UnbakeCow1024(benchmark::State& state) {
-    const ColorLayout layout = ColorLayout::uniform(cow().topology, 16);
-    const bake::UvMap uvs = bake::UvMap::from_cage(cow().cage, FaceDivision::natural);
-    const MeshColors colors = bake::bake_texture(layout, uvs, texture_4096());
+
+// A stage at 1 and 2 threads, wall time and the process's CPU time.
+void at_one_and_two_threads(benchmark::internal::Benchmark* b) {
+    b->Arg(1)->Arg(2)->ArgName("threads");
+    b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+}
+
+/// The side-by-side model: the 128^2 atlas torus at R = 16 (4,194,304 colors, 4.5M lookups).
+struct SideBySide {
+    bake::UvMap uvs;
+    ColorLayout layout;
+};
+const SideBySide& side_by_side() {
+    static const SideBySide model{bake::UvMap::from_cage(grid(128).cage, FaceDivision::natural),
+                                  ColorLayout::uniform(grid(128).topology, 16)};
+    return model;
+}
+
+/// Every lookup bake_texture makes on the side-by-side model, in its order (bake.hpp's
+/// seam rule: every face around a vertex or edge color; a footprint of one lattice step):
+/// s, t and the four derivatives per point, gathered here once.
+struct Lookups {
+    std::vector<float> s, t, dsdx, dtdx, dsdy, dtdy;
+};
+const Lookups& side_by_side_lookups() {
+    static const Lookups lookups = [] {
+        const SideBySide& m = side_by_side();
+        const Topology& t = m.layout.topology();
+        std::vector<FacePoint> points;
+        for (uint64_t i = 0; i < m.layout.num_colors(); ++i) {
+            const ColorSite site = m.layout.locate(i);
+            if (site.kind == SiteKind::face) {
+                points.push_back(m.layout.site_point(site));
+            } else if (site.kind == SiteKind::vertex) {
+                for (const FaceCorner& fc : t.vertex_faces(site.element))
+                    points.push_back(m.layout.corner_point(fc.face, fc.corner));
+            } else {
+                for (const FaceCorner& fc : t.edge_faces(site.element))
+                    points.push_back(m.layout.edge_point(fc.face, fc.corner, site.i,
+                                                         m.layout.edge_resolution(site.element)));
+            }
+        }
+        const std::vector<bake::UvSample> samples = m.uvs.sample(points);
+        Lookups l;
+        for (size_t p = 0; p < points.size(); ++p) {
+            const bake::UvSample& u = samples[p];
+            const float h = 1.0f / float(m.layout.lattice_resolution(points[p].face));
+            l.s.push_back(float(u.uv.x));
+            l.t.push_back(float(1.0 - u.uv.y));
+            l.dsdx.push_back(float(u.duv_du.x) * h);
+            l.dtdx.push_back(float(-u.duv_du.y) * h);
+            l.dsdy.push_back(float(u.duv_dv.x) * h);
+            l.dtdy.push_back(float(-u.duv_dv.y) * h);
+        }
+        return l;
+    }();
+    return lookups;
+}
+
+// OpenImageIO alone: a fresh TextureSystem set up as bake_texture sets it (so the texture
+// is read and mip-mapped again, as in every bake), then the bake's lookups in batches of
+// Tex::BatchWidth on TBB, chunks of 1024 points, one Perthread per worker. range(1) = 0:
+// one lookup only (what reading and mip-mapping the texture costs, to subtract).
+void BM_LookupsOnly(benchmark::State& state) {
+    const Lookups& all = side_by_side_lookups();
+    Lookups first;
+    if (state.range(1) == 0)
+        first = {{all.s[0]}, {all.t[0]}, {all.dsdx[0]}, {all.dtdx[0]}, {all.dsdy[0]}, {all.dtdy[0]}};
+    const Lookups& l = state.range(1) == 0 ? first : all;
+    const std::string& texture = texture_4096();
+    constexpr int W = OIIO::Tex::BatchWidth;
+    std::vector<float> results(l.s.size() * 3);
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              size_t(state.range(0)));
+    for (auto _ : state) {
+        OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
+        ts->attribute("automip", 1);
+        ts->attribute("autotile", 0);
+        ts->attribute("max_memory_MB", 2048.0f);
+        OIIO::TextureSystem::TextureHandle* handle = ts->get_texture_handle(OIIO::ustring(texture));
+        tbb::enumerable_thread_specific<OIIO::TextureSystem::Perthread*> infos(nullptr);
+        OIIO::TextureOptBatch options;
+        options.swrap = options.twrap = OIIO::Tex::Wrap::Periodic;
+        for (int k = 0; k < W; ++k) {
+            options.sblur[k] = options.tblur[k] = options.rblur[k] = 0.0f;
+            options.swidth[k] = options.twidth[k] = options.rwidth[k] = 1.0f;
+        }
+        const size_t n = l.s.size(), chunk = 1024;
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, (n + chunk - 1) / chunk, 1),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                              OIIO::TextureSystem::Perthread*& info = infos.local();
+                              if (!info) info = ts->create_thread_info();
+                              OIIO::TextureOptBatch opt = options;
+                              alignas(OIIO::Tex::BatchAlign) float out[3 * W];
+                              for (size_t c = r.begin(); c != r.end(); ++c) {
+                                  for (size_t b = c * chunk; b < std::min(n, (c + 1) * chunk);
+                                       b += W) {
+                                      const int lanes = int(std::min<size_t>(W, n - b));
+                                      const OIIO::Tex::RunMask mask =
+                                          (OIIO::Tex::RunMask(1) << lanes) - 1;
+                                      ts->texture(handle, info, opt, mask, &l.s[b], &l.t[b],
+                                                  &l.dsdx[b], &l.dtdx[b], &l.dsdy[b], &l.dtdy[b],
+                                                  3, out);
+                                      for (int k = 0; k < lanes; ++k)
+                                          for (int ch = 0; ch < 3; ++ch)
+                                              results[(b + size_t(k)) * 3 + size_t(ch)] =
+                                                  out[ch * W + k];
+                                  }
+                              }
+                          },
+                          tbb::simple_partitioner());
+        for (OIIO::TextureSystem::Perthread* info : infos)
+            if (info) ts->destroy_thread_info(info);
+        OIIO::TextureSystem::destroy(ts, true);
+        benchmark::DoNotOptimize(results.data());
+    }
+    state.counters["lookups"] = double(l.s.size());
+    state.counters["lookups_per_s"] =
+        benchmark::Counter(double(l.s.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_LookupsOnly)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "all"})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+// bake_texture on the same model: gathering the points, sampling the UVs, the same lookups
+// and the averaging, into u8 colors.
+void BM_BakeSideBySide(benchmark::State& state) {
+    const SideBySide& m = side_by_side();
+    const std::string& texture = texture_4096();
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              size_t(state.range(0)));
+    for (auto _ : state) {
+        MeshColors colors = bake::bake_texture(m.layout, m.uvs, texture);
+        benchmark::DoNotOptimize(colors.colors().data());
+    }
+    state.counters["colors"] = double(m.layout.num_colors());
+    state.counters["colors_per_s"] = benchmark::Counter(
+        double(m.layout.num_colors()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_BakeSideBySide)->Apply(at_one_and_two_threads);
+
+// Unbake of the cow at R = 16 into its atlas at range(0)^2 texels, 1 and 2 threads
+// (range(1)): covered texels per second.
+void BM_UnbakeCow(benchmark::State& state) {
+    static const bake::UvMap uvs = bake::UvMap::from_cage(cow().cage, FaceDivision::natural);
+    static const MeshColors colors =
+        bake::bake_texture(ColorLayout::uniform(cow().topology, 16), uvs, texture_4096());
     bake::UnbakeOptions options;
-    options.width = options.height = 1024;
+    options.width = options.height = uint32_t(state.range(0));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              size_t(state.range(1)));
     uint64_t covered = 0;
     for (auto _ : state) {
         const bake::UnbakeResult r = bake::unbake(colors, uvs, options);
@@ -146,7 +306,12 @@ void BM_UnbakeCow1024(benchmark::State& state) {
     state.counters["texels_per_s"] =
         benchmark::Counter(double(covered), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_UnbakeCow1024)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_UnbakeCow)
+    ->ArgsProduct({{1024, 2048}, {1, 2}})
+    ->ArgNames({"size", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include "meshcolors/bake/unbake.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -90,12 +91,32 @@ int64_t edge(const FixedPoint& a, const FixedPoint& b, int64_t px, int64_t py) {
     return (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
 }
 
+/// The first texel whose centre (x + 1/2) * kSubpixel is >= lo (fixed point).
+int64_t first_centre(int64_t lo) {
+    const int64_t t = lo - kSubpixel / 2;
+    return t <= 0 ? -((-t) / kSubpixel) : (t + kSubpixel - 1) / kSubpixel;
+}
+/// The last texel whose centre is <= hi (fixed point).
+int64_t last_centre(int64_t hi) {
+    const int64_t t = hi - kSubpixel / 2;
+    return t >= 0 ? t / kSubpixel : -((-t + kSubpixel - 1) / kSubpixel);
+}
+
 /// Top-left rule: a texel centre exactly on an edge belongs to one of its two triangles.
 /// Both traverse the edge in opposite directions, and exactly one direction is accepted.
 bool owns_edge(const FixedPoint& from, const FixedPoint& to) {
     const int64_t dx = to.x - from.x, dy = to.y - from.y;
     return dy < 0 || (dy == 0 && dx > 0);
 }
+
+/// The face point each texel of one tile (kTile x kTile, from texel (x0, y0)) shows: the
+/// last patch to cover a texel centre overwrites what earlier ones drew there.
+struct TilePoints {
+    int64_t x0 = 0, y0 = 0;
+    FacePoint point[kTile * kTile];
+    bool set[kTile * kTile];
+
+};
 
 /// What one tile needs to draw.
 struct Raster {
@@ -108,12 +129,18 @@ struct Raster {
     std::vector<uint8_t>& covered;
 
     void draw_triangle(const Patch& p, uint32_t ia, uint32_t ja, uint32_t ib, uint32_t jb,
-                       uint32_t ic, uint32_t jc, int64_t x0, int64_t y0, int64_t x1,
-                       int64_t y1) const {
+                       uint32_t ic, uint32_t jc, int64_t x0, int64_t y0, int64_t x1, int64_t y1,
+                       TilePoints& tile) const {
         FixedPoint a = vertices[p.first_vertex + p.vertex(ia, ja)];
         FixedPoint b = vertices[p.first_vertex + p.vertex(ib, jb)];
         FixedPoint c = vertices[p.first_vertex + p.vertex(ic, jc)];
         if (a.x == kInvalid || b.x == kInvalid || c.x == kInvalid) return;
+        // Texel centres (x + 1/2, y + 1/2) inside the triangle's box and the tile.
+        const int64_t bx0 = std::max(x0, first_centre(std::min({a.x, b.x, c.x})));
+        const int64_t bx1 = std::min(x1 - 1, last_centre(std::max({a.x, b.x, c.x})));
+        const int64_t by0 = std::max(y0, first_centre(std::min({a.y, b.y, c.y})));
+        const int64_t by1 = std::min(y1 - 1, last_centre(std::max({a.y, b.y, c.y})));
+        if (bx0 > bx1 || by0 > by1) return;
         const double S = double(p.segments);
         glm::dvec2 ua(ia / S, ja / S), ub(ib / S, jb / S), uc(ic / S, jc / S);
         int64_t area = edge(a, b, c.x, c.y);
@@ -123,35 +150,19 @@ struct Raster {
             std::swap(ub, uc);
             area = -area;
         }
-        // Texel centres (x + 1/2, y + 1/2) inside the triangle's box and the tile.
-        auto first_centre = [](int64_t lo) {  // smallest x with x * k + k/2 >= lo
-            const int64_t t = lo - kSubpixel / 2;
-            return t <= 0 ? -((-t) / kSubpixel) : (t + kSubpixel - 1) / kSubpixel;
-        };
-        auto last_centre = [](int64_t hi) {  // largest x with x * k + k/2 <= hi
-            const int64_t t = hi - kSubpixel / 2;
-            return t >= 0 ? t / kSubpixel : -((-t + kSubpixel - 1) / kSubpixel);
-        };
-        const int64_t bx0 = std::max(x0, first_centre(std::min({a.x, b.x, c.x})));
-        const int64_t bx1 = std::min(x1 - 1, last_centre(std::max({a.x, b.x, c.x})));
-        const int64_t by0 = std::max(y0, first_centre(std::min({a.y, b.y, c.y})));
-        const int64_t by1 = std::min(y1 - 1, last_centre(std::max({a.y, b.y, c.y})));
-        if (bx0 > bx1 || by0 > by1) return;
         const bool own_a = owns_edge(b, c), own_b = owns_edge(c, a), own_c = owns_edge(a, b);
         const bool triangle_face = colors.layout().face_shape(p.face) == FaceShape::triangle;
-        const uint32_t channels = colors.channels();
-        const ColorBuffer& buffer = colors.colors();
-        ColorWeights weights;
+        const double inv = 1.0 / double(area);
+        // The edge functions step exactly (integers) from texel to texel along a row.
+        const int64_t step_a = (c.y - b.y) * kSubpixel, step_b = (a.y - c.y) * kSubpixel,
+                      step_c = (b.y - a.y) * kSubpixel;
         for (int64_t y = by0; y <= by1; ++y) {
             const int64_t py = y * kSubpixel + kSubpixel / 2;
-            for (int64_t x = bx0; x <= bx1; ++x) {
-                const int64_t px = x * kSubpixel + kSubpixel / 2;
-                const int64_t wa = edge(b, c, px, py);
-                const int64_t wb = edge(c, a, px, py);
-                const int64_t wc = edge(a, b, px, py);
+            const int64_t px0 = bx0 * kSubpixel + kSubpixel / 2;
+            int64_t wa = edge(b, c, px0, py), wb = edge(c, a, px0, py), wc = edge(a, b, px0, py);
+            for (int64_t x = bx0; x <= bx1; ++x, wa -= step_a, wb -= step_b, wc -= step_c) {
                 if (wa < 0 || wb < 0 || wc < 0) continue;
                 if ((wa == 0 && !own_a) || (wb == 0 && !own_b) || (wc == 0 && !own_c)) continue;
-                const double inv = 1.0 / double(area);
                 const glm::dvec2 uv =
                     ua * (double(wa) * inv) + ub * (double(wb) * inv) + uc * (double(wc) * inv);
                 FacePoint q{p.face, p.sub, float(std::clamp(uv.x, 0.0, 1.0)),
@@ -161,51 +172,89 @@ struct Raster {
                     q.u /= s;
                     q.v /= s;
                 }
-                color_weights(colors.layout(), q, filter, weights);
-                float* out = &image.at(uint32_t(x), uint32_t(y), 0);
-                for (uint32_t ch = 0; ch < channels; ++ch) out[ch] = 0.0f;
-                for (uint32_t k = 0; k < weights.count; ++k)
-                    for (uint32_t ch = 0; ch < channels; ++ch)
-                        out[ch] += weights.weight[k] * buffer.get(weights.index[k], ch);
-                covered[size_t(y) * width + size_t(x)] = 1;
+                const size_t at = size_t(y - tile.y0) * kTile + size_t(x - tile.x0);
+                tile.point[at] = q;
+                tile.set[at] = true;
             }
         }
     }
 
-    void draw_patch(const Patch& p, int64_t x0, int64_t y0, int64_t x1, int64_t y1) const {
+    void draw_patch(const Patch& p, int64_t x0, int64_t y0, int64_t x1, int64_t y1,
+                    TilePoints& tile) const {
         const uint32_t S = p.segments;
         for (uint32_t j = 0; j < S; ++j) {
             const uint32_t row = p.triangle ? S - j : S;
             for (uint32_t i = 0; i < row; ++i) {
                 if (p.triangle) {
-                    draw_triangle(p, i, j, i + 1, j, i, j + 1, x0, y0, x1, y1);
+                    draw_triangle(p, i, j, i + 1, j, i, j + 1, x0, y0, x1, y1, tile);
                     if (i + 1 < row)
-                        draw_triangle(p, i + 1, j, i + 1, j + 1, i, j + 1, x0, y0, x1, y1);
+                        draw_triangle(p, i + 1, j, i + 1, j + 1, i, j + 1, x0, y0, x1, y1, tile);
                 } else {
-                    draw_triangle(p, i, j, i + 1, j, i + 1, j + 1, x0, y0, x1, y1);
-                    draw_triangle(p, i, j, i + 1, j + 1, i, j + 1, x0, y0, x1, y1);
+                    draw_triangle(p, i, j, i + 1, j, i + 1, j + 1, x0, y0, x1, y1, tile);
+                    draw_triangle(p, i, j, i + 1, j + 1, i, j + 1, x0, y0, x1, y1, tile);
                 }
             }
+        }
+    }
+
+    /// Draws tile `tile_index` (tiles_x per row) from its patches in increasing order, then
+    /// evaluates the colors at the face points its texels ended with, in one batch.
+    void draw_tile(size_t tile_index, uint32_t tiles_x, const uint32_t* tile_patches,
+                   uint64_t count, TilePoints& tile, std::vector<FacePoint>& points,
+                   std::vector<uint32_t>& texels, std::vector<float>& values) const {
+        tile.x0 = int64_t(tile_index % tiles_x) * kTile;
+        tile.y0 = int64_t(tile_index / tiles_x) * kTile;
+        const int64_t x1 = std::min<int64_t>(width, tile.x0 + kTile);
+        const int64_t y1 = std::min<int64_t>(height, tile.y0 + kTile);
+        std::fill(tile.set, tile.set + kTile * kTile, false);
+        for (uint64_t k = 0; k < count; ++k)
+            draw_patch(patches[tile_patches[k]], tile.x0, tile.y0, x1, y1, tile);
+        points.clear();
+        texels.clear();
+        for (uint32_t at = 0; at < kTile * kTile; ++at) {
+            if (!tile.set[at]) continue;
+            points.push_back(tile.point[at]);
+            texels.push_back(at);
+        }
+        if (points.empty()) return;
+        const uint32_t channels = colors.channels();
+        values.resize(points.size() * channels);
+        evaluate(colors, points, filter, values.data());
+        for (size_t n = 0; n < texels.size(); ++n) {
+            const uint32_t x = uint32_t(tile.x0) + texels[n] % kTile;
+            const uint32_t y = uint32_t(tile.y0) + texels[n] / kTile;
+            std::copy(&values[n * channels], &values[n * channels] + channels, &image.at(x, y, 0));
+            covered[size_t(y) * width + x] = 1;
         }
     }
 };
 
 /// One pass of gutter dilation: every empty texel with a non-empty 8-neighbour takes the
-/// mean of those neighbours. `state`: 0 empty, else filled.
+/// mean of those neighbours. `state`: 0 empty, else filled. Rows are read in parallel
+/// (each row's new texels kept apart: x and values, no allocation per texel) and written
+/// afterwards, so the pass reads only the previous state whatever the thread count.
 void dilate(io::Image& image, std::vector<uint8_t>& state) {
     const uint32_t W = image.width, H = image.height, C = image.channels;
-    struct Fill {
-        uint32_t x;
-        std::vector<float> value;
+    struct Row {
+        std::vector<uint32_t> x;
+        std::vector<float> value;  // x.size() x C
     };
-    std::vector<std::vector<Fill>> rows(H);
+    std::vector<Row> rows(H);
     tbb::parallel_for(
         tbb::blocked_range<uint32_t>(0, H, 16), [&](const tbb::blocked_range<uint32_t>& r) {
-            std::vector<float> sum(C);
+            float sum[kMaxChannels];
             for (uint32_t y = r.begin(); y != r.end(); ++y) {
+                const uint8_t* here = &state[size_t(y) * W];
+                const uint8_t* above = y > 0 ? here - W : nullptr;
+                const uint8_t* below = y + 1 < H ? here + W : nullptr;
                 for (uint32_t x = 0; x < W; ++x) {
-                    if (state[size_t(y) * W + x]) continue;
-                    std::fill(sum.begin(), sum.end(), 0.0f);
+                    if (here[x]) continue;
+                    const uint32_t xa = x > 0 ? x - 1 : x, xb = x + 1 < W ? x + 1 : x;
+                    bool any = false;
+                    for (uint32_t nx = xa; nx <= xb && !any; ++nx)
+                        any = here[nx] || (above && above[nx]) || (below && below[nx]);
+                    if (!any) continue;
+                    std::fill(sum, sum + C, 0.0f);
                     uint32_t n = 0;
                     for (int dy = -1; dy <= 1; ++dy) {
                         for (int dx = -1; dx <= 1; ++dx) {
@@ -218,16 +267,17 @@ void dilate(io::Image& image, std::vector<uint8_t>& state) {
                             ++n;
                         }
                     }
-                    if (n == 0) continue;
-                    for (float& s : sum) s /= float(n);
-                    rows[y].push_back({x, sum});
+                    for (uint32_t c = 0; c < C; ++c) sum[c] /= float(n);
+                    rows[y].x.push_back(x);
+                    rows[y].value.insert(rows[y].value.end(), sum, sum + C);
                 }
             }
         });
     for (uint32_t y = 0; y < H; ++y) {
-        for (const Fill& f : rows[y]) {
-            state[size_t(y) * W + f.x] = 1;
-            std::copy(f.value.begin(), f.value.end(), &image.at(f.x, y, 0));
+        const Row& row = rows[y];
+        for (size_t k = 0; k < row.x.size(); ++k) {
+            state[size_t(y) * W + row.x[k]] = 1;
+            std::copy(&row.value[k * C], &row.value[k * C] + C, &image.at(row.x[k], y, 0));
         }
     }
 }
@@ -322,15 +372,16 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                     ly = std::min(ly, q.y);
                     hy = std::max(hy, q.y);
                 }
-                const int64_t tile = int64_t(kTile) * kSubpixel;
-                const int64_t tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+                // The tiles holding the texel centres within the patch's box: every texel
+                // the patch can cover, exactly (no tile visited for nothing).
                 Box b{0, 0, -1, -1};
                 if (lx <= hx) {
-                    b.x0 = std::max<int64_t>(0, lx / tile - 1);
-                    b.y0 = std::max<int64_t>(0, ly / tile - 1);
-                    b.x1 = std::min<int64_t>(tiles_x - 1, hx / tile + 1);
-                    b.y1 = std::min<int64_t>(tiles_y - 1, hy / tile + 1);
-                    if (hx < 0 || hy < 0) b.x1 = -1;
+                    const int64_t tx0 = std::max<int64_t>(0, first_centre(lx));
+                    const int64_t ty0 = std::max<int64_t>(0, first_centre(ly));
+                    const int64_t tx1 = std::min<int64_t>(int64_t(W) - 1, last_centre(hx));
+                    const int64_t ty1 = std::min<int64_t>(int64_t(H) - 1, last_centre(hy));
+                    if (tx0 <= tx1 && ty0 <= ty1)
+                        b = {tx0 / kTile, ty0 / kTile, tx1 / kTile, ty1 / kTile};
                 }
                 boxes[i] = b;
             }
@@ -365,20 +416,24 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     const Raster raster{colors,       options.filter, W, H, patches, vertices,
                         result.image, result.covered};
 
+    struct Scratch {  // per worker
+        TilePoints tile;
+        std::vector<FacePoint> points;
+        std::vector<uint32_t> texels;
+        std::vector<float> values;
+    };
+    tbb::enumerable_thread_specific<Scratch> scratch;
     const uint64_t total = num_tiles + options.gutter;
     constexpr size_t kTilesPerBatch = 256;
     for (size_t begin = 0; begin < num_tiles; begin += kTilesPerBatch) {
         const size_t end = std::min(num_tiles, begin + kTilesPerBatch);
         tbb::parallel_for(tbb::blocked_range<size_t>(begin, end, 1),
                           [&](const tbb::blocked_range<size_t>& r) {
-                              for (size_t tile = r.begin(); tile != r.end(); ++tile) {
-                                  const int64_t x0 = int64_t(tile % tiles_x) * kTile;
-                                  const int64_t y0 = int64_t(tile / tiles_x) * kTile;
-                                  const int64_t x1 = std::min<int64_t>(W, x0 + kTile);
-                                  const int64_t y1 = std::min<int64_t>(H, y0 + kTile);
-                                  for (uint64_t k = tile_first[tile]; k < tile_first[tile + 1]; ++k)
-                                      raster.draw_patch(patches[tile_patches[k]], x0, y0, x1, y1);
-                              }
+                              Scratch& own = scratch.local();
+                              for (size_t tile = r.begin(); tile != r.end(); ++tile)
+                                  raster.draw_tile(tile, tiles_x, &tile_patches[tile_first[tile]],
+                                                   tile_first[tile + 1] - tile_first[tile],
+                                                   own.tile, own.points, own.texels, own.values);
                           });
         if (options.progress && !options.progress(end, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");

@@ -46,7 +46,9 @@ void ColorBuffer::set(uint64_t i, uint32_t c, float value) {
             // NaN stores 0; everything else rounds to nearest and clamps to [0, 255].
             float s = value * 255.0f;
             s = std::isnan(s) ? 0.0f : (s < 0.0f ? 0.0f : (s > 255.0f ? 255.0f : s));
-            bytes_[k] = uint8_t(std::lround(s));
+            // Round half away from zero, as std::lround, inline: s + 0.5 is exact in double
+            // for s in [0, 255] (checked against lround for every such float).
+            bytes_[k] = uint8_t(int(double(s) + 0.5));
             break;
         }
         case ColorType::f16: {

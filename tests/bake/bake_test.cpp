@@ -37,9 +37,9 @@ double wrapped(double s, WrapMode wrap = WrapMode::repeat) {
 /// The expected value of color i: the mean of f over the UVs of its face points (every
 /// face around a vertex or edge color, as bake.hpp's seam rule says), computed here from
 /// the topology without bake's own gathering code.
-double expected_color(const ColorLayout& layout, const UvMap& uvs, uint64_t i,
-                      const std::function<double(double, double)>& f,
-                      WrapMode wrap = WrapMode::repeat) {
+/// The face points color i is looked up at: its own for a face color, its corner or edge
+/// point on every face around a vertex or edge color (cage UVs: no holes), in face order.
+std::vector<FacePoint> lookup_points(const ColorLayout& layout, uint64_t i) {
     const Topology& t = layout.topology();
     const ColorSite site = layout.locate(i);
     std::vector<FacePoint> points;
@@ -53,6 +53,13 @@ double expected_color(const ColorLayout& layout, const UvMap& uvs, uint64_t i,
             points.push_back(layout.edge_point(fc.face, fc.corner, site.i,
                                                layout.edge_resolution(site.element)));
     }
+    return points;
+}
+
+double expected_color(const ColorLayout& layout, const UvMap& uvs, uint64_t i,
+                      const std::function<double(double, double)>& f,
+                      WrapMode wrap = WrapMode::repeat) {
+    const std::vector<FacePoint> points = lookup_points(layout, i);
     double sum = 0.0;
     for (const UvSample& s : uvs.sample(points)) sum += f(wrapped(s.uv.x, wrap), wrapped(1.0 - s.uv.y, wrap));
     return points.empty() ? 0.0 : sum / double(points.size());
@@ -311,9 +318,8 @@ TEST(Bake, HoleFacesDoNotEnterSharedColors) {
 }
 
 /// Bake's colors computed the plain way, for comparison: one scalar OpenImageIO lookup per
-/// face point (TextureSystem::texture with a TextureOpt), the points of every color gathered
-/// here from the topology (every face around a vertex or edge color: cage UVs have no
-/// holes), summed in face order in float and scaled by 1 / count, as bake.hpp says.
+/// face point of lookup_points (TextureSystem::texture with a TextureOpt), summed in face
+/// order in float and scaled by 1 / count, as bake.hpp says.
 std::vector<float> scalar_lookups(const ColorLayout& layout, const UvMap& uvs,
                                   const std::string& texture, uint32_t channels) {
     OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
@@ -323,21 +329,9 @@ std::vector<float> scalar_lookups(const ColorLayout& layout, const UvMap& uvs,
     OIIO::TextureSystem::Perthread* thread = ts->create_thread_info();
     OIIO::TextureOpt opt;
     opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
-    const Topology& t = layout.topology();
     std::vector<float> out(layout.num_colors() * channels, 0.0f);
     for (uint64_t i = 0; i < layout.num_colors(); ++i) {
-        const ColorSite site = layout.locate(i);
-        std::vector<FacePoint> points;
-        if (site.kind == SiteKind::face) {
-            points.push_back(layout.site_point(site));
-        } else if (site.kind == SiteKind::vertex) {
-            for (const FaceCorner& fc : t.vertex_faces(site.element))
-                points.push_back(layout.corner_point(fc.face, fc.corner));
-        } else {
-            for (const FaceCorner& fc : t.edge_faces(site.element))
-                points.push_back(layout.edge_point(fc.face, fc.corner, site.i,
-                                                   layout.edge_resolution(site.element)));
-        }
+        const std::vector<FacePoint> points = lookup_points(layout, i);
         if (points.empty()) continue;
         const std::vector<UvSample> samples = uvs.sample(points);
         float sum[4] = {0, 0, 0, 0}, value[4];

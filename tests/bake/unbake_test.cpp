@@ -114,6 +114,29 @@ TEST(Unbake, TexelCentresOnSharedEdgesGoToOneFace) {
             }
 }
 
+TEST(Unbake, CowIsTheSameImageForAnyThreadCount) {
+    // Tiles drawn on TBB, the texels' face points evaluated per tile, gutter rows in
+    // parallel: the same floats and coverage at 1 and 2 threads, overlapping charts and
+    // seams included (the cow's atlas), with and without subdivision.
+    const UvMap uvs = UvMap::from_cage(cow().cage, FaceDivision::natural);
+    MeshColors colors(ColorLayout::uniform(cow().topology, 6), 3, ColorType::u8);
+    for (uint64_t i = 0; i < colors.num_colors(); ++i)
+        for (uint32_t c = 0; c < 3; ++c)
+            colors.colors().set(i, c, float((i * 7 + c * 13) % 256) / 255.0f);
+    UnbakeOptions options;
+    options.width = 384;
+    options.height = 320;
+    options.gutter = 3;
+    UnbakeResult by_thread[2];
+    for (int threads : {1, 2}) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+        by_thread[threads - 1] = unbake(colors, uvs, options);
+    }
+    EXPECT_GT(by_thread[0].covered_texels, 384u * 320u / 4);
+    EXPECT_EQ(by_thread[0].covered, by_thread[1].covered);
+    EXPECT_TRUE(by_thread[0].image.pixels == by_thread[1].image.pixels);
+}
+
 TEST(Unbake, GutterFillsTheGivenNumberOfTexels) {
     // The atlas covers the left half (32 of 64 columns, all rows... of the bottom half).
     const Cage cage = quad_atlas(4, 0.5f);
