@@ -182,8 +182,27 @@ struct Raster {
     void draw_patch(const Patch& p, int64_t x0, int64_t y0, int64_t x1, int64_t y1,
                     TilePoints& tile) const {
         const uint32_t S = p.segments;
+        // Texel centres of the tile in fixed point: a row of cells whose vertices all lie
+        // off them to one side draws nothing here and is skipped whole.
+        const int64_t cx0 = x0 * kSubpixel + kSubpixel / 2,
+                      cx1 = (x1 - 1) * kSubpixel + kSubpixel / 2;
+        const int64_t cy0 = y0 * kSubpixel + kSubpixel / 2,
+                      cy1 = (y1 - 1) * kSubpixel + kSubpixel / 2;
         for (uint32_t j = 0; j < S; ++j) {
             const uint32_t row = p.triangle ? S - j : S;
+            int64_t lx = std::numeric_limits<int64_t>::max(), ly = lx, hx = -lx, hy = -lx;
+            for (uint32_t jj = j; jj <= j + 1; ++jj) {
+                const FixedPoint* v = &vertices[p.first_vertex + p.vertex(0, jj)];
+                const uint32_t count = p.triangle ? S - jj + 1 : S + 1;
+                for (uint32_t i = 0; i < count; ++i) {
+                    if (v[i].x == kInvalid) continue;
+                    lx = std::min(lx, v[i].x);
+                    hx = std::max(hx, v[i].x);
+                    ly = std::min(ly, v[i].y);
+                    hy = std::max(hy, v[i].y);
+                }
+            }
+            if (hx < cx0 || lx > cx1 || hy < cy0 || ly > cy1) continue;
             for (uint32_t i = 0; i < row; ++i) {
                 if (p.triangle) {
                     draw_triangle(p, i, j, i + 1, j, i, j + 1, x0, y0, x1, y1, tile);
