@@ -73,7 +73,7 @@ class PerthreadPool {
 /// the colors (the bake streams: nothing per color of the whole model).
 constexpr uint64_t kChunkColors = 1024;
 /// Colors per round: progress is reported (and cancellation checked) between rounds.
-constexpr uint64_t kRoundColors = uint64_t(1) << 18;
+constexpr uint64_t kRoundColors = uint64_t(1) << 16;
 
 /// Where one chunk looks up the texture: the points of color i are
 /// points[first[i] .. first[i + 1]), and a worker's scratch for them.
