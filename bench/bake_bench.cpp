@@ -142,7 +142,6 @@ void BM_BakeLargeCage(benchmark::State& state) {
 }
 BENCHMARK(BM_BakeLargeCage)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
-
 // A stage at 1 and 2 threads, wall time and the process's CPU time.
 void at_one_and_two_threads(benchmark::internal::Benchmark* b) {
     b->Arg(1)->Arg(2)->ArgName("threads");
@@ -209,13 +208,13 @@ void BM_LookupsOnly(benchmark::State& state) {
     const Lookups& all = side_by_side_lookups();
     Lookups first;
     if (state.range(1) == 0)
-        first = {{all.s[0]}, {all.t[0]}, {all.dsdx[0]}, {all.dtdx[0]}, {all.dsdy[0]}, {all.dtdy[0]}};
+        first = {{all.s[0]},    {all.t[0]},    {all.dsdx[0]},
+                 {all.dtdx[0]}, {all.dsdy[0]}, {all.dtdy[0]}};
     const Lookups& l = state.range(1) == 0 ? first : all;
     const std::string& texture = texture_4096();
     constexpr int W = OIIO::Tex::BatchWidth;
     std::vector<float> results(l.s.size() * 3);
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                              size_t(state.range(0)));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
     for (auto _ : state) {
         OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
         ts->attribute("automip", 1);
@@ -230,29 +229,26 @@ void BM_LookupsOnly(benchmark::State& state) {
             options.swidth[k] = options.twidth[k] = options.rwidth[k] = 1.0f;
         }
         const size_t n = l.s.size(), chunk = 1024;
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, (n + chunk - 1) / chunk, 1),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                              OIIO::TextureSystem::Perthread*& info = infos.local();
-                              if (!info) info = ts->create_thread_info();
-                              OIIO::TextureOptBatch opt = options;
-                              alignas(OIIO::Tex::BatchAlign) float out[3 * W];
-                              for (size_t c = r.begin(); c != r.end(); ++c) {
-                                  for (size_t b = c * chunk; b < std::min(n, (c + 1) * chunk);
-                                       b += W) {
-                                      const int lanes = int(std::min<size_t>(W, n - b));
-                                      const OIIO::Tex::RunMask mask =
-                                          (OIIO::Tex::RunMask(1) << lanes) - 1;
-                                      ts->texture(handle, info, opt, mask, &l.s[b], &l.t[b],
-                                                  &l.dsdx[b], &l.dtdx[b], &l.dsdy[b], &l.dtdy[b],
-                                                  3, out);
-                                      for (int k = 0; k < lanes; ++k)
-                                          for (int ch = 0; ch < 3; ++ch)
-                                              results[(b + size_t(k)) * 3 + size_t(ch)] =
-                                                  out[ch * W + k];
-                                  }
-                              }
-                          },
-                          tbb::simple_partitioner());
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(0, (n + chunk - 1) / chunk, 1),
+            [&](const tbb::blocked_range<size_t>& r) {
+                OIIO::TextureSystem::Perthread*& info = infos.local();
+                if (!info) info = ts->create_thread_info();
+                OIIO::TextureOptBatch opt = options;
+                alignas(OIIO::Tex::BatchAlign) float out[3 * W];
+                for (size_t c = r.begin(); c != r.end(); ++c) {
+                    for (size_t b = c * chunk; b < std::min(n, (c + 1) * chunk); b += W) {
+                        const int lanes = int(std::min<size_t>(W, n - b));
+                        const OIIO::Tex::RunMask mask = (OIIO::Tex::RunMask(1) << lanes) - 1;
+                        ts->texture(handle, info, opt, mask, &l.s[b], &l.t[b], &l.dsdx[b],
+                                    &l.dtdx[b], &l.dsdy[b], &l.dtdy[b], 3, out);
+                        for (int k = 0; k < lanes; ++k)
+                            for (int ch = 0; ch < 3; ++ch)
+                                results[(b + size_t(k)) * 3 + size_t(ch)] = out[ch * W + k];
+                    }
+                }
+            },
+            tbb::simple_partitioner());
         for (OIIO::TextureSystem::Perthread* info : infos)
             if (info) ts->destroy_thread_info(info);
         OIIO::TextureSystem::destroy(ts, true);
@@ -274,8 +270,7 @@ BENCHMARK(BM_LookupsOnly)
 void BM_BakeSideBySide(benchmark::State& state) {
     const SideBySide& m = side_by_side();
     const std::string& texture = texture_4096();
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                              size_t(state.range(0)));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
     for (auto _ : state) {
         MeshColors colors = bake::bake_texture(m.layout, m.uvs, texture);
         benchmark::DoNotOptimize(colors.colors().data());
@@ -294,8 +289,7 @@ void BM_UnbakeCow(benchmark::State& state) {
         bake::bake_texture(ColorLayout::uniform(cow().topology, 16), uvs, texture_4096());
     bake::UnbakeOptions options;
     options.width = options.height = uint32_t(state.range(0));
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                              size_t(state.range(1)));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(1)));
     uint64_t covered = 0;
     for (auto _ : state) {
         const bake::UnbakeResult r = bake::unbake(colors, uvs, options);

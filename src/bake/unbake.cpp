@@ -115,7 +115,6 @@ struct TilePoints {
     int64_t x0 = 0, y0 = 0;
     FacePoint point[kTile * kTile];
     bool set[kTile * kTile];
-
 };
 
 /// What one tile needs to draw.
