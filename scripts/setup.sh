@@ -3,8 +3,7 @@
 # Idempotent: asks dpkg what is already there and runs apt only for what is missing (one
 # `apt-get update`, then one install). Runs as root, or through sudo when available. Also
 # pip-installs what the Python package needs to build and test (nanobind, numpy, pytest,
-# usd-core)
-# when the python3 on PATH lacks it.
+# usd-core, dask and distributed) when the python3 on PATH lacks it.
 #
 #   scripts/setup.sh [--quiet]
 set -euo pipefail
@@ -39,8 +38,9 @@ packages=(
 )
 
 # The Python package's build and tests (docs/python.md): nanobind, numpy and pytest from
-# PyPI, for the python3 on PATH (what CMake's FindPython finds first).
-python_modules=(nanobind numpy pytest)
+# PyPI, for the python3 on PATH (what CMake's FindPython finds first); dask and distributed
+# (Dask's distributed scheduler) for `meshcolors batch` (docs/batch.md).
+python_modules=(nanobind numpy pytest dask distributed)
 python_missing=()
 for module in "${python_modules[@]}"; do
     if ! python3 -c "import $module" >/dev/null 2>&1; then

@@ -21,12 +21,13 @@ from __future__ import annotations
 
 import math
 import os
-import secrets
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from pxr import Gf, Sdf, Tf, Usd, UsdGeom, Vt
+
+from ._files import write_set
 
 # One OpenSubdiv tag as meshcolors.Cage.tags gives it (core/cage.hpp's CageTag):
 # {"name": "crease", "ints": [0, 1], "floats": [2.0], "strings": []}.
@@ -446,24 +447,7 @@ def save_stage(stage: Usd.Stage, path: str,
         raise FileNotFoundError(2, "no such directory for the USD layer", path)
     targets = [(path, lambda tmp: _export_layer(stage, tmp, path))]
     targets += [(os.path.join(directory, name), write) for name, write in beside]
-    temporaries: List[Tuple[str, str]] = []
-    try:
-        for target, write in targets:
-            base, ext = os.path.splitext(os.path.basename(target))
-            # Created as a plain open would (0666 less the umask), the extension kept for
-            # writers that choose the format by it.
-            tmp = os.path.join(directory, f".{base}.{secrets.token_hex(6)}{ext}")
-            os.close(os.open(tmp, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
-            temporaries.append((tmp, target))
-            write(tmp)
-        for tmp, target in temporaries:
-            os.replace(tmp, target)
-        temporaries = []
-    finally:
-        for tmp, _ in temporaries:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-    return [target for target, _ in targets]
+    return write_set(targets)
 
 
 def _export_layer(stage: Usd.Stage, tmp: str, path: str) -> None:
