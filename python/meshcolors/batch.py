@@ -513,6 +513,7 @@ class _Cluster:
                 dashboard_address=None, silence_logs=logging.CRITICAL,
                 memory_limit=memory_limit if memory_limit else "auto")
             self.client = distributed.Client(self.cluster)
+            self.client.wait_for_workers(workers)
         self.description = f"a Dask LocalCluster of {workers} worker process" + \
             ("es" if workers != 1 else "")
 
@@ -532,8 +533,13 @@ class _Cluster:
             running[future] = (asset, key, attempt)
             completed.add(future)
 
+        # The cluster's threads, asked again now and then: a running cluster may grow.
+        threads, asked = 1, float("-inf")
+
         def fill() -> None:
-            threads = max(1, sum(self.client.nthreads().values()))
+            nonlocal threads, asked
+            if time.monotonic() - asked > 5.0:
+                threads, asked = max(1, sum(self.client.nthreads().values())), time.monotonic()
             while pending and len(running) < threads:
                 submit(*pending.pop(), 0)
 
@@ -577,11 +583,12 @@ def run_batch(manifest: str | os.PathLike, out: str | os.PathLike, *, workers: i
     (workers ignored). Assets whose key is in the ledger with their outputs still there are
     not run again (unless force). progress(done, total, row) is called as each asset
     finishes, in finishing order. Returns the table: {"manifest", "meshcolors", "scheduler",
-    "seconds", "summary", "assets": rows in manifest order}. Raises ManifestError for a bad
+    "seconds" (the whole run), "seconds_start" (starting or reaching the cluster),
+    "summary", "assets": rows in manifest order}. Raises ManifestError for a bad
     manifest and OSError when OUT cannot be written, before any asset runs."""
+    assets = load_manifest(manifest)  # its messages name the file as given
     manifest = os.path.abspath(os.fspath(manifest))
     out = os.path.abspath(os.fspath(out))
-    assets = load_manifest(manifest)
     if workers < 0:
         raise ManifestError(f"--workers {workers}: expected 0 or more")
     if scheduler is None and workers > 0 and _dask() is None:
@@ -609,9 +616,12 @@ def run_batch(manifest: str | os.PathLike, out: str | os.PathLike, *, workers: i
             else:
                 todo.append((asset, key))
         description = "a plain loop in one process"
+        started = 0.0
         try:
             if todo and (scheduler or workers > 0):
+                t = time.perf_counter()
                 cluster = _Cluster(workers, scheduler, memory_limit)
+                started = time.perf_counter() - t
                 description = cluster.description
                 try:
                     cluster.run(todo, out, finished)
@@ -621,7 +631,8 @@ def run_batch(manifest: str | os.PathLike, out: str | os.PathLike, *, workers: i
                 _run_sequential(todo, out, finished)
         finally:
             ledger.close()
-        table = _table(manifest, assets, rows, description, time.perf_counter() - start)
+        table = _table(manifest, assets, rows, description, time.perf_counter() - start,
+                       started)
         _write_table(out, table)
     return table
 
@@ -646,14 +657,16 @@ class _locked:
         self.file.close()
 
 
-def _table(manifest: str, assets, rows, description: str, seconds: float) -> Dict[str, Any]:
+def _table(manifest: str, assets, rows, description: str, seconds: float,
+           started: float) -> Dict[str, Any]:
     ordered = [rows[a["name"]] for a in assets if a["name"] in rows]
     summary: Dict[str, Any] = {"assets": len(assets)}
     summary.update({v: sum(r["verdict"] == v for r in ordered) for v in VERDICTS})
     summary["cached"] = sum(bool(r["cached"]) for r in ordered)
     summary["not_run"] = len(assets) - len(ordered)
     return {"manifest": manifest, "meshcolors": __version__, "scheduler": description,
-            "seconds": round(seconds, 3), "summary": summary, "assets": ordered}
+            "seconds": round(seconds, 3), "seconds_start": round(started, 3),
+            "summary": summary, "assets": ordered}
 
 
 def _csv_text(rows: Sequence[Dict[str, Any]]) -> str:

@@ -20,7 +20,8 @@ add_executable(meshcolors
     paint.cpp
     export.cpp
     transfer.cpp
-    usd_tool.cpp)
+    usd_tool.cpp
+    batch.cpp)
 target_link_libraries(meshcolors PRIVATE meshcolors::core meshcolors::io meshcolors::subdiv
                       meshcolors::bake meshcolors::rt meshcolors::atlas meshcolors::gl
                       meshcolors::exchange meshcolors::transfer meshcolors::nurbs)

@@ -53,6 +53,7 @@ Command edit_command();
 Command paint_command();
 Command export_command();
 Command transfer_command();
+Command batch_command();
 
 /// Every subcommand, in the order `meshcolors --help` lists them.
 std::vector<Command> all_commands();

@@ -32,6 +32,7 @@ std::vector<Command> all_commands() {
     commands.push_back(edit_command());
     commands.push_back(transfer_command());
     commands.push_back(paint_command());
+    commands.push_back(batch_command());
     return commands;
 }
 

@@ -1,12 +1,15 @@
 #pragma once
 /// \file usd_tool.hpp
-/// USD through the Python package: no C++ USD library is packaged for Debian 12, so the
-/// command runs `PYTHON -m meshcolors.usd ...` (python/meshcolors/usd.py, pxr from PyPI's
-/// usd-core) for what touches a USD file (docs/usd.md, "From the command line").
+/// The Python package's tools, run by the command. USD: no C++ USD library is packaged for
+/// Debian 12, so the command runs `PYTHON -m meshcolors.usd ...` (python/meshcolors/usd.py,
+/// pxr from PyPI's usd-core) for what touches a USD file (docs/usd.md, "From the command
+/// line"). Batches: `meshcolors batch` runs `PYTHON -m meshcolors.batch ...`
+/// (python/meshcolors/batch.py, Dask from PyPI; docs/batch.md).
 ///
 /// PYTHON is $MESHCOLORS_PYTHON when set (an interpreter's path or a name on PATH), else
-/// `python3` on PATH. The child inherits the environment (PYTHONPATH included), gets no
-/// standard input, and its output is read from files in a temporary directory.
+/// `python3` on PATH. The child inherits the environment (PYTHONPATH included) and gets no
+/// standard input; the USD tool's output is read from files in a temporary directory, the
+/// batch tool writes to the command's own standard output and error.
 
 #include <string>
 #include <vector>
@@ -41,6 +44,13 @@ class TemporaryDirectory {
 /// throws Error with the tool's one-line message: invalid_argument for its exit 2, io for
 /// exit 4, internal for anything else (with the last line it printed).
 std::string run_usd_tool(const std::string& python, const std::vector<std::string>& args);
+
+/// Runs `python -m meshcolors.batch ARGS...` after checking that the interpreter imports it
+/// (as usd_python, Error(unsupported) saying what to install), with this process's standard
+/// output and error (its progress lines appear as assets finish), and returns its exit
+/// status. The first SIGINT or SIGTERM is passed on to it as SIGINT, so that it stops
+/// cleanly (its own status, 130); a child that dies of a signal throws Error(internal).
+int run_batch_tool(const std::vector<std::string>& args);
 
 /// Reads the mesh at `prim` (empty: the file's only mesh) of a USD file into an OBJ cage
 /// file at `obj_path` (positions, faces, UVs, tags) and returns the mesh's scheme as the
