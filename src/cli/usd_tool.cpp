@@ -214,6 +214,9 @@ int run_batch_tool(const std::vector<std::string>& args) {
     std::vector<std::string> argv = {python, "-m", "meshcolors.batch"};
     argv.insert(argv.end(), args.begin(), args.end());
     const Finished f = run(argv, "", kBatchNeeds);
+    // Stopped by the interrupt passed on to it before it could catch it (while starting).
+    if (f.signal == SIGINT || f.signal == SIGTERM)
+        throw Error(ErrorCode::cancelled, "batch: interrupted");
     if (f.signal != 0)
         throw Error(ErrorCode::internal, python + " -m meshcolors.batch died of signal " +
                                              std::to_string(f.signal) + " (" + strsignal(f.signal) +

@@ -49,7 +49,8 @@ std::string run_usd_tool(const std::string& python, const std::vector<std::strin
 /// (as usd_python, Error(unsupported) saying what to install), with this process's standard
 /// output and error (its progress lines appear as assets finish), and returns its exit
 /// status. The first SIGINT or SIGTERM is passed on to it as SIGINT, so that it stops
-/// cleanly (its own status, 130); a child that dies of a signal throws Error(internal).
+/// cleanly (its own status, 130; Error(cancelled) if the signal ended it before it could
+/// catch it); a child that dies of another signal throws Error(internal).
 int run_batch_tool(const std::vector<std::string>& args);
 
 /// Reads the mesh at `prim` (empty: the file's only mesh) of a USD file into an OBJ cage

@@ -169,18 +169,12 @@ def test_rerun_skips_unchanged_assets_and_redoes_changed_ones(manifest, tmp_path
     # A texture's bytes change (the same image, one texel black): the asset that reads it
     # runs again, the others do not.
     src = manifest.parent
-    image = mc.read_image(src / "heights.png")
-    image[0, 0] = 0
-    mc.write_image(src / "heights.png", image)
-    third = rows_by_name(batch.run_batch(manifest, out))
-    assert {n: r["cached"] for n, r in third.items()} == {
-        "baked": True, "heights": True, "seams": False, "triangles": True}
-    image = mc.read_image(src / "texture.png")
-    image[0, 0] = 0
-    mc.write_image(src / "texture.png", image)
-    third = rows_by_name(batch.run_batch(manifest, out))
-    assert {n: r["cached"] for n, r in third.items()} == {
-        "baked": False, "heights": True, "seams": True, "triangles": True}
+    for texture, reader in (("heights.png", "seams"), ("texture.png", "baked")):
+        image = mc.read_image(src / texture)
+        image[0, 0] = 0
+        mc.write_image(src / texture, image)
+        third = rows_by_name(batch.run_batch(manifest, out))
+        assert [n for n, r in third.items() if not r["cached"]] == [reader]
     assert (out / "assets" / "baked" / "baked.mcol").stat().st_mtime_ns != stamp
 
     # Files moved elsewhere with the same bytes (and the cage's name, which picks its scheme)

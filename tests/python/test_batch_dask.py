@@ -51,10 +51,10 @@ def test_a_worker_dying_under_an_asset_fails_that_asset_alone(tmp_path):
     manifest = write_manifest(src / "assets.json", assets)
     table = batch.run_batch(manifest, tmp_path / "out", workers=2, memory_limit="400MB")
     rows = {r["name"]: r for r in table["assets"]}
-    assert rows["too-big"]["verdict"] == "crashed"
+    assert {n: r["verdict"] for n, r in rows.items()} == {
+        "baked": "ok", "too-big": "crashed", "heights": "ok", "seams": "cracks",
+        "triangles": "ok"}
     assert "died twice" in rows["too-big"]["error"]
-    assert {n: r["verdict"] for n, r in rows.items() if n != "too-big"} == {
-        "baked": "ok", "heights": "ok", "seams": "cracks", "triangles": "ok"}
     assert table["summary"]["crashed"] == 1
     # A crashed asset is not in the ledger: the next run tries it again.
     ledger = (tmp_path / "out" / "ledger.jsonl").read_text()
