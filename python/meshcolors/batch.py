@@ -591,8 +591,16 @@ def run_batch(manifest: str | os.PathLike, out: str | os.PathLike, *, workers: i
     out = os.path.abspath(os.fspath(out))
     if workers < 0:
         raise ManifestError(f"--workers {workers}: expected 0 or more")
-    if scheduler is None and workers > 0 and _dask() is None:
-        raise _needs_dask(f"--workers {workers}")
+    if scheduler is None and workers > 0:
+        if _dask() is None:
+            raise _needs_dask(f"--workers {workers}")
+        if memory_limit is not None:
+            from dask.utils import parse_bytes
+            try:
+                parse_bytes(memory_limit)
+            except (ValueError, TypeError):
+                raise ManifestError(f"--memory-limit {memory_limit}: not a size (such as 2GiB "
+                                    f"or 500MB)") from None
     os.makedirs(out, exist_ok=True)
     start = time.perf_counter()
     with _locked(out):

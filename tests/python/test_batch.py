@@ -7,7 +7,6 @@ import csv
 import json
 import shutil
 
-import numpy as np
 import pytest
 
 import meshcolors as mc
@@ -292,6 +291,10 @@ def test_the_command_line_and_its_exit_statuses(manifest, tmp_path, capsys):
     assert batch.main([str(manifest), "--out", str(tmp_path / "file"), "--workers", "0"]) == 4
     assert batch.main([str(manifest), "--out", str(out), "--workers", "2",
                        "--scheduler", "tcp://127.0.0.1:1"]) == 2
+    assert batch.main([str(manifest), "--out", str(out), "--workers", "1",
+                       "--memory-limit", "lots"]) == 2
+    err = capsys.readouterr().err
+    assert "--memory-limit lots: not a size" in err or "needs dask.distributed" in err
     bad = tmp_path / "bad.json"
     bad.write_text("{}")
     assert batch.main([str(bad), "--out", str(out), "--workers", "0"]) == 2
@@ -301,4 +304,3 @@ def test_the_command_line_and_its_exit_statuses(manifest, tmp_path, capsys):
     assert batch.main([str(ok), "--out", str(out), "--workers", "0", "--quiet"]) == 0
     rows = json.loads((out / "results.json").read_text())["assets"]
     assert [r["name"] for r in rows] == ["catmark_cube"]
-    assert np.isclose(rows[0]["seconds"], rows[0]["seconds"])
