@@ -507,10 +507,12 @@ class _Cluster:
             self.description = f"the Dask scheduler at {scheduler}"
             return
         self.retries = 1
+        # The scheduler's HTTP server on a free port: other batches, or the user's own
+        # cluster on Dask's 8787, may run beside this one.
         with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
             self.cluster = distributed.LocalCluster(
                 n_workers=workers, threads_per_worker=1, processes=True,
-                dashboard_address=None, silence_logs=logging.CRITICAL,
+                dashboard_address=":0", silence_logs=logging.CRITICAL,
                 memory_limit=memory_limit if memory_limit else "auto")
             self.client = distributed.Client(self.cluster)
             self.client.wait_for_workers(workers)
