@@ -59,3 +59,19 @@ def test_a_worker_dying_under_an_asset_fails_that_asset_alone(tmp_path):
     # A crashed asset is not in the ledger: the next run tries it again.
     ledger = (tmp_path / "out" / "ledger.jsonl").read_text()
     assert "too-big" not in ledger and "triangles" in ledger
+
+
+def test_a_running_scheduler_given_by_its_address(tmp_path):
+    # A cluster started apart from the batch, as `dask scheduler` and `dask worker` would be.
+    src = tmp_path / "in"
+    manifest = write_manifest(src / "assets.json", handful(src)[1:])
+    loop = batch.run_batch(manifest, tmp_path / "loop", workers=0)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True,
+                                  dashboard_address=":0") as cluster:
+        table = batch.run_batch(manifest, tmp_path / "remote",
+                                scheduler=cluster.scheduler_address)
+        assert table["scheduler"] == f"the Dask scheduler at {cluster.scheduler_address}"
+        assert without_timings(table["assets"], batch.TIMING_COLUMNS) == \
+            without_timings(loop["assets"], batch.TIMING_COLUMNS)
+    with pytest.raises(OSError, match="cannot reach the Dask scheduler at tcp://127.0.0.1:9"):
+        batch.run_batch(manifest, tmp_path / "none", scheduler="tcp://127.0.0.1:9", force=True)
