@@ -19,19 +19,25 @@ namespace meshcolors::atlas {
 // Every field of these structs is written below. A field added to one of them changes its
 // size and stops the build here until encode, decode, docs/atlas.md and the round trip
 // test (tests/atlas/atlas_file_test.cpp) carry it too.
-static_assert(sizeof(AtlasBlock) == 48, "AtlasBlock changed: serialise the new field");
+static_assert(sizeof(AtlasBlock) == 52, "AtlasBlock changed: serialise the new field");
 static_assert(sizeof(AtlasLevel) == 32, "AtlasLevel changed: serialise the new field");
 static_assert(sizeof(AtlasLevelStats) == 32, "AtlasLevelStats changed: serialise the new field");
 static_assert(sizeof(MeshColorAtlas) == 112, "MeshColorAtlas changed: serialise the new field");
-static_assert(sizeof(TexCoord4) == 16, "TexCoord4 changed: the corner table holds 4 floats");
+static_assert(sizeof(TexCoord4) == 20,
+              "TexCoord4 changed: the corner table holds 4 floats (the page is the block's)");
 
 namespace {
 
 constexpr char kMagic[8] = {'M', 'C', 'A', 'T', 'L', 'A', 'S', '\0'};
-constexpr uint32_t kVersion = 1;
+// Version 1: one page. Version 2 (written only for several pages, so that a one-page atlas
+// stays byte for byte what version 1 readers read): the header ends with the number of
+// pages and every block record with its page.
+constexpr uint32_t kVersionOnePage = 1, kVersionPages = 2;
 constexpr uint32_t kHeaderSize = 104;  // fixed fields, parameters and the scheme name
+constexpr uint32_t kHeaderSizePages = 108;  // ... and the number of pages
 constexpr uint32_t kLevelRecord = 40;
 constexpr uint32_t kBlockRecord = 44;
+constexpr uint32_t kBlockRecordPages = 48;  // ... and the page
 constexpr uint32_t kCornerRecord = 16;
 constexpr uint32_t kMaxLevels = 14;           // log2(kMaxResolution) + 1
 constexpr uint32_t kMaxLevelSide = 1u << 24;  // texels along either side of a level
@@ -172,10 +178,10 @@ void check_atlas(const ByteReader& in, const AtlasDescription& d) {
             in.fail(at + "size " + str(level.width) + "x" + str(level.height) +
                     " is larger than level " + str(l - 1) + "'s");
         if (s.width != level.width || s.height != level.height ||
-            s.texels != uint64_t(level.width) * level.height)
+            s.texels != uint64_t(level.width) * level.height * a.pages)
             in.fail(at + "statistics of " + str(s.width) + "x" + str(s.height) + " (" +
                     str(s.texels) + " texels) for a level of " + str(level.width) + "x" +
-                    str(level.height));
+                    str(level.height) + " on " + str(a.pages) + " pages");
         if (!std::isfinite(s.waste)) in.fail(at + "waste is not finite");
     }
     const uint32_t F = d.num_faces;
@@ -194,6 +200,7 @@ void check_atlas(const ByteReader& in, const AtlasDescription& d) {
         if (b.twin != kInvalidIndex && b.twin >= F)
             in.fail(at + "twin face " + str(b.twin) + " of " + str(F));
         if (b.half > 1) in.fail(at + "half " + str(b.half) + " is neither 0 nor 1");
+        if (b.page >= a.pages) in.fail(at + "page " + str(b.page) + " of " + str(a.pages));
         const auto& c = b.corners;
         if (c[0] > 2 || c[1] > 2 || c[2] > 2 || c[0] == c[1] || c[1] == c[2] || c[0] == c[2])
             in.fail(at + "corners " + str(c[0]) + " " + str(c[1]) + " " + str(c[2]) +
@@ -230,8 +237,9 @@ const char* level_extension(LevelFormat format) noexcept {
     return format == LevelFormat::u8 ? ".png" : ".exr";
 }
 
-std::string level_file_name(uint32_t level, LevelFormat format) {
-    return "level" + std::to_string(level) + level_extension(format);
+std::string level_file_name(uint32_t level, LevelFormat format, uint32_t page, uint32_t pages) {
+    const std::string tile = pages > 1 ? "." + std::to_string(udim_tile(page)) : std::string();
+    return "level" + std::to_string(level) + tile + level_extension(format);
 }
 
 std::vector<uint8_t> encode_atlas_description(const AtlasDescription& d) {
@@ -245,6 +253,9 @@ std::vector<uint8_t> encode_atlas_description(const AtlasDescription& d) {
         a.stats.size() != a.levels.size())
         fail(str(a.blocks.size()) + " blocks and " + str(a.levels.size()) + " levels with " +
              str(a.stats.size()) + " statistics");
+    if (a.pages == 0 || a.pages > kMaxPages)
+        fail(str(a.pages) + " pages (1 to " + str(kMaxPages) + ")");
+    const bool paged = a.pages > 1;
     if (d.face_resolutions.size() != d.num_faces || d.edge_resolutions.size() != d.num_edges ||
         a.face_block.size() != d.num_faces)
         fail("resolutions or face blocks do not match " + str(d.num_faces) + " faces and " +
@@ -258,8 +269,8 @@ std::vector<uint8_t> encode_atlas_description(const AtlasDescription& d) {
     }
     ByteWriter out;
     out.raw(kMagic, sizeof kMagic);
-    out.u32(kVersion);
-    out.u32(kHeaderSize);
+    out.u32(paged ? kVersionPages : kVersionOnePage);
+    out.u32(paged ? kHeaderSizePages : kHeaderSize);
     out.u64(0);  // total size, patched below
     out.u64(d.topology_fingerprint);
     out.u32(d.num_vertices);
@@ -283,6 +294,7 @@ std::vector<uint8_t> encode_atlas_description(const AtlasDescription& d) {
     char scheme[kMaxSchemeName] = {};
     std::memcpy(scheme, d.scheme.data(), d.scheme.size());
     out.raw(scheme, sizeof scheme);
+    if (paged) out.u32(a.pages);
     for (uint32_t r : d.face_resolutions) out.u32(r);
     for (uint32_t r : d.edge_resolutions) out.u32(r);
     for (size_t l = 0; l < a.levels.size(); ++l) {
@@ -312,6 +324,7 @@ std::vector<uint8_t> encode_atlas_description(const AtlasDescription& d) {
         out.u8(0);
         for (uint8_t c : b.corners) out.u8(c);
         out.u8(0);
+        if (paged) out.u32(b.page);
     }
     for (uint32_t first : a.face_block) out.u32(first);
     // The corner table: what a tool needs to map each face onto the atlas (derived data:
@@ -340,10 +353,14 @@ AtlasDescription decode_atlas_description(const uint8_t* data, size_t size,
         in.fail("is no atlas description (magic is not MCATLAS)");
     in.skip(sizeof kMagic);
     const uint32_t version = in.u32();
-    if (version != kVersion) in.fail("version " + str(version) + " (this build reads 1)");
+    if (version != kVersionOnePage && version != kVersionPages)
+        in.fail("version " + str(version) + " (this build reads 1 and 2)");
+    const bool paged = version == kVersionPages;
     const uint32_t header_size = in.u32();
-    if (header_size != kHeaderSize)
-        in.fail("header size " + str(header_size) + ", expected " + str(kHeaderSize));
+    const uint32_t expected_header = paged ? kHeaderSizePages : kHeaderSize;
+    if (header_size != expected_header)
+        in.fail("header size " + str(header_size) + ", expected " + str(expected_header));
+    in.need(1, uint64_t(expected_header) + 4, "the header");
     const uint64_t total = in.u64();
     if (total != size) in.fail("says it has " + str(total) + " bytes, has " + str(size));
     uint32_t stored_crc = 0;
@@ -394,6 +411,12 @@ AtlasDescription decode_atlas_description(const uint8_t* data, size_t size,
     for (uint32_t k = scheme_size; k < kMaxSchemeName; ++k)
         if (body.here()[k] != 0) body.fail("scheme name padding is not zero");
     body.skip(kMaxSchemeName);
+    if (paged) {
+        a.pages = body.u32();
+        if (a.pages < 2 || a.pages > kMaxPages)
+            body.fail("pages " + str(a.pages) + " outside [2, " + str(kMaxPages) +
+                      "] (one page is version 1)");
+    }
     if (a.channels == 0 || a.channels > kMaxChannels)
         body.fail("channels " + str(a.channels) + " outside [1, " + str(kMaxChannels) + "]");
     if (num_levels == 0 || num_levels > kMaxLevels)
@@ -420,7 +443,7 @@ AtlasDescription decode_atlas_description(const uint8_t* data, size_t size,
         s.waste = body.f64();
     }
 
-    body.need(num_blocks, kBlockRecord, "blocks");
+    body.need(num_blocks, paged ? kBlockRecordPages : kBlockRecord, "blocks");
     a.blocks.resize(num_blocks);
     uint64_t corners = 0;
     for (uint32_t j = 0; j < num_blocks; ++j) {
@@ -439,6 +462,7 @@ AtlasDescription decode_atlas_description(const uint8_t* data, size_t size,
         const uint8_t reserved = body.u8();
         for (uint8_t& c : b.corners) c = body.u8();
         const uint8_t reserved2 = body.u8();
+        if (paged) b.page = body.u32();
         const std::string at = "block " + str(j) + ": ";
         check_enum(body, (at + "shape").c_str(), shape, uint8_t(FaceShape::divided));
         if (transform & ~(kBlockTranspose | kBlockMirrorX | kBlockMirrorY))
@@ -540,26 +564,47 @@ AtlasDescription describe_atlas(const MeshColorAtlas& atlas, const MeshColors& c
     d.range = unit ? TexelRange::unit : TexelRange::unbounded;
     d.format = format;
     d.max_width = options.max_width;
+    d.max_height = options.max_height;
     d.share_edges = options.share_edges;
     d.atlas = atlas;
     return d;
 }
 
+void write_atlas_page(const std::string& dir, const AtlasDescription& description, uint32_t level,
+                      uint32_t page, const float* texels, AtomicFileSet& files) {
+    const MeshColorAtlas& a = description.atlas;
+    if (level >= a.levels.size() || page >= a.pages)
+        throw Error(ErrorCode::invalid_argument,
+                    "write_atlas_page: level " + str(level) + " page " + str(page) + " of " +
+                        str(a.levels.size()) + " levels and " + str(a.pages) + " pages");
+    io::Image image;
+    image.width = a.levels[level].width;
+    image.height = a.levels[level].height;
+    image.channels = a.channels;
+    image.pixels = rows_top_down(texels, image.width, image.height, a.channels);
+    io::write_image(
+        (std::filesystem::path(dir) / level_file_name(level, description.format, page, a.pages))
+            .string(),
+        image, description.format == LevelFormat::u8 ? io::PixelFormat::u8 : io::PixelFormat::f32,
+        &files);
+}
+
 void write_atlas_directory(const std::string& dir, const Cage& cage,
                            const AtlasDescription& description, AtomicFileSet& files) {
-    const std::filesystem::path root(dir);
     const MeshColorAtlas& a = description.atlas;
     for (uint32_t l = 0; l < a.levels.size(); ++l) {
-        io::Image image;
-        image.width = a.levels[l].width;
-        image.height = a.levels[l].height;
-        image.channels = a.channels;
-        image.pixels = level_top_down(a, l);
-        io::write_image(
-            (root / level_file_name(l, description.format)).string(), image,
-            description.format == LevelFormat::u8 ? io::PixelFormat::u8 : io::PixelFormat::f32,
-            &files);
+        if (a.levels[l].texels.size() != a.page_values(l) * a.pages)
+            throw Error(ErrorCode::invalid_argument,
+                        "write_atlas_directory: level " + str(l) + " has no texels");
+        for (uint32_t p = 0; p < a.pages; ++p)
+            write_atlas_page(dir, description, l, p, a.page_texels(l, p), files);
     }
+    write_atlas_index(dir, cage, description, files);
+}
+
+void write_atlas_index(const std::string& dir, const Cage& cage,
+                       const AtlasDescription& description, AtomicFileSet& files) {
+    const std::filesystem::path root(dir);
     const std::string obj = io::format_obj(cage);
     write_file_atomically(files.add((root / "cage.obj").string()), obj.data(), obj.size());
     const std::vector<uint8_t> bytes = encode_atlas_description(description);
@@ -586,22 +631,25 @@ AtlasDirectory read_atlas_directory(const std::string& dir) {
     out.layout = atlas_layout(d, out.topology, mca);
     MeshColorAtlas& a = d.atlas;
     for (uint32_t l = 0; l < a.levels.size(); ++l) {
-        const std::string path = (root / level_file_name(l, d.format)).string();
-        io::Image image = io::read_image(path);
         AtlasLevel& level = a.levels[l];
-        if (image.width != level.width || image.height != level.height ||
-            image.channels != a.channels)
-            throw Error(ErrorCode::corrupt_file,
-                        "file " + path + ": " + str(image.width) + "x" + str(image.height) +
-                            " with " + str(image.channels) + " channels, " + mca + " says " +
-                            str(level.width) + "x" + str(level.height) + " with " +
-                            str(a.channels));
-        // Images are top-down; atlas levels bottom-up (row 0 is t = 0).
         const size_t row = size_t(level.width) * a.channels;
-        level.texels.resize(row * level.height);
-        for (uint32_t y = 0; y < level.height; ++y)
-            std::memcpy(level.texels.data() + row * y,
-                        image.pixels.data() + row * (level.height - 1 - y), row * sizeof(float));
+        level.texels.resize(a.page_values(l) * a.pages);
+        for (uint32_t p = 0; p < a.pages; ++p) {
+            const std::string path = (root / level_file_name(l, d.format, p, a.pages)).string();
+            io::Image image = io::read_image(path);
+            if (image.width != level.width || image.height != level.height ||
+                image.channels != a.channels)
+                throw Error(ErrorCode::corrupt_file,
+                            "file " + path + ": " + str(image.width) + "x" + str(image.height) +
+                                " with " + str(image.channels) + " channels, " + mca + " says " +
+                                str(level.width) + "x" + str(level.height) + " with " +
+                                str(a.channels));
+            // Images are top-down; atlas levels bottom-up (row 0 is t = 0).
+            float* page = level.texels.data() + p * a.page_values(l);
+            for (uint32_t y = 0; y < level.height; ++y)
+                std::memcpy(page + row * y, image.pixels.data() + row * (level.height - 1 - y),
+                            row * sizeof(float));
+        }
     }
     return out;
 }

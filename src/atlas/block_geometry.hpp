@@ -40,6 +40,7 @@ struct Node {
 struct Placement {
     glm::uvec2 origin_s{0}, origin_d{0};
     uint8_t transform = 0;
+    uint32_t page = 0;
 };
 
 /// Twins: the second triangle's staircase starts this many texels (at every level) to the
@@ -139,15 +140,19 @@ std::vector<Strip> build_strips(const std::vector<Node>& nodes, uint32_t num_seg
 std::vector<Strip> cut_rows(const std::vector<Strip>& strips, uint32_t max_rows);
 
 /// Shelf packing of strips and ribbons (cut between columns where a shelf is full) into
-/// at most max_width level-0 texels; a shelf holds ribbons of one resolution and one
-/// number of rows. Fills the placement of every node and the size of every level. Returns the
-/// number of strip pieces.
+/// at most max_width level-0 texels, on pages at most max_height high (0: one page of any
+/// height); a shelf holds ribbons of one resolution and one number of rows. Fills the
+/// placement of every node, the size of every level (each page's) and the number of
+/// pages. Returns the number of strip pieces.
 uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& strips,
-                      uint32_t max_width, uint32_t num_levels, std::vector<Placement>& placement,
-                      std::vector<glm::uvec2>& level_size);
+                      uint32_t max_width, uint32_t max_height, uint32_t num_levels,
+                      std::vector<Placement>& placement, std::vector<glm::uvec2>& level_size,
+                      uint32_t& pages);
 
-/// Fills level `level` of the atlas from that level's mesh colors.
+/// Fills page `page` of level `level` (width x height x C floats, rows bottom-up) from that
+/// level's mesh colors: the blocks on that page.
 void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks, uint32_t level,
-                bool unit_range, AtlasLevel& out);
+                uint32_t page, bool unit_range, uint32_t width, uint32_t height,
+                std::vector<float>& texels);
 
 }  // namespace meshcolors::atlas::detail

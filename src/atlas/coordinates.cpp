@@ -1,6 +1,7 @@
 // 4D texture coordinates: a face point's texel coordinate at level l is ts / 2^l + td, with
 // ts = origin_s + B (x, y) (lattice intervals: they halve with the level) and
-// td = origin_d + 0.5 (extra texels and the texel-centre offset: constant).
+// td = origin_d + 0.5 (extra texels and the texel-centre offset: constant), on the block's
+// page.
 
 #include <cmath>
 
@@ -26,6 +27,7 @@ TexCoord4 MeshColorAtlas::coordinate(const FacePoint& p) const {
     TexCoord4 t;
     t.ts = glm::vec2(float(b.origin_s.x) + B * x, float(b.origin_s.y) + B * y);
     t.td = glm::vec2(float(b.origin_d.x) + 0.5f, float(b.origin_d.y) + 0.5f);
+    t.page = b.page;
     return t;
 }
 

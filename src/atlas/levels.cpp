@@ -3,6 +3,8 @@
 // diagonal are interpolated, c3 = c1 + c2 - c0, and kept in [0, 1] for 8-bit textures by
 // shifting c0 (docs/atlas.md, "Interpolated texels").
 //
+// One page at a time: only the blocks on that page write its texels.
+//
 // Parallel and deterministic: blocks are taken in chunks; within a chunk every block is
 // computed on TBB into its own (B+1)^2 texels, then the chunk is copied into the level in
 // block order. Each texel's value depends only on its block, and where blocks share texels
@@ -89,18 +91,22 @@ void fill_block(const MeshColors& colors, const AtlasBlock& b, uint32_t level, b
 }  // namespace
 
 void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks, uint32_t level,
-                bool unit_range, AtlasLevel& out) {
+                uint32_t page, bool unit_range, uint32_t width, uint32_t height,
+                std::vector<float>& texels) {
     const uint32_t C = colors.channels();
-    const uint32_t W = out.width;
-    out.texels.assign(size_t(out.width) * out.height * C, 0.0f);
+    const uint32_t W = width;
+    texels.assign(size_t(width) * height * C, 0.0f);
+    std::vector<uint32_t> on_page;  // the page's blocks, in block order
+    for (uint32_t n = 0; n < blocks.size(); ++n)
+        if (blocks[n].page == page) on_page.push_back(n);
     std::vector<size_t> offset;  // first texel of each block of the chunk in the scratch
     std::vector<float> values;
-    for (size_t first = 0; first < blocks.size();) {
-        // The chunk: blocks [first, last), at least one, at most kChunkValues floats.
+    for (size_t first = 0; first < on_page.size();) {
+        // The chunk: the page's blocks [first, last), at least one, at most kChunkValues floats.
         offset.assign(1, 0);
         size_t last = first;
-        while (last < blocks.size()) {
-            const size_t side = size_t(blocks[last].resolution >> level) + 1;
+        while (last < on_page.size()) {
+            const size_t side = size_t(blocks[on_page[last]].resolution >> level) + 1;
             if (last > first && (offset.back() + side * side) * C > kChunkValues) break;
             offset.push_back(offset.back() + side * side);
             ++last;
@@ -110,11 +116,12 @@ void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks,
             tbb::blocked_range<size_t>(first, last, 16), [&](const tbb::blocked_range<size_t>& r) {
                 for (size_t n = r.begin(); n != r.end(); ++n) {
                     const size_t at = offset[n - first];
-                    fill_block(colors, blocks[n], level, unit_range, values.data() + at * C);
+                    fill_block(colors, blocks[on_page[n]], level, unit_range,
+                               values.data() + at * C);
                 }
             });
         for (size_t n = first; n < last; ++n) {
-            const AtlasBlock& b = blocks[n];
+            const AtlasBlock& b = blocks[on_page[n]];
             const uint32_t B = b.resolution >> level;
             const uint32_t ox = (b.origin_s.x >> level) + b.origin_d.x;
             const uint32_t oy = (b.origin_s.y >> level) + b.origin_d.y;
@@ -126,7 +133,7 @@ void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks,
                     const uint32_t a = (t & kTranspose) ? j : i, c = (t & kTranspose) ? i : j;
                     const uint32_t x = (t & kMirrorX) ? B - a : a, y = (t & kMirrorY) ? B - c : c;
                     const float* from = values.data() + (at + size_t(j) * (B + 1) + i) * C;
-                    float* to = out.texels.data() + (size_t(oy + y) * W + ox + x) * C;
+                    float* to = texels.data() + (size_t(oy + y) * W + ox + x) * C;
                     for (uint32_t k = 0; k < C; ++k) to[k] = from[k];
                 }
             }

@@ -6,6 +6,10 @@
 // (one extra texel each; it does not scale), so every block origin is origin_s / 2^l +
 // origin_d at every level. The width of level l is the widest shelf at that level,
 // max (s / 2^l + d). A few shelf widths are tried; the smallest level-0 texture wins.
+//
+// Pages: with a height limit, a shelf that would rise above it opens the next page (its
+// (s, d) height starts again at 0). All pages of a level share one size: the widest shelf
+// and the highest page at that level.
 
 #include <algorithm>
 #include <cmath>
@@ -20,25 +24,33 @@ namespace {
 constexpr size_t kEveryWidthNodes = 2048;
 
 struct Result {
-    uint64_t texels = 0;
+    uint64_t texels = 0;  // of all pages
     uint32_t pieces = 0;
     std::vector<std::pair<uint64_t, uint64_t>> shelf_width;  // (s, d) of every shelf
-    uint64_t height_s = 0, height_d = 0;
+    std::vector<std::pair<uint64_t, uint64_t>> page_height;  // (s, d) of every page
     uint64_t width(uint32_t level) const {
         uint64_t w = 0;
         for (const auto& [s, d] : shelf_width) w = std::max(w, (s >> level) + d);
         return w;
     }
+    uint64_t height(uint32_t level) const {
+        uint64_t h = 0;
+        for (const auto& [s, d] : page_height) h = std::max(h, (s >> level) + d);
+        return h;
+    }
+    uint32_t pages() const { return uint32_t(page_height.size()); }
 };
 
-// Packs at shelf width W (>= largest B + 1); writes placements when `placement` is set.
-// With `mixed`, a shelf also takes the lower ribbons of its resolution that follow (bottom
-// aligned, the texels above them unused) instead of closing.
+// Packs at shelf width W (>= largest B + 1), pages at most H high (0: one page); writes
+// placements when `placement` is set. With `mixed`, a shelf also takes the lower ribbons of
+// its resolution that follow (bottom aligned, the texels above them unused) instead of
+// closing.
 Result pack_at(const std::vector<Node>& nodes, const std::vector<Strip>& strips,
-               const std::vector<uint32_t>& order, uint32_t W, bool mixed,
+               const std::vector<uint32_t>& order, uint32_t W, uint32_t H, bool mixed,
                std::vector<Placement>* placement) {
     Result r;
     uint64_t y_s = 0, y_d = 0;
+    uint32_t page = 0;
     uint32_t group_B = 0, group_rows = 0;
     bool open = false;
     uint64_t cs = 0, cd = 0, shelf_s = 0, shelf_d = 0;
@@ -54,6 +66,12 @@ Result pack_at(const std::vector<Node>& nodes, const std::vector<Strip>& strips,
         size_t k = 0;
         while (k < columns) {
             if (!open) {
+                // A shelf h B + 1 high at level 0; above the page's height it opens a page.
+                if (H != 0 && y_s + y_d > 0 && y_s + y_d + uint64_t(strip.rows) * B + 1 > H) {
+                    r.page_height.push_back({y_s, y_d});
+                    y_s = y_d = 0;
+                    ++page;
+                }
                 r.shelf_width.push_back({0, 0});
                 shelf_s = y_s;
                 shelf_d = y_d;
@@ -82,6 +100,7 @@ Result pack_at(const std::vector<Node>& nodes, const std::vector<Strip>& strips,
                     p.origin_s = glm::uvec2(uint32_t(cs), uint32_t(shelf_s + uint64_t(row) * B));
                     p.origin_d = glm::uvec2(uint32_t(cd), uint32_t(shelf_d));
                     p.transform = strip.transforms[i];
+                    p.page = page;
                 }
                 cs += B;
                 cd += extra_width(nodes[strip.nodes[k + q]]);
@@ -92,19 +111,20 @@ Result pack_at(const std::vector<Node>& nodes, const std::vector<Strip>& strips,
             ++r.pieces;
         }
     }
-    r.height_s = y_s;
-    r.height_d = y_d;
-    r.texels = r.width(0) * (y_s + y_d);
+    r.page_height.push_back({y_s, y_d});
+    r.texels = r.width(0) * r.height(0) * r.pages();
     return r;
 }
 
 }  // namespace
 
 uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& strips,
-                      uint32_t max_width, uint32_t num_levels, std::vector<Placement>& placement,
-                      std::vector<glm::uvec2>& level_size) {
+                      uint32_t max_width, uint32_t max_height, uint32_t num_levels,
+                      std::vector<Placement>& placement, std::vector<glm::uvec2>& level_size,
+                      uint32_t& pages) {
     placement.assign(nodes.size(), Placement{});
     level_size.assign(num_levels, glm::uvec2(0));
+    pages = 1;
     if (strips.empty()) return 0;
     // Largest resolution first; within one resolution, most rows first, then longest first.
     std::vector<uint32_t> order(strips.size());
@@ -159,26 +179,31 @@ uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& 
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
 
-    // The fewest texels wins, among the packings at most max_width high where there are
-    // any (tall, narrow ribbons would otherwise win with one narrow, very high texture).
-    uint32_t best_w = max_width;
+    // The fewest pages, then the fewest texels wins, among the packings at most max_width
+    // high where there are any (tall, narrow ribbons would otherwise win with one narrow,
+    // very high texture). Without pages (max_height 0) every packing has one page; with
+    // them, a packing that fits one page is chosen exactly as without pages.
+    uint32_t best_w = max_width, best_pages = ~0u;
     bool best_mixed = false, best_fits = false;
     uint64_t best_texels = ~uint64_t(0);
     for (uint32_t w : candidates) {
         for (bool mixed : {false, true}) {
-            const Result r = pack_at(nodes, strips, order, w, mixed, nullptr);
-            const bool fits = r.height_s + r.height_d <= max_width;
-            if ((fits && !best_fits) || (fits == best_fits && r.texels < best_texels)) {
+            const Result r = pack_at(nodes, strips, order, w, max_height, mixed, nullptr);
+            const bool fits = r.pages() > 1 || r.height(0) <= max_width;
+            if (r.pages() < best_pages || (r.pages() == best_pages && fits && !best_fits) ||
+                (r.pages() == best_pages && fits == best_fits && r.texels < best_texels)) {
                 best_texels = r.texels;
                 best_w = w;
                 best_mixed = mixed;
                 best_fits = fits;
+                best_pages = r.pages();
             }
         }
     }
-    const Result r = pack_at(nodes, strips, order, best_w, best_mixed, &placement);
+    const Result r = pack_at(nodes, strips, order, best_w, max_height, best_mixed, &placement);
     for (uint32_t l = 0; l < num_levels; ++l)
-        level_size[l] = glm::uvec2(uint32_t(r.width(l)), uint32_t((r.height_s >> l) + r.height_d));
+        level_size[l] = glm::uvec2(uint32_t(r.width(l)), uint32_t(r.height(l)));
+    pages = r.pages();
     return r.pieces;
 }
 

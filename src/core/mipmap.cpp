@@ -29,6 +29,14 @@ constexpr uint64_t kColorGrain = 1 << 14;  // colors per chunk of the per-color 
 
 }  // namespace
 
+ColorLayout downsample_layout(const ColorLayout& fine) {
+    std::vector<uint32_t> face_res(fine.face_resolutions()), edge_res(fine.edge_resolutions());
+    for (auto& r : face_res) r = std::max(1u, r / 2);
+    for (auto& r : edge_res) r = std::max(1u, r / 2);
+    return ColorLayout::build(fine.shared_topology(), face_res, edge_res, fine.positioning(),
+                              fine.division());
+}
+
 MeshColors downsample(const MeshColors& fine) {
     const ColorLayout& fl = fine.layout();
     const Topology& t = fl.topology();
@@ -53,11 +61,7 @@ MeshColors downsample(const MeshColors& fine) {
         throw Error(ErrorCode::invalid_argument,
                     "every resolution is already 1: there is no coarser mip level");
 
-    std::vector<uint32_t> face_res(fl.face_resolutions()), edge_res(fl.edge_resolutions());
-    for (auto& r : face_res) r = std::max(1u, r / 2);
-    for (auto& r : edge_res) r = std::max(1u, r / 2);
-    ColorLayout cl = ColorLayout::build(fl.shared_topology(), face_res, edge_res, fl.positioning(),
-                                        fl.division());
+    ColorLayout cl = downsample_layout(fl);
 
     // Boundary rules: boundary edge colors gather only from boundary colors (a 1D filter
     // along the boundary); boundary vertices keep their color, because the boundary may

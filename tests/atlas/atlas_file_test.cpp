@@ -73,9 +73,10 @@ void expect_same_blocks(const atlas::MeshColorAtlas& a, const atlas::MeshColorAt
                     x.origin_d == y.origin_d && x.transpose == y.transpose &&
                     x.mirror_x == y.mirror_x && x.mirror_y == y.mirror_y &&
                     x.partner == y.partner && x.twin == y.twin && x.half == y.half &&
-                    x.corners == y.corners)
+                    x.corners == y.corners && x.page == y.page)
             << "block " << j;
     }
+    EXPECT_EQ(a.pages, b.pages);
     EXPECT_EQ(a.face_block, b.face_block);
     EXPECT_EQ(a.channels, b.channels);
     EXPECT_EQ(a.strips, b.strips);

@@ -60,7 +60,8 @@ float cell_twist(const atlas::MeshColorAtlas& a, const FacePoint& p, uint32_t le
     auto at = [&](float fx, float fy, uint32_t c) {
         const uint32_t ix = uint32_t(std::clamp(fx, 0.0f, float(L.width - 1)));
         const uint32_t iy = uint32_t(std::clamp(fy, 0.0f, float(L.height - 1)));
-        return L.texels[(size_t(iy) * L.width + ix) * a.channels + c];
+        const float* page = a.page_texels(level, a.blocks[a.face_block[p.face] + p.sub].page);
+        return page[(size_t(iy) * L.width + ix) * a.channels + c];
     };
     const float x0 = std::floor(x.x), y0 = std::floor(x.y);
     float twist = 0.0f;
@@ -204,6 +205,31 @@ TEST(AtlasRoundTrip, QuadsUniformEveryLevel) {
         random_mesh_colors(ColorLayout::uniform(c.topology, 8), 3, ColorType::f32, rng);
     const RoundTrip n = check_round_trip(mc, {}, rng, true);
     EXPECT_GT(n.exact, 100000u);
+}
+
+// Pages (AtlasOptions::max_height): every bundled cage, natural and divided, packed into
+// pages of 32 x 32 texels, reproduces its mesh colors as the single-page atlas does: the
+// same exactness and bounds, every level, points of every block (the sampler reads each
+// point's own page).
+TEST(AtlasRoundTrip, SmallPagesEveryCage) {
+    std::mt19937 rng(31);
+    atlas::AtlasOptions pages;
+    pages.max_width = 32;
+    pages.max_height = 32;
+    int cages = 0;
+    uint64_t exact = 0;
+    for (const AtlasCage& c : atlas_cages()) {
+        SCOPED_TRACE(c.name);
+        for (FaceDivision division : {FaceDivision::natural, FaceDivision::quads}) {
+            const MeshColors mc =
+                random_mesh_colors(ColorLayout::uniform(c.topology, 4, Positioning::quad, division),
+                                   2, ColorType::f32, rng);
+            exact += check_round_trip(mc, pages, rng, true).exact;
+        }
+        ++cages;
+    }
+    EXPECT_GT(cages, 100);
+    EXPECT_GT(exact, 100000u);
 }
 
 TEST(AtlasRoundTrip, QuadsNonUniformFacesAndEdges) {

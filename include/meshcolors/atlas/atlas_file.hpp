@@ -12,6 +12,10 @@
 ///   DIR/cage.obj          the cage (positions, UVs, OpenSubdiv tags), io's OBJ writer
 ///   DIR/level<N>.png|exr  level N, rows top-down: 8-bit PNG for u8 colors (texels in
 ///                         [0, 1], TexelRange::unit), float OpenEXR otherwise
+///   DIR/level<N>.<T>.png|exr  with several pages: page p of level N, T = 1001 + p (UDIM)
+///
+/// atlas.mca is version 1 for one page (as before pages existed: old directories read
+/// unchanged, and a one-page atlas writes the same bytes) and version 2 for several.
 ///
 /// Placement (docs/design.md, "The atlas on disk"): the format speaks of atlas types, so it
 /// lives in the atlas layer; the layer uses io (above it) for the images and the OBJ, as
@@ -42,8 +46,10 @@ enum class LevelFormat : uint8_t {
 };
 /// File extension of a level image: ".png" or ".exr".
 const char* level_extension(LevelFormat format) noexcept;
-/// File name of level `level`: "level<N>.png" or "level<N>.exr".
-std::string level_file_name(uint32_t level, LevelFormat format);
+/// File name of page `page` of level `level`: "level<N>.png" (or .exr) for an atlas of one
+/// page, "level<N>.<1001 + page>.png" for several.
+std::string level_file_name(uint32_t level, LevelFormat format, uint32_t page = 0,
+                            uint32_t pages = 1);
 
 /// Everything a directory holds but the cage and the level texels.
 struct AtlasDescription {
@@ -67,6 +73,7 @@ struct AtlasDescription {
     std::string scheme = "none";
     /// The packing options used (for the record; reading needs neither).
     uint32_t max_width = 4096;
+    uint32_t max_height = 0;  ///< not stored in the file (the pages are): 0 when read
     bool share_edges = true;
     /// The atlas: every field; levels[l].texels stays empty here (the images hold them).
     MeshColorAtlas atlas;
@@ -111,6 +118,14 @@ struct AtlasDirectory {
 /// Error(io) or Error(invalid_argument).
 void write_atlas_directory(const std::string& dir, const Cage& cage,
                            const AtlasDescription& description, AtomicFileSet& files);
+/// The same, piece by piece, so that a caller can fill and write one page at a time
+/// (place_atlas, fill_atlas_page): page `page` of level `level` from its texels
+/// (atlas.page_values(level) floats, rows bottom-up) ...
+void write_atlas_page(const std::string& dir, const AtlasDescription& description, uint32_t level,
+                      uint32_t page, const float* texels, AtomicFileSet& files);
+/// ... and DIR/cage.obj and DIR/atlas.mca (description.atlas's texels are not needed).
+void write_atlas_index(const std::string& dir, const Cage& cage,
+                       const AtlasDescription& description, AtomicFileSet& files);
 /// Reads a directory written by write_atlas_directory: the description, the cage (its
 /// topology built with the recorded options and checked against the fingerprint) and
 /// every level image (size and channels checked). Throws Error(io) for a missing or

@@ -22,6 +22,10 @@ namespace meshcolors {
 /// resolution is not a power of two, or if every resolution is already 1.
 MeshColors downsample(const MeshColors& fine);
 
+/// The layout of downsample(colors on `fine`): every face and edge resolution halved, down
+/// to 1 (no colors needed: e.g. an atlas's level sizes before its texels). No checks.
+ColorLayout downsample_layout(const ColorLayout& fine);
+
 /// Level 0 (a copy of `base`) and every coarser level down to resolution 1 everywhere.
 std::vector<MeshColors> build_mip_chain(const MeshColors& base);
 
