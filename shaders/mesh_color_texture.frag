@@ -6,6 +6,11 @@
 // level's origin and normalised by the texture size. No sampler arrays: indexing one with
 // a non-constant index returns wrong texels on Mesa's llvmpipe (docs/design.md section 9);
 // the level is a region of one texture here.
+//
+// Pages: u_atlas is a 2D array texture with one layer per atlas page, every layer holding
+// its page's levels in the same regions. The fragment's page is its block's
+// (AtlasBlock::page), looked up by (face, sub) in u_block_pages: constant across a face,
+// so no vertex carries it. One page is layer 0.
 
 in vec3 v_position;
 in vec3 v_normal;
@@ -18,7 +23,13 @@ flat in float v_max_level;
 flat in vec4 v_block;           // block origin (ts), resolution, open sides (bits)
 flat in float v_lone_triangle;  // 1: also keep to u, v >= 0, u + v <= 1
 
-uniform sampler2D u_atlas;
+uniform sampler2DArray u_atlas;
+// face_block of every face (u_num_faces entries), then the page of every block.
+layout(std430, binding = 0) readonly buffer BlockPages {
+    uint u_block_pages[];
+};
+uniform uint u_num_faces;
+float g_layer;  // the fragment's page (main sets it)
 uniform vec2 u_atlas_size;          // the whole texture in texels
 uniform vec2 u_level_origin[16];    // each level's lower-left texel in the texture
 uniform vec2 u_level_size[16];      // each level's own size in texels
@@ -41,10 +52,10 @@ vec4 sample_level(vec2 ts, int l) {
     vec2 origin = u_level_origin[l];
     if (u_filter == 0) {
         ivec2 texel = ivec2(clamp(floor(t), vec2(0.0), size - 1.0) + origin);
-        return texelFetch(u_atlas, texel, 0);
+        return texelFetch(u_atlas, ivec3(texel, int(g_layer)), 0);
     }
     t = clamp(t, vec2(0.5), size - 0.5);
-    return textureLod(u_atlas, (t + origin) / u_atlas_size, 0.0);
+    return textureLod(u_atlas, vec3((t + origin) / u_atlas_size, g_layer), 0.0);
 }
 
 // Levels floor(lambda) and floor(lambda) + 1 at ts, blended by the fraction.
@@ -85,6 +96,7 @@ void main() {
     vec2 dy = dFdy(v_ts);
     vec2 duv_dx = dFdx(v_face_uv);
     vec2 duv_dy = dFdy(v_face_uv);
+    g_layer = float(u_block_pages[u_num_faces + u_block_pages[v_face_sub.x] + v_face_sub.y]);
     int coarsest = min(u_num_levels - 1, int(v_max_level));
     vec4 color;
     if (u_filter == 2) {

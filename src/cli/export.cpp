@@ -87,6 +87,11 @@ int run_export(const Args& args) {
     if (const std::string* width = args.value("max-width")) {
         packing.max_width = parse_uint32("--max-width", *width, 2, 65536);
     }
+    if (const std::string* page = args.value("page-size")) {
+        // UDIM tiles of N x N texels (--max-width narrows them), as `pack --page-size`.
+        packing.max_height = parse_uint32("--page-size", *page, 2, 65536);
+        if (!args.has("max-width")) packing.max_width = packing.max_height;
+    }
     atlas::MeshColorAtlas atlas;
     exchange::ExportResult result;
     const bool quiet = args.has("quiet") || args.has("json");
@@ -95,6 +100,12 @@ int run_export(const Args& args) {
         packing.progress = progress.callback();
         atlas = atlas::pack_atlas(colors, packing);
     }
+    if (usd && atlas.pages > 1)
+        throw UsageError("export: " + out + ": the atlas needs " + std::to_string(atlas.pages) +
+                         " pages of " + std::to_string(atlas.width(0)) + "x" +
+                         std::to_string(atlas.height(0)) +
+                         "; USD export writes one texture (export .obj or .glb for UDIM tiles, "
+                         "or raise --page-size)");
     if (usd) {
         result = export_usd(python, out, loaded.cage, colors, choice, atlas, options, quiet);
     } else {
@@ -117,6 +128,7 @@ int run_export(const Args& args) {
         json.field("levels", result.levels);
         json.field("width", result.width);
         json.field("height", result.height);
+        if (result.pages > 1) json.field("pages", result.pages);
         json.field("waste", atlas.stats.at(0).waste);
         json.field("scheme", choice.name());
         json.field("scheme_source", choice.source);
@@ -124,14 +136,16 @@ int run_export(const Args& args) {
         print(json.str());
     } else if (!args.has("quiet")) {
         char line[512];
-        std::snprintf(line, sizeof line,
-                      "%s\nwrote %s: %llu vertices, %llu %s, level-0 texture %ux%u, %u level%s "
-                      "(%zu files)\n",
-                      choice.describe().c_str(), out.c_str(), (unsigned long long)result.vertices,
-                      (unsigned long long)result.faces,
-                      format == exchange::AssetFormat::obj ? "faces" : "triangles", result.width,
-                      result.height, result.levels, result.levels == 1 ? "" : "s",
-                      result.files.size());
+        std::snprintf(
+            line, sizeof line,
+            "%s\nwrote %s: %llu vertices, %llu %s, level-0 texture %ux%u%s, %u "
+            "level%s (%zu files)\n",
+            choice.describe().c_str(), out.c_str(), (unsigned long long)result.vertices,
+            (unsigned long long)result.faces,
+            format == exchange::AssetFormat::obj ? "faces" : "triangles", result.width,
+            result.height,
+            result.pages > 1 ? (" x " + std::to_string(result.pages) + " UDIM tiles").c_str() : "",
+            result.levels, result.levels == 1 ? "" : "s", result.files.size());
         print(line);
     }
     return 0;
@@ -153,7 +167,10 @@ Command export_command() {
         "surface (the cage's polygons with --scheme none), TEXCOORD_0 on the texture, the PNG "
         "embedded. --levels all adds every mip level for shaders: OUT_level<N>.png and "
         "OUT.levels.json (t_delta per OBJ face), or in the .glb TEXCOORD_1 = t_delta and the "
-        "level images. OUT.usda, OUT.usdc, OUT.usd: the OBJ's mesh as a UsdGeomMesh (primvars:st "
+        "level images. With --page-size N a texture larger than N x N texels becomes UDIM "
+        "tiles (tile 1001 + u + 10 v, UVs offset into their tile; OUT.mtl names "
+        "OUT.<UDIM>.png). OUT.usda, OUT.usdc, OUT.usd: the OBJ's mesh as a UsdGeomMesh "
+        "(primvars:st "
         "faceVarying, faceVaryingLinearInterpolation \"all\", t_delta as "
         "primvars:meshcolors:tdelta) with a UsdPreviewSurface + UsdUVTexture material and "
         "OUT.png (OUT_level<N>.png with --levels all) beside it, written by the Python package "
@@ -168,7 +185,10 @@ Command export_command() {
         {"levels", "all|0", "export every mip level for shaders (all) or level 0 (0, default)"},
         scheme_option(),
         {"subdivisions", "K", "glTF: render-mesh cells per lattice cell, 1 to 16 (default 1)"},
-        {"max-width", "W", "largest texture width in texels (default 4096)"},
+        {"max-width", "W", "largest texture width in texels (default 4096; with --page-size: N)"},
+        {"page-size", "N",
+         "UDIM tiles of at most N x N texels: OUT.1001.png, OUT.1002.png, ... (.obj; a .glb "
+         "gets a primitive and texture per tile; default: one texture)"},
         {"json", "", "print what was written as JSON"},
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),

@@ -1,9 +1,12 @@
 // `meshcolors pack`: packs mesh colors into a mesh color texture atlas (one image per mip
-// level) and writes its statistics.
+// level and page) and writes its statistics. The placement comes first (place_atlas); then
+// each level's mesh colors are filtered and its pages filled and written one at a time, so
+// that no more than one page of texels is held at once.
 
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "json.hpp"
@@ -12,6 +15,7 @@
 #include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
+#include "meshcolors/core/mipmap.hpp"
 #include "meshcolors/io/image.hpp"
 #include "progress.hpp"
 #include "rt_inputs.hpp"
@@ -19,11 +23,12 @@
 namespace meshcolors::cli {
 namespace {
 
-std::string atlas_json(const atlas::MeshColorAtlas& atlas, const std::string& extension) {
+std::string atlas_json(const atlas::MeshColorAtlas& atlas, atlas::LevelFormat format) {
     JsonWriter json;
     json.begin_object();
     json.field("width", atlas.levels.empty() ? 0u : atlas.levels[0].width);
     json.field("height", atlas.levels.empty() ? 0u : atlas.levels[0].height);
+    if (atlas.pages > 1) json.field("pages", atlas.pages);
     json.field("channels", atlas.channels);
     json.field("levels", uint32_t(atlas.levels.size()));
     json.field("blocks", uint32_t(atlas.blocks.size()));
@@ -37,7 +42,14 @@ std::string atlas_json(const atlas::MeshColorAtlas& atlas, const std::string& ex
         const atlas::AtlasLevelStats& s = atlas.stats[l];
         json.begin_object();
         json.field("level", uint32_t(l));
-        json.field("file", "level" + std::to_string(l) + extension);
+        if (atlas.pages > 1) {
+            json.key("files").begin_array();
+            for (uint32_t p = 0; p < atlas.pages; ++p)
+                json.value(atlas::level_file_name(uint32_t(l), format, p, atlas.pages));
+            json.end_array();
+        } else {
+            json.field("file", atlas::level_file_name(uint32_t(l), format));
+        }
         json.field("width", s.width);
         json.field("height", s.height);
         json.field("texels", s.texels);
@@ -77,6 +89,11 @@ int run_pack(const Args& args) {
     if (const std::string* width = args.value("max-width")) {
         options.max_width = parse_uint32("--max-width", *width, 2, 65536);
     }
+    if (const std::string* page = args.value("page-size")) {
+        // Square pages of N x N texels at level 0 (--max-width narrows them).
+        options.max_height = parse_uint32("--page-size", *page, 2, 65536);
+        if (!args.has("max-width")) options.max_width = options.max_height;
+    }
     if (args.has("no-share")) options.share_edges = false;
 
     check_output_directory("--out", out_dir);
@@ -87,14 +104,8 @@ int run_pack(const Args& args) {
     // The texel format follows the data: float and half colors go to float OpenEXR levels
     // (8-bit PNG would clip and quantise them), 8-bit colors to PNG unless --float.
     const bool as_float = args.has("float") || colors.type() != ColorType::u8;
-    const std::string extension =
-        atlas::level_extension(as_float ? atlas::LevelFormat::f32 : atlas::LevelFormat::u8);
-    atlas::MeshColorAtlas atlas;
-    {
-        ProgressLine progress("pack", args.has("quiet"));
-        options.progress = progress.callback();
-        atlas = atlas::pack_atlas(colors, options);
-    }
+    const atlas::LevelFormat format = as_float ? atlas::LevelFormat::f32 : atlas::LevelFormat::u8;
+    const atlas::MeshColorAtlas atlas = atlas::place_atlas(colors, options);
 
     // Every file of the set goes to a temporary name and is renamed only once all were
     // written; a directory this command created is removed again on failure.
@@ -115,12 +126,31 @@ int run_pack(const Args& args) {
     AtomicFileSet files;
     // The atlas directory (atlas/atlas_file.hpp): level images, cage.obj and atlas.mca, so
     // that `render --atlas DIR` draws it without the .mcol.
-    atlas::AtlasDescription description = atlas::describe_atlas(
-        atlas, colors, options, as_float ? atlas::LevelFormat::f32 : atlas::LevelFormat::u8,
-        topology_options(args));
+    atlas::AtlasDescription description =
+        atlas::describe_atlas(atlas, colors, options, format, topology_options(args));
     description.scheme = scheme;
-    atlas::write_atlas_directory(out_dir, loaded.cage, description, files);
-    const std::string json = atlas_json(atlas, extension);
+    {
+        // Level by level (each from the level above's mesh colors), page by page.
+        ProgressLine progress("pack", args.has("quiet"));
+        const ProgressFunction report = progress.callback();
+        uint64_t total = 0, done = 0;
+        for (const atlas::AtlasLevelStats& s : atlas.stats) total += s.texels;
+        MeshColors coarser;
+        std::vector<float> page;
+        for (uint32_t l = 0; l < atlas.levels.size(); ++l) {
+            if (l > 0) coarser = downsample(l == 1 ? colors : coarser);
+            const MeshColors& level = l == 0 ? colors : coarser;
+            for (uint32_t p = 0; p < atlas.pages; ++p) {
+                if (!report(done, total)) throw Error(ErrorCode::cancelled, "packing cancelled");
+                atlas::fill_atlas_page(level, atlas, l, p, page, options.range);
+                atlas::write_atlas_page(out_dir, description, l, p, page.data(), files);
+                done += atlas.page_values(l) / atlas.channels;
+            }
+        }
+        report(done, total);
+    }
+    atlas::write_atlas_index(out_dir, loaded.cage, description, files);
+    const std::string json = atlas_json(atlas, format);
     write_file_atomically(files.add((std::filesystem::path(out_dir) / "atlas.json").string()),
                           json.data(), json.size());
     files.commit();
@@ -130,10 +160,13 @@ int run_pack(const Args& args) {
     } else if (!args.has("quiet")) {
         const atlas::AtlasLevelStats& s = atlas.stats.at(0);
         char line[256];
+        const std::string pages =
+            atlas.pages > 1 ? " x " + std::to_string(atlas.pages) + " pages" : std::string();
         std::snprintf(line, sizeof line,
-                      "wrote %s: %u %s levels, level 0 %ux%u, %llu unique colors, waste %.1f%%\n",
+                      "wrote %s: %u %s levels, level 0 %ux%u%s, %llu unique colors, waste "
+                      "%.1f%%\n",
                       out_dir.c_str(), uint32_t(atlas.levels.size()),
-                      as_float ? "float OpenEXR" : "8-bit PNG", s.width, s.height,
+                      as_float ? "float OpenEXR" : "8-bit PNG", s.width, s.height, pages.c_str(),
                       (unsigned long long)s.unique_colors, 100.0 * s.waste);
         print(line);
     }
@@ -154,13 +187,18 @@ Command pack_command() {
         "DIR/atlas.mca (block table, 4D corner coordinates, layout, scheme, texel format: "
         "docs/atlas.md, \"On disk\") with DIR/cage.obj, so that `render --atlas DIR` draws "
         "it without FILE, and DIR/atlas.json with its size, texels, unique colors and "
-        "waste, per level too. The "
+        "waste, per level too. With --page-size N an atlas larger than N x N texels packs "
+        "into several pages (a GPU texture array; UDIM tiles on export), "
+        "DIR/level<N>.<1001 + page>.png, written one page at a time. The "
         "files are written as one set: all of them or, on any error, none. Resolutions must "
         "be powers of two.";
     spec.options = {
         {"cage", "CAGE", "the cage the colors belong to (.obj, .ply, .off)"},
         {"out", "DIR", "directory for the level images and atlas.json (created if missing)"},
-        {"max-width", "W", "largest level-0 width in texels (default 4096)"},
+        {"max-width", "W", "largest level-0 width in texels (default 4096; with --page-size: N)"},
+        {"page-size", "N",
+         "pages of at most N x N level-0 texels (default: one page of any height); e.g. "
+         "GL_MAX_TEXTURE_SIZE"},
         {"no-share", "", "give every face its own block (no shared edge texels)"},
         scheme_option(),
         {"float", "", "write float OpenEXR levels for 8-bit colors too (float colors always are)"},

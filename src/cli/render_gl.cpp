@@ -3,6 +3,7 @@
 
 #include "render_gl.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <utility>
@@ -36,7 +37,17 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
     gl::Renderer renderer;  // first: without EGL nothing else is worth doing
     gl::RenderMesh mesh;
     if (input.colors != nullptr) {
-        const atlas::MeshColorAtlas atlas = atlas::pack_atlas(*input.colors);
+        // One page (default options) where the GPU's texture holds it, else pages of the
+        // largest size it does (a texture array: one layer per page).
+        atlas::MeshColorAtlas atlas = atlas::pack_atlas(*input.colors);
+        const uint32_t page = renderer.max_atlas_page_size();
+        if (atlas.width(0) > page || atlas.height(0) > page) {
+            atlas::AtlasOptions paged;
+            paged.max_width = std::min(paged.max_width, page);
+            paged.max_height = page;
+            atlas = atlas::MeshColorAtlas();  // the single page is not needed any more
+            atlas = atlas::pack_atlas(*input.colors, paged);
+        }
         mesh = gl::tessellate(cage, input.colors->layout(), input.surface, &atlas, tessellation);
         // The texel format follows the data: 8-bit colors in rgba8, float and half colors
         // in rgba32f (rgba8 would clip them to [0, 1] and quantise them).

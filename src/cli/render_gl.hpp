@@ -50,6 +50,8 @@ struct GlRenderOutput {
 };
 
 /// Packs the colors (or uploads the texture), tessellates and draws headless through EGL.
+/// An atlas larger than the GPU's texture (gl::Renderer::max_atlas_page_size) is packed into
+/// pages, one texture array layer each.
 /// Throws Error(unsupported) when no EGL/OpenGL 4.5 context can be created, Error for bad
 /// input (a cage without UVs for a texture, non-power-of-two resolutions).
 GlRenderOutput render_gl(const GlRenderInput& input);

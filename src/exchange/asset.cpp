@@ -48,7 +48,9 @@ AssetFormat asset_format(const std::string& path) {
 
 glm::vec2 level0_uv(const atlas::MeshColorAtlas& atlas, const FacePoint& p) {
     const atlas::TexCoord4 t = atlas.coordinate(p);
-    return (t.ts + t.td) / glm::vec2(float(atlas.width(0)), float(atlas.height(0)));
+    // UDIM: page p is the unit square offset by (p mod 10, p / 10), tile 1001 + p.
+    const glm::vec2 tile(float(t.page % 10), float(t.page / 10));
+    return (t.ts + t.td) / glm::vec2(float(atlas.width(0)), float(atlas.height(0))) + tile;
 }
 
 void check_eight_bit(const MeshColors& colors, const atlas::MeshColorAtlas& atlas) {
@@ -80,10 +82,14 @@ void check_eight_bit(const MeshColors& colors, const atlas::MeshColorAtlas& atla
             const float v = L.texels[k];
             if (v >= 0.0f && v <= 1.0f) continue;
             const size_t texel = k / atlas.channels;
+            const size_t page_texels = size_t(L.width) * L.height;
+            const size_t in_page = texel % page_texels;
+            const std::string page =
+                atlas.pages > 1 ? " page " + std::to_string(texel / page_texels) : std::string();
             throw Error(ErrorCode::invalid_argument,
-                        "export: level " + std::to_string(l) + " texel (" +
-                            std::to_string(texel % L.width) + ", " +
-                            std::to_string(texel / L.width) + ") is " + std::to_string(v) +
+                        "export: level " + std::to_string(l) + page + " texel (" +
+                            std::to_string(in_page % L.width) + ", " +
+                            std::to_string(in_page / L.width) + ") is " + std::to_string(v) +
                             ", outside [0, 1]: pack the atlas with TexelRange::unit for an "
                             "8-bit texture");
         }
@@ -115,13 +121,19 @@ ExportResult export_asset(const std::string& path, const Cage& cage, const MeshC
 
 namespace detail {
 
-io::Image level_image(const atlas::MeshColorAtlas& atlas, uint32_t level) {
+io::Image level_image(const atlas::MeshColorAtlas& atlas, uint32_t level, uint32_t page) {
     io::Image image;
     image.width = atlas.width(level);
     image.height = atlas.height(level);
     image.channels = atlas.channels;
-    image.pixels = atlas::level_top_down(atlas, level);
+    image.pixels = atlas::level_top_down(atlas, level, page);
     return image;
+}
+
+std::string tile_file_name(const std::string& stem, const atlas::MeshColorAtlas& atlas,
+                           uint32_t page) {
+    if (atlas.pages <= 1) return stem + ".png";
+    return stem + "." + std::to_string(atlas::udim_tile(page)) + ".png";
 }
 
 uint32_t exported_levels(const atlas::MeshColorAtlas& atlas, const ExportOptions& options) {

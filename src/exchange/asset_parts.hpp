@@ -11,8 +11,14 @@
 
 namespace meshcolors::exchange::detail {
 
-/// Level `level` of the atlas as an image (rows top-down, as image files store them).
-io::Image level_image(const atlas::MeshColorAtlas& atlas, uint32_t level);
+/// Page `page` of level `level` of the atlas as an image (rows top-down, as image files
+/// store them).
+io::Image level_image(const atlas::MeshColorAtlas& atlas, uint32_t level, uint32_t page = 0);
+
+/// File name of an image of `stem` at UDIM tile `page` when the atlas has several pages:
+/// "<stem>.<1001 + page>.png"; "<stem>.png" for one page.
+std::string tile_file_name(const std::string& stem, const atlas::MeshColorAtlas& atlas,
+                           uint32_t page);
 
 /// Levels to export: all of the atlas's, or 1.
 uint32_t exported_levels(const atlas::MeshColorAtlas& atlas, const ExportOptions& options);

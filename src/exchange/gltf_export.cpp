@@ -1,6 +1,8 @@
 // glTF 2.0 binary (.glb) through tinygltf (Debian's libtinygltf: the shared library, so
 // its JSON and stb dependencies stay inside it): the render mesh of the gl layer's
 // tessellation, TEXCOORD_0 on the level-0 atlas, the PNG level images in the binary chunk.
+// An atlas of several pages: one primitive per page (the triangles of the faces on it), each
+// with its own material over its own page's texture (glTF has no UDIM tiles).
 
 #include <tiny_gltf.h>
 
@@ -86,7 +88,7 @@ ExportResult export_glb(const std::string& path, const Cage& cage, const MeshCol
         throw Error(ErrorCode::invalid_argument, path + ": export_glb writes .glb files");
     detail::check_inputs(cage, colors, atlas);
     const uint32_t levels = detail::exported_levels(atlas, options);
-    const uint64_t total = 2 + uint64_t(levels);
+    const uint64_t total = 2 + uint64_t(levels) * atlas.pages;
     detail::report(options, 0, total);
 
     gl::TessellationOptions tessellation;
@@ -103,8 +105,8 @@ ExportResult export_glb(const std::string& path, const Cage& cage, const MeshCol
         const gl::RenderVertex& v = mesh.vertices[i];
         std::memcpy(&position[3 * i], &v.position, 3 * sizeof(float));
         std::memcpy(&normal[3 * i], &v.normal, 3 * sizeof(float));
-        // The level-0 texel coordinate ts + td, normalised (glTF's v = 0 is the image's top
-        // row: the level images are stored top-down, so flip).
+        // The level-0 texel coordinate ts + td, normalised on its own page (glTF's v = 0 is
+        // the image's top row: the level images are stored top-down, so flip).
         const glm::vec2 uv = (v.ts + v.td) / size0;
         uv0[2 * i] = uv.x;
         uv0[2 * i + 1] = 1.0f - uv.y;
@@ -130,15 +132,34 @@ ExportResult export_glb(const std::string& path, const Cage& cage, const MeshCol
     primitive.attributes["TEXCOORD_0"] = chunk.add_floats(uv0, 2, TINYGLTF_TYPE_VEC2, false);
     if (options.all_levels)
         primitive.attributes["TEXCOORD_1"] = chunk.add_floats(uv1, 2, TINYGLTF_TYPE_VEC2, false);
-    {
+    // The triangles of each page (a triangle lies in one face, so on one page), in order.
+    const uint32_t pages = atlas.pages;
+    std::vector<std::vector<uint32_t>> page_indices(pages);
+    if (pages == 1) {
+        page_indices[0] = mesh.indices;
+    } else {
+        for (size_t k = 0; k + 2 < mesh.indices.size(); k += 3) {
+            const gl::RenderVertex& v = mesh.vertices[mesh.indices[k]];
+            const uint32_t page = atlas.blocks[atlas.face_block[v.face] + v.sub].page;
+            page_indices[page].insert(page_indices[page].end(), &mesh.indices[k],
+                                      &mesh.indices[k] + 3);
+        }
+    }
+    std::vector<tinygltf::Primitive> primitives;
+    for (uint32_t p = 0; p < pages; ++p) {
+        if (page_indices[p].empty()) continue;
         tinygltf::Accessor a;
-        a.bufferView = chunk.add_view(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t),
-                                      TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+        a.bufferView =
+            chunk.add_view(page_indices[p].data(), page_indices[p].size() * sizeof(uint32_t),
+                           TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
         a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-        a.count = mesh.indices.size();
+        a.count = page_indices[p].size();
         a.type = TINYGLTF_TYPE_SCALAR;
         model.accessors.push_back(a);
-        primitive.indices = int(model.accessors.size() - 1);
+        tinygltf::Primitive piece = primitive;
+        piece.indices = int(model.accessors.size() - 1);
+        piece.material = int(p);
+        primitives.push_back(piece);
     }
 
     // Bilinear without mip-maps: a viewer's own mip chain would mix unrelated faces; the
@@ -149,44 +170,53 @@ ExportResult export_glb(const std::string& path, const Cage& cage, const MeshCol
     sampler.wrapS = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
     sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
     model.samplers.push_back(sampler);
-    tinygltf::Value::Array level_table;
-    for (uint32_t l = 0; l < levels; ++l) {
-        detail::report(options, 2 + l, total);
-        const std::string name = "meshcolors_level" + std::to_string(l);
-        const int texture =
-            chunk.add_texture(io::encode_image(".png", detail::level_image(atlas, l),
-                                               io::PixelFormat::u8, path + " (" + name + ")"),
-                              name);
-        tinygltf::Value::Object entry;
-        entry["level"] = tinygltf::Value(int(l));
-        entry["texture"] = tinygltf::Value(texture);
-        entry["width"] = tinygltf::Value(int(atlas.width(l)));
-        entry["height"] = tinygltf::Value(int(atlas.height(l)));
-        level_table.push_back(tinygltf::Value(std::move(entry)));
+    // Textures page by page, level after level: page p's level l is texture l + p levels
+    // (page 0's level 0 is texture 0, as with one page).
+    std::vector<tinygltf::Value::Array> level_table(pages);
+    for (uint32_t p = 0; p < pages; ++p) {
+        for (uint32_t l = 0; l < levels; ++l) {
+            detail::report(options, 2 + uint64_t(p) * levels + l, total);
+            const std::string name =
+                "meshcolors_level" + std::to_string(l) +
+                (pages > 1 ? "_" + std::to_string(atlas::udim_tile(p)) : std::string());
+            const int texture =
+                chunk.add_texture(io::encode_image(".png", detail::level_image(atlas, l, p),
+                                                   io::PixelFormat::u8, path + " (" + name + ")"),
+                                  name);
+            tinygltf::Value::Object entry;
+            entry["level"] = tinygltf::Value(int(l));
+            entry["texture"] = tinygltf::Value(texture);
+            entry["width"] = tinygltf::Value(int(atlas.width(l)));
+            entry["height"] = tinygltf::Value(int(atlas.height(l)));
+            level_table[p].push_back(tinygltf::Value(std::move(entry)));
+        }
     }
 
-    tinygltf::Material material;
-    material.name = "meshcolors";
-    material.pbrMetallicRoughness.baseColorTexture.index = 0;
-    material.pbrMetallicRoughness.baseColorTexture.texCoord = 0;
-    material.pbrMetallicRoughness.metallicFactor = 0.0;
-    material.pbrMetallicRoughness.roughnessFactor = 1.0;
-    material.doubleSided = true;
-    if (options.all_levels) {
-        // Where a shader finds every level and t_delta (docs/atlas.md, "Exporting").
-        tinygltf::Value::Object meshcolors;
-        meshcolors["levels"] = tinygltf::Value(std::move(level_table));
-        meshcolors["td_texcoord"] = tinygltf::Value(1);
-        tinygltf::Value::Object extras;
-        extras["meshcolors"] = tinygltf::Value(std::move(meshcolors));
-        material.extras = tinygltf::Value(std::move(extras));
+    for (uint32_t p = 0; p < pages; ++p) {
+        tinygltf::Material material;
+        material.name = pages > 1 ? "meshcolors_" + std::to_string(atlas::udim_tile(p))
+                                  : std::string("meshcolors");
+        material.pbrMetallicRoughness.baseColorTexture.index = int(p * levels);
+        material.pbrMetallicRoughness.baseColorTexture.texCoord = 0;
+        material.pbrMetallicRoughness.metallicFactor = 0.0;
+        material.pbrMetallicRoughness.roughnessFactor = 1.0;
+        material.doubleSided = true;
+        if (options.all_levels) {
+            // Where a shader finds every level and t_delta (docs/atlas.md, "Exporting").
+            tinygltf::Value::Object meshcolors;
+            meshcolors["levels"] = tinygltf::Value(std::move(level_table[p]));
+            meshcolors["td_texcoord"] = tinygltf::Value(1);
+            if (pages > 1) meshcolors["tile"] = tinygltf::Value(int(atlas::udim_tile(p)));
+            tinygltf::Value::Object extras;
+            extras["meshcolors"] = tinygltf::Value(std::move(meshcolors));
+            material.extras = tinygltf::Value(std::move(extras));
+        }
+        model.materials.push_back(material);
     }
-    model.materials.push_back(material);
-    primitive.material = 0;
 
     tinygltf::Mesh gltf_mesh;
     gltf_mesh.name = cage.name;
-    gltf_mesh.primitives.push_back(primitive);
+    gltf_mesh.primitives = primitives;
     model.meshes.push_back(gltf_mesh);
     tinygltf::Node node;
     node.mesh = 0;
@@ -214,6 +244,7 @@ ExportResult export_glb(const std::string& path, const Cage& cage, const MeshCol
     result.levels = levels;
     result.width = atlas.width(0);
     result.height = atlas.height(0);
+    result.pages = pages;
     return result;
 }
 

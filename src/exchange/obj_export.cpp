@@ -154,8 +154,12 @@ ObjMesh build_obj_mesh(const Cage& cage, const MeshColors& colors,
     return mesh;
 }
 
-std::string mtl_text(const std::string& texture) {
-    return "# meshcolors export: the level-0 mesh color texture, sampled bilinearly\n"
+std::string mtl_text(const std::string& texture, uint32_t pages) {
+    const std::string tiles = pages > 1 ? "# UDIM tiles 1001 to " +
+                                              std::to_string(atlas::udim_tile(pages - 1)) +
+                                              " (tile 1001 + u + 10 v of the texture coordinates)\n"
+                                        : std::string();
+    return "# meshcolors export: the level-0 mesh color texture, sampled bilinearly\n" + tiles +
            "newmtl meshcolors\n"
            "Ka 0 0 0\n"
            "Kd 1 1 1\n"
@@ -166,10 +170,13 @@ std::string mtl_text(const std::string& texture) {
 }
 
 // The levels sidecar (docs/atlas.md, "Exporting"): each level's image and size, and each
-// OBJ face's t_delta in texels.
+// OBJ face's t_delta in texels. With several pages, each level's file has the <UDIM>
+// token and "pages" says how many tiles (1001 on) each level has.
 std::string levels_json(const atlas::MeshColorAtlas& atlas, const std::vector<std::string>& files,
                         const std::vector<glm::vec2>& td) {
-    std::string s = "{\n  \"format\": \"meshcolors-levels\",\n  \"version\": 1,\n  \"levels\": [";
+    std::string s = "{\n  \"format\": \"meshcolors-levels\",\n  \"version\": 1,\n";
+    if (atlas.pages > 1) s += "  \"pages\": " + std::to_string(atlas.pages) + ",\n";
+    s += "  \"levels\": [";
     for (uint32_t l = 0; l < files.size(); ++l) {
         s += l ? ",\n    " : "\n    ";
         s += "{\"level\": " + std::to_string(l) + ", \"file\": \"" + files[l] +
@@ -194,15 +201,23 @@ ExportResult export_obj(const std::string& path, const Cage& cage, const MeshCol
         throw Error(ErrorCode::invalid_argument, path + ": export_obj writes .obj files");
     detail::check_inputs(cage, colors, atlas);
     const uint32_t levels = detail::exported_levels(atlas, options);
-    const uint64_t total = uint64_t(colors.topology().num_faces()) + levels;
+    const uint64_t total = uint64_t(colors.topology().num_faces()) + uint64_t(levels) * atlas.pages;
     const ObjMesh mesh = build_obj_mesh(cage, colors, atlas, options, total);
 
     const std::filesystem::path obj_path(path);
     const std::string stem = obj_path.stem().string();
     auto beside = [&](const std::string& name) { return (obj_path.parent_path() / name).string(); };
-    std::vector<std::string> images;  // file names, relative to the OBJ
-    for (uint32_t l = 0; l < levels; ++l)
-        images.push_back(stem + (l == 0 ? std::string() : "_level" + std::to_string(l)) + ".png");
+    // File names relative to the OBJ: one per level (with the <UDIM> token for pages), and
+    // one per level and page.
+    std::vector<std::string> images;
+    std::vector<std::vector<std::string>> tiles(levels);
+    for (uint32_t l = 0; l < levels; ++l) {
+        const std::string level_stem =
+            stem + (l == 0 ? std::string() : "_level" + std::to_string(l));
+        images.push_back(atlas.pages > 1 ? level_stem + ".<UDIM>.png" : level_stem + ".png");
+        for (uint32_t p = 0; p < atlas.pages; ++p)
+            tiles[l].push_back(detail::tile_file_name(level_stem, atlas, p));
+    }
 
     ExportResult result;
     result.format = AssetFormat::obj;
@@ -212,6 +227,7 @@ ExportResult export_obj(const std::string& path, const Cage& cage, const MeshCol
     result.levels = levels;
     result.width = atlas.width(0);
     result.height = atlas.height(0);
+    result.pages = atlas.pages;
 
     AtomicFileSet files;
     std::string obj = "# meshcolors export: the cage with its mesh color texture (" +
@@ -220,14 +236,17 @@ ExportResult export_obj(const std::string& path, const Cage& cage, const MeshCol
     obj += io::format_obj(mesh.cage);
     write_file_atomically(files.add(path), obj.data(), obj.size());
     result.files.push_back(path);
-    const std::string mtl = mtl_text(images[0]);
+    const std::string mtl = mtl_text(images[0], atlas.pages);
     write_file_atomically(files.add(beside(stem + ".mtl")), mtl.data(), mtl.size());
     result.files.push_back(beside(stem + ".mtl"));
     for (uint32_t l = 0; l < levels; ++l) {
-        detail::report(options, colors.topology().num_faces() + l, total);
-        io::write_image(beside(images[l]), detail::level_image(atlas, l), io::PixelFormat::u8,
-                        &files);
-        result.files.push_back(beside(images[l]));
+        for (uint32_t p = 0; p < atlas.pages; ++p) {
+            detail::report(options, colors.topology().num_faces() + uint64_t(l) * atlas.pages + p,
+                           total);
+            io::write_image(beside(tiles[l][p]), detail::level_image(atlas, l, p),
+                            io::PixelFormat::u8, &files);
+            result.files.push_back(beside(tiles[l][p]));
+        }
     }
     if (options.all_levels) {
         const std::string json = levels_json(atlas, images, mesh.td);

@@ -1,6 +1,7 @@
 // GPU renders: the render mesh drawn with a mesh color texture (every level in its own region
-// of one 2D texture) or a 2D texture into an offscreen framebuffer (RGBA32F color, so that
-// float colors are never clipped; 24-bit depth; RGBA32F IDs), read back as floats.
+// of one layer of a 2D array texture, a layer per atlas page) or a 2D texture into an offscreen
+// framebuffer (RGBA32F color, so that float colors are never clipped; 24-bit depth; RGBA32F IDs),
+// read back as floats.
 
 #include "meshcolors/gl/renderer.hpp"
 
@@ -137,6 +138,8 @@ struct Renderer::Impl {
     glm::vec3 box_min{0.0f}, box_max{0.0f};
 
     GLuint atlas = 0;
+    GLuint block_pages = 0;  // SSBO: face_block, then every block's page
+    uint32_t atlas_faces = 0, atlas_pages = 0;
     uint32_t atlas_levels = 0;
     float atlas_size[2] = {0.0f, 0.0f};
     float level_origin[2 * kMaxAtlasLevels] = {};
@@ -153,8 +156,8 @@ struct Renderer::Impl {
         context->make_current();
         const GLuint textures[] = {atlas, texture};
         glDeleteTextures(2, textures);
-        const GLuint buffers[] = {vbo, ibo};
-        glDeleteBuffers(2, buffers);
+        const GLuint buffers[] = {vbo, ibo, block_pages};
+        glDeleteBuffers(3, buffers);
         glDeleteVertexArrays(1, &vao);
         const GLuint renderbuffers[] = {color_rb, depth_rb, id_rb};
         glDeleteRenderbuffers(3, renderbuffers);
@@ -257,6 +260,8 @@ struct Renderer::Impl {
         if (mesh_colors) {
             glBindTextureUnit(0, atlas);
             glUniform1i(program.uniform("u_atlas"), 0);
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, block_pages);
+            glUniform1ui(program.uniform("u_num_faces"), atlas_faces);
             glUniform2fv(program.uniform("u_atlas_size"), 1, atlas_size);
             glUniform2fv(program.uniform("u_level_origin"), GLsizei(kMaxAtlasLevels), level_origin);
             glUniform2fv(program.uniform("u_level_size"), GLsizei(kMaxAtlasLevels), level_size);
@@ -340,6 +345,24 @@ glm::uvec2 Renderer::atlas_texture_size() const {
     return glm::uvec2(uint32_t(impl_->atlas_size[0]), uint32_t(impl_->atlas_size[1]));
 }
 
+uint32_t Renderer::atlas_texture_layers() const { return impl_->atlas_pages; }
+
+uint32_t Renderer::max_texture_size() const {
+    impl_->context->make_current();
+    return uint32_t(get_integer(GL_MAX_TEXTURE_SIZE));
+}
+
+uint32_t Renderer::max_texture_layers() const {
+    impl_->context->make_current();
+    return uint32_t(get_integer(GL_MAX_ARRAY_TEXTURE_LAYERS));
+}
+
+uint32_t Renderer::max_atlas_page_size() const {
+    // place_levels puts levels 1.. beside level 0: about 1.5 x its side (level 1 is half
+    // of level 0 plus a texel per shelf and strip piece; a quarter leaves room for those).
+    return max_texture_size() / 8 * 5;
+}
+
 void Renderer::set_mesh(const RenderMesh& mesh) {
     Impl& m = *impl_;
     m.context->make_current();
@@ -409,20 +432,32 @@ void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format)
                                                      " levels, at most " +
                                                      std::to_string(kMaxAtlasLevels));
     }
+    const uint32_t pages = atlas.pages;
     for (uint32_t l = 0; l < levels; ++l) {
         const atlas::AtlasLevel& level = atlas.levels[l];
         if (level.width == 0 || level.height == 0 ||
-            level.texels.size() != size_t(level.width) * level.height * atlas.channels) {
+            level.texels.size() != atlas.page_values(l) * pages) {
             throw Error(ErrorCode::invalid_argument,
                         "set_atlas: level " + std::to_string(l) + " has a bad size");
         }
     }
+    const uint32_t max_layers = uint32_t(get_integer(GL_MAX_ARRAY_TEXTURE_LAYERS));
+    if (pages == 0 || pages > max_layers) {
+        throw Error(ErrorCode::unsupported,
+                    "set_atlas: " + std::to_string(pages) + " pages, beyond the GPU's " +
+                        std::to_string(max_layers) +
+                        " texture array layers (GL_MAX_ARRAY_TEXTURE_LAYERS)");
+    }
+    if (atlas.face_block.empty() ||
+        atlas.blocks.size() > size_t(0x7fffffff) - atlas.face_block.size()) {
+        throw Error(ErrorCode::invalid_argument, "set_atlas: the atlas has no blocks");
+    }
     const LevelPlacement placement =
         place_levels(atlas.levels, uint32_t(get_integer(GL_MAX_TEXTURE_SIZE)));
     if (m.atlas != 0) glDeleteTextures(1, &m.atlas);
-    glCreateTextures(GL_TEXTURE_2D, 1, &m.atlas);
-    glTextureStorage2D(m.atlas, 1, internal_format(format), GLsizei(placement.width),
-                       GLsizei(placement.height));
+    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &m.atlas);
+    glTextureStorage3D(m.atlas, 1, internal_format(format), GLsizei(placement.width),
+                       GLsizei(placement.height), GLsizei(pages));
     const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     glClearTexImage(m.atlas, 0, GL_RGBA, GL_FLOAT, zero);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
@@ -430,11 +465,14 @@ void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format)
     std::fill(std::begin(m.level_origin), std::end(m.level_origin), 0.0f);
     for (uint32_t l = 0; l < levels; ++l) {
         const atlas::AtlasLevel& level = atlas.levels[l];
-        const std::vector<float> rgba =
-            to_rgba(level.width, level.height, atlas.channels, level.texels.data(), false);
-        glTextureSubImage2D(m.atlas, 0, GLint(placement.origin[l].x), GLint(placement.origin[l].y),
-                            GLsizei(level.width), GLsizei(level.height), GL_RGBA, GL_FLOAT,
-                            rgba.data());
+        for (uint32_t p = 0; p < pages; ++p) {
+            // One page at a time: the RGBA copy holds one page of one level.
+            const std::vector<float> rgba =
+                to_rgba(level.width, level.height, atlas.channels, atlas.page_texels(l, p), false);
+            glTextureSubImage3D(m.atlas, 0, GLint(placement.origin[l].x),
+                                GLint(placement.origin[l].y), GLint(p), GLsizei(level.width),
+                                GLsizei(level.height), 1, GL_RGBA, GL_FLOAT, rgba.data());
+        }
         m.level_origin[2 * l] = float(placement.origin[l].x);
         m.level_origin[2 * l + 1] = float(placement.origin[l].y);
         m.level_size[2 * l] = float(level.width);
@@ -444,7 +482,16 @@ void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format)
     glTextureParameteri(m.atlas, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTextureParameteri(m.atlas, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTextureParameteri(m.atlas, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    // The page of each fragment's block, by (face, sub): face_block, then the pages.
+    std::vector<uint32_t> table(atlas.face_block);
+    table.reserve(atlas.face_block.size() + atlas.blocks.size());
+    for (const atlas::AtlasBlock& b : atlas.blocks) table.push_back(b.page);
+    if (m.block_pages == 0) glCreateBuffers(1, &m.block_pages);
+    glNamedBufferData(m.block_pages, GLsizeiptr(table.size() * sizeof(uint32_t)), table.data(),
+                      GL_STATIC_DRAW);
     check_gl("set_atlas");
+    m.atlas_faces = uint32_t(atlas.face_block.size());
+    m.atlas_pages = pages;
     m.atlas_levels = levels;
     m.atlas_size[0] = float(placement.width);
     m.atlas_size[1] = float(placement.height);

@@ -281,24 +281,41 @@ struct PropertyStats {
     float worst_excess = 0.0f;  // beyond twist / 4, inside triangle cells
 };
 
-// Exports `colors` to OBJ, reads it back and checks the property on every face.
+// Exports `colors` to OBJ, reads it back and checks the property on every face. With
+// `page` > 0 the atlas is packed into pages of page x page texels and exported as UDIM
+// tiles: each corner's UV names its tile (1001 + u + 10 v), read from NAME.<tile>.png.
 PropertyStats check_obj_property(const ExportCase& c, const MeshColors& colors,
-                                 const std::string& dir, std::mt19937& rng) {
+                                 const std::string& dir, std::mt19937& rng, uint32_t page = 0) {
     const ColorLayout& layout = colors.layout();
     atlas::AtlasOptions packing;
     packing.range = atlas::TexelRange::unit;
+    if (page > 0) packing.max_width = packing.max_height = page;
     const atlas::MeshColorAtlas a = atlas::pack_atlas(colors, packing);
     const std::string path = dir + "/" + c.name + ".obj";
     const exchange::ExportResult result = exchange::export_obj(path, c.cage, colors, a);
-    EXPECT_EQ(result.files.size(), 3u);
+    EXPECT_EQ(result.files.size(), 2u + a.pages);
+    EXPECT_EQ(result.pages, a.pages);
 
     const ObjText obj = read_obj_text(path);
     EXPECT_EQ(obj.mtllib, c.name + ".mtl");
     const std::string texture = mtl_texture(dir + "/" + obj.mtllib, obj.usemtl);
-    EXPECT_EQ(texture, c.name + ".png");
-    const io::Image image = io::read_image(dir + "/" + texture);
-    EXPECT_EQ(image.width, a.width(0));
-    EXPECT_EQ(image.height, a.height(0));
+    EXPECT_EQ(texture, a.pages > 1 ? c.name + ".<UDIM>.png" : c.name + ".png");
+    std::vector<io::Image> tiles;
+    for (uint32_t p = 0; p < a.pages; ++p) {
+        const std::string file =
+            a.pages > 1 ? c.name + "." + std::to_string(1001 + p) + ".png" : texture;
+        tiles.push_back(io::read_image(dir + "/" + file));
+        EXPECT_EQ(tiles.back().width, a.width(0));
+        EXPECT_EQ(tiles.back().height, a.height(0));
+    }
+    // The tile a UV lies in, and the UV within it.
+    auto lookup = [&](glm::vec2 uv, float* out, float* twist) {
+        const glm::vec2 tile = glm::floor(uv);
+        const int p = int(tile.x) + 10 * int(tile.y);
+        EXPECT_TRUE(tile.x >= 0.0f && tile.x < 10.0f && p >= 0 && p < int(a.pages))
+            << c.name << ": UV (" << uv.x << ", " << uv.y << ") outside the tiles";
+        sample_gl(tiles[size_t(std::clamp(p, 0, int(a.pages) - 1))], uv - tile, out, twist);
+    };
 
     // The cage's own vertices first, in order; one OBJ face per face or sub-face.
     const Topology& t = *c.topology;
@@ -328,7 +345,7 @@ PropertyStats check_obj_property(const ExportCase& c, const MeshColors& colors,
                 (shape == FaceShape::quad && layout.positioning() == Positioning::triangle_pair);
             for (const CheckPoint& q : check_points(layout, a, f, s, rng)) {
                 float twist = 0.0f;
-                sample_gl(image, interpolate_uv(obj, obj_face, q.p.u, q.p.v), got.data(), &twist);
+                lookup(interpolate_uv(obj, obj_face, q.p.u, q.p.v), got.data(), &twist);
                 atlas::sample_atlas(a, q.p, 0, gpu.data());
                 evaluate(colors, Span<const FacePoint>(&q.p, 1), Filter::linear, exact.data());
                 for (uint32_t ch = 0; ch < C; ++ch) {
@@ -380,6 +397,28 @@ TEST(ExportObj, CornerUvsReproduceMeshColorsOnEveryCage) {
         "%zu cages, %zu points: worst |obj - sample_atlas| %.3g, |obj - mesh colors| "
         "%.3g (where exact)\n",
         cages, points, double(worst_gpu), double(worst_exact));
+}
+
+// UDIM tiles: every cage packed into pages of 40 x 40 texels, the corner UVs offset into
+// their tiles, reproduce the mesh colors exactly as the single-page export does.
+TEST(ExportObj, UdimTilesReproduceMeshColorsOnEveryCage) {
+    const std::string dir = scratch_dir("ExportObjUdim");
+    std::mt19937 rng(14);
+    size_t cages = 0, tiled = 0;
+    for (const ExportCase& c : export_cases()) {
+        const MeshColors colors = smooth_colors(c, random_layout(c, rng, Positioning::quad));
+        atlas::AtlasOptions probe;
+        probe.max_width = probe.max_height = 40;
+        tiled += atlas::place_atlas(colors, probe).pages > 1;
+        check_obj_property(c, colors, dir, rng, 40);
+        ++cages;
+        if (::testing::Test::HasFailure()) {
+            ADD_FAILURE() << "first failing cage: " << c.name;
+            break;
+        }
+    }
+    EXPECT_GT(cages, 100u);
+    EXPECT_GT(tiled, 50u) << "40 x 40 tiles should split many cages";
 }
 
 TEST(ExportObj, TrianglePairPositioningWithinTheTwistBound) {
@@ -781,6 +820,59 @@ TEST(ExportGlb, LimitSurfaceWithEveryLevelReadsBack) {
             if (c.name == "catmark_cube") EXPECT_EQ(r.vertices, 6u * 25u);
         }
     }
+}
+
+// Pages in glTF (no UDIM tiles there): one primitive, material and texture per page, the
+// primitives together holding every triangle once, each primitive's UVs on its own page.
+TEST(ExportGlb, PagesBecomePrimitivesWithTheirOwnTextures) {
+    const std::string dir = scratch_dir("ExportGlbPages");
+    const ExportCase* cow = find_case("cow");
+    ASSERT_NE(cow, nullptr);
+    const MeshColors colors = smooth_colors(*cow, ColorLayout::uniform(cow->topology, 4));
+    atlas::AtlasOptions packing;
+    packing.range = atlas::TexelRange::unit;
+    packing.max_width = packing.max_height = 64;
+    const atlas::MeshColorAtlas a = atlas::pack_atlas(colors, packing);
+    ASSERT_GT(a.pages, 2u);
+    exchange::ExportOptions options;
+    options.all_levels = true;
+    const std::string path = dir + "/cow.glb";
+    const exchange::ExportResult r =
+        exchange::export_glb(path, cow->cage, colors, nullptr, a, options);
+    EXPECT_EQ(r.pages, a.pages);
+    const tinygltf::Model m = load_glb(path);
+    ASSERT_EQ(m.meshes.size(), 1u);
+    const auto& primitives = m.meshes[0].primitives;
+    ASSERT_EQ(primitives.size(), size_t(a.pages));  // every page holds some face
+    ASSERT_EQ(m.materials.size(), size_t(a.pages));
+    const uint32_t levels = uint32_t(a.levels.size());
+    ASSERT_EQ(m.images.size(), size_t(a.pages) * levels);
+    size_t indices = 0;
+    for (size_t p = 0; p < primitives.size(); ++p) {
+        const tinygltf::Primitive& prim = primitives[p];
+        EXPECT_EQ(prim.material, int(p));
+        const tinygltf::Material& mat = m.materials[p];
+        const int tex = mat.pbrMetallicRoughness.baseColorTexture.index;
+        EXPECT_EQ(tex, int(p * levels));
+        const tinygltf::Image& image = m.images[size_t(m.textures[size_t(tex)].source)];
+        EXPECT_EQ(uint32_t(image.width), a.width(0));
+        EXPECT_EQ(uint32_t(image.height), a.height(0));
+        EXPECT_EQ(mat.extras.Get("meshcolors").Get("tile").GetNumberAsInt(), int(1001 + p));
+        const tinygltf::Accessor& acc = m.accessors[size_t(prim.indices)];
+        indices += acc.count;
+        const tinygltf::BufferView& view = m.bufferViews[size_t(acc.bufferView)];
+        std::vector<uint32_t> idx(acc.count);
+        std::memcpy(idx.data(), m.buffers[0].data.data() + view.byteOffset, idx.size() * 4);
+        const std::vector<float> uv = accessor_floats(m, prim.attributes.at("TEXCOORD_0"), 2);
+        for (uint32_t i : idx) {
+            ASSERT_LT(size_t(i), uv.size() / 2);
+            EXPECT_GE(uv[2 * i] * float(a.width(0)), 0.5f - 1e-3f);
+            EXPECT_LE(uv[2 * i] * float(a.width(0)), float(a.width(0)) - 0.5f + 1e-3f);
+            EXPECT_GE(uv[2 * i + 1] * float(a.height(0)), 0.5f - 1e-3f);
+            EXPECT_LE(uv[2 * i + 1] * float(a.height(0)), float(a.height(0)) - 0.5f + 1e-3f);
+        }
+    }
+    EXPECT_EQ(indices, 3 * r.faces);
 }
 
 TEST(ExportGlb, CagePolygonsLevelZero) {

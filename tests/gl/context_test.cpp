@@ -62,11 +62,13 @@ TEST(Shaders, EmbeddedFromShadersDirectory) {
 
 TEST(Shaders, NoSamplerArrays) {
     // docs/design.md section 9: sampler arrays indexed by a variable return wrong texels on
-    // llvmpipe; the mesh color shader keeps every level in its region of one 2D texture.
+    // llvmpipe; the mesh color shader keeps every level in its region of one texture layer
+    // (one 2D array texture, a layer per atlas page, which llvmpipe samples correctly).
     const std::string text = shader_source("mesh_color_texture.frag");
-    EXPECT_NE(text.find("uniform sampler2D u_atlas;"), std::string::npos);
+    EXPECT_NE(text.find("uniform sampler2DArray u_atlas;"), std::string::npos);
     EXPECT_EQ(text.find("sampler2D level["), std::string::npos);
-    EXPECT_EQ(text.find("sampler2DArray"), std::string::npos);
+    EXPECT_EQ(text.find("sampler2D u_atlas["), std::string::npos);
+    EXPECT_EQ(text.find("sampler2DArray u_atlas["), std::string::npos);
 }
 
 }  // namespace

@@ -30,6 +30,14 @@
 ///     Error(unsupported) for them, and the CLI runs the Python package.
 /// Colors must lie in [0, 1] (8-bit PNG textures); the atlas must be packed with
 /// TexelRange::unit (or from u8 colors), so its interpolated texels do too.
+///
+/// Atlases of several pages (AtlasOptions::max_height) export as UDIM tiles, as film
+/// pipelines name them: page p is tile 1001 + p, the image NAME.<tile>.png (levels:
+/// NAME_level<l>.<tile>.png), and a corner's texture coordinate is its page's coordinate
+/// plus (p mod 10, p / 10), so that tile 1001 + u + 10 v holds it. The .mtl names the
+/// texture NAME.<UDIM>.png (the token Maya, Houdini, RenderMan and Arnold read). glTF has no
+/// tiles: a .glb gets one primitive, material and texture per page instead, each
+/// primitive's TEXCOORD_0 on its own page's texture in [0, 1]. One page exports as before.
 
 #include <cstdint>
 #include <string>
@@ -80,11 +88,13 @@ struct ExportResult {
     uint64_t faces = 0;              ///< OBJ `f` lines / glTF triangles
     uint64_t texcoords = 0;          ///< OBJ `vt` lines / glTF TEXCOORD_0 values
     uint32_t levels = 0;             ///< atlas levels exported
-    uint32_t width = 0, height = 0;  ///< level-0 texture size
+    uint32_t width = 0, height = 0;  ///< level-0 texture size (of each page)
+    uint32_t pages = 1;              ///< pages (UDIM tiles) of every level
 };
 
 /// The texture coordinate of face point p on the level-0 atlas, normalised ((ts + td) /
-/// size; v = 0 at the bottom row): what every exported face corner carries.
+/// size; v = 0 at the bottom row), offset into its UDIM tile ((page mod 10, page / 10);
+/// none for page 0): what every exported face corner carries.
 glm::vec2 level0_uv(const atlas::MeshColorAtlas& atlas, const FacePoint& p);
 
 /// Throws Error(invalid_argument) naming the color (index, site) and channel when a color

@@ -4,7 +4,9 @@
 /// ordinary 2D texture, offscreen into an RGBA8 color buffer, a depth buffer and an
 /// optional RGBA32F ID buffer, read back into float images.
 ///
-/// Mesh color textures: every atlas level sits in its own region of one 2D texture, as
+/// Mesh color textures: every atlas level sits in its own region of one 2D texture (one
+/// layer of a 2D array texture per atlas page, every layer with the same regions; the
+/// shader reads the fragment's page from a table by (face, sub), docs/rendering.md), as
 /// large as the level (level 0 at the origin, levels 1.. on shelves beside it: about 1.5 x
 /// level 0 in all, of which the levels fill about 4/3), sampled at (ts / 2^l + td) with the
 /// coordinate clamped to level l's own texel centres, moved by the level's origin and
@@ -108,15 +110,25 @@ class Renderer {
     /// The hardware's largest anisotropy for 2D textures (GL_MAX_TEXTURE_MAX_ANISOTROPY of
     /// GL_EXT/ARB_texture_filter_anisotropic), 1 when the driver has neither.
     float max_texture_anisotropy() const;
-    /// Size in texels of the 2D texture holding every level of the last set_atlas (0, 0
-    /// before one).
+    /// Size in texels of the 2D texture (each layer) holding every level of the last
+    /// set_atlas (0, 0 before one).
     glm::uvec2 atlas_texture_size() const;
+    /// Layers (atlas pages) of the last set_atlas (0 before one).
+    uint32_t atlas_texture_layers() const;
+    /// GL_MAX_TEXTURE_SIZE and GL_MAX_ARRAY_TEXTURE_LAYERS of the context.
+    uint32_t max_texture_size() const;
+    uint32_t max_texture_layers() const;
+    /// Largest page size (AtlasOptions::max_width and max_height) whose levels set_atlas can
+    /// place in one texture layer: 5/8 of max_texture_size (levels 1.. sit beside level 0).
+    uint32_t max_atlas_page_size() const;
 
     /// Uploads the mesh (replacing the previous one).
     void set_mesh(const RenderMesh& mesh);
-    /// Uploads every atlas level into its region of one 2D texture. Colors of 1 channel become
-    /// gray, 3 channels get alpha 1. Throws invalid_argument for an empty atlas or more than 16
-    /// levels, Error(unsupported) when it exceeds the GPU's texture limits.
+    /// Uploads every atlas level into its region of one 2D texture, page p into layer p of a
+    /// 2D array texture (one page: one layer). Colors of 1 channel become gray, 3 channels get
+    /// alpha 1. Throws invalid_argument for an empty atlas or more than 16 levels,
+    /// Error(unsupported) when it exceeds the GPU's texture limits (size, or layers: pack
+    /// with pages of at most max_atlas_page_size()).
     void set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format = TexelFormat::rgba8);
     /// Uploads a 2D texture of width x height x channels (1 to 4) floats, rows top-down as
     /// io's read_image gives them (v = 0 is the bottom row, as in OBJ files), and builds
