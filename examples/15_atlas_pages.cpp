@@ -43,19 +43,13 @@ int main(int argc, char** argv) {
                      : (std::filesystem::temp_directory_path() / "meshcolors_15_pages").string();
         std::filesystem::create_directories(dir);
 
-        // 1. Colors on the cow: a smooth pattern of each lattice site's cage position.
+        // 1. Colors on the cow: the built-in "position" fill (each lattice site's cage
+        //    position as a color), as `meshcolors new --fill position` makes them.
         const mc::Cage cage = mc::io::read_cage(MESHCOLORS_DATA_DIR "/spot/cow.obj");
         auto topology = std::make_shared<const mc::Topology>(cage.topology());
         const mc::ColorLayout layout = mc::ColorLayout::uniform(topology, 8);
         mc::MeshColors colors(layout, 3, mc::ColorType::u8);
-        for (uint64_t i = 0; i < colors.num_colors(); ++i) {
-            const glm::vec3 p =
-                mc::cage_position(cage, layout, layout.site_point(layout.locate(i)));
-            const float rgb[3] = {0.5f + 0.5f * std::sin(9.0f * p.x),
-                                  0.5f + 0.5f * std::sin(9.0f * p.y + 1.0f),
-                                  0.5f + 0.5f * std::sin(9.0f * p.z + 2.0f)};
-            colors.colors().set_color(i, rgb);
-        }
+        mc::fill_on_cage(colors, cage, mc::builtin_fill("position", cage, 3));
 
         // 2. The placement alone, in pages of at most 128 x 128 texels at level 0.
         mc::atlas::AtlasOptions options;

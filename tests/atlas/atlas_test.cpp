@@ -547,41 +547,7 @@ TEST(AtlasPlacement, BlocksNeverOverlap) {
             const atlas::MeshColorAtlas a =
                 atlas::pack_atlas(MeshColors(layout, 1, ColorType::f32));
             for (const atlas::AtlasBlock& b : a.blocks) twins += b.twin != kInvalidIndex;
-            for (uint32_t l = 0; l < a.levels.size(); ++l) {
-                const uint32_t W = a.width(l), H = a.height(l);
-                std::vector<int64_t> inner(size_t(W) * H, -1);
-                std::vector<uint8_t> border(size_t(W) * H, 0);
-                for (size_t k = 0; k < a.blocks.size(); ++k) {
-                    const atlas::AtlasBlock& b = a.blocks[k];
-                    const bool lone = b.shape == FaceShape::triangle && b.partner == kInvalidIndex;
-                    if (b.shape == FaceShape::triangle && !lone && b.half == 1)
-                        continue;  // the pair's rectangle is painted once, by half 0
-                    const uint32_t B = b.resolution >> l;
-                    const uint32_t ox = (b.origin_s.x >> l) + b.origin_d.x;
-                    const uint32_t oy = (b.origin_s.y >> l) + b.origin_d.y;
-                    ASSERT_LE(ox + B, W - 1);
-                    ASSERT_LE(oy + B, H - 1);
-                    for (uint32_t j = 0; j <= B; ++j)
-                        for (uint32_t i = 0; i <= B; ++i) {
-                            // (i, j) in the block's canonical frame, placed like fill_level.
-                            if (lone && i + j > B + 1) continue;
-                            if (lone && i + j == B + 1 && (i == 0 || j == 0)) continue;
-                            const uint32_t p = b.transpose ? j : i, q = b.transpose ? i : j;
-                            const uint32_t x = b.mirror_x ? B - p : p, y = b.mirror_y ? B - q : q;
-                            const size_t t = size_t(oy + y) * W + ox + x;
-                            const bool on_border =
-                                lone ? (i == 0 || j == 0) : (i == 0 || j == 0 || i == B || j == B);
-                            ASSERT_EQ(inner[t], -1) << name << " level " << l << " block " << k
-                                                    << " overlaps block " << inner[t];
-                            if (on_border) {
-                                border[t] = 1;
-                            } else {
-                                ASSERT_EQ(border[t], 0) << name << " block " << k;
-                                inner[t] = int64_t(k);
-                            }
-                        }
-                }
-            }
+            expect_blocks_inside_their_pages(a, name);
         }
     }
     EXPECT_GT(twins, 10u) << "the cages above have lone triangles to twin";

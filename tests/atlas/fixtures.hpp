@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "meshcolors/atlas/atlas.hpp"
 #include "meshcolors/core/layout.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
 
@@ -32,5 +33,10 @@ std::shared_ptr<const Topology> jittered_torus(uint32_t n, uint32_t m, uint32_t 
 /// Mesh colors with uniformly random colors in [lo, hi].
 MeshColors random_mesh_colors(const ColorLayout& layout, uint32_t channels, ColorType type,
                               std::mt19937& rng, float lo = 0.0f, float hi = 1.0f);
+
+/// Every block inside its page at every level, and no texel of a block's interior claimed
+/// by any other block of the page (borders may be shared: strips and ribbons share them);
+/// placed as fill_level places texels. Fails the test naming `name`, the level and blocks.
+void expect_blocks_inside_their_pages(const atlas::MeshColorAtlas& a, const std::string& name);
 
 }  // namespace meshcolors::testing

@@ -51,47 +51,6 @@ bool same_block(const atlas::AtlasBlock& x, const atlas::AtlasBlock& y) {
            x.corners == y.corners && x.page == y.page;
 }
 
-// Every block inside its page at every level, and no texel of a block's interior claimed
-// by any other block of the page (borders may be shared: strips and ribbons share them).
-void expect_blocks_inside_their_pages(const atlas::MeshColorAtlas& a, const std::string& name) {
-    for (uint32_t l = 0; l < a.levels.size(); ++l) {
-        const uint32_t W = a.width(l), H = a.height(l);
-        std::vector<int64_t> inner(size_t(W) * H * a.pages, -1);
-        std::vector<uint8_t> border(size_t(W) * H * a.pages, 0);
-        for (size_t k = 0; k < a.blocks.size(); ++k) {
-            const atlas::AtlasBlock& b = a.blocks[k];
-            ASSERT_LT(b.page, a.pages) << name << " block " << k;
-            const bool lone = b.shape == FaceShape::triangle && b.partner == kInvalidIndex;
-            if (b.shape == FaceShape::triangle && !lone && b.half == 1) continue;  // painted once
-            const uint32_t B = b.resolution >> l;
-            const uint32_t ox = (b.origin_s.x >> l) + b.origin_d.x;
-            const uint32_t oy = (b.origin_s.y >> l) + b.origin_d.y;
-            ASSERT_LE(ox + B, W - 1) << name << " level " << l << " block " << k;
-            ASSERT_LE(oy + B, H - 1) << name << " level " << l << " block " << k;
-            const size_t page = size_t(b.page) * W * H;
-            for (uint32_t j = 0; j <= B; ++j)
-                for (uint32_t i = 0; i <= B; ++i) {
-                    if (lone && i + j > B + 1) continue;
-                    if (lone && i + j == B + 1 && (i == 0 || j == 0)) continue;
-                    const uint32_t p = b.transpose ? j : i, q = b.transpose ? i : j;
-                    const uint32_t x = b.mirror_x ? B - p : p, y = b.mirror_y ? B - q : q;
-                    const size_t t = page + size_t(oy + y) * W + ox + x;
-                    const bool on_border =
-                        lone ? (i == 0 || j == 0) : (i == 0 || j == 0 || i == B || j == B);
-                    ASSERT_EQ(inner[t], -1)
-                        << name << " level " << l << " block " << k << " overlaps block "
-                        << inner[t] << " on page " << b.page;
-                    if (on_border) {
-                        border[t] = 1;
-                    } else {
-                        ASSERT_EQ(border[t], 0) << name << " level " << l << " block " << k;
-                        inner[t] = int64_t(k);
-                    }
-                }
-        }
-    }
-}
-
 TEST(AtlasPages, APageTheAtlasFitsChangesNothing) {
     std::mt19937 rng(21);
     int cages = 0;
@@ -143,7 +102,7 @@ TEST(AtlasPages, SmallPagesHoldEveryBlockWithoutOverlap) {
             uint64_t colors_per_level = 0;
             for (const atlas::AtlasBlock& b : a.blocks) colors_per_level += b.page < a.pages;
             EXPECT_EQ(colors_per_level, a.blocks.size());
-            expect_blocks_inside_their_pages(a, c.name);
+            expect_blocks_inside_their_pages(a, c.name);  // fixtures.hpp
             // Every page holds at least one block (no empty pages).
             std::vector<uint8_t> used(a.pages, 0);
             for (const atlas::AtlasBlock& b : a.blocks) used[b.page] = 1;
