@@ -3,6 +3,7 @@
 
 #include "meshcolors/exchange/export.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -91,6 +92,10 @@ int run_export(const Args& args) {
         // UDIM tiles of N x N texels (--max-width narrows them), as `pack --page-size`.
         packing.max_height = parse_uint32("--page-size", *page, 2, 65536);
         if (!args.has("max-width")) packing.max_width = packing.max_height;
+    } else {
+        // Tiles only where one texture would be higher than most GPUs' and tools' largest
+        // (16384); a texture that fits is exported as without tiles.
+        packing.max_height = std::max(16384u, packing.max_width);
     }
     atlas::MeshColorAtlas atlas;
     exchange::ExportResult result;
@@ -188,7 +193,8 @@ Command export_command() {
         {"max-width", "W", "largest texture width in texels (default 4096; with --page-size: N)"},
         {"page-size", "N",
          "UDIM tiles of at most N x N texels: OUT.1001.png, OUT.1002.png, ... (.obj; a .glb "
-         "gets a primitive and texture per tile; default: one texture)"},
+         "gets a primitive and texture per tile; default: tiles of max-width x 16384 where "
+         "one texture would be higher)"},
         {"json", "", "print what was written as JSON"},
         allow_non_manifold_option(),
         allow_inconsistent_orientation_option(),

@@ -3,6 +3,7 @@
 // each level's mesh colors are filtered and its pages filled and written one at a time, so
 // that no more than one page of texels is held at once.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -22,6 +23,9 @@
 
 namespace meshcolors::cli {
 namespace {
+
+/// Page height without --page-size: GL_MAX_TEXTURE_SIZE of most GPUs.
+constexpr uint32_t kDefaultPageSize = 16384;
 
 std::string atlas_json(const atlas::MeshColorAtlas& atlas, atlas::LevelFormat format) {
     JsonWriter json;
@@ -86,6 +90,9 @@ int run_pack(const Args& args) {
     const std::string& cage_path = args.required("cage");
     const std::string& out_dir = args.required("out");
     atlas::AtlasOptions options;
+    // Pages only where one would be higher than most GPUs' largest texture; an atlas that
+    // fits is packed as without pages (max_height >= max_width).
+    options.max_height = kDefaultPageSize;
     if (const std::string* width = args.value("max-width")) {
         options.max_width = parse_uint32("--max-width", *width, 2, 65536);
     }
@@ -93,6 +100,8 @@ int run_pack(const Args& args) {
         // Square pages of N x N texels at level 0 (--max-width narrows them).
         options.max_height = parse_uint32("--page-size", *page, 2, 65536);
         if (!args.has("max-width")) options.max_width = options.max_height;
+    } else {
+        options.max_height = std::max(options.max_height, options.max_width);
     }
     if (args.has("no-share")) options.share_edges = false;
 
@@ -197,8 +206,8 @@ Command pack_command() {
         {"out", "DIR", "directory for the level images and atlas.json (created if missing)"},
         {"max-width", "W", "largest level-0 width in texels (default 4096; with --page-size: N)"},
         {"page-size", "N",
-         "pages of at most N x N level-0 texels (default: one page of any height); e.g. "
-         "GL_MAX_TEXTURE_SIZE"},
+         "pages of at most N x N level-0 texels (default: pages of max-width x 16384, "
+         "GL_MAX_TEXTURE_SIZE of most GPUs, where one would be higher)"},
         {"no-share", "", "give every face its own block (no shared edge texels)"},
         scheme_option(),
         {"float", "", "write float OpenEXR levels for 8-bit colors too (float colors always are)"},

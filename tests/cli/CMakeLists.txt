@@ -5,6 +5,7 @@ add_executable(cli_tests
     cli_harness.cpp
     cli_test.cpp
     atlas_cli_test.cpp
+    pages_cli_test.cpp
     bake_cli_test.cpp
     gl_cli_test.cpp
     rt_cli_test.cpp
