@@ -15,6 +15,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
 #include "progress.hpp"
+#include "render_gl.hpp"
 #include "usd_tool.hpp"
 
 namespace meshcolors::cli {
@@ -95,7 +96,7 @@ int run_export(const Args& args) {
     } else {
         // Tiles only where one texture would be higher than most GPUs' and tools' largest
         // (16384); a texture that fits is exported as without tiles.
-        packing.max_height = std::max(16384u, packing.max_width);
+        packing.max_height = std::max(kCommonMaxTextureSize, packing.max_width);
     }
     atlas::MeshColorAtlas atlas;
     exchange::ExportResult result;

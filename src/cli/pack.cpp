@@ -19,13 +19,11 @@
 #include "meshcolors/core/mipmap.hpp"
 #include "meshcolors/io/image.hpp"
 #include "progress.hpp"
+#include "render_gl.hpp"
 #include "rt_inputs.hpp"
 
 namespace meshcolors::cli {
 namespace {
-
-/// Page height without --page-size: GL_MAX_TEXTURE_SIZE of most GPUs.
-constexpr uint32_t kDefaultPageSize = 16384;
 
 std::string atlas_json(const atlas::MeshColorAtlas& atlas, atlas::LevelFormat format) {
     JsonWriter json;
@@ -92,7 +90,7 @@ int run_pack(const Args& args) {
     atlas::AtlasOptions options;
     // Pages only where one would be higher than most GPUs' largest texture; an atlas that
     // fits is packed as without pages (max_height >= max_width).
-    options.max_height = kDefaultPageSize;
+    options.max_height = kCommonMaxTextureSize;
     if (const std::string* width = args.value("max-width")) {
         options.max_width = parse_uint32("--max-width", *width, 2, 65536);
     }

@@ -37,22 +37,29 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
     gl::Renderer renderer;  // first: without EGL nothing else is worth doing
     gl::RenderMesh mesh;
     if (input.colors != nullptr) {
-        // One page (default options) where the GPU's texture holds it, else pages of the
-        // largest size it does (a texture array: one layer per page).
-        atlas::MeshColorAtlas atlas = atlas::pack_atlas(*input.colors);
-        const uint32_t page = renderer.max_atlas_page_size();
-        if (atlas.width(0) > page || atlas.height(0) > page) {
-            atlas::AtlasOptions paged;
-            paged.max_width = std::min(paged.max_width, page);
-            paged.max_height = page;
-            atlas = atlas::MeshColorAtlas();  // the single page is not needed any more
-            atlas = atlas::pack_atlas(*input.colors, paged);
-        }
-        mesh = gl::tessellate(cage, input.colors->layout(), input.surface, &atlas, tessellation);
+        // Packed as `pack` packs (pages only above kCommonMaxTextureSize), so that `render
+        // --atlas` of its directory draws the same pixels; where the GPU's texture cannot
+        // hold that, pages of the largest size it does (a texture array: a layer per page).
         // The texel format follows the data: 8-bit colors in rgba8, float and half colors
         // in rgba32f (rgba8 would clip them to [0, 1] and quantise them).
-        renderer.set_atlas(atlas, input.colors->type() == ColorType::u8 ? gl::TexelFormat::rgba8
-                                                                        : gl::TexelFormat::rgba32f);
+        const gl::TexelFormat format = input.colors->type() == ColorType::u8
+                                           ? gl::TexelFormat::rgba8
+                                           : gl::TexelFormat::rgba32f;
+        atlas::AtlasOptions packing;
+        packing.max_height = kCommonMaxTextureSize;
+        atlas::MeshColorAtlas atlas = atlas::pack_atlas(*input.colors, packing);
+        try {
+            renderer.set_atlas(atlas, format);
+        } catch (const Error& e) {
+            if (e.code() != ErrorCode::unsupported) throw;
+            const uint32_t page = renderer.max_atlas_page_size();
+            packing.max_width = std::min(packing.max_width, page);
+            packing.max_height = page;
+            atlas = atlas::MeshColorAtlas();  // the first packing is not needed any more
+            atlas = atlas::pack_atlas(*input.colors, packing);
+            renderer.set_atlas(atlas, format);
+        }
+        mesh = gl::tessellate(cage, input.colors->layout(), input.surface, &atlas, tessellation);
         options.texture = gl::TextureKind::mesh_colors;
     } else if (input.atlas != nullptr) {
         // An atlas from disk: drawn as packed, in the texel format of its level files.

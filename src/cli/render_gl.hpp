@@ -17,6 +17,11 @@
 
 namespace meshcolors::cli {
 
+/// GL_MAX_TEXTURE_SIZE of most GPUs: the page height `pack`, `export` and `render` pack
+/// with unless --page-size says otherwise (atlas::AtlasOptions::max_height), so that only
+/// an atlas higher than that gets pages.
+constexpr uint32_t kCommonMaxTextureSize = 16384;
+
 /// What the gl backend draws. Exactly one of `colors`, `atlas` and `texture_pixels` is set.
 struct GlRenderInput {
     const Cage* cage = nullptr;
@@ -50,8 +55,9 @@ struct GlRenderOutput {
 };
 
 /// Packs the colors (or uploads the texture), tessellates and draws headless through EGL.
-/// An atlas larger than the GPU's texture (gl::Renderer::max_atlas_page_size) is packed into
-/// pages, one texture array layer each.
+/// Colors are packed as `pack` packs them (pages above kCommonMaxTextureSize), and
+/// into pages of gl::Renderer::max_atlas_page_size where the GPU cannot hold that, one
+/// texture array layer each.
 /// Throws Error(unsupported) when no EGL/OpenGL 4.5 context can be created, Error for bad
 /// input (a cage without UVs for a texture, non-power-of-two resolutions).
 GlRenderOutput render_gl(const GlRenderInput& input);
