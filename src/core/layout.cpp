@@ -139,6 +139,17 @@ void ColorLayout::finish() {
     }
     face_offsets_[F] = next;
 
+    uniform_resolution_ = 0;
+    if (F > 0 && t.num_degenerate_edges() == 0) {
+        const uint32_t R = face_res_[0];
+        const FaceShape shape = face_shape(0);
+        bool uniform = shape != FaceShape::divided;
+        for (uint32_t f = 0; f < F && uniform; ++f)
+            uniform = face_res_[f] == R && face_shape(f) == shape;
+        for (uint32_t e = 0; e < E && uniform; ++e) uniform = edge_res_[e] == R;
+        if (uniform) uniform_resolution_ = R;
+    }
+
     nonempty_elements_.clear();
     locate_block_.clear();
     const uint64_t first = t.num_vertices();

@@ -175,6 +175,12 @@ class ColorLayout {
     uint32_t edge_demand(uint32_t f) const { return face_res_[f]; }
     /// True when every face and edge resolution is a power of two.
     bool is_power_of_two() const;
+    /// R when every face has the same shape (all quads, or all triangles) and resolution
+    /// R, and every edge resolution R (so no edge is degenerate and no point of a face
+    /// needs an edge correction); 0 otherwise. Then edge e's colors start at
+    /// num_vertices() + e * (R - 1) and face f's at face_color_offset(0) + f *
+    /// face_color_count(0). Evaluation's fast paths use it; O(1).
+    uint32_t uniform_resolution() const { return uniform_resolution_; }
 
     uint64_t num_colors() const { return face_offsets_.back(); }
     uint64_t num_vertex_colors() const { return topology_->num_vertices(); }
@@ -233,6 +239,7 @@ class ColorLayout {
     // locate() is a binary search over a bounded range: O(1).
     std::vector<uint32_t> nonempty_elements_;  // edge e as e, face f as num_edges + f
     std::vector<uint32_t> locate_block_;
+    uint32_t uniform_resolution_ = 0;  // see uniform_resolution()
 };
 
 }  // namespace meshcolors
