@@ -4,9 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
+#include <type_traits>
 
 #include "meshcolors/core/error.hpp"
+#include "meshcolors/core/half.hpp"
 
 namespace meshcolors {
 
@@ -37,6 +40,14 @@ struct Acc {
             }
         }
         if (w.count == kMaxColorWeights) too_many_weights(index);
+        w.index[w.count] = index;
+        w.weight[w.count] = weight;
+        ++w.count;
+    }
+    // add() for a color known to differ from every color added so far (at most 4 in all:
+    // the fast path's cell corners): the same entries, without the search.
+    void add_distinct(uint64_t index, float weight) {
+        if (weight == 0.0f) return;
         w.index[w.count] = index;
         w.weight[w.count] = weight;
         ++w.count;
@@ -94,6 +105,136 @@ void lattice_weights(const ColorLayout& l, const LatticeValue& lv, Filter filter
     const float f = float(double(scaled - q * lv.den) / double(lv.den));
     acc.add(edge_lattice_index(l, lv.edge, q), scale * (1.0f - f));
     acc.add(edge_lattice_index(l, lv.edge, q + 1), scale * f);
+}
+
+// ---- lattice cells, shared by the general path and the fast path -----------------------------
+//
+// Both paths find a point's cell, its nearest lattice point and the cell corners that weigh
+// on it through these functions, so they see the same floats and list the corners in the
+// same order: the fast path then gives the general path's bytes by construction (and
+// tests/core/evaluate_fast_test.cpp checks that it does).
+
+// The cell of a quad lattice of resolution L holding (u, v), and the point's fractions
+// inside it.
+struct QuadCell {
+    float x, y;  // u * L, v * L
+    uint32_t ci, cj;
+    float fu, fv;
+    bool lower;  // triangle_pair: the half-cell holding corner 10
+};
+
+inline QuadCell quad_cell(float u, float v, uint32_t L) {
+    QuadCell c;
+    c.x = u * float(L);
+    c.y = v * float(L);
+    c.ci = std::min<uint32_t>(uint32_t(c.x), L - 1);
+    c.cj = std::min<uint32_t>(uint32_t(c.y), L - 1);
+    c.fu = c.x - float(c.ci);
+    c.fv = c.y - float(c.cj);
+    c.lower = c.fu >= c.fv;
+    return c;
+}
+
+// The corners of a cell that weigh on a point, (ci + di, cj + dj), in the order their
+// weights are added.
+struct CellCorners {
+    uint32_t count;
+    uint32_t di[4], dj[4];
+    float w[4];
+};
+
+// Nearest lattice point of a quad cell: the rounded coordinates (quad positioning), or the
+// vertex of the containing half-cell with the largest weight (triangle_pair).
+inline void quad_nearest(const QuadCell& c, uint32_t L, bool tri, uint32_t& i, uint32_t& j) {
+    if (!tri) {
+        i = std::min<uint32_t>(uint32_t(std::floor(c.x + 0.5f)), L);
+        j = std::min<uint32_t>(uint32_t(std::floor(c.y + 0.5f)), L);
+        return;
+    }
+    const bool lower = c.lower;
+    const float w[3] = {lower ? 1.0f - c.fu : 1.0f - c.fv, lower ? c.fu - c.fv : c.fv - c.fu,
+                        lower ? c.fv : c.fu};
+    const uint32_t di[3] = {0, lower ? 1u : 0u, 1};
+    const uint32_t dj[3] = {0, lower ? 0u : 1u, 1};
+    uint32_t best = 0;
+    for (uint32_t k = 1; k < 3; ++k)
+        if (w[k] > w[best]) best = k;
+    i = c.ci + di[best];
+    j = c.cj + dj[best];
+}
+
+// Bilinear weights of the four corners (quad), or the three of the half-cell
+// (triangle_pair).
+inline CellCorners quad_corners(const QuadCell& c, bool tri) {
+    const float fu = c.fu, fv = c.fv;
+    if (!tri)
+        return {4,
+                {0, 1, 0, 1},
+                {0, 0, 1, 1},
+                {(1.0f - fu) * (1.0f - fv), fu * (1.0f - fv), (1.0f - fu) * fv, fu * fv}};
+    if (c.lower) return {3, {0, 1, 1, 0}, {0, 0, 1, 0}, {1.0f - fu, fu - fv, fv, 0.0f}};
+    return {3, {0, 0, 1, 0}, {0, 1, 1, 0}, {1.0f - fv, fv - fu, fu, 0.0f}};
+}
+
+// The cell of a triangle lattice of resolution R holding (u, v) (u, v > 0, u + v < 1).
+struct TriCell {
+    uint32_t ci, cj;
+    float fu, fv;
+    bool upright;  // the cell (ci, cj), (ci+1, cj), (ci, cj+1); else the inverted one
+};
+
+inline TriCell tri_cell(float u, float v, uint32_t R) {
+    const float x = u * float(R), y = v * float(R);
+    TriCell c;
+    c.ci = std::min<uint32_t>(uint32_t(x), R - 1);
+    c.cj = std::min<uint32_t>(uint32_t(y), R - 1 - c.ci);
+    c.fu = x - float(c.ci);
+    c.fv = y - float(c.cj);
+    c.upright = c.fu + c.fv <= 1.0f || c.ci + c.cj + 2 > R;
+    if (c.upright && c.fu + c.fv > 1.0f) {  // rounding pushed the point past the hypotenuse
+        const float s = c.fu + c.fv;
+        c.fu /= s;
+        c.fv /= s;
+    }
+    return c;
+}
+
+// The vertex of the cell with the largest weight.
+inline void tri_nearest(const TriCell& c, uint32_t& i, uint32_t& j) {
+    const float fu = c.fu, fv = c.fv;
+    if (c.upright) {
+        const float w0 = 1.0f - fu - fv;
+        if (w0 >= fu && w0 >= fv) {
+            i = c.ci;
+            j = c.cj;
+        } else if (fu >= fv) {
+            i = c.ci + 1;
+            j = c.cj;
+        } else {
+            i = c.ci;
+            j = c.cj + 1;
+        }
+        return;
+    }
+    const float w11 = fu + fv - 1.0f, w10 = 1.0f - fv, w01 = 1.0f - fu;
+    if (w11 >= w10 && w11 >= w01) {
+        i = c.ci + 1;
+        j = c.cj + 1;
+    } else if (w10 >= w01) {
+        i = c.ci + 1;
+        j = c.cj;
+    } else {
+        i = c.ci;
+        j = c.cj + 1;
+    }
+}
+
+// Linear weights of the cell's three corners.
+inline CellCorners tri_corners(const TriCell& c) {
+    const float fu = c.fu, fv = c.fv;
+    if (!c.upright)
+        return {3, {1, 1, 0, 0}, {1, 0, 1, 0}, {fu + fv - 1.0f, 1.0f - fv, 1.0f - fu, 0.0f}};
+    return {3, {0, 1, 0, 0}, {0, 0, 1, 0}, {1.0f - fu - fv, fu, fv, 0.0f}};
 }
 
 // ---- quad lattices: quad faces and N-gon sub-faces ------------------------------------------
@@ -185,69 +326,43 @@ struct QuadLattice {
         if (u == 1.0f) return border(1, v, filter, acc);
         if (v == 1.0f) return border(2, u, filter, acc);
 
-        const float x = u * float(L), y = v * float(L);
-        const uint32_t ci = std::min<uint32_t>(uint32_t(x), L - 1);
-        const uint32_t cj = std::min<uint32_t>(uint32_t(y), L - 1);
-        const float fu = x - float(ci), fv = y - float(cj);
+        const QuadCell c = quad_cell(u, v, L);
         const bool tri = positioning == Positioning::triangle_pair;
-        const bool lower = fu >= fv;  // triangle_pair: the half-cell holding corner 10
-
         if (filter == Filter::nearest) {
             uint32_t i, j;
-            if (!tri) {
-                i = std::min<uint32_t>(uint32_t(std::floor(x + 0.5f)), L);
-                j = std::min<uint32_t>(uint32_t(std::floor(y + 0.5f)), L);
-            } else {
-                // The vertex of the containing half-cell with the largest weight.
-                const float w[3] = {lower ? 1.0f - fu : 1.0f - fv, lower ? fu - fv : fv - fu,
-                                    lower ? fv : fu};
-                const uint32_t di[3] = {0, lower ? 1u : 0u, 1};
-                const uint32_t dj[3] = {0, lower ? 0u : 1u, 1};
-                uint32_t best = 0;
-                for (uint32_t k = 1; k < 3; ++k)
-                    if (w[k] > w[best]) best = k;
-                i = ci + di[best];
-                j = cj + dj[best];
-            }
+            quad_nearest(c, L, tri, i, j);
             lattice_weights(l, value(i, j), filter, 1.0f, acc);
             return;
         }
-
-        const LatticeValue c00 = value(ci, cj), c10 = value(ci + 1, cj);
-        const LatticeValue c01 = value(ci, cj + 1), c11 = value(ci + 1, cj + 1);
-        if (!tri) {
-            lattice_weights(l, c00, filter, (1.0f - fu) * (1.0f - fv), acc);
-            lattice_weights(l, c10, filter, fu * (1.0f - fv), acc);
-            lattice_weights(l, c01, filter, (1.0f - fu) * fv, acc);
-            lattice_weights(l, c11, filter, fu * fv, acc);
-        } else if (lower) {
-            lattice_weights(l, c00, filter, 1.0f - fu, acc);
-            lattice_weights(l, c10, filter, fu - fv, acc);
-            lattice_weights(l, c11, filter, fv, acc);
-        } else {
-            lattice_weights(l, c00, filter, 1.0f - fv, acc);
-            lattice_weights(l, c01, filter, fv - fu, acc);
-            lattice_weights(l, c11, filter, fu, acc);
-        }
+        const CellCorners k = quad_corners(c, tri);
+        for (uint32_t m = 0; m < k.count; ++m)
+            lattice_weights(l, value(c.ci + k.di[m], c.cj + k.dj[m]), filter, k.w[m], acc);
 
         // Coons-style corrections towards outer edges whose resolution differs from the
         // lattice's: zero on the other sides of the cell, the edge's function on its side.
+        const uint32_t ci = c.ci, cj = c.cj;
+        const float fu = c.fu, fv = c.fv;
+        const bool lower = c.lower;
         const float L1 = float(L);
         if (cj == 0 && !side_uniform(0) && (!tri || lower)) {
             const float p = tri ? (1.0f - fv > 0.0f ? (fu - fv) / (1.0f - fv) : 0.0f) : fu;
-            correction(0, (float(ci) + p) / L1, c00, c10, p, 1.0f - fv, acc);
+            correction(0, (float(ci) + p) / L1, value(ci, cj), value(ci + 1, cj), p, 1.0f - fv,
+                       acc);
         }
         if (ci == L - 1 && !side_uniform(1) && (!tri || lower)) {
             const float p = tri ? (fu > 0.0f ? fv / fu : 0.0f) : fv;
-            correction(1, (float(cj) + p) / L1, c10, c11, p, fu, acc);
+            correction(1, (float(cj) + p) / L1, value(ci + 1, cj), value(ci + 1, cj + 1), p, fu,
+                       acc);
         }
         if (cj == L - 1 && !side_uniform(2) && (!tri || !lower)) {
             const float p = tri ? (fv > 0.0f ? fu / fv : 0.0f) : fu;
-            correction(2, (float(ci) + p) / L1, c01, c11, p, fv, acc);
+            correction(2, (float(ci) + p) / L1, value(ci, cj + 1), value(ci + 1, cj + 1), p, fv,
+                       acc);
         }
         if (ci == 0 && !side_uniform(3) && (!tri || !lower)) {
             const float p = tri ? (1.0f - fu > 0.0f ? (fv - fu) / (1.0f - fu) : 0.0f) : fv;
-            correction(3, (float(cj) + p) / L1, c00, c01, p, 1.0f - fu, acc);
+            correction(3, (float(cj) + p) / L1, value(ci, cj), value(ci, cj + 1), p, 1.0f - fu,
+                       acc);
         }
     }
 };
@@ -286,56 +401,20 @@ struct TriLattice {
             const float s = v > 1.0f ? 1.0f : v;
             return edge_weights(l, t.face_edge(f, 1), edge_t(1, s), filter, 1.0f, acc);
         }
-        const float x = u * float(R), y = v * float(R);
-        uint32_t ci = std::min<uint32_t>(uint32_t(x), R - 1);
-        uint32_t cj = std::min<uint32_t>(uint32_t(y), R - 1 - ci);
-        float fu = x - float(ci), fv = y - float(cj);
-        bool upright = fu + fv <= 1.0f || ci + cj + 2 > R;
-        if (upright && fu + fv > 1.0f) {  // rounding pushed the point past the hypotenuse
-            const float s = fu + fv;
-            fu /= s;
-            fv /= s;
-        }
+        const TriCell c = tri_cell(u, v, R);
         if (filter == Filter::nearest) {
             uint32_t i, j;
-            if (upright) {
-                const float w0 = 1.0f - fu - fv;
-                if (w0 >= fu && w0 >= fv) {
-                    i = ci;
-                    j = cj;
-                } else if (fu >= fv) {
-                    i = ci + 1;
-                    j = cj;
-                } else {
-                    i = ci;
-                    j = cj + 1;
-                }
-            } else {
-                const float w11 = fu + fv - 1.0f, w10 = 1.0f - fv, w01 = 1.0f - fu;
-                if (w11 >= w10 && w11 >= w01) {
-                    i = ci + 1;
-                    j = cj + 1;
-                } else if (w10 >= w01) {
-                    i = ci + 1;
-                    j = cj;
-                } else {
-                    i = ci;
-                    j = cj + 1;
-                }
-            }
+            tri_nearest(c, i, j);
             lattice_weights(l, value(i, j), filter, 1.0f, acc);
             return;
         }
-        if (!upright) {
-            lattice_weights(l, value(ci + 1, cj + 1), filter, fu + fv - 1.0f, acc);
-            lattice_weights(l, value(ci + 1, cj), filter, 1.0f - fv, acc);
-            lattice_weights(l, value(ci, cj + 1), filter, 1.0f - fu, acc);
-            return;  // inverted cells never touch the border
-        }
+        const CellCorners k = tri_corners(c);
+        for (uint32_t m = 0; m < k.count; ++m)
+            lattice_weights(l, value(c.ci + k.di[m], c.cj + k.dj[m]), filter, k.w[m], acc);
+        if (!c.upright) return;  // inverted cells never touch the border
+        const uint32_t ci = c.ci, cj = c.cj;
+        const float fu = c.fu, fv = c.fv;
         const LatticeValue a = value(ci, cj), b = value(ci + 1, cj), d = value(ci, cj + 1);
-        lattice_weights(l, a, filter, 1.0f - fu - fv, acc);
-        lattice_weights(l, b, filter, fu, acc);
-        lattice_weights(l, d, filter, fv, acc);
         const float Rf = float(R);
         if (cj == 0 && !uniform(0)) {
             const float p = 1.0f - fv > 0.0f ? fu / (1.0f - fv) : 0.0f;
@@ -404,37 +483,347 @@ void accumulate(const ColorWeights& w, uint32_t channels, Read read, float* out)
     }
 }
 
+// ---- the fast path --------------------------------------------------------------------------
+//
+// A point of a quad or a triangle (not on its border) whose cell corners are all stored
+// colors that can be named without ColorLayout::lattice_value: the interior cells of every
+// such face, and every cell when the layout is uniform (ColorLayout::uniform_resolution:
+// then no edge correction applies anywhere and every border lattice point is a vertex or
+// an edge color at its own step). It adds the general path's corners, with the general
+// path's weights, in its order, through the same Acc, so the weights (and so the bytes)
+// are the general path's. Face data is looked up once per run of points on one face.
+class FastPath {
+  public:
+    FastPath(const ColorLayout& layout, Filter filter, const uint8_t* colors,
+             size_t bytes_per_color)
+        : l_(layout),
+          t_(layout.topology()),
+          nearest_(filter == Filter::nearest),
+          tri_pair_(layout.positioning() == Positioning::triangle_pair),
+          uniform_(layout.uniform_resolution()),
+          colors_(colors),
+          bytes_per_color_(bytes_per_color) {
+        if (uniform_ != 0) {
+            uniform_shape_ = layout.face_shape(0);
+            face0_ = layout.face_color_offset(0);
+            face_count_ = layout.face_color_count(0);
+        }
+    }
+
+    // The weights of p (a validated point) into w; false where the general path must
+    // compute them.
+    bool weights(const FacePoint& p, ColorWeights& w) {
+        if (p.face != face_) load_face(p.face);
+        if (shape_ == FaceShape::divided) return false;
+        const float u = p.u, v = p.v;
+        w.count = 0;
+        Acc acc{w};
+        uint32_t i, j;
+        if (shape_ == FaceShape::quad) {
+            if (v == 0.0f || u == 0.0f || u == 1.0f || v == 1.0f) return false;  // the edge's
+            const QuadCell c = quad_cell(u, v, L_);
+            if (nearest_) {
+                quad_nearest(c, L_, tri_pair_, i, j);
+                return add_quad(i, j, 1.0f, acc);
+            }
+            const CellCorners k = quad_corners(c, tri_pair_);
+            for (uint32_t m = 0; m < k.count; ++m)
+                if (!add_quad(c.ci + k.di[m], c.cj + k.dj[m], k.w[m], acc)) return false;
+            return true;
+        }
+        if (v == 0.0f || u == 0.0f || u + v >= 1.0f) return false;
+        const TriCell c = tri_cell(u, v, L_);
+        if (nearest_) {
+            tri_nearest(c, i, j);
+            return add_tri(i, j, 1.0f, acc);
+        }
+        const CellCorners k = tri_corners(c);
+        for (uint32_t m = 0; m < k.count; ++m)
+            if (!add_tri(c.ci + k.di[m], c.cj + k.dj[m], k.w[m], acc)) return false;
+        return true;
+    }
+
+    // Software prefetch of the colors of a point that comes a few points later, in uniform
+    // layouts (where their address needs no lookup): the two lattice rows of its cell in a
+    // quad (the face's first colors in a triangle), and its corners where the cell reaches
+    // the face's border.
+    void prefetch(const FacePoint& p) const {
+        const uint32_t L = uniform_;
+        if (L < 2) return;
+        const uint8_t* face =
+            colors_ + (face0_ + uint64_t(p.face) * face_count_) * bytes_per_color_;
+        const uint32_t ci = std::min<uint32_t>(uint32_t(p.u * float(L)), L - 1);
+        const uint32_t cj = std::min<uint32_t>(uint32_t(p.v * float(L)), L - 1);
+        uint32_t n = 3;
+        if (uniform_shape_ == FaceShape::quad) {
+            n = 4;
+            const uint64_t i = std::max<uint32_t>(ci, 1) - 1;
+            const uint64_t j0 = std::max<uint32_t>(cj, 1) - 1;
+            const uint64_t j1 = std::min<uint32_t>(cj + 1, L - 1) - 1;
+            __builtin_prefetch(face + (j0 * (L - 1) + i) * bytes_per_color_);
+            __builtin_prefetch(face + (j1 * (L - 1) + i) * bytes_per_color_);
+        } else {
+            __builtin_prefetch(face);
+            __builtin_prefetch(face + 64);
+        }
+        if (ci == 0 || cj == 0 || ci + 1 == L || cj + 1 == L) {
+            __builtin_prefetch(t_.face_offsets().data() + p.face);
+            __builtin_prefetch(t_.corner_vertices().data() + size_t(p.face) * n);
+        }
+    }
+
+  private:
+    void load_face(uint32_t f) {
+        face_ = f;
+        border_loaded_ = false;
+        if (uniform_ != 0) {
+            shape_ = uniform_shape_;
+            L_ = uniform_;
+            base_ = face0_ + uint64_t(f) * face_count_;
+            return;
+        }
+        shape_ = l_.face_shape(f);
+        if (shape_ == FaceShape::divided) return;
+        L_ = l_.face_resolution(f);
+        base_ = l_.face_color_offset(f);
+    }
+
+    // Corner vertices and where the face's edges keep their colors (uniform layouts).
+    void load_border() {
+        const uint32_t n = shape_ == FaceShape::quad ? 4 : 3;
+        const uint64_t V = t_.num_vertices();
+        for (uint32_t k = 0; k < n; ++k) {
+            vertex_[k] = t_.face_vertex(face_, k);
+            edge_base_[k] = V + uint64_t(t_.face_edge(face_, k)) * (L_ - 1);
+        }
+        // Topology::face_edge_reversed, from the corners just read.
+        for (uint32_t k = 0; k < n; ++k) reversed_[k] = vertex_[k] > vertex_[(k + 1) % n];
+        border_loaded_ = true;
+    }
+
+    // Color at face-direction step s (1 .. L-1) of the face's edge k.
+    uint64_t edge_color(uint32_t k, uint32_t s) const {
+        return edge_base_[k] + (reversed_[k] ? L_ - s : s) - 1;
+    }
+
+    // Adds the color at quad lattice point (i, j) as lattice_value names it; false for a
+    // border point of a layout that is not uniform. The corners of one cell are distinct
+    // colors (interior colors, or in a uniform layout, which has no degenerate edge, a
+    // vertex and edge colors of two different edges), so Acc needs no search.
+    bool add_quad(uint32_t i, uint32_t j, float weight, Acc& acc) {
+        const uint32_t L = L_;
+        if (i > 0 && j > 0 && i < L && j < L) {
+            acc.add_distinct(base_ + uint64_t(j - 1) * (L - 1) + (i - 1), weight);
+            return true;
+        }
+        if (uniform_ == 0) return false;
+        acc.add_distinct(quad_border_index(i, j), weight);
+        return true;
+    }
+
+    uint64_t quad_border_index(uint32_t i, uint32_t j) {
+        if (!border_loaded_) load_border();
+        const uint32_t L = L_;
+        if (j == 0) return i == 0 ? vertex_[0] : (i == L ? vertex_[1] : edge_color(0, i));
+        if (j == L) return i == L ? vertex_[2] : (i == 0 ? vertex_[3] : edge_color(2, L - i));
+        return i == L ? edge_color(1, j) : edge_color(3, L - j);
+    }
+
+    // The same for triangle lattice point (i, j), i + j <= L.
+    bool add_tri(uint32_t i, uint32_t j, float weight, Acc& acc) {
+        const uint32_t R = L_;
+        if (i > 0 && j > 0 && i + j < R) {
+            acc.add_distinct(l_.face_color_index(face_, 0, i, j), weight);
+            return true;
+        }
+        if (uniform_ == 0) return false;
+        acc.add_distinct(tri_border_index(i, j), weight);
+        return true;
+    }
+
+    uint64_t tri_border_index(uint32_t i, uint32_t j) {
+        if (!border_loaded_) load_border();
+        const uint32_t R = L_;
+        if (j == 0) return i == 0 ? vertex_[0] : (i == R ? vertex_[1] : edge_color(0, i));
+        if (i + j == R) return j == R ? vertex_[2] : edge_color(1, j);
+        return edge_color(2, R - j);
+    }
+
+    const ColorLayout& l_;
+    const Topology& t_;
+    const bool nearest_, tri_pair_;
+    const uint32_t uniform_;
+    const uint8_t* colors_;
+    const size_t bytes_per_color_;
+    FaceShape uniform_shape_ = FaceShape::quad;
+    uint64_t face0_ = 0, face_count_ = 0;
+
+    uint32_t face_ = kInvalidIndex;  // the face loaded last
+    FaceShape shape_ = FaceShape::divided;
+    uint32_t L_ = 0;
+    uint64_t base_ = 0;
+    bool border_loaded_ = false;
+    uint32_t vertex_[4] = {};
+    uint64_t edge_base_[4] = {};
+    bool reversed_[4] = {};
+};
+
+// How far ahead the as-given order prefetches (points).
+constexpr size_t kPrefetchDistance = 24;
+// BatchOrder::by_face groups chunks of this many points at a time (bounded scratch: 24
+// bytes per point of a chunk).
+constexpr size_t kGroupChunk = size_t(1) << 20;
+// BatchOrder::automatic groups a batch by face when it has at least this many points, at
+// least one for every kGroupFacesPerPoint faces (in a chunk), colors beyond a core's
+// caches, and is not in face order already.
+constexpr size_t kGroupMinPoints = 1024;
+constexpr uint64_t kGroupFacesPerPoint = 16;
+constexpr size_t kGroupMinColorBytes = size_t(4) << 20;
+
+bool grouping_pays(const MeshColors& colors, Span<const FacePoint> points) {
+    const size_t n = points.size();
+    if (n < kGroupMinPoints) return false;
+    if (uint64_t(std::min(n, kGroupChunk)) * kGroupFacesPerPoint < colors.topology().num_faces())
+        return false;
+    if (colors.colors().size_bytes() < kGroupMinColorBytes) return false;
+    for (size_t i = 1; i < n; ++i)
+        if (points[i].face < points[i - 1].face) return true;
+    return false;  // already in face order
+}
+
+// A point of a grouped chunk and its position in the chunk.
+struct GroupedPoint {
+    FacePoint point;
+    uint32_t index;
+};
+
+// The points of one chunk (at most kGroupChunk), grouped by face into `out`: a stable
+// counting sort on face >> shift, the shift chosen so that there are no more buckets than
+// points (O(points) time and memory, whatever the face count; faces within one bucket are
+// neighbours in memory). The copy is read in order afterwards, so evaluation reads no
+// point out of order.
+void group_by_face(const FacePoint* points, size_t n, uint32_t num_faces,
+                   std::vector<uint32_t>& start, std::vector<GroupedPoint>& out) {
+    uint32_t shift = 0;
+    while ((uint64_t(num_faces - 1) >> shift) + 1 > n) ++shift;
+    start.assign(((size_t(num_faces) - 1) >> shift) + 2, 0);
+    for (size_t i = 0; i < n; ++i) ++start[(points[i].face >> shift) + 1];
+    for (size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+    out.resize(n);
+    for (size_t i = 0; i < n; ++i) out[start[points[i].face >> shift]++] = {points[i], uint32_t(i)};
+}
+
 }  // namespace
 
-void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter filter, float* out,
-              size_t out_stride) {
-    const ColorLayout& layout = colors.layout();
-    for (size_t i = 0; i < points.size(); ++i) validate_point(layout, points[i], i);
-    const ColorBuffer& buf = colors.colors();
-    const uint32_t channels = buf.channels();
-    if (out_stride == 0) out_stride = channels;
-    ColorWeights w;
-    auto run = [&](auto read) {
-        for (size_t i = 0; i < points.size(); ++i) {
-            color_weights(layout, points[i], filter, w);
-            accumulate(w, channels, read, out + i * out_stride);
-        }
-    };
-    // The type is chosen once per batch, not per channel; u8 decodes through the inline
-    // table (the same values as ColorBuffer::get).
-    if (buf.type() == ColorType::u8) {
-        const uint8_t* bytes = buf.data();
-        run([&](uint64_t index, uint32_t c) {
-            return ColorBuffer::u8_to_float(bytes[size_t(index) * channels + c]);
-        });
-    } else {
-        run([&](uint64_t index, uint32_t c) { return buf.get(index, c); });
+const char* to_string(BatchOrder o) noexcept {
+    switch (o) {
+        case BatchOrder::as_given:
+            return "as-given";
+        case BatchOrder::by_face:
+            return "by-face";
+        default:
+            return "automatic";
     }
 }
 
-std::vector<float> evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter filter) {
+void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter filter, float* out,
+              size_t out_stride, BatchOrder order) {
+    const ColorLayout& layout = colors.layout();
+    if (layout.uniform_resolution() != 0) {
+        // Every face has the same shape: a point is valid without looking its face up
+        // (validate_point names the first invalid one).
+        const uint32_t F = layout.topology().num_faces();
+        const bool tri = layout.face_shape(0) == FaceShape::triangle;
+        for (size_t i = 0; i < points.size(); ++i) {
+            const FacePoint& p = points[i];
+            const bool ok = p.face < F && p.sub == 0 && p.u >= 0.0f && p.u <= 1.0f && p.v >= 0.0f &&
+                            p.v <= 1.0f && (!tri || p.u + p.v <= 1.0f + 1e-6f);
+            if (!ok) validate_point(layout, p, i);
+        }
+    } else {
+        for (size_t i = 0; i < points.size(); ++i) validate_point(layout, points[i], i);
+    }
+    if (points.empty()) return;
+    const ColorBuffer& buf = colors.colors();
+    const uint32_t channels = buf.channels();
+    if (out_stride == 0) out_stride = channels;
+    if (order == BatchOrder::automatic)
+        order = grouping_pays(colors, points) ? BatchOrder::by_face : BatchOrder::as_given;
+    const uint8_t* bytes = buf.data();
+    FastPath fast(layout, filter, bytes, buf.bytes_per_color());
+    ColorWeights w;
+    // Run with the channel count as a constant where it is a common one (1, 3, 4), so the
+    // sums unroll; the arithmetic is the same either way.
+    auto run_channels = [&](auto read, auto fixed) {
+        constexpr uint32_t kFixed = decltype(fixed)::value;
+        const uint32_t ch = kFixed != 0 ? kFixed : channels;
+        const size_t n = points.size();
+        auto one = [&](const FacePoint& p, float* o) {
+            if (!fast.weights(p, w)) color_weights(layout, p, filter, w);
+            accumulate(w, ch, read, o);
+        };
+        if (order == BatchOrder::by_face) {
+            std::vector<uint32_t> start;
+            std::vector<GroupedPoint> grouped;
+            for (size_t begin = 0; begin < n; begin += kGroupChunk) {
+                const size_t m = std::min(kGroupChunk, n - begin);
+                group_by_face(points.data() + begin, m, layout.topology().num_faces(), start,
+                              grouped);
+                float* chunk_out = out + begin * out_stride;
+                for (size_t k = 0; k < m; ++k) {
+                    if (k + kPrefetchDistance < m)
+                        fast.prefetch(grouped[k + kPrefetchDistance].point);
+                    one(grouped[k].point, chunk_out + size_t(grouped[k].index) * out_stride);
+                }
+            }
+            return;
+        }
+        for (size_t i = 0; i < n; ++i) {
+            if (i + kPrefetchDistance < n) fast.prefetch(points[i + kPrefetchDistance]);
+            one(points[i], out + i * out_stride);
+        }
+    };
+    auto run = [&](auto read) {
+        switch (channels) {
+            case 1:
+                return run_channels(read, std::integral_constant<uint32_t, 1>{});
+            case 3:
+                return run_channels(read, std::integral_constant<uint32_t, 3>{});
+            case 4:
+                return run_channels(read, std::integral_constant<uint32_t, 4>{});
+            default:
+                return run_channels(read, std::integral_constant<uint32_t, 0>{});
+        }
+    };
+    // The type is chosen once per batch, not per channel; u8 and f16 decode inline (the same
+    // values as ColorBuffer::get).
+    switch (buf.type()) {
+        case ColorType::u8:
+            run([&](uint64_t index, uint32_t c) {
+                return ColorBuffer::u8_to_float(bytes[size_t(index) * channels + c]);
+            });
+            break;
+        case ColorType::f16:
+            run([&](uint64_t index, uint32_t c) {
+                uint16_t h;
+                std::memcpy(&h, bytes + (size_t(index) * channels + c) * 2, 2);
+                return half_to_float(h);
+            });
+            break;
+        default:
+            run([&](uint64_t index, uint32_t c) {
+                float f;
+                std::memcpy(&f, bytes + (size_t(index) * channels + c) * 4, 4);
+                return f;
+            });
+            break;
+    }
+}
+
+std::vector<float> evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter filter,
+                            BatchOrder order) {
     std::vector<float> out(points.size() * colors.channels());
-    evaluate(colors, points, filter, out.data());
+    evaluate(colors, points, filter, out.data(), 0, order);
     return out;
 }
 

@@ -1,0 +1,184 @@
+// Evaluation against its yardstick: mesh colors on the 1M-quad torus (1024 x 1024 faces,
+// R = 8, u8 RGB: 67,108,864 colors) and a plain 2D texture of the same texel count
+// (8192 x 8192 u8 RGB, one 8 x 8 tile per face, tile (f mod 1024, f div 1024)), looked up
+// at the same points in the same run, bilinearly and nearest.
+//
+// Methods: "texture2d" (the yardstick, below), "general" (color_weights for every point,
+// then the weighted sum: what evaluate did before its fast paths), "as_given" (evaluate,
+// BatchOrder::as_given: fast paths and prefetch, input order) and "automatic" (evaluate's
+// default: grouped by face where it pays). Point sets: 2^18 random points over all faces,
+// in random order and sorted by face; and dense batches of 16 points in every face
+// (16,777,216 points, as a renderer or a bake asks), in random order and in face order.
+//
+//   taskset -c 1 build/bench/eval_bench --benchmark_min_time=0.3
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "bench_torus.hpp"
+#include "meshcolors/core/evaluate.hpp"
+#include "meshcolors/core/mesh_colors.hpp"
+
+using namespace meshcolors;
+
+namespace {
+
+constexpr uint32_t kFacesPerSide = 1024;  // the torus: kFacesPerSide^2 quads
+constexpr uint32_t kResolution = 8;
+constexpr uint32_t kTile = 8;  // texels per tile side: 64 texels per face, as many as colors
+
+const std::shared_ptr<const Topology>& topology() {
+    static const auto t = bench::torus_topology(kFacesPerSide);
+    return t;
+}
+
+const MeshColors& mesh_colors() {
+    static const MeshColors mc = [] {
+        MeshColors m(ColorLayout::uniform(topology(), kResolution), 3, ColorType::u8);
+        std::mt19937_64 rng(7);
+        uint8_t* bytes = m.colors().data();
+        for (size_t i = 0; i < m.colors().size_bytes(); ++i) bytes[i] = uint8_t(rng());
+        return m;
+    }();
+    return mc;
+}
+
+// The yardstick: a W x H u8 RGB image, face f's 8 x 8 tile at (f mod 1024, f div 1024),
+// texel centres at (k + 1/2) / 8 of the face, clamped to the tile (no filtering across
+// faces, as a per-face texture does).
+struct Texture2D {
+    static constexpr uint32_t kWidth = kFacesPerSide * kTile;  // and height
+    std::vector<uint8_t> texels;
+
+    Texture2D() : texels(size_t(kWidth) * kWidth * 3) {
+        std::mt19937_64 rng(8);
+        for (uint8_t& b : texels) b = uint8_t(rng());
+    }
+
+    const uint8_t* texel(uint32_t face, uint32_t x, uint32_t y) const {
+        const uint32_t tx = face % kFacesPerSide, ty = face / kFacesPerSide;
+        return texels.data() + (size_t(ty * kTile + y) * kWidth + tx * kTile + x) * 3;
+    }
+
+    void bilinear(const FacePoint& p, float* out) const {
+        const float tmax = float(kTile - 1);
+        const float x = std::min(std::max(p.u * float(kTile) - 0.5f, 0.0f), tmax);
+        const float y = std::min(std::max(p.v * float(kTile) - 0.5f, 0.0f), tmax);
+        const uint32_t x0 = uint32_t(x), y0 = uint32_t(y);
+        const uint32_t x1 = std::min(x0 + 1, kTile - 1), y1 = std::min(y0 + 1, kTile - 1);
+        const float fx = x - float(x0), fy = y - float(y0);
+        const uint8_t* a = texel(p.face, x0, y0);
+        const uint8_t* b = texel(p.face, x1, y0);
+        const uint8_t* c = texel(p.face, x0, y1);
+        const uint8_t* d = texel(p.face, x1, y1);
+        const float wa = (1 - fx) * (1 - fy), wb = fx * (1 - fy), wc = (1 - fx) * fy, wd = fx * fy;
+        for (int k = 0; k < 3; ++k)
+            out[k] = wa * ColorBuffer::u8_to_float(a[k]) + wb * ColorBuffer::u8_to_float(b[k]) +
+                     wc * ColorBuffer::u8_to_float(c[k]) + wd * ColorBuffer::u8_to_float(d[k]);
+    }
+
+    void nearest(const FacePoint& p, float* out) const {
+        const uint32_t x = std::min(uint32_t(p.u * float(kTile)), kTile - 1);
+        const uint32_t y = std::min(uint32_t(p.v * float(kTile)), kTile - 1);
+        const uint8_t* t = texel(p.face, x, y);
+        for (int k = 0; k < 3; ++k) out[k] = ColorBuffer::u8_to_float(t[k]);
+    }
+};
+
+const Texture2D& texture() {
+    static const Texture2D t;
+    return t;
+}
+
+enum PointSet { kRandom = 0, kSorted = 1, kDenseRandom = 2, kDenseSorted = 3 };
+
+const std::vector<FacePoint>& points(int set) {
+    static std::vector<FacePoint> sets[4];
+    std::vector<FacePoint>& pts = sets[set];
+    if (!pts.empty()) return pts;
+    const uint32_t F = topology()->num_faces();
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<float> d(0.0f, 1.0f);
+    if (set <= kSorted) {
+        pts.resize(1 << 18);
+        for (auto& p : pts) p = {uint32_t(rng() % F), 0, d(rng), d(rng)};
+        if (set == kSorted)
+            std::stable_sort(pts.begin(), pts.end(), [](const FacePoint& a, const FacePoint& b) {
+                return a.face < b.face;
+            });
+    } else {
+        pts.reserve(size_t(F) * 16);
+        for (uint32_t f = 0; f < F; ++f)
+            for (int k = 0; k < 16; ++k) pts.push_back({f, 0, d(rng), d(rng)});
+        if (set == kDenseRandom) std::shuffle(pts.begin(), pts.end(), rng);
+    }
+    return pts;
+}
+
+enum Method { kTexture2D = 0, kGeneral = 1, kAsGiven = 2, kAutomatic = 3 };
+
+// The weighted sums of evaluate, from color_weights for every point (u8 through the same
+// table): evaluation as it was before the fast paths.
+void general_path(const MeshColors& mc, const std::vector<FacePoint>& pts, Filter filter,
+                  float* out) {
+    const uint8_t* bytes = mc.colors().data();
+    ColorWeights w;
+    for (size_t i = 0; i < pts.size(); ++i) {
+        color_weights(mc.layout(), pts[i], filter, w);
+        float* o = out + i * 3;
+        o[0] = o[1] = o[2] = 0.0f;
+        for (uint32_t k = 0; k < w.count; ++k)
+            for (uint32_t c = 0; c < 3; ++c)
+                o[c] += w.weight[k] * ColorBuffer::u8_to_float(bytes[size_t(w.index[k]) * 3 + c]);
+    }
+}
+
+// range(0): method, range(1): 1 linear / 0 nearest, range(2): point set.
+void BM_Eval(benchmark::State& state) {
+    const int method = int(state.range(0));
+    const Filter filter = state.range(1) ? Filter::linear : Filter::nearest;
+    const std::vector<FacePoint>& pts = points(int(state.range(2)));
+    const MeshColors& mc = mesh_colors();
+    const Texture2D& tex = texture();
+    std::vector<float> out(pts.size() * 3);
+    for (auto _ : state) {
+        switch (method) {
+            case kTexture2D:
+                if (filter == Filter::linear)
+                    for (size_t i = 0; i < pts.size(); ++i) tex.bilinear(pts[i], &out[i * 3]);
+                else
+                    for (size_t i = 0; i < pts.size(); ++i) tex.nearest(pts[i], &out[i * 3]);
+                break;
+            case kGeneral:
+                general_path(mc, pts, filter, out.data());
+                break;
+            case kAsGiven:
+                evaluate(mc, pts, filter, out.data(), 0, BatchOrder::as_given);
+                break;
+            default:
+                evaluate(mc, pts, filter, out.data());
+                break;
+        }
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["ns/point"] = benchmark::Counter(
+        double(pts.size()) * 1e-9,
+        benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void EvalArgs(benchmark::internal::Benchmark* b) {
+    for (int set : {kRandom, kSorted, kDenseRandom, kDenseSorted})
+        for (int linear : {1, 0})
+            for (int method : {kTexture2D, kGeneral, kAsGiven, kAutomatic})
+                b->Args({method, linear, set});
+    b->ArgNames({"method", "linear", "points"})->Unit(benchmark::kMillisecond);
+}
+BENCHMARK(BM_Eval)->Apply(EvalArgs);
+
+}  // namespace
