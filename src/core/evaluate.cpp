@@ -524,22 +524,22 @@ class FastPath {
             const QuadCell c = quad_cell(u, v, L_);
             if (nearest_) {
                 quad_nearest(c, L_, tri_pair_, i, j);
-                return add_quad(i, j, 1.0f, acc);
+                return add(i, j, 1.0f, acc);
             }
             const CellCorners k = quad_corners(c, tri_pair_);
             for (uint32_t m = 0; m < k.count; ++m)
-                if (!add_quad(c.ci + k.di[m], c.cj + k.dj[m], k.w[m], acc)) return false;
+                if (!add(c.ci + k.di[m], c.cj + k.dj[m], k.w[m], acc)) return false;
             return true;
         }
         if (v == 0.0f || u == 0.0f || u + v >= 1.0f) return false;
         const TriCell c = tri_cell(u, v, L_);
         if (nearest_) {
             tri_nearest(c, i, j);
-            return add_tri(i, j, 1.0f, acc);
+            return add(i, j, 1.0f, acc);
         }
         const CellCorners k = tri_corners(c);
         for (uint32_t m = 0; m < k.count; ++m)
-            if (!add_tri(c.ci + k.di[m], c.cj + k.dj[m], k.w[m], acc)) return false;
+            if (!add(c.ci + k.di[m], c.cj + k.dj[m], k.w[m], acc)) return false;
         return true;
     }
 
@@ -606,47 +606,34 @@ class FastPath {
         return edge_base_[k] + (reversed_[k] ? L_ - s : s) - 1;
     }
 
-    // Adds the color at quad lattice point (i, j) as lattice_value names it; false for a
-    // border point of a layout that is not uniform. The corners of one cell are distinct
-    // colors (interior colors, or in a uniform layout, which has no degenerate edge, a
-    // vertex and edge colors of two different edges), so Acc needs no search.
-    bool add_quad(uint32_t i, uint32_t j, float weight, Acc& acc) {
+    // Adds the color at lattice point (i, j) (i + j <= L on a triangle) as lattice_value
+    // names it; false for a border point of a layout that is not uniform. The corners of
+    // one cell are distinct colors (interior colors, or in a uniform layout, which has no
+    // degenerate edge, a vertex and edge colors of two different edges), so Acc needs no
+    // search.
+    bool add(uint32_t i, uint32_t j, float weight, Acc& acc) {
         const uint32_t L = L_;
-        if (i > 0 && j > 0 && i < L && j < L) {
-            acc.add_distinct(base_ + uint64_t(j - 1) * (L - 1) + (i - 1), weight);
+        const bool quad = shape_ == FaceShape::quad;
+        if (i > 0 && j > 0 && (quad ? i < L && j < L : i + j < L)) {
+            acc.add_distinct(quad ? base_ + uint64_t(j - 1) * (L - 1) + (i - 1)
+                                  : l_.face_color_index(face_, 0, i, j),
+                             weight);
             return true;
         }
         if (uniform_ == 0) return false;
-        acc.add_distinct(quad_border_index(i, j), weight);
+        acc.add_distinct(border_index(i, j), weight);
         return true;
     }
 
-    uint64_t quad_border_index(uint32_t i, uint32_t j) {
+    // The vertex or edge color at border lattice point (i, j) of a uniform layout's face.
+    uint64_t border_index(uint32_t i, uint32_t j) {
         if (!border_loaded_) load_border();
         const uint32_t L = L_;
         if (j == 0) return i == 0 ? vertex_[0] : (i == L ? vertex_[1] : edge_color(0, i));
+        if (shape_ == FaceShape::triangle)
+            return i + j == L ? (j == L ? vertex_[2] : edge_color(1, j)) : edge_color(2, L - j);
         if (j == L) return i == L ? vertex_[2] : (i == 0 ? vertex_[3] : edge_color(2, L - i));
         return i == L ? edge_color(1, j) : edge_color(3, L - j);
-    }
-
-    // The same for triangle lattice point (i, j), i + j <= L.
-    bool add_tri(uint32_t i, uint32_t j, float weight, Acc& acc) {
-        const uint32_t R = L_;
-        if (i > 0 && j > 0 && i + j < R) {
-            acc.add_distinct(l_.face_color_index(face_, 0, i, j), weight);
-            return true;
-        }
-        if (uniform_ == 0) return false;
-        acc.add_distinct(tri_border_index(i, j), weight);
-        return true;
-    }
-
-    uint64_t tri_border_index(uint32_t i, uint32_t j) {
-        if (!border_loaded_) load_border();
-        const uint32_t R = L_;
-        if (j == 0) return i == 0 ? vertex_[0] : (i == R ? vertex_[1] : edge_color(0, i));
-        if (i + j == R) return j == R ? vertex_[2] : edge_color(1, j);
-        return edge_color(2, R - j);
     }
 
     const ColorLayout& l_;
