@@ -122,10 +122,11 @@ const std::vector<FacePoint>& points(int set) {
 
 enum Method { kTexture2D = 0, kGeneral = 1, kAsGiven = 2, kAutomatic = 3 };
 
-// The weighted sums of evaluate, from color_weights for every point (u8 through the same
-// table): evaluation as it was before the fast paths.
+// Evaluation as it was before the fast paths (8307474): every point validated, then
+// color_weights for every point and the weighted sum (u8 through the same table).
 void general_path(const MeshColors& mc, const std::vector<FacePoint>& pts, Filter filter,
                   float* out) {
+    for (size_t i = 0; i < pts.size(); ++i) validate_point(mc.layout(), pts[i], i);
     const uint8_t* bytes = mc.colors().data();
     ColorWeights w;
     for (size_t i = 0; i < pts.size(); ++i) {

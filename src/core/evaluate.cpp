@@ -667,15 +667,20 @@ constexpr size_t kGroupMinPoints = 1024;
 constexpr uint64_t kGroupFacesPerPoint = 16;
 constexpr size_t kGroupMinColorBytes = size_t(4) << 20;
 
+// True when the points' faces never decrease (stops at the first that does).
+bool in_face_order(Span<const FacePoint> points) {
+    for (size_t i = 1; i < points.size(); ++i)
+        if (points[i].face < points[i - 1].face) return false;
+    return true;
+}
+
+// For a batch not in face order: whether BatchOrder::automatic groups it.
 bool grouping_pays(const MeshColors& colors, Span<const FacePoint> points) {
     const size_t n = points.size();
     if (n < kGroupMinPoints) return false;
     if (uint64_t(std::min(n, kGroupChunk)) * kGroupFacesPerPoint < colors.topology().num_faces())
         return false;
-    if (colors.colors().size_bytes() < kGroupMinColorBytes) return false;
-    for (size_t i = 1; i < n; ++i)
-        if (points[i].face < points[i - 1].face) return true;
-    return false;  // already in face order
+    return colors.colors().size_bytes() >= kGroupMinColorBytes;
 }
 
 // A point of a grouped chunk and its position in the chunk.
@@ -734,8 +739,15 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
     const ColorBuffer& buf = colors.colors();
     const uint32_t channels = buf.channels();
     if (out_stride == 0) out_stride = channels;
+    // Points in face order (as given, or grouped) read their colors nearly in memory order,
+    // which the hardware prefetches by itself; software prefetch only pays (and otherwise
+    // costs: measured 15-25% on dense batches in face order) for points out of order.
+    const bool ordered = order != BatchOrder::by_face && in_face_order(points);
     if (order == BatchOrder::automatic)
-        order = grouping_pays(colors, points) ? BatchOrder::by_face : BatchOrder::as_given;
+        order =
+            !ordered && grouping_pays(colors, points) ? BatchOrder::by_face : BatchOrder::as_given;
+    const size_t prefetch_distance =
+        ordered || order == BatchOrder::by_face ? 0 : kPrefetchDistance;
     const uint8_t* bytes = buf.data();
     FastPath fast(layout, filter, bytes, buf.bytes_per_color());
     ColorWeights w;
@@ -757,16 +769,14 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
                 group_by_face(points.data() + begin, m, layout.topology().num_faces(), start,
                               grouped);
                 float* chunk_out = out + begin * out_stride;
-                for (size_t k = 0; k < m; ++k) {
-                    if (k + kPrefetchDistance < m)
-                        fast.prefetch(grouped[k + kPrefetchDistance].point);
+                for (size_t k = 0; k < m; ++k)
                     one(grouped[k].point, chunk_out + size_t(grouped[k].index) * out_stride);
-                }
             }
             return;
         }
         for (size_t i = 0; i < n; ++i) {
-            if (i + kPrefetchDistance < n) fast.prefetch(points[i + kPrefetchDistance]);
+            if (prefetch_distance != 0 && i + prefetch_distance < n)
+                fast.prefetch(points[i + prefetch_distance]);
             one(points[i], out + i * out_stride);
         }
     };
