@@ -739,15 +739,9 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
     const ColorBuffer& buf = colors.colors();
     const uint32_t channels = buf.channels();
     if (out_stride == 0) out_stride = channels;
-    // Points in face order (as given, or grouped) read their colors nearly in memory order,
-    // which the hardware prefetches by itself; software prefetch only pays (and otherwise
-    // costs: measured 15-25% on dense batches in face order) for points out of order.
-    const bool ordered = order != BatchOrder::by_face && in_face_order(points);
     if (order == BatchOrder::automatic)
-        order =
-            !ordered && grouping_pays(colors, points) ? BatchOrder::by_face : BatchOrder::as_given;
-    const size_t prefetch_distance =
-        ordered || order == BatchOrder::by_face ? 0 : kPrefetchDistance;
+        order = !in_face_order(points) && grouping_pays(colors, points) ? BatchOrder::by_face
+                                                                        : BatchOrder::as_given;
     const uint8_t* bytes = buf.data();
     FastPath fast(layout, filter, bytes, buf.bytes_per_color());
     ColorWeights w;
@@ -757,6 +751,12 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         constexpr uint32_t kFixed = decltype(fixed)::value;
         const uint32_t ch = kFixed != 0 ? kFixed : channels;
         const size_t n = points.size();
+        // Software prefetch for the point kPrefetchDistance ahead, unless the point before it
+        // is on the same face (dense batches in face order: its colors are on their way or
+        // cached already, and a prefetch per point measured 15-25% slower there).
+        auto prefetch = [&](const FacePoint& before, const FacePoint& p) {
+            if (p.face != before.face) fast.prefetch(p);
+        };
         auto one = [&](const FacePoint& p, float* o) {
             if (!fast.weights(p, w)) color_weights(layout, p, filter, w);
             accumulate(w, ch, read, o);
@@ -769,14 +769,18 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
                 group_by_face(points.data() + begin, m, layout.topology().num_faces(), start,
                               grouped);
                 float* chunk_out = out + begin * out_stride;
-                for (size_t k = 0; k < m; ++k)
+                for (size_t k = 0; k < m; ++k) {
+                    if (k + kPrefetchDistance < m)
+                        prefetch(grouped[k + kPrefetchDistance - 1].point,
+                                 grouped[k + kPrefetchDistance].point);
                     one(grouped[k].point, chunk_out + size_t(grouped[k].index) * out_stride);
+                }
             }
             return;
         }
         for (size_t i = 0; i < n; ++i) {
-            if (prefetch_distance != 0 && i + prefetch_distance < n)
-                fast.prefetch(points[i + prefetch_distance]);
+            if (i + kPrefetchDistance < n)
+                prefetch(points[i + kPrefetchDistance - 1], points[i + kPrefetchDistance]);
             one(points[i], out + i * out_stride);
         }
     };

@@ -61,8 +61,8 @@ enum class BatchOrder : uint8_t {
     /// larger than 4 MiB (beyond a core's caches), and the points not in face order
     /// already; as_given otherwise.
     automatic = 0,
-    /// In input order; where the points are not in face order, prefetching the colors of
-    /// the points a few places ahead (in uniform layouts): for small or already coherent
+    /// In input order, prefetching the colors of the points a few places ahead (in uniform
+    /// layouts; once per run of points on one face): for small or already coherent
     /// batches.
     as_given = 1,
     /// Grouped by face, 2^20 points at a time: a counting sort of the chunk's points by
