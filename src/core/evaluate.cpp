@@ -657,8 +657,8 @@ class FastPath {
 
 // How far ahead the as-given order prefetches (points).
 constexpr size_t kPrefetchDistance = 24;
-// BatchOrder::by_face groups chunks of this many points at a time (bounded scratch: 24
-// bytes per point of a chunk).
+// BatchOrder::by_face groups chunks of this many points at a time (bounded scratch: 20
+// bytes per point of a chunk, and a count per bucket).
 constexpr size_t kGroupChunk = size_t(1) << 20;
 // BatchOrder::automatic groups a batch by face when it has at least this many points, at
 // least one for every kGroupFacesPerPoint faces (in a chunk), colors beyond a core's

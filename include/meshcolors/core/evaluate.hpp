@@ -57,16 +57,15 @@ void color_weights(const ColorLayout& layout, const FacePoint& p, Filter filter,
 /// bytes (each point is evaluated on its own); they differ only in speed.
 enum class BatchOrder : uint8_t {
     /// by_face when it pays: at least 1024 points, at least one point per 16 faces (in a
-    /// chunk of 2^20 points), colors
-    /// larger than 4 MiB (beyond a core's caches), and the points not in face order
-    /// already; as_given otherwise.
+    /// chunk of 2^20 points), colors larger than 4 MiB (beyond a core's caches), and the
+    /// points not in face order already; as_given otherwise.
     automatic = 0,
     /// In input order, prefetching the colors of the points a few places ahead (in uniform
     /// layouts; once per run of points on one face): for small or already coherent
     /// batches.
     as_given = 1,
     /// Grouped by face, 2^20 points at a time: a counting sort of the chunk's points by
-    /// face (O(points) time; scratch of 24 bytes and at most one 4-byte count per point of
+    /// face (O(points) time; scratch of 20 bytes and at most one 4-byte count per point of
     /// a chunk), evaluated in that order, each result written to its input position.
     /// Random batches over a large cage then read the colors nearly in memory order.
     by_face = 2,
@@ -76,7 +75,7 @@ const char* to_string(BatchOrder o) noexcept;
 /// Evaluates `points` into `out`: point i's channel c goes to out[i * out_stride + c]
 /// (out_stride 0 means channels()). Validates every point first and throws naming the
 /// first invalid one; then evaluates without allocating (BatchOrder::by_face allocates its
-/// index scratch once). Same bytes as color_weights() followed by the weighted sum in
+/// scratch once per call). Same bytes as color_weights() followed by the weighted sum in
 /// weight order, for every point, whatever the order: interior cells of quads and
 /// triangles (every cell in a uniform layout, ColorLayout::uniform_resolution()) take a
 /// fast path that names their colors directly. Thread-safe on a const object.
