@@ -182,6 +182,19 @@ class ColorLayout {
     uint32_t edge_demand(uint32_t f) const { return face_resolution(f); }
     /// True when every face and edge resolution is a power of two.
     bool is_power_of_two() const;
+    /// R when the layout is uniform (uniform_resolution() != 0) and every face is a plain
+    /// quad or triangle lattice (no divided face) with no degenerate edge: every cell of
+    /// every face is then a lattice cell of resolution R needing no edge correction, edge
+    /// e's colors start at num_vertices() + e * (R - 1) and face f's at
+    /// face_color_offset(0) + f * face_color_count(0). Evaluation's fast paths use it; 0
+    /// otherwise. O(1).
+    uint32_t uniform_lattice_resolution() const {
+        return uniform_res_ && topology_->num_faces() > 0 &&
+                       face_shape(0) != FaceShape::divided &&
+                       topology_->num_degenerate_edges() == 0
+                   ? uniform_res_
+                   : 0;
+    }
 
     uint64_t num_colors() const { return num_colors_; }
     uint64_t num_vertex_colors() const { return topology_ ? topology_->num_vertices() : 0; }
