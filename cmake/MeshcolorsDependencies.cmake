@@ -8,7 +8,7 @@
 #   OpenMeshCore                  io
 #   OpenImageIO::OpenImageIO      io
 #   OpenSubdiv::osdCPU            subdiv
-#   TBB::tbb                      also subdiv, atlas, rt, transfer
+#   TBB::tbb                      also subdiv, atlas, rt, transfer, gl
 #   embree                        rt, transfer
 #   OpenGL::EGL OpenGL::OpenGL    gl
 #   TinyGLTF::TinyGLTF            exchange (Debian's shared libtinygltf)
@@ -93,6 +93,7 @@ endif()
 
 if(MESHCOLORS_NEED_GL)
     meshcolors_find_package(OpenGL MODULE COMPONENTS OpenGL EGL)
+    meshcolors_find_package(TBB CONFIG)
 endif()
 
 if(MESHCOLORS_NEED_EXCHANGE)

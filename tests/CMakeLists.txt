@@ -33,11 +33,11 @@ meshcolors_add_test_binary(subdiv meshcolors::subdiv meshcolors::nurbs meshcolor
                            TBB::tbb)
 meshcolors_add_test_binary(atlas meshcolors::atlas meshcolors::io TBB::tbb)
 meshcolors_add_test_binary(bake meshcolors::bake meshcolors::io meshcolors::subdiv TBB::tbb)
-meshcolors_add_test_binary(rt meshcolors::rt meshcolors::io meshcolors::subdiv)
+meshcolors_add_test_binary(rt meshcolors::rt meshcolors::io meshcolors::subdiv TBB::tbb)
 # gl also links rt and bake: the anisotropic test compares with a supersampled Embree
 # reference (bake::psnr).
 meshcolors_add_test_binary(gl meshcolors::gl meshcolors::rt meshcolors::bake meshcolors::io
-    meshcolors::subdiv meshcolors::atlas)
+    meshcolors::subdiv meshcolors::atlas TBB::tbb)
 # The exchange tests read exported assets back with their own OBJ reader, OpenImageIO (io)
 # and tinygltf.
 meshcolors_add_test_binary(exchange meshcolors::exchange meshcolors::io meshcolors::subdiv

@@ -12,6 +12,7 @@
 #include "json.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
+#include "meshcolors/core/memory.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 #include "progress.hpp"
 
@@ -144,13 +145,16 @@ int run_bake(const Args& args) {
                         ": raise --max-colors, or lower it with --budget, --max-resolution or "
                         "--resolution");
 
+    check_memory("bake: " + std::to_string(layout.num_colors()) + " colors",
+                 layout.num_colors() * (options.channels ? options.channels : info.channels) *
+                     bytes_per_channel(options.type));
     MeshColors colors;
     {
         ProgressLine progress("bake", quiet);
         options.progress = progress.callback();
         colors = bake::bake_texture(layout, uvs, texture, options);
     }
-    write_mesh_colors(out_path, colors);  // atomic: no partial file on failure
+    save_mesh_colors(out_path, colors, args);  // atomic: no partial file on failure
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

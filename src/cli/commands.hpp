@@ -16,6 +16,7 @@
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/layout.hpp"
+#include "meshcolors/core/mesh_colors.hpp"
 #include "meshcolors/core/topology.hpp"
 #include "meshcolors/core/wrap.hpp"
 #include "meshcolors/io/image.hpp"
@@ -87,6 +88,13 @@ struct LoadedCage {
 /// Reader warnings (unknown OBJ statements) go to stderr unless --quiet; --strict makes
 /// them errors.
 LoadedCage load_cage(const std::string& path, const Args& args);
+
+/// read_mesh_colors and write_mesh_colors (atomic) with a progress line ("load FILE: 42%",
+/// "save FILE: ...") for files of 64 MiB or more, silenced by --quiet; reading refuses
+/// colors that cannot fit in memory (core/memory.hpp) before allocating them.
+MeshColors load_mesh_colors(const std::string& path, std::shared_ptr<const Topology> topology,
+                            const Args& args);
+void save_mesh_colors(const std::string& path, const MeshColors& colors, const Args& args);
 
 /// Prints "meshcolors: warning: <text>" on stderr unless the command has --quiet.
 void warn(const Args& args, const std::string& text);

@@ -114,6 +114,8 @@ int run_crackcheck(const Args& args) {
     } else {
         note(quiet, "ray-tracing " + std::to_string(io.views) + " views at " +
                         std::to_string(io.size) + "x" + std::to_string(io.size));
+        ProgressLine building("crackcheck: scenes", quiet);
+        io.build_progress = building.callback();
         ProgressLine progress("crackcheck: images", quiet);
         io.progress = progress.callback();
         images = rt::check_images(cage.cage, surface, map, scale, io);

@@ -15,6 +15,7 @@
 #include "meshcolors/bake/bake.hpp"
 #include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/file_format.hpp"
+#include "meshcolors/core/memory.hpp"
 #include "meshcolors/core/resample.hpp"
 #include "meshcolors/io/mesh_file.hpp"
 #include "meshcolors/subdiv/density.hpp"
@@ -270,8 +271,12 @@ int run_edit(const Args& args) {
     check_output_file("--out", out_colors);
 
     const LoadedCage loaded = load_cage(cage_path, args);
-    const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
+    const MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
     const Topology& topology = *loaded.topology;
+    // The edited colors beside the old ones (about as many).
+    check_memory(
+        "edit: mesh colors beside " + colors_path + "'s " + std::to_string(colors.num_colors()),
+        2 * uint64_t(colors.colors().size_bytes()));
     EditResult r;
     switch (op) {
         case Op::subdivide_faces:

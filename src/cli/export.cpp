@@ -71,7 +71,7 @@ int run_export(const Args& args) {
     (void)choose_scheme(args, cage_path);  // --scheme checked before reading
     const LoadedCage loaded = load_cage(cage_path, args);
     const SchemeChoice choice = choose_scheme(args, loaded);  // NURBS: the exact surface
-    const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
+    const MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
     // OBJ writes the cage's polygons, which take either division; glTF's render mesh is
     // the scheme's limit surface.
     std::optional<subdiv::LimitSurface> surface;

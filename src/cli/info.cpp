@@ -283,7 +283,7 @@ int run_info(const Args& args) {
     const FaceDivision division = division_for(choice.scheme);
     InfoReport report;
     if (colors_path) {
-        const MeshColors colors = read_mesh_colors(*colors_path, loaded.topology);
+        const MeshColors colors = load_mesh_colors(*colors_path, loaded.topology, args);
         report = make_report(loaded, colors.layout());
         ColorsFileReport file;
         file.path = *colors_path;

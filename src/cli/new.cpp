@@ -7,6 +7,7 @@
 #include "meshcolors/core/color_buffer.hpp"
 #include "meshcolors/core/file_format.hpp"
 #include "meshcolors/core/fill.hpp"
+#include "meshcolors/core/memory.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
 #include "progress.hpp"
 
@@ -59,9 +60,11 @@ int run_new(const Args& args) {
 
     ColorLayout layout =
         ColorLayout::uniform(loaded.topology, resolution, positioning, division_for(scheme));
+    check_memory("new: " + std::to_string(layout.num_colors()) + " colors",
+                 layout.num_colors() * (channels * bytes_per_channel(type) + (scheme ? 12 : 0)));
     MeshColors colors(std::move(layout), channels, type);
     fill_colors(colors, loaded, scheme, function, args);
-    write_mesh_colors(out_path, colors);  // atomic: no partial file on failure
+    save_mesh_colors(out_path, colors, args);  // atomic: no partial file on failure
 
     if (!args.has("quiet")) {
         print("wrote " + out_path + ": " + std::to_string(colors.num_colors()) + " colors x " +

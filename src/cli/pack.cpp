@@ -12,6 +12,7 @@
 #include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
+#include "meshcolors/core/memory.hpp"
 #include "meshcolors/io/image.hpp"
 #include "progress.hpp"
 #include "rt_inputs.hpp"
@@ -82,13 +83,16 @@ int run_pack(const Args& args) {
     check_output_directory("--out", out_dir);
 
     const LoadedCage loaded = load_cage(cage_path, args);
-    const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
+    const MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
     const std::string scheme = drawing_scheme(args, loaded, colors_path, colors);
     // The texel format follows the data: float and half colors go to float OpenEXR levels
     // (8-bit PNG would clip and quantise them), 8-bit colors to PNG unless --float.
     const bool as_float = args.has("float") || colors.type() != ColorType::u8;
     const std::string extension =
         atlas::level_extension(as_float ? atlas::LevelFormat::f32 : atlas::LevelFormat::u8);
+    // At least every color as float texels, and a third more for the coarser levels.
+    check_memory("pack: an atlas of " + std::to_string(colors.num_colors()) + " colors",
+                 colors.num_colors() * colors.channels() * sizeof(float) * 4 / 3);
     atlas::MeshColorAtlas atlas;
     {
         ProgressLine progress("pack", args.has("quiet"));

@@ -17,6 +17,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
 #include "meshcolors/core/fill.hpp"
+#include "meshcolors/core/memory.hpp"
 #include "meshcolors/core/point_index.hpp"
 #include "progress.hpp"
 
@@ -197,7 +198,7 @@ int run_paint(const Args& args) {
 
     const LoadedCage loaded = load_cage(cage_path, args);
     choice = choose_scheme(args, loaded);  // a NURBS cage has its exact surface
-    MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
+    MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
     for (const PaintCommand& c : commands) {
         if (c.values.size() != colors.channels()) {
             throw Error(ErrorCode::invalid_argument,
@@ -207,7 +208,11 @@ int run_paint(const Args& args) {
         }
     }
 
-    // Where every color is: the limit surface with a scheme, the cage's polygons without.
+    // Where every color is: the limit surface with a scheme, the cage's polygons without;
+    // then the index over them (point_index.hpp: 20 bytes per point and its nodes).
+    check_memory("paint: the positions and spatial index of " +
+                     std::to_string(colors.num_colors()) + " colors",
+                 colors.num_colors() * (sizeof(glm::vec3) + 20 + 4));
     std::vector<glm::vec3> positions;
     if (scheme) {
         check_scheme_fits(colors_path, colors.layout().division(), scheme, true);
@@ -281,7 +286,7 @@ int run_paint(const Args& args) {
     std::sort(redraw.begin(), redraw.end());
     redraw.erase(std::unique(redraw.begin(), redraw.end()), redraw.end());
 
-    write_mesh_colors(out_path, colors);  // atomic: no partial file on failure
+    save_mesh_colors(out_path, colors, args);  // atomic: no partial file on failure
 
     if (args.has("json")) {
         JsonWriter w;

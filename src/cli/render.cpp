@@ -57,7 +57,10 @@ RenderOutput render_embree(const RenderJob& job) {
     so.tessellation_level = job.tessellation;
     so.displacement = job.displacement;
     so.displacement_scale = job.scale;
+    std::optional<ProgressLine> building(std::in_place, "render: scene", job.quiet);
+    so.progress = building->callback();
     const rt::Scene scene = rt::Scene::build(job.cage.cage, *job.surface, so);
+    building.reset();
     const rt::ColorSource source = job.colors
                                        ? rt::ColorSource::from_mesh_colors(job.colors)
                                        : rt::ColorSource::from_texture(job.texture, *job.surface);
@@ -125,6 +128,8 @@ RenderOutput render_gl_backend(const RenderJob& job) {
     in.filter = job.filter;
     in.anisotropy = job.anisotropy;
     in.id_pass = !job.id_pass_path.empty();
+    ProgressLine progress("render: tessellation", job.quiet);
+    in.progress = progress.callback();
     GlRenderOutput gl = render_gl(in);
     RenderOutput out;
     out.image = std::move(gl.image);
@@ -194,7 +199,8 @@ void load_cage_job(const Args& args, RenderJob& job, std::string& drawn) {
     const subdiv::Scheme scheme = *choice.scheme;
     job.surface = std::make_unique<subdiv::LimitSurface>(build_surface(job.cage, scheme, args));
     if (const std::string* path = args.value("colors")) {
-        job.colors = std::make_shared<const MeshColors>(read_mesh_colors(*path, job.cage.topology));
+        job.colors =
+            std::make_shared<const MeshColors>(load_mesh_colors(*path, job.cage.topology, args));
         check_division(*path, *job.colors, scheme);
     } else {
         job.texture = std::make_shared<const rt::Texture>(

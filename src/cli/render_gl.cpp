@@ -9,6 +9,7 @@
 
 #include "meshcolors/atlas/atlas.hpp"
 #include "meshcolors/core/error.hpp"
+#include "meshcolors/core/memory.hpp"
 #include "meshcolors/gl/renderer.hpp"
 #include "meshcolors/gl/tessellation.hpp"
 
@@ -32,10 +33,24 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
     options.id_pass = input.id_pass;
     gl::TessellationOptions tessellation;
     tessellation.subdivisions = input.subdivisions;
+    tessellation.progress = input.progress;
 
     gl::Renderer renderer;  // first: without EGL nothing else is worth doing
     gl::RenderMesh mesh;
     if (input.colors != nullptr) {
+        // The atlas (float texels, a third more for its levels, and the GPU's copy), the
+        // render mesh and the GPU's copy of it.
+        const MeshColors& colors = *input.colors;
+        const gl::RenderMeshSize size =
+            gl::render_mesh_size(cage, colors.layout(), input.surface, nullptr, tessellation);
+        check_memory("GL render of " + std::to_string(colors.num_colors()) + " colors (" +
+                         std::to_string(size.vertices) + " render vertices)",
+                     colors.num_colors() *
+                             (colors.channels() * sizeof(float) +
+                              (colors.type() == ColorType::u8 ? 4 : 4 * sizeof(float))) *
+                             4 / 3 +
+                         size.bytes() + size.vertices * sizeof(gl::RenderVertex) +
+                         size.indices * sizeof(uint32_t));
         const atlas::MeshColorAtlas atlas = atlas::pack_atlas(*input.colors);
         mesh = gl::tessellate(cage, input.colors->layout(), input.surface, &atlas, tessellation);
         // The texel format follows the data: 8-bit colors in rgba8, float and half colors

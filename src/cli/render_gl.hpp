@@ -10,6 +10,7 @@
 #include "meshcolors/atlas/atlas.hpp"
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/core/progress.hpp"
 #include "meshcolors/core/texture_filter.hpp"
 #include "meshcolors/core/wrap.hpp"
 #include "meshcolors/io/image.hpp"
@@ -38,6 +39,7 @@ struct GlRenderInput {
     bool lit = true;  ///< the rt layer's headlight (else unlit texture colors)
     bool id_pass = false;
     uint32_t subdivisions = 2;  ///< render-mesh cells per lattice cell
+    ProgressFunction progress;  ///< the render mesh's tessellation (gl::TessellationOptions)
 };
 
 struct GlRenderOutput {

@@ -139,7 +139,7 @@ int run_sample(const Args& args) {
 
     const LoadedCage loaded = load_cage(cage_path, args);
     choice = choose_scheme(args, loaded);  // a NURBS cage has its exact surface
-    const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
+    const MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
     std::optional<subdiv::LimitSurface> surface;
     if (scheme) {  // without one, the cage's polygons take either division
         check_scheme_fits(colors_path, colors.layout().division(), scheme, true);

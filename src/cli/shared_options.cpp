@@ -12,7 +12,9 @@
 
 #include "commands.hpp"
 #include "meshcolors/core/error.hpp"
+#include "meshcolors/core/file_format.hpp"
 #include "meshcolors/io/mesh_file.hpp"
+#include "progress.hpp"
 #include "usd_tool.hpp"
 
 namespace meshcolors::cli {
@@ -63,6 +65,28 @@ OptionSpec strict_option() {
 
 void warn(const Args& args, const std::string& text) {
     if (!args.has("quiet")) std::fprintf(stderr, "meshcolors: warning: %s\n", text.c_str());
+}
+
+namespace {
+// Files of at least this many bytes show progress while read or written.
+constexpr uint64_t kProgressBytes = uint64_t(1) << 26;
+}  // namespace
+
+MeshColors load_mesh_colors(const std::string& path, std::shared_ptr<const Topology> topology,
+                            const Args& args) {
+    std::error_code error;
+    const uintmax_t size = std::filesystem::file_size(path, error);
+    ProgressLine progress("load " + path, args.has("quiet"));
+    return read_mesh_colors(
+        path, std::move(topology),
+        !error && size >= kProgressBytes ? progress.callback() : ProgressFunction());
+}
+
+void save_mesh_colors(const std::string& path, const MeshColors& colors, const Args& args) {
+    ProgressLine progress("save " + path, args.has("quiet"));
+    write_mesh_colors(
+        path, colors,
+        colors.colors().size_bytes() >= kProgressBytes ? progress.callback() : ProgressFunction());
 }
 
 io::PixelFormat pixel_format_for(const std::string& path) {

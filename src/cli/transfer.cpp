@@ -40,7 +40,7 @@ int run_transfer(const Args& args) {
     // Inputs: both cages and FILE, before any work.
     const LoadedCage old_cage = load_cage(old_path, args);
     const LoadedCage new_cage = load_cage(new_path, args);
-    const MeshColors old_colors = read_mesh_colors(colors_path, old_cage.topology);
+    const MeshColors old_colors = load_mesh_colors(colors_path, old_cage.topology, args);
     const ColorLayout& old_layout = old_colors.layout();
     check_scheme_fits(colors_path, old_layout.division(), scheme, true);
     std::optional<subdiv::LimitSurface> old_surface, new_surface;
@@ -64,7 +64,7 @@ int run_transfer(const Args& args) {
             old_colors, old_cage.cage, old_surface ? &*old_surface : nullptr, new_layout,
             new_cage.cage, new_surface ? &*new_surface : nullptr, options);
     }
-    write_mesh_colors(out_path, result.colors);  // atomic: no partial file on failure
+    save_mesh_colors(out_path, result.colors, args);  // atomic: no partial file on failure
     const transfer::TransferReport& r = result.report;
 
     if (args.has("json")) {

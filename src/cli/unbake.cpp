@@ -64,7 +64,7 @@ int run_unbake(const Args& args) {
 
     const LoadedCage loaded = load_cage(cage_path, args);
     choice = choose_scheme(args, loaded);  // a NURBS cage has its exact surface
-    const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
+    const MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
     const FaceDivision division = colors.layout().division();
     if (scheme) check_scheme_fits(colors_path, division, scheme, true);
     std::optional<subdiv::LimitSurface> surface;

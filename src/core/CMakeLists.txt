@@ -11,6 +11,7 @@ meshcolors_add_layer(core
         fill.cpp
         half.cpp
         layout.cpp
+        memory.cpp
         mesh_colors.cpp
         mipmap.cpp
         paint.cpp

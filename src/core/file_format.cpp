@@ -12,6 +12,7 @@
 
 #include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/error.hpp"
+#include "meshcolors/core/memory.hpp"
 
 // The byte-level specification of this file is docs/file-format.md; keep the two in step.
 
@@ -561,16 +562,22 @@ std::vector<uint8_t> read_whole_file(const std::string& path) {
     return bytes;
 }
 
-void write_mesh_colors(const std::string& path, const MeshColors& colors) {
+void write_mesh_colors(const std::string& path, const MeshColors& colors,
+                       const ProgressFunction& progress) {
     // Streamed: the header, then the colors chunk by chunk, the checksum computed on the
     // way; no copy of the colors is made. Atomic: no partial file on failure.
     const std::vector<uint8_t> prefix = encode_prefix(colors);
     AtomicFile file(path);
     uint32_t c = crc32_update(0xFFFFFFFFu, prefix.data(), prefix.size());
     file.write(prefix.data(), prefix.size());
+    const uint64_t total = colors.colors().size_bytes();
+    uint64_t done = 0;
     for_each_color_chunk(colors.colors(), [&](const uint8_t* d, size_t n) {
         c = crc32_update(c, d, n);
         file.write(d, n);
+        done += n;
+        if (progress && !progress(done, total))
+            throw Error(ErrorCode::cancelled, path + ": writing cancelled");
     });
     uint8_t checksum[kChecksumSize];
     put_u32(checksum, c ^ 0xFFFFFFFFu);
@@ -578,7 +585,8 @@ void write_mesh_colors(const std::string& path, const MeshColors& colors) {
     file.commit();
 }
 
-MeshColors read_mesh_colors(const std::string& path, std::shared_ptr<const Topology> topology) {
+MeshColors read_mesh_colors(const std::string& path, std::shared_ptr<const Topology> topology,
+                            const ProgressFunction& progress) {
     // Streamed into the final buffer: one pass checks the checksum in chunks, a second
     // reads the resolutions and then the colors straight into the colors' own storage, so
     // reading costs the colors and the layout, never a copy of the file.
@@ -587,6 +595,11 @@ MeshColors read_mesh_colors(const std::string& path, std::shared_ptr<const Topol
     const Parsed p = parse_file_header(in, path);
     std::vector<uint8_t> sections(p.colors_offset - p.face_res_offset);
     in.read(p.face_res_offset, sections.data(), sections.size());
+    // The colors' own bytes, and the layout's (about 4 bytes per color offset and
+    // resolution entry: the sections' size, twice over).
+    check_memory("reading " + path + " (" + std::to_string(p.info.num_colors) + " colors)",
+                 p.info.num_colors * p.info.channels * bytes_per_channel(p.info.type) +
+                     2 * uint64_t(sections.size()));
     MeshColors colors(decode_layout(p, sections.data(), topology, path), p.info.channels,
                       p.info.type);
     ColorBuffer& buffer = colors.colors();
@@ -596,6 +609,8 @@ MeshColors read_mesh_colors(const std::string& path, std::shared_ptr<const Topol
         uint8_t* chunk = buffer.data() + at;
         in.read(p.colors_offset + at, chunk, n);
         if (width > 1) le_to_host(chunk, chunk, n / width, width);  // in place, value by value
+        if (progress && !progress(at + n, buffer.size_bytes()))
+            throw Error(ErrorCode::cancelled, path + ": reading cancelled");
     }
     return colors;
 }

@@ -22,5 +22,5 @@ meshcolors_add_layer(gl
         tessellation.cpp
         ${_mc_shader_cpp}
     PUBLIC_DEPENDS meshcolors::core meshcolors::atlas meshcolors::subdiv
-    PRIVATE_DEPENDS OpenGL::EGL OpenGL::OpenGL)
+    PRIVATE_DEPENDS OpenGL::EGL OpenGL::OpenGL TBB::tbb)
 target_include_directories(meshcolors_gl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

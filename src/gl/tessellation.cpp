@@ -2,6 +2,9 @@
 
 #include "meshcolors/gl/tessellation.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -12,6 +15,8 @@
 
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/fill.hpp"
+#include "meshcolors/core/memory.hpp"
+#include "meshcolors/core/span.hpp"
 
 namespace meshcolors::gl {
 namespace {
@@ -135,7 +140,176 @@ void append_trimmed_patches(const Cage& cage, const ColorLayout& layout,
     }
 }
 
+/// Where each drawn face's grids go in the render mesh: its first vertex and index, and the
+/// block resolution and atlas attributes of each of its sub-faces.
+struct FaceGrids {
+    std::vector<uint64_t> first_vertex, first_index;  // num_faces + 1 offsets
+};
+
+/// Vertices and indices of the grid of level n (triangular or square).
+uint64_t grid_vertices(bool triangle, uint64_t n) {
+    return triangle ? (n + 1) * (n + 2) / 2 : (n + 1) * (n + 1);
+}
+uint64_t grid_indices(bool triangle, uint64_t n) { return (triangle ? 3 : 6) * n * n; }
+
+uint32_t block_resolution_of(const ColorLayout& layout, const atlas::MeshColorAtlas* atlas,
+                             uint32_t f, uint32_t s) {
+    if (atlas == nullptr) return layout.lattice_resolution(f);
+    const size_t b = size_t(atlas->face_block[f]) + s;
+    if (b >= atlas->blocks.size() || atlas->blocks[b].face != f || atlas->blocks[b].sub != s) {
+        throw Error(ErrorCode::invalid_argument, "tessellation: the atlas has no block for face " +
+                                                     std::to_string(f) + " sub-face " +
+                                                     std::to_string(s));
+    }
+    return atlas->blocks[b].resolution;
+}
+
+bool drawn_as_grid(const Cage& cage, const subdiv::LimitSurface* surface, uint32_t f) {
+    if (surface != nullptr && surface->is_hole(f)) return false;
+    // A trimmed patch's span faces: append_trimmed_patches draws them.
+    return !(cage.nurbs && cage.nurbs->in_trimmed_patch(f));
+}
+
+/// Writes face f's grids (vertices, face points and triangles) at their offsets.
+void write_face_grids(const ColorLayout& layout, const atlas::MeshColorAtlas* atlas,
+                      const std::vector<uint8_t>& open_sides, uint32_t k, uint32_t f,
+                      uint64_t first_vertex, uint64_t first_index, FacePoint* points,
+                      RenderVertex* vertices, uint32_t* indices) {
+    const bool triangle = layout.face_shape(f) == FaceShape::triangle;
+    const bool half = layout.face_shape(f) == FaceShape::divided;
+    uint64_t v = first_vertex;
+    uint32_t* out = indices + first_index;
+    for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
+        const uint32_t block_resolution = block_resolution_of(layout, atlas, f, s);
+        glm::vec2 block_origin(0.0f);
+        uint32_t open = 0;
+        bool lone = triangle;
+        if (atlas != nullptr) {
+            const size_t b = size_t(atlas->face_block[f]) + s;
+            block_origin = glm::vec2(atlas->blocks[b].origin_s);
+            open = open_sides[b];
+            lone = triangle && atlas->blocks[b].partner == kInvalidIndex;
+        }
+        const uint32_t n = block_resolution * k;
+        const float max_level = float(log2_floor(block_resolution));
+        const uint32_t first = static_cast<uint32_t>(v);
+        // Vertex (i, j) of the grid; triangles keep i + j <= n.
+        for (uint32_t j = 0; j <= n; ++j) {
+            for (uint32_t i = 0; i <= (triangle ? n - j : n); ++i) {
+                FacePoint p;
+                p.face = f;
+                p.sub = s;
+                // On the canonical edge-parameter grid (layout.hpp), as the tracer's grid
+                // points: a neighbour along a shared edge holds exactly 1 - x (sub-faces
+                // of a divided face span half an edge: 2 * (i / 2n)), and u + v is exactly
+                // 1 on a triangle's diagonal.
+                const uint64_t steps = half ? 2 * uint64_t(n) : n;
+                const float scale = half ? 2.0f : 1.0f;
+                p.u = scale * canonical_edge_parameter(i, steps);
+                p.v = scale * canonical_edge_parameter(j, steps);
+                points[v] = p;
+                RenderVertex vertex;
+                vertex.face_uv = {p.u, p.v};
+                vertex.face = f;
+                vertex.sub = s;
+                vertex.max_level = max_level;
+                vertex.block_origin = block_origin;
+                vertex.block_resolution = float(block_resolution);
+                vertex.open_sides = float(open);
+                vertex.lone_triangle = lone ? 1.0f : 0.0f;
+                vertices[v++] = vertex;
+            }
+        }
+        auto put = [&](uint32_t a, uint32_t b, uint32_t c) {
+            out[0] = a;
+            out[1] = b;
+            out[2] = c;
+            out += 3;
+        };
+        if (triangle) {
+            // Row j starts at first + sum_{r < j} (n - r + 1).
+            auto index = [&](uint32_t i, uint32_t j) {
+                return first + j * (n + 1) - j * (j - 1) / 2 + i;
+            };
+            for (uint32_t j = 0; j < n; ++j) {
+                for (uint32_t i = 0; i + j < n; ++i) {
+                    put(index(i, j), index(i + 1, j), index(i, j + 1));
+                    if (i + j + 1 < n) put(index(i + 1, j), index(i + 1, j + 1), index(i, j + 1));
+                }
+            }
+        } else {
+            auto index = [&](uint32_t i, uint32_t j) { return first + j * (n + 1) + i; };
+            for (uint32_t j = 0; j < n; ++j) {
+                for (uint32_t i = 0; i < n; ++i) {
+                    // Split along the cell's (0,0)-(1,1) diagonal, like triangle-pair
+                    // positioning splits a quad.
+                    put(index(i, j), index(i + 1, j), index(i + 1, j + 1));
+                    put(index(i, j), index(i + 1, j + 1), index(i, j + 1));
+                }
+            }
+        }
+    }
+}
+
+/// Where the surface has no normal (degenerate derivatives) or there is no surface: the
+/// area-weighted normals of the triangles [first_index, end_index), which use only the
+/// vertices [first_vertex, end_vertex) (a face's own grids, or the trimmed patches).
+void fill_missing_normals(RenderMesh& mesh, uint64_t first_vertex, uint64_t end_vertex,
+                          uint64_t first_index, uint64_t end_index) {
+    std::vector<glm::vec3> accumulated(end_vertex - first_vertex, glm::vec3(0.0f));
+    for (uint64_t t = first_index; t + 2 < end_index; t += 3) {
+        const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+        const glm::vec3 n = glm::cross(mesh.vertices[b].position - mesh.vertices[a].position,
+                                       mesh.vertices[c].position - mesh.vertices[a].position);
+        accumulated[a - first_vertex] += n;
+        accumulated[b - first_vertex] += n;
+        accumulated[c - first_vertex] += n;
+    }
+    for (uint64_t i = first_vertex; i < end_vertex; ++i) {
+        glm::vec3& normal = mesh.vertices[i].normal;
+        if (!(glm::dot(normal, normal) > 0.0f)) {
+            const float length = glm::length(accumulated[i - first_vertex]);
+            normal = length > 0.0f ? accumulated[i - first_vertex] / length
+                                   : glm::vec3(0.0f, 0.0f, 1.0f);
+        }
+    }
+}
+
+/// Faces per step of the tessellation: each step runs on TBB, progress between steps.
+constexpr uint32_t kFacesPerStep = 1u << 14;
+
 }  // namespace
+
+RenderMeshSize render_mesh_size(const Cage& cage, const ColorLayout& layout,
+                                const subdiv::LimitSurface* surface,
+                                const atlas::MeshColorAtlas* atlas,
+                                const TessellationOptions& options) {
+    RenderMeshSize size;
+    const Topology& topology = layout.topology();
+    const uint64_t k = std::max<uint32_t>(options.subdivisions, 1);
+    for (uint32_t f = 0; f < topology.num_faces(); ++f) {
+        if (!drawn_as_grid(cage, surface, f)) continue;
+        const bool triangle = layout.face_shape(f) == FaceShape::triangle;
+        for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
+            const uint64_t n = uint64_t(block_resolution_of(layout, atlas, f, s)) * k;
+            size.vertices += grid_vertices(triangle, n);
+            size.indices += grid_indices(triangle, n);
+        }
+    }
+    if (cage.nurbs != nullptr) {
+        for (uint32_t p = 0; p < cage.nurbs->patches.size(); ++p) {
+            if (const NurbsRenderMesh* trimmed = cage.nurbs->render_mesh(p)) {
+                size.vertices += trimmed->points.size();
+                size.indices += trimmed->triangles.size();
+            }
+        }
+    }
+    return size;
+}
+
+uint64_t RenderMeshSize::bytes() const {
+    return vertices * (sizeof(RenderVertex) + sizeof(FacePoint)) + indices * sizeof(uint32_t);
+}
 
 RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
                       const subdiv::LimitSurface* surface, const atlas::MeshColorAtlas* atlas,
@@ -170,156 +344,122 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
         }
     }
 
+    // Where every face's grids go: counted first (checking the atlas's blocks), so that
+    // the faces can then be written in parallel, each at its own offsets, giving the same
+    // bytes for any number of threads.
     const uint32_t k = options.subdivisions;
+    const uint32_t num_faces = topology.num_faces();
+    FaceGrids grids;
+    grids.first_vertex.assign(size_t(num_faces) + 1, 0);
+    grids.first_index.assign(size_t(num_faces) + 1, 0);
+    for (uint32_t f = 0; f < num_faces; ++f) {
+        uint64_t vertices = 0, indices = 0;
+        if (drawn_as_grid(cage, surface, f)) {
+            const bool triangle = layout.face_shape(f) == FaceShape::triangle;
+            for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
+                const uint64_t n = uint64_t(block_resolution_of(layout, atlas, f, s)) * k;
+                vertices += grid_vertices(triangle, n);
+                indices += grid_indices(triangle, n);
+            }
+        }
+        grids.first_vertex[f + 1] = grids.first_vertex[f] + vertices;
+        grids.first_index[f + 1] = grids.first_index[f] + indices;
+    }
+    const uint64_t grid_vertex_count = grids.first_vertex[num_faces];
+    const uint64_t grid_index_count = grids.first_index[num_faces];
+    RenderMeshSize size = render_mesh_size(cage, layout, surface, atlas, options);
+    if (size.vertices >= (uint64_t(1) << 32)) {
+        throw Error(ErrorCode::unsupported,
+                    "tessellation: " + std::to_string(size.vertices) +
+                        " vertices do not fit 32-bit indices; lower --subdivisions");
+    }
+    // The mesh itself, and per step the limit points of its vertices and UVs.
+    const uint64_t step_vertices =
+        num_faces == 0 ? 0 : grid_vertex_count / num_faces * kFacesPerStep + 1;
+    check_memory("GL tessellation (" + std::to_string(size.vertices) + " vertices, " +
+                     std::to_string(size.indices / 3) + " triangles)",
+                 size.bytes() + step_vertices * (sizeof(subdiv::LimitPoint) + sizeof(glm::dvec2)));
+
     const std::vector<uint8_t> open_sides =
         atlas != nullptr ? continuing_sides(*atlas, topology) : std::vector<uint8_t>();
-    std::vector<FacePoint> points;
-    for (uint32_t f = 0; f < topology.num_faces(); ++f) {
-        if (surface != nullptr && surface->is_hole(f)) continue;
-        // A trimmed patch's span faces: append_trimmed_patches draws them.
-        if (cage.nurbs && cage.nurbs->in_trimmed_patch(f)) continue;
-        const bool triangle = layout.face_shape(f) == FaceShape::triangle;
-        for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
-            uint32_t block_resolution = layout.lattice_resolution(f);
-            if (atlas != nullptr) {
-                const size_t b = size_t(atlas->face_block[f]) + s;
-                if (b >= atlas->blocks.size() || atlas->blocks[b].face != f ||
-                    atlas->blocks[b].sub != s) {
-                    throw Error(ErrorCode::invalid_argument,
-                                "tessellation: the atlas has no block for face " +
-                                    std::to_string(f) + " sub-face " + std::to_string(s));
-                }
-                block_resolution = atlas->blocks[b].resolution;
-            }
-            glm::vec2 block_origin(0.0f);
-            uint32_t open = 0;
-            bool lone = triangle;
-            if (atlas != nullptr) {
-                const size_t b = size_t(atlas->face_block[f]) + s;
-                block_origin = glm::vec2(atlas->blocks[b].origin_s);
-                open = open_sides[b];
-                lone = triangle && atlas->blocks[b].partner == kInvalidIndex;
-            }
-            const uint32_t n = block_resolution * k;
-            const float max_level = float(log2_floor(block_resolution));
-            const uint32_t first = static_cast<uint32_t>(points.size());
-            // Vertex (i, j) of the grid; triangles keep i + j <= n.
-            for (uint32_t j = 0; j <= n; ++j) {
-                for (uint32_t i = 0; i <= (triangle ? n - j : n); ++i) {
-                    FacePoint p;
-                    p.face = f;
-                    p.sub = s;
-                    // On the canonical edge-parameter grid (layout.hpp), as the tracer's
-                    // grid points: a neighbour along a shared edge holds exactly 1 - x
-                    // (sub-faces of a divided face span half an edge: 2 * (i / 2n)), and
-                    // u + v is exactly 1 on a triangle's diagonal.
-                    const bool half = layout.face_shape(f) == FaceShape::divided;
-                    const uint64_t steps = half ? 2 * uint64_t(n) : n;
-                    const float scale = half ? 2.0f : 1.0f;
-                    p.u = scale * canonical_edge_parameter(i, steps);
-                    p.v = scale * canonical_edge_parameter(j, steps);
-                    points.push_back(p);
-                    RenderVertex vertex;
-                    vertex.face_uv = {p.u, p.v};
-                    vertex.face = f;
-                    vertex.sub = s;
-                    vertex.max_level = max_level;
-                    vertex.block_origin = block_origin;
-                    vertex.block_resolution = float(block_resolution);
-                    vertex.open_sides = float(open);
-                    vertex.lone_triangle = lone ? 1.0f : 0.0f;
-                    mesh.vertices.push_back(vertex);
-                }
-            }
-            if (triangle) {
-                // Row j starts at first + sum_{r < j} (n - r + 1).
-                auto index = [&](uint32_t i, uint32_t j) {
-                    return first + j * (n + 1) - j * (j - 1) / 2 + i;
-                };
-                for (uint32_t j = 0; j < n; ++j) {
-                    for (uint32_t i = 0; i + j < n; ++i) {
-                        mesh.indices.insert(mesh.indices.end(),
-                                            {index(i, j), index(i + 1, j), index(i, j + 1)});
-                        if (i + j + 1 < n) {
-                            mesh.indices.insert(
-                                mesh.indices.end(),
-                                {index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)});
-                        }
-                    }
-                }
-            } else {
-                auto index = [&](uint32_t i, uint32_t j) { return first + j * (n + 1) + i; };
-                for (uint32_t j = 0; j < n; ++j) {
-                    for (uint32_t i = 0; i < n; ++i) {
-                        // Split along the cell's (0,0)-(1,1) diagonal, like triangle-pair
-                        // positioning splits a quad.
-                        mesh.indices.insert(mesh.indices.end(),
-                                            {index(i, j), index(i + 1, j), index(i + 1, j + 1),
-                                             index(i, j), index(i + 1, j + 1), index(i, j + 1)});
-                    }
-                }
-            }
-        }
-    }
-
+    std::vector<FacePoint> points(grid_vertex_count);
+    mesh.vertices.resize(grid_vertex_count);
+    mesh.indices.resize(grid_index_count);
     append_trimmed_patches(cage, layout, atlas, open_sides, points, mesh);
+    const uint64_t total_vertices = mesh.vertices.size();
 
-    // Positions and normals.
-    std::vector<subdiv::LimitPoint> limit;
-    if (surface != nullptr) {
-        limit = surface->evaluate(points);
-        for (size_t i = 0; i < points.size(); ++i) {
-            mesh.vertices[i].position = glm::vec3(limit[i].position);
-            mesh.vertices[i].normal = glm::vec3(limit[i].normal);
+    // Face by face in steps of kFacesPerStep (progress between steps): the grids, their
+    // positions and normals, 4D coordinates and UVs, each face independent.
+    const bool cage_uvs = !options.uvs && surface == nullptr && cage.has_uvs();
+    const bool surface_uvs = !options.uvs && surface != nullptr && surface->has_uvs();
+    auto finish_vertices = [&](uint64_t begin, uint64_t end) {
+        const Span<const FacePoint> range(points.data() + begin, end - begin);
+        if (surface != nullptr) {
+            std::vector<subdiv::LimitPoint> limit(end - begin);
+            surface->evaluate(range, limit.data());
+            for (uint64_t i = begin; i < end; ++i) {
+                mesh.vertices[i].position = glm::vec3(limit[i - begin].position);
+                mesh.vertices[i].normal = glm::vec3(limit[i - begin].normal);
+            }
+        } else {
+            tbb::parallel_for(tbb::blocked_range<uint64_t>(begin, end, 4096),
+                              [&](const tbb::blocked_range<uint64_t>& r) {
+                                  for (uint64_t i = r.begin(); i != r.end(); ++i)
+                                      mesh.vertices[i].position =
+                                          cage_position(cage, layout, points[i]);
+                              });
         }
-    } else {
-        for (size_t i = 0; i < points.size(); ++i) {
-            mesh.vertices[i].position = cage_position(cage, layout, points[i]);
+        if (surface_uvs) {
+            std::vector<glm::dvec2> uvs(end - begin);
+            surface->evaluate_uv(range, uvs.data());
+            for (uint64_t i = begin; i < end; ++i) mesh.vertices[i].uv = glm::vec2(uvs[i - begin]);
         }
+        tbb::parallel_for(tbb::blocked_range<uint64_t>(begin, end, 4096),
+                          [&](const tbb::blocked_range<uint64_t>& r) {
+                              for (uint64_t i = r.begin(); i != r.end(); ++i) {
+                                  RenderVertex& vertex = mesh.vertices[i];
+                                  if (atlas != nullptr) {
+                                      const atlas::TexCoord4 t = atlas->coordinate(points[i]);
+                                      vertex.ts = t.ts;
+                                      vertex.td = t.td;
+                                  }
+                                  if (options.uvs)
+                                      vertex.uv = options.uvs(points[i]);
+                                  else if (cage_uvs)
+                                      vertex.uv = cage_uv(cage, layout, points[i]);
+                              }
+                          });
+    };
+    const uint64_t steps = (uint64_t(num_faces) + kFacesPerStep - 1) / kFacesPerStep;
+    for (uint64_t step = 0; step < steps; ++step) {
+        const uint32_t f0 = uint32_t(step * kFacesPerStep);
+        const uint32_t f1 = uint32_t(std::min<uint64_t>(num_faces, f0 + uint64_t(kFacesPerStep)));
+        tbb::parallel_for(
+            tbb::blocked_range<uint32_t>(f0, f1, 64), [&](const tbb::blocked_range<uint32_t>& r) {
+                for (uint32_t f = r.begin(); f != r.end(); ++f) {
+                    if (grids.first_vertex[f + 1] == grids.first_vertex[f]) continue;
+                    write_face_grids(layout, atlas, open_sides, k, f, grids.first_vertex[f],
+                                     grids.first_index[f], points.data(), mesh.vertices.data(),
+                                     mesh.indices.data());
+                }
+            });
+        finish_vertices(grids.first_vertex[f0], grids.first_vertex[f1]);
+        tbb::parallel_for(
+            tbb::blocked_range<uint32_t>(f0, f1, 64), [&](const tbb::blocked_range<uint32_t>& r) {
+                for (uint32_t f = r.begin(); f != r.end(); ++f)
+                    fill_missing_normals(mesh, grids.first_vertex[f], grids.first_vertex[f + 1],
+                                         grids.first_index[f], grids.first_index[f + 1]);
+            });
+        if (options.progress && !options.progress(f1, uint64_t(num_faces) + 1))
+            throw Error(ErrorCode::cancelled, "tessellation cancelled");
     }
-    // Where the surface has no normal (degenerate derivatives) or there is no surface: the
-    // area-weighted normals of the face's own grid triangles.
-    std::vector<glm::vec3> accumulated(mesh.vertices.size(), glm::vec3(0.0f));
-    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-        const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
-        const glm::vec3 n = glm::cross(mesh.vertices[b].position - mesh.vertices[a].position,
-                                       mesh.vertices[c].position - mesh.vertices[a].position);
-        accumulated[a] += n;
-        accumulated[b] += n;
-        accumulated[c] += n;
-    }
-    for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-        glm::vec3& normal = mesh.vertices[i].normal;
-        if (!(glm::dot(normal, normal) > 0.0f)) {
-            const float length = glm::length(accumulated[i]);
-            normal = length > 0.0f ? accumulated[i] / length : glm::vec3(0.0f, 0.0f, 1.0f);
-        }
-    }
-
-    // 4D mesh color texture coordinates.
-    if (atlas != nullptr) {
-        for (size_t i = 0; i < points.size(); ++i) {
-            const atlas::TexCoord4 t = atlas->coordinate(points[i]);
-            mesh.vertices[i].ts = t.ts;
-            mesh.vertices[i].td = t.td;
-        }
-    }
-
-    // UVs for 2D textures.
-    if (options.uvs) {
-        for (size_t i = 0; i < points.size(); ++i) mesh.vertices[i].uv = options.uvs(points[i]);
-        mesh.has_uvs = true;
-    } else if (surface != nullptr && surface->has_uvs()) {
-        std::vector<glm::dvec2> uvs(points.size());
-        surface->evaluate_uv(points, uvs.data());
-        for (size_t i = 0; i < points.size(); ++i) mesh.vertices[i].uv = glm::vec2(uvs[i]);
-        mesh.has_uvs = true;
-    } else if (surface == nullptr && cage.has_uvs()) {
-        for (size_t i = 0; i < points.size(); ++i) {
-            mesh.vertices[i].uv = cage_uv(cage, layout, points[i]);
-        }
-        mesh.has_uvs = true;
-    }
+    // The trimmed patches' vertices, after the grids.
+    finish_vertices(grid_vertex_count, total_vertices);
+    fill_missing_normals(mesh, grid_vertex_count, total_vertices, grid_index_count,
+                         mesh.indices.size());
+    if (options.progress && !options.progress(uint64_t(num_faces) + 1, uint64_t(num_faces) + 1))
+        throw Error(ErrorCode::cancelled, "tessellation cancelled");
+    mesh.has_uvs = options.uvs || surface_uvs || cage_uvs;
     return mesh;
 }
 

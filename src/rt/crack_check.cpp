@@ -303,6 +303,15 @@ ImageCrackReport check_images(const Cage& cage, const subdiv::LimitSurface& surf
     so.displacement = displacement;
     so.displacement_scale = scale;
     so.canonical_borders = options.canonical_borders;
+    // Each build reports over its faces: the displaced scene the first half, the reference
+    // the second.
+    auto half = [&](uint64_t first) -> ProgressFunction {
+        if (!options.build_progress) return {};
+        return [&options, first](uint64_t done, uint64_t total) {
+            return options.build_progress(first * total + done, 2 * total);
+        };
+    };
+    so.progress = half(0);
     const Scene displaced = Scene::build(cage, surface, so);
     const double lo = scale * double(displacement->min_value());
     const double hi = scale * double(displacement->max_value());
@@ -321,6 +330,7 @@ ImageCrackReport check_images(const Cage& cage, const subdiv::LimitSurface& surf
     ro.displacement =
         std::make_shared<const DisplacementMap>(DisplacementMap::constant(float(inner)));
     ro.displacement_scale = 1.0;
+    ro.progress = half(1);
     const Scene reference = Scene::build(cage, surface, ro);
     ImageCrackReport report;
     report.size = options.size;

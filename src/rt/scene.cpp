@@ -18,6 +18,7 @@
 
 #include "grid_points.hpp"
 #include "meshcolors/core/error.hpp"
+#include "meshcolors/core/memory.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
 namespace meshcolors::rt {
@@ -360,86 +361,143 @@ Scene Scene::build(const Cage& cage, const subdiv::LimitSurface& surface,
     } else {
         // One independent grid per face (per sub-face of a divided face); the span faces of
         // trimmed CAD patches are drawn through the patch's render triangulation instead.
-        struct GridKey {
-            uint32_t f, sub, i, j, n;  ///< n = 0: a free point (grid_points holds it)
-        };
-        std::vector<GridKey> keys;
+        // Every face's points and triangles are counted first, so that the faces can be
+        // written and displaced in parallel, each at its own offsets: the same bytes for
+        // any number of threads.
         std::vector<uint32_t>& tris = m->grid_triangles;
         std::vector<FacePoint>& own = m->grid_points;
         const NurbsModel* nurbs = cage.nurbs.get();
+        auto grid_level = [&](uint32_t f) {
+            return m->layout.face_shape(f) == FaceShape::divided ? m->level / 2 : m->level;
+        };
+        std::vector<uint64_t> first_point(size_t(num_faces) + 1, 0);
+        std::vector<uint64_t> first_index(size_t(num_faces) + 1, 0);
         for (uint32_t f = 0; f < num_faces; ++f) {
-            if (surface.is_hole(f)) continue;
-            if (nurbs != nullptr && nurbs->in_trimmed_patch(f))
-                continue;  // drawn below, through its patch's render triangulation
-            const bool triangle = m->grid->is_triangle(f);
-            const uint32_t subs = m->layout.num_subfaces(f);
-            const uint32_t n =
-                m->layout.face_shape(f) == FaceShape::divided ? m->level / 2 : m->level;
-            std::vector<uint32_t> index((n + 1) * (n + 1), kInvalidIndex);
-            for (uint32_t s = 0; s < subs; ++s) {
-                for (uint32_t j = 0; j <= n; ++j)
-                    for (uint32_t i = 0; i <= n; ++i) {
-                        if (triangle && i + j > n) continue;
-                        index[j * (n + 1) + i] = uint32_t(own.size());
-                        own.push_back(m->grid->own(f, s, i, j, n));
-                        keys.push_back({f, s, i, j, n});
-                    }
-                for (uint32_t j = 0; j < n; ++j)
-                    for (uint32_t i = 0; i < n; ++i) {
-                        const uint32_t a = index[j * (n + 1) + i], b = index[j * (n + 1) + i + 1];
-                        const uint32_t d = index[(j + 1) * (n + 1) + i];
-                        if (triangle) {
-                            if (i + j + 1 > n) continue;
-                            tris.insert(tris.end(), {a, b, d});
-                            if (i + j + 2 <= n) {
-                                const uint32_t c = index[(j + 1) * (n + 1) + i + 1];
-                                tris.insert(tris.end(), {b, c, d});
-                            }
-                        } else {
-                            const uint32_t c = index[(j + 1) * (n + 1) + i + 1];
-                            tris.insert(tris.end(), {a, b, c, a, c, d});
-                        }
-                    }
+            uint64_t points = 0, indices = 0;
+            // Trimmed patches' span faces are drawn below, through their render triangulation.
+            if (!surface.is_hole(f) && !(nurbs != nullptr && nurbs->in_trimmed_patch(f))) {
+                const uint64_t n = grid_level(f), subs = m->layout.num_subfaces(f);
+                const bool triangle = m->grid->is_triangle(f);
+                points = subs * (triangle ? (n + 1) * (n + 2) / 2 : (n + 1) * (n + 1));
+                indices = subs * 3 * (triangle ? n * n : 2 * n * n);
             }
+            first_point[f + 1] = first_point[f] + points;
+            first_index[f + 1] = first_index[f] + indices;
+        }
+        uint64_t free_points = 0, free_indices = 0;
+        for (uint32_t p = 0; nurbs != nullptr && p < nurbs->patches.size(); ++p) {
+            if (const NurbsRenderMesh* trimmed = nurbs->render_mesh(p)) {
+                free_points += trimmed->points.size();
+                free_indices += trimmed->triangles.size();
+            }
+        }
+        const uint64_t grid_points = first_point[num_faces], grid_indices = first_index[num_faces];
+        const uint64_t total_points = grid_points + free_points;
+        const uint64_t total_indices = grid_indices + free_indices;
+        if (total_points >= (uint64_t(1) << 32) || total_indices / 3 >= (uint64_t(1) << 32))
+            throw Error(ErrorCode::invalid_argument,
+                        name + ": tessellation too large; lower the tessellation level");
+        // Face points, positions and Embree's copies (vertices padded to 16 bytes,
+        // indices), and Embree's BVH over the triangles (about 96 bytes each, measured).
+        check_memory(name + ": Embree scene of " + std::to_string(total_points) + " points and " +
+                         std::to_string(total_indices / 3) + " triangles (tessellation level " +
+                         std::to_string(m->level) + ")",
+                     total_points * (sizeof(FacePoint) + sizeof(glm::dvec3) + 4 * sizeof(float)) +
+                         total_indices * 2 * sizeof(uint32_t) + total_indices / 3 * 96);
+        own.resize(total_points);
+        tris.resize(total_indices);
+        std::vector<glm::dvec3> positions(total_points);
+        auto write_faces = [&](uint32_t f0, uint32_t f1) {
+            for (uint32_t f = f0; f < f1; ++f) {
+                if (first_point[f + 1] == first_point[f]) continue;
+                const bool triangle = m->grid->is_triangle(f);
+                const uint32_t n = grid_level(f);
+                uint32_t* t = tris.data() + first_index[f];
+                uint64_t next = first_point[f];
+                for (uint32_t s = 0; s < m->layout.num_subfaces(f); ++s) {
+                    const uint32_t first = uint32_t(next);
+                    for (uint32_t j = 0; j <= n; ++j)
+                        for (uint32_t i = 0; i <= (triangle ? n - j : n); ++i)
+                            own[next++] = m->grid->own(f, s, i, j, n);
+                    // Point (i, j) of the sub-face's grid; triangles keep i + j <= n.
+                    auto at = [&](uint32_t i, uint32_t j) {
+                        return triangle ? first + j * (n + 1) - j * (j - 1) / 2 + i
+                                        : first + j * (n + 1) + i;
+                    };
+                    auto put = [&](uint32_t x, uint32_t y, uint32_t z) {
+                        t[0] = x;
+                        t[1] = y;
+                        t[2] = z;
+                        t += 3;
+                    };
+                    for (uint32_t j = 0; j < n; ++j)
+                        for (uint32_t i = 0; i < n; ++i) {
+                            const uint32_t a = at(i, j), b = at(i + 1, j), d = at(i, j + 1);
+                            if (triangle) {
+                                if (i + j + 1 > n) continue;
+                                put(a, b, d);
+                                if (i + j + 2 <= n) put(b, at(i + 1, j + 1), d);
+                            } else {
+                                const uint32_t c = at(i + 1, j + 1);
+                                put(a, b, c);
+                                put(a, c, d);
+                            }
+                        }
+                }
+                // Displaced where the face's batch puts them (each point on its own).
+                Impl::Batch batch;
+                batch.clear();
+                for (uint32_t s = 0; s < m->layout.num_subfaces(f); ++s)
+                    for (uint32_t j = 0; j <= n; ++j)
+                        for (uint32_t i = 0; i <= (triangle ? n - j : n); ++i)
+                            m->add_point(batch, f, s, i, j, n);
+                m->displace(batch, positions.data() + first_point[f]);
+            }
+        };
+        // Steps of faces (progress between them), each on TBB.
+        constexpr uint32_t kFacesPerStep = 1u << 14;
+        const uint64_t steps = (uint64_t(num_faces) + kFacesPerStep - 1) / kFacesPerStep;
+        for (uint64_t step = 0; step < steps; ++step) {
+            const uint32_t f0 = uint32_t(step * kFacesPerStep);
+            const uint32_t f1 =
+                uint32_t(std::min<uint64_t>(num_faces, f0 + uint64_t(kFacesPerStep)));
+            tbb::parallel_for(
+                tbb::blocked_range<uint32_t>(f0, f1, 16),
+                [&](const tbb::blocked_range<uint32_t>& r) { write_faces(r.begin(), r.end()); });
+            if (options.progress && !options.progress(f1, uint64_t(num_faces) + 1))
+                throw Error(ErrorCode::cancelled, name + ": scene build cancelled");
         }
         // Trimmed CAD patches: every vertex a face point of one of the patch's span faces,
         // every triangle within one span face (so hits map back through its vertices).
+        uint64_t next_point = grid_points, next_index = grid_indices;
         for (uint32_t p = 0; nurbs != nullptr && p < nurbs->patches.size(); ++p) {
             const NurbsRenderMesh* trimmed = nurbs->render_mesh(p);
             if (trimmed == nullptr) continue;
-            const size_t first = own.size();
-            for (const FacePoint& point : trimmed->points) {
-                own.push_back(point);
-                keys.push_back({point.face, point.sub, 0, 0, 0});
-            }
-            for (uint32_t index : trimmed->triangles) tris.push_back(uint32_t(first + index));
+            const uint64_t first = next_point;
+            for (const FacePoint& point : trimmed->points) own[next_point++] = point;
+            for (uint32_t index : trimmed->triangles) tris[next_index++] = uint32_t(first + index);
         }
-        if (own.size() >= (size_t(1) << 32) || tris.size() / 3 >= (size_t(1) << 32))
-            throw Error(ErrorCode::invalid_argument,
-                        name + ": tessellation too large; lower the tessellation level");
-        std::vector<glm::dvec3> positions(own.size());
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, own.size(), 4096),
-                          [&](const tbb::blocked_range<size_t>& r) {
+        tbb::parallel_for(tbb::blocked_range<uint64_t>(grid_points, total_points, 4096),
+                          [&](const tbb::blocked_range<uint64_t>& r) {
                               Impl::Batch batch;
                               batch.clear();
-                              for (size_t k = r.begin(); k != r.end(); ++k) {
-                                  if (keys[k].n == 0)
-                                      m->add_free_point(batch, own[k]);
-                                  else
-                                      m->add_point(batch, keys[k].f, keys[k].sub, keys[k].i,
-                                                   keys[k].j, keys[k].n);
-                              }
+                              for (uint64_t k = r.begin(); k != r.end(); ++k)
+                                  m->add_free_point(batch, own[k]);
                               m->displace(batch, positions.data() + r.begin());
                           });
         g = rtcNewGeometry(m->device, RTC_GEOMETRY_TYPE_TRIANGLE);
         auto* v4 = static_cast<float*>(rtcSetNewGeometryBuffer(
             g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 4 * sizeof(float), positions.size()));
-        for (size_t i = 0; i < positions.size(); ++i) {
-            v4[4 * i + 0] = float(positions[i].x);
-            v4[4 * i + 1] = float(positions[i].y);
-            v4[4 * i + 2] = float(positions[i].z);
-            v4[4 * i + 3] = 0.0f;
-        }
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, positions.size(), 1u << 16),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                              for (size_t i = r.begin(); i != r.end(); ++i) {
+                                  v4[4 * i + 0] = float(positions[i].x);
+                                  v4[4 * i + 1] = float(positions[i].y);
+                                  v4[4 * i + 2] = float(positions[i].z);
+                                  v4[4 * i + 3] = 0.0f;
+                              }
+                          });
+        std::vector<glm::dvec3>().swap(positions);  // before Embree builds its BVH
         auto* t3 = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
             g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), tris.size() / 3));
         std::copy(tris.begin(), tris.end(), t3);
@@ -451,6 +509,8 @@ Scene Scene::build(const Cage& cage, const subdiv::LimitSurface& surface,
     rtcReleaseGeometry(g);
     rtcCommitScene(m->scene);
     m->check((name + ": Embree scene build").c_str());
+    if (options.progress && !options.progress(uint64_t(num_faces) + 1, uint64_t(num_faces) + 1))
+        throw Error(ErrorCode::cancelled, name + ": scene build cancelled");
     m->stats.embree_subdivision = m->subdivision;
     m->stats.tessellation_level = m->level;
     m->stats.displaced_points = m->displaced.load();

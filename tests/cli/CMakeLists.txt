@@ -15,6 +15,7 @@ add_executable(cli_tests
     transfer_cli_test.cpp
     nurbs_cli_test.cpp
     obj_freeform_cli_test.cpp
+    memory_cli_test.cpp
     ${PROJECT_SOURCE_DIR}/tests/support/test_data.cpp)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 # meshcolors::io only to compute expected values (cage positions) independently of the CLI.

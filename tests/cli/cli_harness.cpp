@@ -31,7 +31,7 @@ void write_text(const std::string& path, const std::string& text) {
 }
 
 RunResult run_cli(const std::vector<std::string>& args, const std::string& dir,
-                  const std::string& input) {
+                  const std::string& input, const std::vector<std::string>& prefix) {
     const std::string in_path = dir + "/stdin", out_path = dir + "/stdout",
                       err_path = dir + "/stderr";
     write_text(in_path, input);
@@ -42,14 +42,15 @@ RunResult run_cli(const std::vector<std::string>& args, const std::string& dir,
                                      0644);
     posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
                                      0644);
-    std::vector<std::string> storage{MESHCOLORS_CLI_PATH};
+    std::vector<std::string> storage = prefix;
+    storage.push_back(MESHCOLORS_CLI_PATH);
     storage.insert(storage.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (auto& s : storage) argv.push_back(s.data());
     argv.push_back(nullptr);
     pid_t pid = 0;
     RunResult result;
-    const int rc = posix_spawn(&pid, MESHCOLORS_CLI_PATH, &actions, nullptr, argv.data(), environ);
+    const int rc = posix_spawn(&pid, storage[0].c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0) {
         ADD_FAILURE() << "posix_spawn failed: " << rc;

@@ -20,9 +20,10 @@ std::string read_text(const std::string& path);
 void write_text(const std::string& path, const std::string& text);
 
 /// Runs `meshcolors args...` with `input` on stdin; stdout and stderr go through files in
-/// `dir` (which must exist).
+/// `dir` (which must exist). With a `prefix` (a program and its arguments, e.g. prlimit's),
+/// runs `prefix... meshcolors args...` instead.
 RunResult run_cli(const std::vector<std::string>& args, const std::string& dir,
-                  const std::string& input = "");
+                  const std::string& input = "", const std::vector<std::string>& prefix = {});
 
 /// First integer value of `"key": N` in `json` (after `after`, if given: the opening of a
 /// nested object such as "\"colors\""), or -1.

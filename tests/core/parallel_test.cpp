@@ -132,10 +132,14 @@ TEST(Parallel, MipChainsAreTheSameForAnyThreadCount) {
             for (ColorType type : {ColorType::u8, ColorType::f32}) {
                 const MeshColors base = testing::random_colors(layout, 3, type, rng);
                 const auto one = with_threads(1, [&] { return build_mip_chain(base); });
-                const auto two = with_threads(2, [&] { return build_mip_chain(base); });
-                ASSERT_EQ(one.size(), two.size());
-                for (size_t l = 0; l < one.size(); ++l)
-                    ASSERT_TRUE(one[l].colors() == two[l].colors()) << "level " << l;
+                // Several runs with more threads than cores: a race shows in one of them.
+                for (size_t threads : {2, 4, 2, 4}) {
+                    SCOPED_TRACE(std::to_string(threads) + " threads");
+                    const auto two = with_threads(threads, [&] { return build_mip_chain(base); });
+                    ASSERT_EQ(one.size(), two.size());
+                    for (size_t l = 0; l < one.size(); ++l)
+                        ASSERT_TRUE(one[l].colors() == two[l].colors()) << "level " << l;
+                }
             }
         }
     }

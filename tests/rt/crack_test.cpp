@@ -397,13 +397,15 @@ bool same_report(const rt::EdgeCrackReport& a, const rt::EdgeCrackReport& b) {
 
 TEST(CrackTest, TheGeometricTestIsTheSameForAnyThreadCount) {
     // Seams (a texture through UVs) and creases give non-zero gaps, mismatches and sharp
-    // edges to compare; the torus has enough edges for many chunks.
+    // edges to compare; the seamed torus has enough edges for many chunks.
     std::vector<std::unique_ptr<LoadedSurface>> surfaces;
     surfaces.push_back(
         testing::load_surface(testing::data_path("opensubdiv-shapes/catmark_righthanded.obj")));
     surfaces.push_back(
         testing::load_surface(testing::data_path("opensubdiv-shapes/catmark_cube_creases0.obj")));
     surfaces.push_back(testing::load_surface(testing::spot_cow()));
+    // 96 x 64 quads with seams: 12,288 edges, many chunks of the parallel loop.
+    surfaces.push_back(testing::seamed_torus(96, 64));
     for (const auto& s : surfaces) {
         ASSERT_TRUE(s);
         SCOPED_TRACE(s->name);
@@ -419,12 +421,17 @@ TEST(CrackTest, TheGeometricTestIsTheSameForAnyThreadCount) {
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
             one = rt::check_edges(s->cage, *s->surface, *map, scale_for(*s), eo);
         }
-        {
-            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+        // (The torus's seams lie on the texture's border, where repeat wrapping reads the
+        // same texels from both sides: no gap there, but 12,288 edges of measures.)
+        if (s->name != "seamed torus") EXPECT_GT(one.max_gap, 0.0);
+        EXPECT_GT(one.max_normal_angle_degrees + one.max_displacement_mismatch, 0.0);
+        // Several runs with more threads than cores: a race shows in one of them.
+        for (size_t threads : {2, 4, 2, 4}) {
+            SCOPED_TRACE(std::to_string(threads) + " threads");
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
             two = rt::check_edges(s->cage, *s->surface, *map, scale_for(*s), eo);
+            EXPECT_TRUE(same_report(one, two));
         }
-        EXPECT_GT(one.max_gap, 0.0);
-        EXPECT_TRUE(same_report(one, two));
     }
 }
 

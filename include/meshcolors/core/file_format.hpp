@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/core/progress.hpp"
 
 namespace meshcolors {
 
@@ -44,10 +45,15 @@ uint32_t crc32(const uint8_t* data, size_t size);
 /// or read.
 std::vector<uint8_t> read_whole_file(const std::string& path);
 
-/// Writes atomically (temporary file + rename). Throws Error(io).
-void write_mesh_colors(const std::string& path, const MeshColors& colors);
-/// Reads and checks against `topology`. Throws Error(io) or Error(corrupt_file).
-MeshColors read_mesh_colors(const std::string& path, std::shared_ptr<const Topology> topology);
+/// Writes atomically (temporary file + rename). Throws Error(io). `progress` counts the
+/// color bytes written (false cancels: Error(cancelled), no file left).
+void write_mesh_colors(const std::string& path, const MeshColors& colors,
+                       const ProgressFunction& progress = {});
+/// Reads and checks against `topology`. Throws Error(io) or Error(corrupt_file), and
+/// Error(unsupported) before allocating colors that cannot fit in the memory this process
+/// may use (core/memory.hpp). `progress` counts the color bytes read.
+MeshColors read_mesh_colors(const std::string& path, std::shared_ptr<const Topology> topology,
+                            const ProgressFunction& progress = {});
 MeshColorsFileInfo read_mesh_colors_info(const std::string& path);
 
 }  // namespace meshcolors

@@ -22,6 +22,7 @@
 #include "meshcolors/atlas/atlas.hpp"
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/layout.hpp"
+#include "meshcolors/core/progress.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
 namespace meshcolors::gl {
@@ -35,7 +36,12 @@ struct TessellationOptions {
     /// Where vertex UVs come from: this function when set; otherwise the limit surface's
     /// face-varying UVs when it has them, the cage's UVs (interpolated like cage_position)
     /// when there is no surface; otherwise (0, 0).
+    /// Called from several threads at once (the vertices are made in parallel): it must
+    /// be safe to call concurrently (UvMap's lookups are).
     UvFunction uvs;
+    /// Progress over the faces (their grids made, evaluated and textured), reported
+    /// between steps of 16,384 faces; returning false cancels (Error(cancelled)).
+    ProgressFunction progress;
 };
 
 /// One render-mesh vertex, laid out for a vertex buffer (the renderer's attribute
@@ -74,6 +80,18 @@ struct RenderMesh {
     uint32_t num_triangles() const { return static_cast<uint32_t>(indices.size() / 3); }
 };
 
+/// How large tessellate()'s mesh would be, counted without making it.
+struct RenderMeshSize {
+    uint64_t vertices = 0;
+    uint64_t indices = 0;
+    /// The mesh's own bytes: its vertices and indices, and a face point per vertex.
+    uint64_t bytes() const;
+};
+RenderMeshSize render_mesh_size(const Cage& cage, const ColorLayout& layout,
+                                const subdiv::LimitSurface* surface,
+                                const atlas::MeshColorAtlas* atlas,
+                                const TessellationOptions& options = {});
+
 /// Tessellates `layout`'s faces. `surface` (may be null: the cage polygons) must have the
 /// layout's division; `atlas` (may be null: no 4D coordinates, B = lattice resolution)
 /// must be packed from mesh colors on `layout`. Hole faces are left out; span faces of
@@ -81,7 +99,10 @@ struct RenderMesh {
 /// patch's render triangulation instead of a grid, its vertices evaluated on the surface at
 /// their face points like all others. Throws
 /// invalid_argument for subdivisions == 0, a mismatched division, or an atlas of another
-/// layout. O(sum of (B k)^2) vertices; limit evaluation is multithreaded.
+/// layout; throws unsupported (before allocating) when the mesh would not fit in the memory
+/// this process may use (core/memory.hpp) or would need indices beyond 32 bits.
+/// O(sum of (B k)^2) vertices, made on TBB face by face at offsets counted beforehand:
+/// the same bytes for any number of threads.
 RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
                       const subdiv::LimitSurface* surface, const atlas::MeshColorAtlas* atlas,
                       const TessellationOptions& options = {});

@@ -130,6 +130,9 @@ struct ImageCrackOptions {
     /// Image rows traced of all views' rows (core/progress.hpp), reported per view; false
     /// cancels.
     ProgressFunction progress;
+    /// The two scenes' builds (displaced, then the reference inside it), over their faces
+    /// (SceneOptions::progress: the first half for the displaced scene).
+    ProgressFunction build_progress;
 };
 
 struct ViewCracks {

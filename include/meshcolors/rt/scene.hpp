@@ -41,6 +41,7 @@
 
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/layout.hpp"
+#include "meshcolors/core/progress.hpp"
 #include "meshcolors/rt/displacement.hpp"
 
 namespace meshcolors::subdiv {
@@ -66,6 +67,10 @@ struct SceneOptions {
     /// Catmull-Clark as Embree subdivision geometry (true) or as triangle grids like Loop
     /// and bilinear (false).
     bool embree_subdivision = true;
+    /// Triangle grids: progress over the faces (made and displaced on TBB), reported
+    /// between steps of 16,384 faces; false cancels (Error(cancelled)). Subdivision
+    /// geometry reports only its end (Embree tessellates inside its commit).
+    ProgressFunction progress;
 };
 
 /// The first surface a ray meets.

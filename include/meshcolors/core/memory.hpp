@@ -1,0 +1,36 @@
+#pragma once
+/// \file memory.hpp
+/// "Cannot fit" checks: before a stage allocates its large arrays it estimates their bytes
+/// and compares them with what this process may still use, so that a request too large
+/// for the machine fails with one clear line instead of being killed by the kernel.
+
+#include <cstdint>
+#include <string>
+
+namespace meshcolors {
+
+/// The memory this process may still allocate: the tightest of the environment variable
+/// MESHCOLORS_MEMORY_LIMIT (bytes, or a number with K, M, G or T: powers of 1024; a cap
+/// for each stage, e.g. on a machine shared with others), the machine's
+/// MemAvailable (/proc/meminfo), the address-space limit (RLIMIT_AS) less the address
+/// space already mapped (VmSize), and the cgroup limits of the process's cgroup and each of
+/// its parents, less their usage (v2: memory.max and memory.current; v1's memory
+/// controller: memory.limit_in_bytes and memory.usage_in_bytes). `source` names the
+/// tightest ("MESHCOLORS_MEMORY_LIMIT", "MemAvailable", "RLIMIT_AS", "cgroup memory
+/// limit"); bytes is UINT64_MAX and source empty where none can be read (not Linux).
+struct MemoryBudget {
+    uint64_t bytes = ~uint64_t(0);
+    std::string source;
+};
+MemoryBudget available_memory();
+
+/// "3.21 GB" (powers of 1000, three significant digits), "512 bytes" under 1 kB.
+std::string format_bytes(uint64_t bytes);
+
+/// Throws Error(unsupported) with one line, "WHAT needs about N GB of memory, but this
+/// process may use M GB (SOURCE)", when `needed` bytes exceed available_memory(). The
+/// estimate should cover the stage's large arrays (colors, texels, vertices), not every
+/// small allocation.
+void check_memory(const std::string& what, uint64_t needed);
+
+}  // namespace meshcolors

@@ -1,0 +1,144 @@
+// Render tessellation on TBB (faces counted, then written face by face at their own
+// offsets) gives the same mesh bytes for any thread count: every bundled cage, with and
+// without its limit surface and atlas, and a torus of enough faces for several steps,
+// each with 1, 2 and 4 threads and again; render_mesh_size counts what tessellate makes;
+// progress and cancellation.
+
+#include "meshcolors/gl/tessellation.hpp"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cstring>
+#include <optional>
+#include <string>
+
+#include "../../bench/bench_torus.hpp"
+#include "meshcolors/atlas/atlas.hpp"
+#include "meshcolors/core/error.hpp"
+#include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/io/mesh_file.hpp"
+#include "meshcolors/subdiv/limit_surface.hpp"
+#include "test_data.hpp"
+
+namespace meshcolors {
+namespace {
+
+struct Model {
+    Cage cage;
+    std::shared_ptr<const Topology> topology;
+    std::optional<subdiv::LimitSurface> surface;
+};
+
+/// The scheme a bundled cage's name implies (the spot cow: Loop), none for others.
+std::optional<subdiv::Scheme> scheme_of(const std::string& name) {
+    if (name.rfind("catmark_", 0) == 0) return subdiv::Scheme::catmark;
+    if (name.rfind("loop_", 0) == 0 || name == "cow") return subdiv::Scheme::loop;
+    if (name.rfind("bilinear_", 0) == 0) return subdiv::Scheme::bilinear;
+    return std::nullopt;
+}
+
+bool same_mesh(const gl::RenderMesh& a, const gl::RenderMesh& b) {
+    return a.vertices.size() == b.vertices.size() && a.indices == b.indices &&
+           a.has_uvs == b.has_uvs &&
+           std::memcmp(a.vertices.data(), b.vertices.data(),
+                       a.vertices.size() * sizeof(gl::RenderVertex)) == 0;
+}
+
+gl::RenderMesh tessellate_with(size_t threads, const Model& m, const ColorLayout& layout,
+                               const atlas::MeshColorAtlas* atlas,
+                               const gl::TessellationOptions& options = {}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return gl::tessellate(m.cage, layout, m.surface ? &*m.surface : nullptr, atlas, options);
+}
+
+/// 1 thread against 2, 4, 2 and 4 threads; and render_mesh_size against the mesh.
+void expect_same_for_any_thread_count(const Model& m, const ColorLayout& layout,
+                                      const atlas::MeshColorAtlas* atlas) {
+    const gl::RenderMesh one = tessellate_with(1, m, layout, atlas);
+    ASSERT_GT(one.num_triangles(), 0u);
+    const gl::RenderMeshSize size =
+        gl::render_mesh_size(m.cage, layout, m.surface ? &*m.surface : nullptr, atlas);
+    EXPECT_EQ(size.vertices, one.vertices.size());
+    EXPECT_EQ(size.indices, one.indices.size());
+    for (size_t threads : {2, 4, 2, 4}) {
+        SCOPED_TRACE(std::to_string(threads) + " threads");
+        ASSERT_TRUE(same_mesh(tessellate_with(threads, m, layout, atlas), one));
+    }
+}
+
+TEST(Tessellation, MeshesAreTheSameForAnyThreadCount) {
+    uint32_t tested = 0;
+    for (const std::string& path : testing::all_cages()) {
+        const std::string name = testing::shape_name(path);
+        SCOPED_TRACE(name);
+        Model m;
+        try {
+            m.cage = io::read_cage(path);
+            const std::optional<subdiv::Scheme> scheme = scheme_of(name);
+            if (scheme) {
+                subdiv::SurfaceOptions options;
+                options.scheme = *scheme;
+                m.surface.emplace(subdiv::LimitSurface::build(m.cage, options));
+                m.topology = m.surface->topology();
+            } else {
+                m.topology = std::make_shared<const Topology>(m.cage.topology());
+            }
+        } catch (const Error&) {
+            continue;  // a cage the strict topology or OpenSubdiv refuses
+        }
+        const FaceDivision division = m.surface ? m.surface->division() : FaceDivision::natural;
+        const ColorLayout layout = ColorLayout::uniform(m.topology, 4, Positioning::quad, division);
+        const MeshColors colors(layout, 3, ColorType::u8);
+        const atlas::MeshColorAtlas atlas = atlas::pack_atlas(colors);
+        expect_same_for_any_thread_count(m, layout, &atlas);
+        expect_same_for_any_thread_count(m, layout, nullptr);
+        if (m.surface) {  // the cage polygons too (cage positions and UVs)
+            Model polygons;
+            polygons.cage = m.cage;
+            polygons.topology = std::make_shared<const Topology>(m.cage.topology());
+            const ColorLayout natural = ColorLayout::uniform(polygons.topology, 2);
+            expect_same_for_any_thread_count(polygons, natural, nullptr);
+        }
+        ++tested;
+    }
+    EXPECT_GT(tested, 30u);
+}
+
+TEST(Tessellation, ManyFacesTakeSeveralStepsAndReportProgress) {
+    // 192 x 128 quads under Catmull-Clark: two steps of 16,384 faces.
+    Model m;
+    m.cage = bench::torus_cage(192, 128);
+    subdiv::SurfaceOptions so;
+    so.scheme = subdiv::Scheme::catmark;
+    m.surface.emplace(subdiv::LimitSurface::build(m.cage, so));
+    m.topology = m.surface->topology();
+    const ColorLayout layout =
+        ColorLayout::uniform(m.topology, 1, Positioning::quad, m.surface->division());
+    const MeshColors colors(layout, 3, ColorType::u8);
+    const atlas::MeshColorAtlas atlas = atlas::pack_atlas(colors);
+    expect_same_for_any_thread_count(m, layout, &atlas);
+
+    gl::TessellationOptions options;
+    uint64_t last = 0, calls = 0, total = 0;
+    options.progress = [&](uint64_t done, uint64_t all) {
+        EXPECT_GT(done, last);
+        last = done;
+        total = all;
+        ++calls;
+        return true;
+    };
+    tessellate_with(2, m, layout, &atlas, options);
+    EXPECT_EQ(last, total);
+    EXPECT_GE(calls, 3u);
+    options.progress = [](uint64_t, uint64_t) { return false; };
+    try {
+        tessellate_with(2, m, layout, &atlas, options);
+        ADD_FAILURE() << "not cancelled";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::cancelled);
+    }
+}
+
+}  // namespace
+}  // namespace meshcolors
