@@ -14,7 +14,8 @@
 #                      the process may map, so its peak RSS stays below it too, and the
 #                      stages' memory checks (core/memory.hpp) see it as their budget
 #     STAGE...         only these stages (default all, in this order): cage texture new
-#                      info sample edit paint bake pack gl embree crackcheck
+#                      info sample edit paint pack gl embree crackcheck bake (all but
+#                      bake read new's colors; bake writes its own)
 # Needs build/bin/meshcolors (scripts/build.sh; the environment variable MESHCOLORS names
 # another binary, e.g. a copy that a rebuild cannot change under a long run), oiiotool
 # (OpenImageIO's tools) and GNU time. Stages that fail are recorded with their exit status and last message line;
@@ -41,7 +42,7 @@ while [[ $# -gt 0 ]]; do
     esac
 done
 if [[ ${#stages[@]} -eq 0 ]]; then
-    stages=(cage texture new info sample edit paint bake pack gl embree crackcheck)
+    stages=(cage texture new info sample edit paint pack gl embree crackcheck bake)
 fi
 mc=${MESHCOLORS:-build/bin/meshcolors}
 [[ -x $mc ]] || { echo "billion.sh: $mc is missing (scripts/build.sh)" >&2; exit 2; }
@@ -113,17 +114,17 @@ PY
         bake)
             run bake "$mc" bake "$cage" --texture "$tex" --resolution "$resolution" \
                 --max-colors 4000000000 --out "$baked" ;;
-        pack) run pack "$mc" pack "$baked" --cage "$cage" --out "$out/atlas" ;;
+        pack) run pack "$mc" pack "$colors" --cage "$cage" --out "$out/atlas" ;;
         gl)
-            run gl "$mc" render "$cage" --colors "$baked" --backend gl --size 1024x1024 \
+            run gl "$mc" render "$cage" --colors "$colors" --backend gl --size 1024x1024 \
                 --filter trilinear --out "$out/gl.png" ;;
         embree)
-            run embree "$mc" render "$cage" --scheme catmark --colors "$baked" --size 1024x1024 \
+            run embree "$mc" render "$cage" --scheme catmark --colors "$colors" --size 1024x1024 \
                 --out "$out/embree.png" ;;
-        # The displacement: the baked colors' first channel, the geometric test of its
-        # 2M edges and 4 views at 256² of a scene tessellated at level 2 per cage edge.
+        # The displacement: the colors' first channel, the geometric test of the 2M edges
+        # and 4 views at 256² of a scene tessellated at level 2 per cage edge.
         crackcheck)
-            run crackcheck "$mc" crackcheck "$cage" --scheme catmark --displacement "$baked" \
+            run crackcheck "$mc" crackcheck "$cage" --scheme catmark --displacement "$colors" \
                 --scale 0.01 --tessellation 2 --views 4 --size 256 --json ;;
         *) echo "billion.sh: unknown stage '$stage'" >&2; exit 2 ;;
     esac

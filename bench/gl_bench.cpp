@@ -9,19 +9,27 @@
 // samples with the 4D coordinates against the hardware's GL_TEXTURE_MAX_ANISOTROPY = N), at
 // the default view and at a grazing one (second argument 1: azimuth 60, elevation 4,
 // distance 1.3 bounding radii), both textures trilinear at N = 1.
+//
+// BM_Tessellate: the render mesh alone (no EGL), 256 x 256 torus quads at R = 4 with its
+// atlas, on the cage polygons (surface 0) or the Catmull-Clark limit (1), at 1 and 2 TBB
+// threads (wall and process CPU time):
+//   build/bench/gl_bench --benchmark_filter=BM_Tessellate --benchmark_min_time=0.5
 
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <chrono>
 #include <cmath>
 #include <memory>
 
+#include "bench_torus.hpp"
 #include "meshcolors/atlas/atlas.hpp"
 #include "meshcolors/core/fill.hpp"
 #include "meshcolors/gl/renderer.hpp"
 #include "meshcolors/gl/tessellation.hpp"
 #include "meshcolors/io/image.hpp"
 #include "meshcolors/io/mesh_file.hpp"
+#include "meshcolors/subdiv/limit_surface.hpp"
 
 namespace {
 
@@ -78,6 +86,49 @@ void draw(gl::TextureKind kind, uint32_t anisotropy = 1, View view = View{}) {
     f.options.view = view;
     f.renderer->draw(f.options);
 }
+
+// The torus, its surface, a layout at R = 4 and its atlas, made once.
+struct TessellationModel {
+    Cage cage;
+    std::unique_ptr<subdiv::LimitSurface> surface;
+    std::unique_ptr<ColorLayout> layout;
+    atlas::MeshColorAtlas atlas;
+};
+
+const TessellationModel& tessellation_model() {
+    static const TessellationModel m = [] {
+        TessellationModel t;
+        t.cage = bench::torus_cage(256, 256);
+        subdiv::SurfaceOptions so;
+        so.scheme = subdiv::Scheme::catmark;
+        t.surface = std::make_unique<subdiv::LimitSurface>(subdiv::LimitSurface::build(t.cage, so));
+        t.layout = std::make_unique<ColorLayout>(ColorLayout::uniform(
+            t.surface->topology(), 4, Positioning::quad, t.surface->division()));
+        t.atlas = atlas::pack_atlas(MeshColors(*t.layout, 3, ColorType::u8));
+        return t;
+    }();
+    return m;
+}
+
+void BM_Tessellate(benchmark::State& state) {
+    const TessellationModel& m = tessellation_model();
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              size_t(state.range(0)));
+    const subdiv::LimitSurface* surface = state.range(1) ? m.surface.get() : nullptr;
+    size_t vertices = 0;
+    for (auto _ : state) {
+        const gl::RenderMesh mesh = gl::tessellate(m.cage, *m.layout, surface, &m.atlas);
+        vertices = mesh.vertices.size();
+        benchmark::DoNotOptimize(mesh.vertices.data());
+    }
+    state.counters["vertices"] = double(vertices);
+}
+BENCHMARK(BM_Tessellate)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "surface"})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_MeshColorTexture(benchmark::State& state) {
     draw(gl::TextureKind::mesh_colors);  // warm-up: shader variants, texture residency

@@ -5,6 +5,7 @@
 // Timings are reported, never asserted.
 
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <glm/common.hpp>
@@ -160,6 +161,36 @@ void BM_BuildDisplaced(benchmark::State& state) {
     state.counters["displaced_points"] = double(points);
 }
 BENCHMARK(BM_BuildDisplaced)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The triangle-grid scene (Catmull-Clark drawn as grids, SceneOptions::embree_subdivision
+// false), displaced, of a 128 x 64 torus at tessellation level 8 (8192 x 81 grid points),
+// at 1 and 2 TBB threads (range(0)): grids written and displaced face by face, then
+// Embree's BVH build.
+//   build/bench/rt_bench --benchmark_filter=BM_BuildGrids --benchmark_min_time=0.5
+void BM_BuildGrids(benchmark::State& state) {
+    static const Model m = make_model(torus(128, 64));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              size_t(state.range(0)));
+    rt::SceneOptions so;
+    so.tessellation_level = 8;
+    so.embree_subdivision = false;
+    so.displacement = std::make_shared<const rt::DisplacementMap>(
+        rt::DisplacementMap::from_mesh_colors(m.colors));
+    so.displacement_scale = 0.02;
+    uint64_t points = 0;
+    for (auto _ : state) {
+        const rt::Scene scene = rt::Scene::build(m.cage, *m.surface, so);
+        points = scene.stats().grid_vertices;
+    }
+    state.counters["grid_points"] = double(points);
+}
+BENCHMARK(BM_BuildGrids)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // The crack check of a 1024 x 1024 torus (1M faces, 2M edges): the geometric test at 5
 // points per edge and the image test (2 views, 256^2, tessellation level 2). One iteration.

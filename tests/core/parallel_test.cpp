@@ -145,6 +145,25 @@ TEST(Parallel, MipChainsAreTheSameForAnyThreadCount) {
     }
 }
 
+TEST(Parallel, MipChainsOfManyFacesAreTheSameForAnyThreadCount) {
+    // 256 x 256 quads at R = 4 (1M float colors): 256 chunks of the gather, each sharing
+    // edge and vertex colors with its neighbours, summed while other chunks run; several
+    // runs with more threads than cores, so that a shared color summed in place (a race)
+    // or in thread order shows.
+    std::mt19937 rng(21);
+    const auto topology = bench::torus_topology(256);
+    const MeshColors base =
+        testing::random_colors(ColorLayout::uniform(topology, 4), 3, ColorType::f32, rng);
+    const auto one = with_threads(1, [&] { return build_mip_chain(base); });
+    for (size_t threads : {2, 4, 8, 4, 8}) {
+        SCOPED_TRACE(std::to_string(threads) + " threads");
+        const auto other = with_threads(threads, [&] { return build_mip_chain(base); });
+        ASSERT_EQ(one.size(), other.size());
+        for (size_t l = 0; l < one.size(); ++l)
+            ASSERT_TRUE(one[l].colors() == other[l].colors()) << "level " << l;
+    }
+}
+
 TEST(Parallel, StreamedFilesAreTheEncodedBytes) {
     const std::string dir = ::testing::TempDir() + "/meshcolors_parallel_test";
     std::filesystem::create_directories(dir);
