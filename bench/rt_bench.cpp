@@ -146,13 +146,23 @@ BENCHMARK(BM_Shading)
 
 // BVH build with displacement (canonical callback) of a 128 x 64 torus (8192 faces) at
 // tessellation level state.range(0).
-void BM_BuildDisplaced(benchmark::State& state) {
+const Model& displaced_torus() {
     static const Model m = make_model(torus(128, 64));
+    return m;
+}
+
+rt::SceneOptions displaced_options(uint32_t level) {
     rt::SceneOptions so;
-    so.tessellation_level = uint32_t(state.range(0));
+    so.tessellation_level = level;
     so.displacement = std::make_shared<const rt::DisplacementMap>(
-        rt::DisplacementMap::from_mesh_colors(m.colors));
+        rt::DisplacementMap::from_mesh_colors(displaced_torus().colors));
     so.displacement_scale = 0.02;
+    return so;
+}
+
+void BM_BuildDisplaced(benchmark::State& state) {
+    const Model& m = displaced_torus();
+    const rt::SceneOptions so = displaced_options(uint32_t(state.range(0)));
     uint64_t points = 0;
     for (auto _ : state) {
         const rt::Scene scene = rt::Scene::build(m.cage, *m.surface, so);
@@ -168,15 +178,11 @@ BENCHMARK(BM_BuildDisplaced)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Us
 // Embree's BVH build.
 //   build/bench/rt_bench --benchmark_filter=BM_BuildGrids --benchmark_min_time=0.5
 void BM_BuildGrids(benchmark::State& state) {
-    static const Model m = make_model(torus(128, 64));
+    const Model& m = displaced_torus();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                               size_t(state.range(0)));
-    rt::SceneOptions so;
-    so.tessellation_level = 8;
+    rt::SceneOptions so = displaced_options(8);
     so.embree_subdivision = false;
-    so.displacement = std::make_shared<const rt::DisplacementMap>(
-        rt::DisplacementMap::from_mesh_colors(m.colors));
-    so.displacement_scale = 0.02;
     uint64_t points = 0;
     for (auto _ : state) {
         const rt::Scene scene = rt::Scene::build(m.cage, *m.surface, so);

@@ -120,17 +120,12 @@ TEST(Tessellation, ManyFacesTakeSeveralStepsAndReportProgress) {
     expect_same_for_any_thread_count(m, layout, &atlas);
 
     gl::TessellationOptions options;
-    uint64_t last = 0, calls = 0, total = 0;
-    options.progress = [&](uint64_t done, uint64_t all) {
-        EXPECT_GT(done, last);
-        last = done;
-        total = all;
-        ++calls;
-        return true;
-    };
+    testing::ProgressRecord record;
+    options.progress = record.callback();
     tessellate_with(2, m, layout, &atlas, options);
-    EXPECT_EQ(last, total);
-    EXPECT_GE(calls, 3u);
+    EXPECT_TRUE(record.increasing);
+    EXPECT_EQ(record.last, record.total);
+    EXPECT_GE(record.calls, 3u);
     options.progress = [](uint64_t, uint64_t) { return false; };
     try {
         tessellate_with(2, m, layout, &atlas, options);

@@ -113,17 +113,12 @@ TEST(SceneThreads, ManyFacesTakeSeveralStepsAndReportProgress) {
     ASSERT_TRUE(s);
     rt::SceneOptions o = displaced_grids(*s, 2);
     expect_same_for_any_thread_count(*s, o);
-    uint64_t last = 0, calls = 0, total = 0;
-    o.progress = [&](uint64_t done, uint64_t all) {
-        EXPECT_GT(done, last);
-        last = done;
-        total = all;
-        ++calls;
-        return true;
-    };
+    testing::ProgressRecord record;
+    o.progress = record.callback();
     rt::Scene::build(s->cage, *s->surface, o);
-    EXPECT_EQ(last, total);
-    EXPECT_GE(calls, 3u);
+    EXPECT_TRUE(record.increasing);
+    EXPECT_EQ(record.last, record.total);
+    EXPECT_GE(record.calls, 3u);
     o.progress = [](uint64_t, uint64_t) { return false; };
     try {
         rt::Scene::build(s->cage, *s->surface, o);

@@ -98,4 +98,14 @@ std::string scratch_dir(const std::string& test_name) {
     return dir.string();
 }
 
+std::function<bool(uint64_t, uint64_t)> ProgressRecord::callback() {
+    return [this](uint64_t done, uint64_t all) {
+        increasing = increasing && done > last;
+        last = done;
+        total = all;
+        ++calls;
+        return true;
+    };
+}
+
 }  // namespace meshcolors::testing

@@ -2,6 +2,7 @@
 // Test data shared by every test binary: the bundled cages under data/.
 
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -42,6 +43,15 @@ std::vector<std::string> all_cages();
 
 /// File name without directory and extension ("catmark_cube").
 std::string shape_name(const std::string& path);
+
+/// What a progress callback was told: its last report, the number of calls, and whether
+/// `done` grew at every call. callback() records into this object (which must outlive it)
+/// and returns true (keep going).
+struct ProgressRecord {
+    uint64_t last = 0, total = 0, calls = 0;
+    bool increasing = true;
+    std::function<bool(uint64_t, uint64_t)> callback();
+};
 
 /// A fresh empty directory under the build tree for one test's files (one per process,
 /// so tests running in parallel never share it).
