@@ -273,10 +273,12 @@ int run_edit(const Args& args) {
     const LoadedCage loaded = load_cage(cage_path, args);
     const MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
     const Topology& topology = *loaded.topology;
-    // The edited colors beside the old ones (about as many).
+    // The edited colors beside the old ones (about as many) and the edit's own copy on the
+    // way: measured 2.2x the color bytes above the loaded file (docs/performance.md, "A
+    // billion colors").
     check_memory(
         "edit: mesh colors beside " + colors_path + "'s " + std::to_string(colors.num_colors()),
-        2 * uint64_t(colors.colors().size_bytes()));
+        uint64_t(colors.colors().size_bytes()) * 9 / 4);
     EditResult r;
     switch (op) {
         case Op::subdivide_faces:

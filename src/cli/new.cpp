@@ -60,8 +60,13 @@ int run_new(const Args& args) {
 
     ColorLayout layout =
         ColorLayout::uniform(loaded.topology, resolution, positioning, division_for(scheme));
+    // With a scheme, LimitSurface::color_positions holds per color its face point (twice),
+    // its limit point and its position at once.
+    const uint64_t per_limit_color =
+        2 * sizeof(FacePoint) + sizeof(subdiv::LimitPoint) + sizeof(glm::vec3) + 9;
     check_memory("new: " + std::to_string(layout.num_colors()) + " colors",
-                 layout.num_colors() * (channels * bytes_per_channel(type) + (scheme ? 12 : 0)));
+                 layout.num_colors() *
+                     (channels * bytes_per_channel(type) + (scheme ? per_limit_color : 0)));
     MeshColors colors(std::move(layout), channels, type);
     fill_colors(colors, loaded, scheme, function, args);
     save_mesh_colors(out_path, colors, args);  // atomic: no partial file on failure
