@@ -112,8 +112,7 @@ const TessellationModel& tessellation_model() {
 
 void BM_Tessellate(benchmark::State& state) {
     const TessellationModel& m = tessellation_model();
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                              size_t(state.range(0)));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
     const subdiv::LimitSurface* surface = state.range(1) ? m.surface.get() : nullptr;
     size_t vertices = 0;
     for (auto _ : state) {

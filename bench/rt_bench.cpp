@@ -179,8 +179,7 @@ BENCHMARK(BM_BuildDisplaced)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Us
 //   build/bench/rt_bench --benchmark_filter=BM_BuildGrids --benchmark_min_time=0.5
 void BM_BuildGrids(benchmark::State& state) {
     const Model& m = displaced_torus();
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                              size_t(state.range(0)));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
     rt::SceneOptions so = displaced_options(8);
     so.embree_subdivision = false;
     uint64_t points = 0;

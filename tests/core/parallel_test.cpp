@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <glm/common.hpp>
+#include <initializer_list>
 #include <random>
 #include <string>
 #include <vector>
@@ -122,6 +123,19 @@ TEST(Parallel, FillOnCageReportsProgressAndCancels) {
     }
 }
 
+/// build_mip_chain of `base` with 1 thread against each of `thread_counts` (several runs
+/// with more threads than cores).
+void expect_same_mip_chains(const MeshColors& base, std::initializer_list<size_t> thread_counts) {
+    const auto one = with_threads(1, [&] { return build_mip_chain(base); });
+    for (size_t threads : thread_counts) {
+        SCOPED_TRACE(std::to_string(threads) + " threads");
+        const auto other = with_threads(threads, [&] { return build_mip_chain(base); });
+        ASSERT_EQ(one.size(), other.size());
+        for (size_t l = 0; l < one.size(); ++l)
+            ASSERT_TRUE(one[l].colors() == other[l].colors()) << "level " << l;
+    }
+}
+
 TEST(Parallel, MipChainsAreTheSameForAnyThreadCount) {
     std::mt19937 rng(5);
     for (const Model& m : models()) {
@@ -130,16 +144,8 @@ TEST(Parallel, MipChainsAreTheSameForAnyThreadCount) {
             const ColorLayout layout =
                 testing::random_layout(m.topology, rng, 8, true, true, Positioning::quad, division);
             for (ColorType type : {ColorType::u8, ColorType::f32}) {
-                const MeshColors base = testing::random_colors(layout, 3, type, rng);
-                const auto one = with_threads(1, [&] { return build_mip_chain(base); });
-                // Several runs with more threads than cores: a race shows in one of them.
-                for (size_t threads : {2, 4, 2, 4}) {
-                    SCOPED_TRACE(std::to_string(threads) + " threads");
-                    const auto two = with_threads(threads, [&] { return build_mip_chain(base); });
-                    ASSERT_EQ(one.size(), two.size());
-                    for (size_t l = 0; l < one.size(); ++l)
-                        ASSERT_TRUE(one[l].colors() == two[l].colors()) << "level " << l;
-                }
+                expect_same_mip_chains(testing::random_colors(layout, 3, type, rng),
+                                       {2, 4, 2, 4});
             }
         }
     }
@@ -147,21 +153,14 @@ TEST(Parallel, MipChainsAreTheSameForAnyThreadCount) {
 
 TEST(Parallel, MipChainsOfManyFacesAreTheSameForAnyThreadCount) {
     // 256 x 256 quads at R = 4 (1M float colors): 256 chunks of the gather, each sharing
-    // edge and vertex colors with its neighbours, summed while other chunks run; several
-    // runs with more threads than cores, so that a shared color summed in place (a race)
-    // or in thread order shows.
+    // edge and vertex colors with its neighbours, run with up to 8 threads. (A race whose
+    // window is one addition, shared colors summed in place, did not show here on the
+    // loaded 2-core dev VM: docs/performance.md.)
     std::mt19937 rng(21);
     const auto topology = bench::torus_topology(256);
-    const MeshColors base =
-        testing::random_colors(ColorLayout::uniform(topology, 4), 3, ColorType::f32, rng);
-    const auto one = with_threads(1, [&] { return build_mip_chain(base); });
-    for (size_t threads : {2, 4, 8, 4, 8}) {
-        SCOPED_TRACE(std::to_string(threads) + " threads");
-        const auto other = with_threads(threads, [&] { return build_mip_chain(base); });
-        ASSERT_EQ(one.size(), other.size());
-        for (size_t l = 0; l < one.size(); ++l)
-            ASSERT_TRUE(one[l].colors() == other[l].colors()) << "level " << l;
-    }
+    expect_same_mip_chains(
+        testing::random_colors(ColorLayout::uniform(topology, 4), 3, ColorType::f32, rng),
+        {2, 4, 8, 4, 8});
 }
 
 TEST(Parallel, StreamedFilesAreTheEncodedBytes) {

@@ -14,11 +14,12 @@
 #include <string>
 
 #include "../../bench/bench_torus.hpp"
+#include "fixtures.hpp"
 #include "meshcolors/atlas/atlas.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
-#include "meshcolors/io/mesh_file.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
+#include "meshcolors/subdiv/scheme.hpp"
 #include "test_data.hpp"
 
 namespace meshcolors {
@@ -29,14 +30,6 @@ struct Model {
     std::shared_ptr<const Topology> topology;
     std::optional<subdiv::LimitSurface> surface;
 };
-
-/// The scheme a bundled cage's name implies (the spot cow: Loop), none for others.
-std::optional<subdiv::Scheme> scheme_of(const std::string& name) {
-    if (name.rfind("catmark_", 0) == 0) return subdiv::Scheme::catmark;
-    if (name.rfind("loop_", 0) == 0 || name == "cow") return subdiv::Scheme::loop;
-    if (name.rfind("bilinear_", 0) == 0) return subdiv::Scheme::bilinear;
-    return std::nullopt;
-}
 
 bool same_mesh(const gl::RenderMesh& a, const gl::RenderMesh& b) {
     return a.vertices.size() == b.vertices.size() && a.indices == b.indices &&
@@ -72,34 +65,22 @@ TEST(Tessellation, MeshesAreTheSameForAnyThreadCount) {
     for (const std::string& path : testing::all_cages()) {
         const std::string name = testing::shape_name(path);
         SCOPED_TRACE(name);
-        Model m;
+        // Under the scheme its name implies (the spot cow: Loop), R = 4, with its atlas.
+        testing::Scene scene;
         try {
-            m.cage = io::read_cage(path);
-            const std::optional<subdiv::Scheme> scheme = scheme_of(name);
-            if (scheme) {
-                subdiv::SurfaceOptions options;
-                options.scheme = *scheme;
-                m.surface.emplace(subdiv::LimitSurface::build(m.cage, options));
-                m.topology = m.surface->topology();
-            } else {
-                m.topology = std::make_shared<const Topology>(m.cage.topology());
-            }
+            scene = testing::make_scene(
+                path, name == "cow" ? subdiv::Scheme::loop : subdiv::scheme_from_file_name(path),
+                4, "checker");
         } catch (const Error&) {
             continue;  // a cage the strict topology or OpenSubdiv refuses
         }
-        const FaceDivision division = m.surface ? m.surface->division() : FaceDivision::natural;
-        const ColorLayout layout = ColorLayout::uniform(m.topology, 4, Positioning::quad, division);
-        const MeshColors colors(layout, 3, ColorType::u8);
-        const atlas::MeshColorAtlas atlas = atlas::pack_atlas(colors);
-        expect_same_for_any_thread_count(m, layout, &atlas);
-        expect_same_for_any_thread_count(m, layout, nullptr);
-        if (m.surface) {  // the cage polygons too (cage positions and UVs)
-            Model polygons;
-            polygons.cage = m.cage;
-            polygons.topology = std::make_shared<const Topology>(m.cage.topology());
-            const ColorLayout natural = ColorLayout::uniform(polygons.topology, 2);
-            expect_same_for_any_thread_count(polygons, natural, nullptr);
-        }
+        Model m{scene.cage, scene.topology, std::move(scene.surface)};
+        expect_same_for_any_thread_count(m, scene.colors.layout(), &scene.atlas);
+        expect_same_for_any_thread_count(m, scene.colors.layout(), nullptr);
+        // The cage polygons too (cage positions and UVs).
+        Model polygons{m.cage, std::make_shared<const Topology>(m.cage.topology()), {}};
+        expect_same_for_any_thread_count(polygons, ColorLayout::uniform(polygons.topology, 2),
+                                         nullptr);
         ++tested;
     }
     EXPECT_GT(tested, 30u);
