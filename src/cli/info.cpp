@@ -287,7 +287,7 @@ int run_info(const Args& args) {
         // cage's copy goes before the colors are read (peak memory, docs/performance.md).
         std::vector<uint32_t>().swap(loaded.cage.face_vertices);
         std::vector<uint32_t>().swap(loaded.cage.face_sizes);
-        const MeshColors colors = read_mesh_colors(*colors_path, loaded.topology);
+        const MeshColors colors = load_mesh_colors(*colors_path, loaded.topology, args);
         report = make_report(loaded, colors.layout());
         ColorsFileReport file;
         file.path = *colors_path;

@@ -17,6 +17,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
 #include "meshcolors/core/mipmap.hpp"
+#include "meshcolors/core/memory.hpp"
 #include "meshcolors/io/image.hpp"
 #include "progress.hpp"
 #include "render_gl.hpp"
@@ -106,13 +107,21 @@ int run_pack(const Args& args) {
     check_output_directory("--out", out_dir);
 
     const LoadedCage loaded = load_cage(cage_path, args);
-    const MeshColors colors = read_mesh_colors(colors_path, loaded.topology);
+    const MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
     const std::string scheme = drawing_scheme(args, loaded, colors_path, colors);
     // The texel format follows the data: float and half colors go to float OpenEXR levels
     // (8-bit PNG would clip and quantise them), 8-bit colors to PNG unless --float.
     const bool as_float = args.has("float") || colors.type() != ColorType::u8;
+    // Memory: the placement (a few kB per face), then one page of float texels and the
+    // coarser levels' mesh colors (a third of the colors) at a time.
+    check_memory("pack: placing the blocks of " + std::to_string(colors.layout().topology().num_faces()) +
+                     " faces",
+                 uint64_t(colors.layout().topology().num_faces()) * 3072);
     const atlas::LevelFormat format = as_float ? atlas::LevelFormat::f32 : atlas::LevelFormat::u8;
     const atlas::MeshColorAtlas atlas = atlas::place_atlas(colors, options);
+    check_memory("pack: a page of " + std::to_string(atlas.page_values(0) / atlas.channels) +
+                     " texels and the coarser levels",
+                 atlas.page_values(0) * sizeof(float) + colors.colors().size_bytes() / 3);
 
     // Every file of the set goes to a temporary name and is renamed only once all were
     // written; a directory this command created is removed again on failure.
