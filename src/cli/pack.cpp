@@ -16,8 +16,8 @@
 #include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
-#include "meshcolors/core/mipmap.hpp"
 #include "meshcolors/core/memory.hpp"
+#include "meshcolors/core/mipmap.hpp"
 #include "meshcolors/io/image.hpp"
 #include "progress.hpp"
 #include "render_gl.hpp"
@@ -114,8 +114,8 @@ int run_pack(const Args& args) {
     const bool as_float = args.has("float") || colors.type() != ColorType::u8;
     // Memory: the placement (a few kB per face), then one page of float texels and the
     // coarser levels' mesh colors (a third of the colors) at a time.
-    check_memory("pack: placing the blocks of " + std::to_string(colors.layout().topology().num_faces()) +
-                     " faces",
+    check_memory("pack: placing the blocks of " +
+                     std::to_string(colors.layout().topology().num_faces()) + " faces",
                  uint64_t(colors.layout().topology().num_faces()) * 3072);
     const atlas::LevelFormat format = as_float ? atlas::LevelFormat::f32 : atlas::LevelFormat::u8;
     const atlas::MeshColorAtlas atlas = atlas::place_atlas(colors, options);
