@@ -374,8 +374,10 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
                         " vertices do not fit 32-bit indices; lower --subdivisions");
     }
     // The mesh itself, and per step the limit points of its vertices and UVs.
+    // (A step holds at most kFacesPerStep faces, and all of them when there are fewer.)
+    const uint64_t step_faces = std::min<uint64_t>(num_faces, kFacesPerStep);
     const uint64_t step_vertices =
-        num_faces == 0 ? 0 : grid_vertex_count / num_faces * kFacesPerStep + 1;
+        num_faces == 0 ? 0 : (uint64_t(grid_vertex_count) * step_faces + num_faces - 1) / num_faces;
     check_memory("GL tessellation (" + std::to_string(size.vertices) + " vertices, " +
                      std::to_string(size.indices / 3) + " triangles)",
                  size.bytes() + step_vertices * (sizeof(subdiv::LimitPoint) + sizeof(glm::dvec2)));

@@ -74,7 +74,7 @@ TEST_F(MemoryCliTest, EveryLargeStageChecksBeforeAllocating) {
         run_limited({"sample", big, "--cage", cube(), "--at", path("points.txt")}, budget),
         "reading " + big, source);
     expect_cannot_fit(run_limited({"pack", tiny, "--cage", cube(), "--out", path("atlas")}, "1K"),
-                      "pack: an atlas of 98 colors", source);
+                      "pack: placing the blocks of 6 faces", source);
     EXPECT_FALSE(std::filesystem::exists(path("atlas")));
     expect_cannot_fit(run_limited({"paint", tiny, "--cage", cube(), "--strokes",
                                    path("strokes.txt"), "--out", path("painted.mcol")},
