@@ -6,6 +6,7 @@
 # installs
 #   include/meshcolors/<layer>/...            public headers of every built layer
 #   lib/libmeshcolors_<layer>.{a,so}          the layer libraries
+#   lib/meshcolors/libmeshcolors_oiio.so      io's OpenImageIO module, loaded on first use
 #   bin/meshcolors                            the command-line tool (when built)
 #   lib/cmake/meshcolors/                     meshcolorsConfig.cmake and friends
 #
@@ -78,6 +79,12 @@ install(TARGETS ${_mc_library_targets}
         LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT runtime
                 NAMELINK_COMPONENT development
         RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT runtime)
+
+# io's OpenImageIO module (src/io/CMakeLists.txt), where io looks for it in an install.
+if(TARGET meshcolors_oiio)
+    install(TARGETS meshcolors_oiio
+            LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/meshcolors" COMPONENT runtime)
+endif()
 
 if(TARGET meshcolors)
     # With BUILD_SHARED_LIBS the installed tool finds its layer libraries beside it.

@@ -5,4 +5,4 @@ meshcolors_add_layer(bake
         unbake.cpp
         resolution.cpp
     PUBLIC_DEPENDS meshcolors::core meshcolors::io meshcolors::subdiv
-    PRIVATE_DEPENDS OpenImageIO::OpenImageIO TBB::tbb)
+    PRIVATE_DEPENDS TBB::tbb)

@@ -1,10 +1,9 @@
-// bake_texture: texture lookups through OpenImageIO's TextureSystem at every color's face
-// point(s), with a filter footprint of one lattice step.
+// bake_texture: texture lookups through OpenImageIO's TextureSystem (in io's OpenImageIO
+// module, io/detail/image_backend.hpp) at every color's face point(s), with a filter
+// footprint of one lattice step.
 
 #include "meshcolors/bake/bake.hpp"
 
-#include <OpenImageIO/imageio.h>
-#include <OpenImageIO/texture.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -13,7 +12,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <fstream>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -21,52 +19,11 @@
 
 #include "cage_uvs.hpp"
 #include "meshcolors/core/error.hpp"
+#include "meshcolors/io/detail/image_backend.hpp"
 
 namespace meshcolors::bake {
 
 namespace {
-
-/// OpenImageIO's message on one line, or `fallback` when it left none.
-std::string one_line(std::string message, const char* fallback) {
-    while (!message.empty() && (message.back() == '\n' || message.back() == ' '))
-        message.pop_back();
-    for (char& c : message)
-        if (c == '\n') c = ' ';
-    return message.empty() ? std::string(fallback) : message;
-}
-
-/// A private TextureSystem (its own ImageCache): no state shared with other callers, and
-/// a texture rewritten between two bakes is read afresh.
-struct TextureSystemDeleter {
-    void operator()(OIIO::TextureSystem* ts) const { OIIO::TextureSystem::destroy(ts, true); }
-};
-using TextureSystemPtr = std::unique_ptr<OIIO::TextureSystem, TextureSystemDeleter>;
-
-/// One OpenImageIO Perthread per worker thread, created on first use and destroyed before
-/// the TextureSystem (declare it after the TextureSystemPtr): the cache's tiles held by
-/// per-thread micro-caches are then released while the cache is still whole. (Leaving
-/// them to get_perthread_info()'s thread-specific storage tripped OpenImageIO 2.4's
-/// "m_mem_used >= 0" assertion on teardown now and then.)
-class PerthreadPool {
-  public:
-    explicit PerthreadPool(OIIO::TextureSystem& ts) : ts_(ts), infos_(nullptr) {}
-    ~PerthreadPool() {
-        for (OIIO::TextureSystem::Perthread* info : infos_)
-            if (info) ts_.destroy_thread_info(info);
-    }
-    PerthreadPool(const PerthreadPool&) = delete;
-    PerthreadPool& operator=(const PerthreadPool&) = delete;
-    /// The calling thread's Perthread.
-    OIIO::TextureSystem::Perthread* local() {
-        OIIO::TextureSystem::Perthread*& info = infos_.local();
-        if (!info) info = ts_.create_thread_info();
-        return info;
-    }
-
-  private:
-    OIIO::TextureSystem& ts_;
-    tbb::enumerable_thread_specific<OIIO::TextureSystem::Perthread*> infos_;
-};
 
 /// Colors per chunk: one TBB task gathers the points of a chunk, samples their UVs and looks
 /// them up in batches of Tex::BatchWidth; its scratch arrays are all the bake holds beyond
@@ -81,6 +38,7 @@ struct ChunkPoints {
     std::vector<uint32_t> first;
     std::vector<FacePoint> points;
     std::vector<UvSample> samples;
+    std::vector<float> st;      // points.size() x 6: s, t and the footprint of each lookup
     std::vector<float> values;  // points.size() x channels, the lookups
 };
 
@@ -122,49 +80,26 @@ void gather_points(const ColorLayout& layout, const UvMap& uvs, uint64_t begin, 
     out.first.push_back(uint32_t(out.points.size()));
 }
 
-/// What every lookup of one bake shares.
-struct Lookup {
-    OIIO::TextureSystem& ts;
-    OIIO::TextureSystem::TextureHandle* handle;
-    OIIO::TextureOptBatch options;  // the per-lane fields: no blur, unit widths
-    int channels;
-};
-
-/// Looks up points [0, n) of `chunk` (UVs sampled) in batches of Tex::BatchWidth lanes into
-/// chunk.values (point-major). The footprint of point p is filter_width / L of its face's
-/// lattice, in (u, v). Returns false when OpenImageIO fails.
-bool look_up(const Lookup& lookup, OIIO::TextureSystem::Perthread* thread,
-             const ColorLayout& layout, float filter_width, ChunkPoints& chunk) {
-    constexpr int W = OIIO::Tex::BatchWidth;
+/// Looks up points [0, n) of `chunk` (UVs sampled) into chunk.values (point-major). The
+/// footprint of point p is filter_width / L of its face's lattice, in (u, v). Returns false
+/// when OpenImageIO fails.
+bool look_up(io::detail::Texture& texture, int channels, const ColorLayout& layout,
+             float filter_width, ChunkPoints& chunk) {
     const size_t n = chunk.points.size();
-    const int nch = lookup.channels;
-    chunk.values.resize(n * size_t(nch));
-    alignas(OIIO::Tex::BatchAlign) float s[W], t[W], dsdx[W], dtdx[W], dsdy[W], dtdy[W];
-    alignas(OIIO::Tex::BatchAlign) float result[kMaxChannels * W];
-    OIIO::TextureOptBatch options = lookup.options;
-    for (size_t b = 0; b < n; b += W) {
-        const int lanes = int(std::min<size_t>(W, n - b));
-        for (int k = 0; k < lanes; ++k) {
-            const UvSample& u = chunk.samples[b + size_t(k)];
-            const float h =
-                filter_width / float(layout.lattice_resolution(chunk.points[b + size_t(k)].face));
-            s[k] = float(u.uv.x);
-            t[k] = float(1.0 - u.uv.y);  // OpenImageIO's t runs down the image
-            dsdx[k] = float(u.duv_du.x) * h;
-            dtdx[k] = float(-u.duv_du.y) * h;
-            dsdy[k] = float(u.duv_dv.x) * h;
-            dtdy[k] = float(-u.duv_dv.y) * h;
-        }
-        const OIIO::Tex::RunMask mask =
-            lanes == W ? OIIO::Tex::RunMaskOn : (OIIO::Tex::RunMask(1) << lanes) - 1;
-        if (!lookup.ts.texture(lookup.handle, thread, options, mask, s, t, dsdx, dtdx, dsdy, dtdy,
-                               nch, result))
-            return false;
-        for (int k = 0; k < lanes; ++k)  // SOA lanes back to point-major values
-            for (int c = 0; c < nch; ++c)
-                chunk.values[(b + size_t(k)) * size_t(nch) + size_t(c)] = result[c * W + k];
+    chunk.values.resize(n * size_t(channels));
+    chunk.st.resize(6 * n);
+    for (size_t p = 0; p < n; ++p) {
+        const UvSample& u = chunk.samples[p];
+        const float h = filter_width / float(layout.lattice_resolution(chunk.points[p].face));
+        float* st = chunk.st.data() + 6 * p;
+        st[0] = float(u.uv.x);
+        st[1] = float(1.0 - u.uv.y);  // OpenImageIO's t runs down the image
+        st[2] = float(u.duv_du.x) * h;
+        st[3] = float(-u.duv_du.y) * h;
+        st[4] = float(u.duv_dv.x) * h;
+        st[5] = float(-u.duv_dv.y) * h;
     }
-    return true;
+    return texture.look_up(n, chunk.st.data(), channels, chunk.values.data());
 }
 
 }  // namespace
@@ -190,20 +125,13 @@ void check_same_cage(const ColorLayout& layout, const UvMap& uvs) {
 }  // namespace detail
 
 TextureInfo texture_info(const std::string& path) {
-    auto input = OIIO::ImageInput::open(path);
-    // A file that opens but is no image is bad input (exit 2), a file that cannot be
-    // opened an I/O failure (exit 4).
-    if (!input)
-        throw Error(
-            std::ifstream(path) ? ErrorCode::unsupported : ErrorCode::io,
-            "cannot read texture " + path + ": " + one_line(OIIO::geterror(), "unknown error"));
-    const OIIO::ImageSpec& spec = input->spec();
+    io::detail::TextureFileInfo file;
+    io::detail::check(io::detail::image_backend().texture_info(path, file));
     TextureInfo info;
-    info.width = uint32_t(std::max(spec.width, 0));
-    info.height = uint32_t(std::max(spec.height, 0));
-    info.channels = uint32_t(std::max(spec.nchannels, 0));
-    info.bytes = uint64_t(spec.image_bytes(true));
-    input->close();
+    info.width = file.width;
+    info.height = file.height;
+    info.channels = file.channels;
+    info.bytes = file.bytes;
     if (info.width == 0 || info.height == 0 || info.channels == 0)
         throw Error(ErrorCode::io, "cannot read texture " + path + ": the image is empty");
     return info;
@@ -225,32 +153,8 @@ MeshColors bake_texture(const ColorLayout& layout, const UvMap& uvs, const std::
                                                      " has " + std::to_string(info.channels));
     MeshColors colors(layout, channels, options.type);
 
-    TextureSystemPtr ts(OIIO::TextureSystem::create(false));
-    // Plain PNGs have no mip-maps: let the cache build them; keep untiled files as one
-    // tile (formats such as PNG cannot read tiles at random).
-    ts->attribute("automip", 1);
-    ts->attribute("autotile", 0);
-    ts->attribute("max_memory_MB", 2048.0f);
-    const OIIO::ustring name(texture);
-    OIIO::TextureSystem::TextureHandle* handle = ts->get_texture_handle(name);
-    if (!handle || !ts->good(handle))
-        throw Error(ErrorCode::io, "cannot read texture " + texture + ": " +
-                                       one_line(ts->geterror(), "unknown error"));
-
-    PerthreadPool threads(*ts);
-
-    Lookup lookup{*ts, handle, {}, int(channels)};
-    // OpenImageIO's names: periodic = repeat, clamp = clamp to the border texels (not
-    // "black", which reads zero outside), mirror = mirror.
-    lookup.options.swrap = lookup.options.twrap =
-        options.wrap == WrapMode::clamp    ? OIIO::Tex::Wrap::Clamp
-        : options.wrap == WrapMode::mirror ? OIIO::Tex::Wrap::Mirror
-                                           : OIIO::Tex::Wrap::Periodic;
-    lookup.options.firstchannel = 0;
-    for (int k = 0; k < OIIO::Tex::BatchWidth; ++k) {
-        lookup.options.sblur[k] = lookup.options.tblur[k] = lookup.options.rblur[k] = 0.0f;
-        lookup.options.swidth[k] = lookup.options.twidth[k] = lookup.options.rwidth[k] = 1.0f;
-    }
+    std::unique_ptr<io::detail::Texture> lookups;
+    io::detail::check(io::detail::image_backend().open_texture(texture, options.wrap, lookups));
 
     // Chunks of kChunkColors on TBB, each gathering, sampling and looking up its own colors:
     // every color is the same function of its own lookups whatever thread runs its chunk,
@@ -266,7 +170,6 @@ MeshColors bake_texture(const ColorLayout& layout, const UvMap& uvs, const std::
         tbb::parallel_for(
             tbb::blocked_range<uint64_t>(0, chunks, 1),
             [&](const tbb::blocked_range<uint64_t>& range) {
-                OIIO::TextureSystem::Perthread* thread = threads.local();
                 ChunkPoints& chunk = scratch.local();
                 float sum[kMaxChannels];
                 for (uint64_t k = range.begin(); k != range.end() && !failed; ++k) {
@@ -275,10 +178,10 @@ MeshColors bake_texture(const ColorLayout& layout, const UvMap& uvs, const std::
                     gather_points(layout, uvs, begin, end, chunk);
                     chunk.samples.resize(chunk.points.size());
                     uvs.sample(chunk.points, chunk.samples.data());
-                    if (!look_up(lookup, thread, layout, options.filter_width, chunk)) {
+                    if (!look_up(*lookups, int(channels), layout, options.filter_width, chunk)) {
                         if (!failed.exchange(true)) {
                             std::lock_guard<std::mutex> lock(error_mutex);
-                            error = one_line(ts->geterror(), "texture lookup failed");
+                            error = lookups->error();
                         }
                         return;
                     }
