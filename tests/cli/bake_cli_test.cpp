@@ -198,4 +198,20 @@ TEST_F(BakeCliTest, Errors) {
               {out});
 }
 
+// OpenImageIO is a module loaded on first use (io/detail/image_backend.hpp): a command that
+// needs an image and cannot load it fails with one line naming the path it tried, writes
+// nothing, and a command that reads no image never loads it.
+TEST_F(BakeCliTest, WithoutTheOpenImageIoModuleOnlyImageCommandsFail) {
+    const std::string module = path("no_such_module.so");
+    const std::string out = path("cow.mcol");
+    ::setenv("MESHCOLORS_OIIO_MODULE", module.c_str(), 1);
+    const RunResult bake = run({"bake", cow(), "--texture", cow_texture(), "--out", out});
+    const RunResult info = run({"info", cow(), "--resolution", "2", "--json"});
+    ::unsetenv("MESHCOLORS_OIIO_MODULE");
+    expect_one_line_error(bake, 2, {"cannot load the OpenImageIO module", module});
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_EQ(info.status, 0) << info.err;
+    EXPECT_EQ(json_number(info.out, "faces"), 5856);
+}
+
 }  // namespace
