@@ -57,5 +57,7 @@ nanobind_add_stub(_meshcolors_stub
 
 if(SKBUILD)
     install(TARGETS _meshcolors LIBRARY DESTINATION meshcolors)
+    # io's OpenImageIO module, loaded on first use from beside the module holding io.
+    install(TARGETS meshcolors_oiio LIBRARY DESTINATION meshcolors)
     install(FILES ${package_dir}/_meshcolors.pyi DESTINATION meshcolors)
 endif()
