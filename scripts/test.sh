@@ -75,6 +75,18 @@ suite() {  # suite NAME BUILD_DIR BUILD_FLAGS... -- CTEST_FLAGS...
     say "ctest --test-dir $dir ${ctest_args[*]} $* ${ctest_extra[*]}"
     local rc=0
     run_ctest --test-dir "$dir" "${ctest_args[@]}" "$@" "${ctest_extra[@]}" || rc=$?
+    # LeakSanitizer's own tracer now and then crashes while it stops a process's threads at
+    # exit ("Tracer caught signal 11 ... LeakSanitizer has encountered a fatal error": seen
+    # once in examples.09_anisotropic, not reproduced in 54 runs): no leak check happened,
+    # which is not a leak report. Then the failed tests run once more, and their second run
+    # decides; any other failure fails again.
+    local log="$dir/Testing/Temporary/LastTest.log"
+    if [[ $rc != 0 && $name == sanitize ]] &&
+        grep -q 'LeakSanitizer has encountered a fatal error' "$log" 2>/dev/null; then
+        say "LeakSanitizer's tracer crashed in a test (no leak check ran): the failed tests once more"
+        rc=0
+        run_ctest --test-dir "$dir" "${ctest_args[@]}" --rerun-failed || rc=$?
+    fi
     summary+=("$name: build ${built} s, tests $((SECONDS - start - built)) s, $([[ $rc == 0 ]] && echo passed || echo FAILED)")
     if [[ $rc != 0 ]]; then failed+=("$name"); fi
 }

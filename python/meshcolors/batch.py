@@ -44,7 +44,7 @@ import time
 import uuid
 from typing import Any, Callable, Dict, Iterator, List, Optional, Sequence, Tuple
 
-from . import Cage, MeshColors, __version__
+from . import Cage, MeshColors, __version__, set_max_threads
 from . import _meshcolors as _native
 from . import bake as _bake
 from . import crackcheck as _crackcheck
@@ -291,13 +291,17 @@ def _row(asset: Dict[str, Any], key: Optional[str]) -> Dict[str, Any]:
     return row
 
 
-def run_asset(asset: Dict[str, Any], out: str, key: Optional[str] = None) -> Dict[str, Any]:
+def run_asset(asset: Dict[str, Any], out: str, key: Optional[str] = None,
+              threads: int = 0) -> Dict[str, Any]:
     """Runs one asset's stages (a task: it runs on a worker) and returns its row. Outputs go
     to OUT/assets/NAME/: NAME.mcol (the colors a stage made), crackcheck.json (the crack
     test's report) and the exported asset (NAME.glb, ...); the row's 'outputs' lists them
     relative to `out`. Never raises for the asset's own failures: an exception of a stage is
     the row's verdict 'error', with 'error' saying which stage and why (KeyboardInterrupt
-    still stops it)."""
+    still stops it). `threads` > 0 limits the library's threads in this process
+    (set_max_threads): a LocalCluster's workers share the machine's cores."""
+    if threads > 0:
+        set_max_threads(threads)
     row = _row(asset, key)
     start = time.perf_counter()
     stage = "cage"
@@ -498,6 +502,7 @@ class _Cluster:
         self.distributed = distributed
         self.cluster = None
         self.retries = 0
+        self.threads = 0  # a running scheduler's workers keep their own thread counts
         if scheduler:
             try:
                 self.client = distributed.Client(scheduler, timeout="20s")
@@ -507,6 +512,9 @@ class _Cluster:
             self.description = f"the Dask scheduler at {scheduler}"
             return
         self.retries = 1
+        # The workers share this machine's cores: each asset's TBB loops get its share, so
+        # that N workers do not run N times as many threads as there are cores.
+        self.threads = max(1, (os.cpu_count() or 1) // workers)
         # The scheduler's HTTP server on a free port: other batches, or the user's own
         # cluster on Dask's 8787, may run beside this one.
         with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
@@ -530,7 +538,7 @@ class _Cluster:
         completed = distributed.as_completed()
 
         def submit(asset: Dict[str, Any], key: Optional[str], attempt: int) -> None:
-            future = self.client.submit(task, asset, out, key, pure=False,
+            future = self.client.submit(task, asset, out, key, self.threads, pure=False,
                                         key=f"meshcolors-batch-{asset['name']}-{batch}-{attempt}")
             running[future] = (asset, key, attempt)
             completed.add(future)

@@ -113,3 +113,19 @@ def test_evaluate_runs_without_the_gil(cow):
     stop.set()
     thread.join()
     assert len([t for t in ticks if start < t < end]) >= 3
+
+
+def test_set_max_threads_limits_the_loops_and_changes_no_bit(cow):
+    default = mc.max_threads()
+    assert default >= 1
+    try:
+        mc.set_max_threads(1)
+        assert mc.max_threads() == 1
+        one = mc.bake(cow, TEXTURE, 8, scheme="none")
+    finally:
+        mc.set_max_threads(0)
+    assert mc.max_threads() == default
+    every = mc.bake(cow, TEXTURE, 8, scheme="none")
+    assert np.array_equal(np.asarray(one.colors), np.asarray(every.colors))
+    with pytest.raises(ValueError):
+        mc.set_max_threads(-1)
