@@ -182,7 +182,7 @@ step "$out/cow-loop-unbake.json" "$cli" unbake "$out/cow-loop.mcol" --cage "$cow
 step "$out/cow-loop16-bake.json" "$cli" bake "$cow" --texture "$cow_texture" --scheme loop \
     --resolution 16 --out "$out/cow-loop16.mcol" --json --quiet
 step "$out/cow-pack.json" "$cli" pack "$out/cow-loop16.mcol" --cage "$cow" --out "$out/cow-atlas" \
-    --json
+    --json --quiet
 # Exchange assets (exchange layer): the same mesh colors as an ordinary textured OBJ (the
 # cage, one vt per face corner, the level-0 PNG) and as glTF binary (the Loop limit surface,
 # every level embedded), for other tools.
