@@ -114,9 +114,9 @@ int run_pack(const Args& args) {
     const bool as_float = args.has("float") || colors.type() != ColorType::u8;
     // Memory: the placement (a few kB per face), then one page of float texels and the
     // coarser levels' mesh colors (a third of the colors) at a time.
-    check_memory("pack: placing the blocks of " +
-                     std::to_string(colors.layout().topology().num_faces()) + " faces",
-                 uint64_t(colors.layout().topology().num_faces()) * 3072);
+    const uint32_t faces = colors.topology().num_faces();
+    check_memory("pack: placing the blocks of " + std::to_string(faces) + " faces",
+                 uint64_t(faces) * 3072);
     const atlas::LevelFormat format = as_float ? atlas::LevelFormat::f32 : atlas::LevelFormat::u8;
     const atlas::MeshColorAtlas atlas = atlas::place_atlas(colors, options);
     check_memory("pack: a page of " + std::to_string(atlas.page_values(0) / atlas.channels) +
