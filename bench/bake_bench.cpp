@@ -10,8 +10,11 @@
 //
 // The texture is generated once per run into the temporary directory (write_image).
 // Every bake reads it afresh: bake_texture uses a private TextureSystem, so the timings
-// include decoding the PNG and building its mip-maps (OpenImageIO's automip).
+// include decoding the PNG and building its mip-maps (OpenImageIO's automip). The side-by-side
+// pair also runs from a tiled, mip-mapped copy (`tiled:1`, made once with OIIO's
+// make_texture), which OIIO reads tile by tile as a pipeline's .tx textures.
 
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/texture.h>
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>
@@ -24,6 +27,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -55,6 +59,23 @@ const std::string& texture_4096() {
                 image.at(x, y, 2) = 0.5f + 0.5f * std::sin(float(x ^ y) * 0.05f);
             }
         io::write_image(p, image, io::PixelFormat::u8);
+        return p;
+    }();
+    return path;
+}
+
+/// The same texels as a tiled, mip-mapped texture (OpenImageIO's make_texture, what maketx
+/// writes): what a pipeline bakes from. OIIO reads it tile by tile through its cache instead
+/// of decoding the whole PNG and building its mip-maps on first use.
+const std::string& texture_4096_tx() {
+    static const std::string path = [] {
+        const std::string p =
+            (std::filesystem::temp_directory_path() / "meshcolors_bake_bench_4096.tx").string();
+        OIIO::ImageSpec config;
+        config.tile_width = config.tile_height = 64;
+        if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture,
+                                              OIIO::ImageBuf(texture_4096()), p, config))
+            throw std::runtime_error("bake_bench: make_texture failed: " + OIIO::geterror());
         return p;
     }();
     return path;
@@ -143,11 +164,6 @@ void BM_BakeLargeCage(benchmark::State& state) {
 BENCHMARK(BM_BakeLargeCage)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 // A stage at 1 and 2 threads, wall time and the process's CPU time.
-void at_one_and_two_threads(benchmark::internal::Benchmark* b) {
-    b->Arg(1)->Arg(2)->ArgName("threads");
-    b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
-}
-
 /// The side-by-side model: the 128^2 atlas torus at R = 16 (4,194,304 colors, 4.5M lookups).
 struct SideBySide {
     bake::UvMap uvs;
@@ -203,7 +219,8 @@ const Lookups& side_by_side_lookups() {
 // OpenImageIO alone: a fresh TextureSystem set up as bake_texture sets it (so the texture
 // is read and mip-mapped again, as in every bake), then the bake's lookups in batches of
 // Tex::BatchWidth on TBB, chunks of 1024 points, one Perthread per worker. range(1) = 0:
-// one lookup only (what reading and mip-mapping the texture costs, to subtract).
+// one lookup only (what reading and mip-mapping the texture costs, to subtract). range(2) =
+// 1: the tiled, mip-mapped copy of the texture (texture_4096_tx).
 void BM_LookupsOnly(benchmark::State& state) {
     const Lookups& all = side_by_side_lookups();
     Lookups first;
@@ -211,7 +228,7 @@ void BM_LookupsOnly(benchmark::State& state) {
         first = {{all.s[0]},    {all.t[0]},    {all.dsdx[0]},
                  {all.dtdx[0]}, {all.dsdy[0]}, {all.dtdy[0]}};
     const Lookups& l = state.range(1) == 0 ? first : all;
-    const std::string& texture = texture_4096();
+    const std::string& texture = state.range(2) ? texture_4096_tx() : texture_4096();
     constexpr int W = OIIO::Tex::BatchWidth;
     std::vector<float> results(l.s.size() * 3);
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
@@ -259,17 +276,17 @@ void BM_LookupsOnly(benchmark::State& state) {
         benchmark::Counter(double(l.s.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_LookupsOnly)
-    ->ArgsProduct({{1, 2}, {0, 1}})
-    ->ArgNames({"threads", "all"})
+    ->ArgsProduct({{1, 2}, {0, 1}, {0, 1}})
+    ->ArgNames({"threads", "all", "tiled"})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 // bake_texture on the same model: gathering the points, sampling the UVs, the same lookups
-// and the averaging, into u8 colors.
+// and the averaging, into u8 colors. range(1) = 1: from the tiled, mip-mapped texture.
 void BM_BakeSideBySide(benchmark::State& state) {
     const SideBySide& m = side_by_side();
-    const std::string& texture = texture_4096();
+    const std::string& texture = state.range(1) ? texture_4096_tx() : texture_4096();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
     for (auto _ : state) {
         MeshColors colors = bake::bake_texture(m.layout, m.uvs, texture);
@@ -279,7 +296,12 @@ void BM_BakeSideBySide(benchmark::State& state) {
     state.counters["colors_per_s"] = benchmark::Counter(
         double(m.layout.num_colors()), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_BakeSideBySide)->Apply(at_one_and_two_threads);
+BENCHMARK(BM_BakeSideBySide)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "tiled"})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // Unbake of the cow at R = 16 into its atlas at range(0)^2 texels, 1 and 2 threads
 // (range(1)): covered texels per second.
