@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
@@ -208,28 +209,36 @@ int run_paint(const Args& args) {
         }
     }
 
-    // Where every color is: the limit surface with a scheme, the cage's polygons without;
-    // then the index over them (point_index.hpp: 20 bytes per point and its nodes).
-    check_memory("paint: the positions and spatial index of " +
-                     std::to_string(colors.num_colors()) + " colors",
-                 colors.num_colors() * (sizeof(glm::vec3) + 20 + 4));
-    std::vector<glm::vec3> positions;
+    // Where every color is: the limit surface with a scheme, the cage's polygons without,
+    // computed on the fly for the blocks of colors a brush reaches (point_index.hpp:
+    // BlockPointIndex, about 50 bytes per block of 256 colors; no position is held).
+    const ColorLayout& layout = colors.layout();
+    BlockPointIndexOptions options;
+    check_memory("paint: the spatial index of " + std::to_string(colors.num_colors()) + " colors",
+                 BlockPointIndex::memory_estimate(colors.num_colors(), options.block_size));
+    std::optional<subdiv::LimitSurface> surface;
+    PositionRange positions;
     if (scheme) {
-        check_scheme_fits(colors_path, colors.layout().division(), scheme, true);
-        positions = build_surface(loaded, *scheme, args).color_positions(colors.layout());
+        check_scheme_fits(colors_path, layout.division(), scheme, true);
+        surface.emplace(build_surface(loaded, *scheme, args));
+        positions = [&](uint64_t b, uint64_t e, glm::vec3* out) {
+            surface->color_positions(layout, b, e, out);
+        };
     } else {
-        positions = color_positions(loaded.cage, colors.layout());
+        positions = [&](uint64_t b, uint64_t e, glm::vec3* out) {
+            color_positions(loaded.cage, layout, b, e, out);
+        };
     }
     const auto index_start = std::chrono::steady_clock::now();
-    PointIndex index;
+    BlockPointIndex index;
     {
         ProgressLine progress("paint: index", quiet);
-        PointIndexOptions options;
         options.progress = progress.callback();
-        index = PointIndex::build(positions, options);
+        options.breaks = {layout.num_vertex_colors(),
+                          layout.num_vertex_colors() + layout.num_edge_colors()};
+        index = BlockPointIndex::build(colors.num_colors(), positions, options);
     }
     const double index_seconds = seconds_since(index_start);
-    std::vector<glm::vec3>().swap(positions);
 
     // Every point of the file must be on the surface: within its radius of a color.
     for (const PaintCommand& c : commands) {
@@ -306,6 +315,7 @@ int run_paint(const Args& args) {
         w.field("colors_reached", uint64_t(reached.size()));
         w.field("faces_to_redraw", uint64_t(redraw.size()));
         w.field("index_depth", index.depth());
+        w.field("index_blocks", index.blocks());
         w.field("index_bytes", uint64_t(index.memory_bytes()));
         w.field("index_seconds", index_seconds);
         w.field("paint_seconds", paint_seconds);

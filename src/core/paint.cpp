@@ -72,7 +72,8 @@ bool finite(const glm::vec3& p) {
     return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
 }
 
-void check_brush(const MeshColors& colors, const PointIndex& index, const Brush& brush) {
+template <typename Index>
+void check_brush(const MeshColors& colors, const Index& index, const Brush& brush) {
     if (!(std::isfinite(brush.radius) && brush.radius > 0.0f)) {
         bad_brush("radius " + std::to_string(brush.radius) + " is not a positive finite number");
     }
@@ -171,13 +172,29 @@ std::vector<uint64_t> indices_of(const std::vector<PointHit>& hits) {
     return out;
 }
 
-}  // namespace
+/// The queries of one stamp or stroke: a PointIndex, or a BlockPointIndex with a cache of
+/// the block positions it computed (a stroke's stamps overlap, and it queries them twice).
+struct Points {
+    const PointIndex& index;
+    void query(const glm::vec3& c, float r, std::vector<PointHit>& out) { index.query(c, r, out); }
+    uint64_t size() const { return index.size(); }
+};
+struct Blocks {
+    const BlockPointIndex& index;
+    BlockPointIndex::Cache cache;
+    void query(const glm::vec3& c, float r, std::vector<PointHit>& out) {
+        index.query(c, r, out, &cache);
+    }
+    uint64_t size() const { return index.size(); }
+};
 
-PaintChange stamp(MeshColors& colors, const PointIndex& index, const glm::vec3& centre,
-                  const Brush& brush) {
+template <typename Index>
+PaintChange stamp_with(MeshColors& colors, Index&& index, const glm::vec3& centre,
+                       const Brush& brush) {
     check_brush(colors, index, brush);
     check_centre(centre);
-    const std::vector<PointHit> hits = index.query(centre, brush.radius);
+    std::vector<PointHit> hits;
+    index.query(centre, brush.radius, hits);
     PaintChange change;
     change.stamps = 1;
     change.colors = indices_of(hits);
@@ -186,6 +203,41 @@ PaintChange stamp(MeshColors& colors, const PointIndex& index, const glm::vec3& 
     find_elements(colors.layout(), change);
     return change;
 }
+
+template <typename Index>
+PaintChange stroke_with(MeshColors& colors, Index&& index, Span<const glm::vec3> polyline,
+                        float spacing, const Brush& brush) {
+    check_brush(colors, index, brush);
+    const std::vector<glm::vec3> centres = stroke_centres(polyline, brush.radius, spacing);
+    // Two passes over the stamps (queries are cheap; storing every stamp's hits is not):
+    // the colors the stroke reaches, saved for undo; then the stamps, in order.
+    std::vector<PointHit> hits;
+    std::vector<uint64_t> reached;
+    size_t unique_size = 0;
+    auto compact = [&] {
+        std::sort(reached.begin(), reached.end());
+        reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
+        unique_size = reached.size();
+    };
+    for (const glm::vec3& centre : centres) {
+        index.query(centre, brush.radius, hits);
+        for (const PointHit& hit : hits) reached.push_back(hit.index);
+        if (reached.size() > (size_t(1) << 22) && reached.size() > 2 * unique_size) compact();
+    }
+    compact();
+    PaintChange change;
+    change.stamps = centres.size();
+    change.colors = reached;
+    change.undo = save(colors, std::move(reached));
+    for (const glm::vec3& centre : centres) {
+        index.query(centre, brush.radius, hits);
+        apply(colors, brush, hits);
+    }
+    find_elements(colors.layout(), change);
+    return change;
+}
+
+}  // namespace
 
 std::vector<glm::vec3> stroke_centres(Span<const glm::vec3> polyline, float radius, float spacing) {
     if (polyline.empty()) bad_brush("a stroke needs at least one point");
@@ -231,36 +283,24 @@ std::vector<glm::vec3> stroke_centres(Span<const glm::vec3> polyline, float radi
     return centres;
 }
 
+PaintChange stamp(MeshColors& colors, const PointIndex& index, const glm::vec3& centre,
+                  const Brush& brush) {
+    return stamp_with(colors, Points{index}, centre, brush);
+}
+
+PaintChange stamp(MeshColors& colors, const BlockPointIndex& index, const glm::vec3& centre,
+                  const Brush& brush) {
+    return stamp_with(colors, Blocks{index, {}}, centre, brush);
+}
+
 PaintChange stroke(MeshColors& colors, const PointIndex& index, Span<const glm::vec3> polyline,
                    float spacing, const Brush& brush) {
-    check_brush(colors, index, brush);
-    const std::vector<glm::vec3> centres = stroke_centres(polyline, brush.radius, spacing);
-    // Two passes over the stamps (queries are cheap; storing every stamp's hits is not):
-    // the colors the stroke reaches, saved for undo; then the stamps, in order.
-    std::vector<PointHit> hits;
-    std::vector<uint64_t> reached;
-    size_t unique_size = 0;
-    auto compact = [&] {
-        std::sort(reached.begin(), reached.end());
-        reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
-        unique_size = reached.size();
-    };
-    for (const glm::vec3& centre : centres) {
-        index.query(centre, brush.radius, hits);
-        for (const PointHit& hit : hits) reached.push_back(hit.index);
-        if (reached.size() > (size_t(1) << 22) && reached.size() > 2 * unique_size) compact();
-    }
-    compact();
-    PaintChange change;
-    change.stamps = centres.size();
-    change.colors = reached;
-    change.undo = save(colors, std::move(reached));
-    for (const glm::vec3& centre : centres) {
-        index.query(centre, brush.radius, hits);
-        apply(colors, brush, hits);
-    }
-    find_elements(colors.layout(), change);
-    return change;
+    return stroke_with(colors, Points{index}, polyline, spacing, brush);
+}
+
+PaintChange stroke(MeshColors& colors, const BlockPointIndex& index, Span<const glm::vec3> polyline,
+                   float spacing, const Brush& brush) {
+    return stroke_with(colors, Blocks{index, {}}, polyline, spacing, brush);
 }
 
 void undo(MeshColors& colors, const UndoRecord& record) {

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "meshcolors/core/error.hpp"
@@ -414,6 +415,252 @@ void PointIndex::remap(Span<const uint64_t> new_of_old, Span<const glm::vec3> po
     }
     refit_all(threads_);
     set_slots(threads_);
+}
+
+}  // namespace meshcolors
+
+// ---- BlockPointIndex -------------------------------------------------------------------
+
+namespace meshcolors {
+namespace {
+
+constexpr uint64_t kBlocksPerLeaf = 4;
+constexpr uint64_t kBlocksPerChunk = 64;  // blocks per parallel chunk of build()
+
+/// Spreads the low 21 bits of x to every third bit.
+uint64_t spread3(uint64_t x) {
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffull;
+    x = (x | x << 16) & 0x1f0000ff0000ffull;
+    x = (x | x << 8) & 0x100f00f00f00f00full;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+    x = (x | x << 2) & 0x1249249249249249ull;
+    return x;
+}
+
+}  // namespace
+
+uint64_t BlockPointIndex::leaf_begin(uint64_t leaf) const {
+    return level_begin(order_.size(), depth_, leaf);
+}
+
+size_t BlockPointIndex::memory_bytes() const {
+    return begins_.capacity() * sizeof(uint64_t) + block_boxes_.capacity() * sizeof(Box) +
+           order_.capacity() * sizeof(uint32_t) + boxes_.capacity() * sizeof(Box);
+}
+
+size_t BlockPointIndex::memory_estimate(uint64_t count, uint32_t block_size) {
+    const uint64_t blocks = count / std::max<uint32_t>(block_size, 1) + 4;
+    // begins, boxes, order, Morton keys while sorting, tree nodes (<= blocks / 2 leaves).
+    return size_t(blocks * (8 + 24 + 4 + 16) + blocks * 24 + 4096);
+}
+
+BlockPointIndex BlockPointIndex::build(uint64_t count, PositionRange positions,
+                                       const BlockPointIndexOptions& options) {
+    if (options.block_size < 16 || options.block_size > 65536) {
+        throw Error(ErrorCode::invalid_argument, "block point index: block size " +
+                                                     std::to_string(options.block_size) +
+                                                     " is outside [16, 65536]");
+    }
+    if (!positions) {
+        throw Error(ErrorCode::invalid_argument, "block point index: no position function");
+    }
+    for (uint64_t b : options.breaks) {
+        if (b > count) {
+            throw Error(ErrorCode::invalid_argument, "block point index: break " +
+                                                         std::to_string(b) + " is beyond its " +
+                                                         std::to_string(count) + " points");
+        }
+    }
+    BlockPointIndex index;
+    index.size_ = count;
+    index.positions_ = std::move(positions);
+    // Block starts: every block_size points from each break (and from 0).
+    std::vector<uint64_t> breaks = options.breaks;
+    breaks.push_back(0);
+    breaks.push_back(count);
+    std::sort(breaks.begin(), breaks.end());
+    breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+    for (size_t k = 0; k + 1 < breaks.size(); ++k) {
+        for (uint64_t b = breaks[k]; b < breaks[k + 1]; b += options.block_size)
+            index.begins_.push_back(b);
+    }
+    const uint64_t blocks = index.begins_.size();
+    if (blocks > 0xffffffffu) {
+        throw Error(ErrorCode::unsupported, "block point index: " + std::to_string(blocks) +
+                                                " blocks are too many; use larger blocks");
+    }
+    index.begins_.push_back(count);
+    index.block_boxes_.resize(blocks);
+
+    // Box every block; the first non-finite point (lowest index) is reported.
+    std::atomic<uint64_t> bad{kNoPoint};
+    std::vector<glm::vec3> bad_position(1);
+    std::mutex bad_mutex;
+    std::atomic<uint64_t> boxed{0};
+    std::atomic<bool> cancelled{false};
+    const ProgressFunction& progress = options.progress;
+    std::mutex progress_mutex;
+    detail::parallel_chunks(blocks, kBlocksPerChunk, options.threads, [&](uint64_t b, uint64_t e) {
+        if (cancelled.load()) return;
+        std::vector<glm::vec3> p;
+        for (uint64_t k = b; k < e; ++k) {
+            const uint64_t first = index.begins_[k], last = index.begins_[k + 1];
+            p.resize(last - first);
+            index.positions_(first, last, p.data());
+            Box box{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}};
+            for (uint64_t i = 0; i < p.size(); ++i) {
+                if (!finite(p[i])) {
+                    std::lock_guard<std::mutex> lock(bad_mutex);
+                    if (first + i < bad.load()) {
+                        bad.store(first + i);
+                        bad_position[0] = p[i];
+                    }
+                    break;
+                }
+                for (int a = 0; a < 3; ++a) {
+                    box.lo[a] = std::min(box.lo[a], p[i][a]);
+                    box.hi[a] = std::max(box.hi[a], p[i][a]);
+                }
+            }
+            index.block_boxes_[k] = box;
+        }
+        const uint64_t done = boxed.fetch_add(index.begins_[e] - index.begins_[b]) +
+                              (index.begins_[e] - index.begins_[b]);
+        if (progress) {
+            std::lock_guard<std::mutex> lock(progress_mutex);
+            if (!cancelled.load() && !progress(done, count)) cancelled.store(true);
+        }
+    });
+    if (cancelled.load()) throw Error(ErrorCode::cancelled, "block point index: cancelled");
+    if (bad.load() != kNoPoint) throw_non_finite("block point index", bad.load(), bad_position[0]);
+
+    // Morton order of the box centres over the bounds of all boxes.
+    Box all{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}};
+    for (const Box& box : index.block_boxes_) {
+        for (int a = 0; a < 3; ++a) {
+            all.lo[a] = std::min(all.lo[a], box.lo[a]);
+            all.hi[a] = std::max(all.hi[a], box.hi[a]);
+        }
+    }
+    std::vector<std::pair<uint64_t, uint32_t>> keys(blocks);
+    detail::parallel_chunks(blocks, kGrain, options.threads, [&](uint64_t b, uint64_t e) {
+        for (uint64_t k = b; k < e; ++k) {
+            const Box& box = index.block_boxes_[k];
+            uint64_t code = 0;
+            for (int a = 0; a < 3; ++a) {
+                const double extent = double(all.hi[a]) - double(all.lo[a]);
+                const double centre = 0.5 * (double(box.lo[a]) + double(box.hi[a]));
+                const double t = extent > 0.0 ? (centre - double(all.lo[a])) / extent : 0.0;
+                const uint64_t q = uint64_t(std::min(std::max(t, 0.0), 1.0) * 2097151.0);
+                code |= spread3(q) << a;
+            }
+            keys[k] = {code, uint32_t(k)};
+        }
+    });
+    std::sort(keys.begin(), keys.end());
+    index.order_.resize(blocks);
+    for (uint64_t k = 0; k < blocks; ++k) index.order_[k] = keys[k].second;
+    std::vector<std::pair<uint64_t, uint32_t>>().swap(keys);
+
+    // The tree: leaves of at most kBlocksPerLeaf blocks, each node the union of its children.
+    while ((uint64_t(1) << index.depth_) * kBlocksPerLeaf < blocks) ++index.depth_;
+    const uint64_t leaves = uint64_t(1) << index.depth_;
+    index.boxes_.assign(2 * leaves, Box{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}});
+    detail::parallel_chunks(leaves, 1024, options.threads, [&](uint64_t b, uint64_t e) {
+        for (uint64_t leaf = b; leaf < e; ++leaf) {
+            Box& box = index.boxes_[leaves + leaf];
+            for (uint64_t r = index.leaf_begin(leaf), end = index.leaf_begin(leaf + 1); r < end;
+                 ++r) {
+                const Box& block = index.block_boxes_[index.order_[r]];
+                for (int a = 0; a < 3; ++a) {
+                    box.lo[a] = std::min(box.lo[a], block.lo[a]);
+                    box.hi[a] = std::max(box.hi[a], block.hi[a]);
+                }
+            }
+        }
+    });
+    for (uint64_t node = leaves - 1; node >= 1; --node) {
+        Box& box = index.boxes_[node];
+        for (int a = 0; a < 3; ++a) {
+            box.lo[a] = std::min(index.boxes_[2 * node].lo[a], index.boxes_[2 * node + 1].lo[a]);
+            box.hi[a] = std::max(index.boxes_[2 * node].hi[a], index.boxes_[2 * node + 1].hi[a]);
+        }
+    }
+    return index;
+}
+
+void BlockPointIndex::blocks_within(const glm::vec3& centre, double r2,
+                                    std::vector<uint64_t>& out) const {
+    out.clear();
+    if (order_.empty()) return;
+    const uint64_t first_leaf = uint64_t(1) << depth_;
+    std::vector<uint64_t> stack{1};
+    while (!stack.empty()) {
+        const uint64_t node = stack.back();
+        stack.pop_back();
+        const Box& box = boxes_[node];
+        if (box_distance_squared(box.lo, box.hi, centre) > r2) continue;
+        if (node < first_leaf) {
+            stack.push_back(2 * node + 1);
+            stack.push_back(2 * node);
+            continue;
+        }
+        const uint64_t leaf = node - first_leaf;
+        for (uint64_t r = leaf_begin(leaf), end = leaf_begin(leaf + 1); r < end; ++r) {
+            const Box& block = block_boxes_[order_[r]];
+            if (box_distance_squared(block.lo, block.hi, centre) <= r2) out.push_back(order_[r]);
+        }
+    }
+    std::sort(out.begin(), out.end());
+}
+
+void BlockPointIndex::query(const glm::vec3& centre, float radius, std::vector<PointHit>& out,
+                            Cache* cache) const {
+    out.clear();
+    if (!(radius >= 0.0f) || !finite(centre)) return;
+    const double r2 = double(radius) * double(radius);
+    std::vector<uint64_t> found;
+    blocks_within(centre, r2, found);
+    // Positions of the blocks not in the cache, computed in parallel, then every block's
+    // points tested in block order: increasing indices for any thread count.
+    std::vector<const std::vector<glm::vec3>*> held(found.size(), nullptr);
+    std::vector<std::vector<glm::vec3>> computed(found.size());
+    for (size_t k = 0; k < found.size(); ++k) {
+        if (!cache) continue;
+        const auto it = cache->blocks.find(found[k]);
+        if (it != cache->blocks.end()) held[k] = &it->second;
+    }
+    detail::parallel_chunks(found.size(), 4, 0, [&](uint64_t b, uint64_t e) {
+        for (uint64_t k = b; k < e; ++k) {
+            if (held[k]) continue;
+            const uint64_t first = block_begin(found[k]), last = block_begin(found[k] + 1);
+            computed[k].resize(last - first);
+            positions_(first, last, computed[k].data());
+        }
+    });
+    for (size_t k = 0; k < found.size(); ++k) {
+        const std::vector<glm::vec3>& p = held[k] ? *held[k] : computed[k];
+        const uint64_t first = block_begin(found[k]);
+        for (size_t i = 0; i < p.size(); ++i) {
+            const double d2 = distance_squared(p[i], centre);
+            if (d2 <= r2) out.push_back({first + i, std::sqrt(d2)});
+        }
+    }
+    if (!cache) return;
+    for (size_t k = 0; k < found.size(); ++k) {
+        if (held[k]) continue;
+        const size_t bytes = computed[k].size() * sizeof(glm::vec3);
+        if (cache->bytes + bytes > cache->max_bytes) break;
+        cache->bytes += bytes;
+        cache->blocks.emplace(found[k], std::move(computed[k]));
+    }
+}
+
+bool BlockPointIndex::any_within(const glm::vec3& centre, float radius, Cache* cache) const {
+    std::vector<PointHit> hits;
+    query(centre, radius, hits, cache);
+    return !hits.empty();
 }
 
 }  // namespace meshcolors

@@ -491,6 +491,13 @@ void LimitSurface::evaluate_uv(Span<const FacePoint> points, glm::dvec2* uv, glm
 }
 
 std::vector<glm::vec3> LimitSurface::color_positions(const ColorLayout& layout) const {
+    std::vector<glm::vec3> out(layout.num_colors());
+    color_positions(layout, 0, out.size(), out.data());
+    return out;
+}
+
+void LimitSurface::color_positions(const ColorLayout& layout, uint64_t begin, uint64_t end,
+                                   glm::vec3* out) const {
     const Impl& m = *impl_;
     const Topology& t = layout.topology();
     if (t.fingerprint() != m.topology->fingerprint())
@@ -501,9 +508,13 @@ std::vector<glm::vec3> LimitSurface::color_positions(const ColorLayout& layout) 
                     std::string("the color layout divides faces as '") + to_string(layout.division()) +
                         "' but the " + to_string(m.scheme) + " surface needs '" +
                         to_string(division()) + "'");
-    std::vector<FacePoint> pts(layout.num_colors());
-    std::vector<uint8_t> on_surface(pts.size(), 1);
-    for (uint64_t i = 0; i < pts.size(); ++i) {
+    if (begin > end || end > layout.num_colors())
+        throw Error(ErrorCode::invalid_argument,
+                    "colors [" + std::to_string(begin) + ", " + std::to_string(end) +
+                        ") are outside the layout's " + std::to_string(layout.num_colors()));
+    std::vector<FacePoint> live;
+    std::vector<uint64_t> where;
+    for (uint64_t i = begin; i < end; ++i) {
         const ColorSite s = layout.locate(i);
         // A point on a face that is not a hole, preferring the lowest face index.
         FacePoint p{kInvalidIndex, 0, 0.0f, 0.0f};
@@ -519,28 +530,18 @@ std::vector<glm::vec3> LimitSurface::color_positions(const ColorLayout& layout) 
         } else if (!m.hole[s.element]) {
             p = layout.site_point(s);
         }
-        if (p.face == kInvalidIndex) {
-            on_surface[i] = 0;
-            p = layout.site_point(s);
+        if (p.face != kInvalidIndex) {
+            live.push_back(p);
+            where.push_back(i - begin);
+            continue;
         }
-        pts[i] = p;
-    }
-    std::vector<glm::vec3> out(pts.size());
-    std::vector<FacePoint> live;
-    std::vector<size_t> where;
-    for (size_t i = 0; i < pts.size(); ++i) {
-        if (on_surface[i]) {
-            live.push_back(pts[i]);
-            where.push_back(i);
-        } else {
-            // Only on holes, or an unused vertex (whose index is its vertex).
-            out[i] = pts[i].face == kInvalidIndex ? m.cage_positions[i]
-                                                  : cage_position(m.cage_geometry, layout, pts[i]);
-        }
+        // Only on holes, or an unused vertex (whose index is its vertex).
+        p = layout.site_point(s);
+        out[i - begin] = p.face == kInvalidIndex ? m.cage_positions[i]
+                                                 : cage_position(m.cage_geometry, layout, p);
     }
     const auto limit = evaluate(live);
     for (size_t k = 0; k < live.size(); ++k) out[where[k]] = glm::vec3(limit[k].position);
-    return out;
 }
 
 }  // namespace meshcolors::subdiv

@@ -2,7 +2,9 @@
 /// \file paint.hpp
 /// Painting on the surface: brush stamps and strokes that change the colors whose 3D
 /// positions lie within the brush radius, found through a PointIndex over the color
-/// positions (limit surface with a scheme, the cage otherwise; see point_index.hpp).
+/// positions (limit surface with a scheme, the cage otherwise; see point_index.hpp), or a
+/// BlockPointIndex that computes the positions a brush reaches on the fly (for meshes
+/// whose positions do not fit in memory; the same results).
 ///
 /// A stamp at centre c with radius r reaches exactly the colors i with
 /// within_radius(position(i), c, r); every other stored color keeps its bytes. Each
@@ -88,6 +90,10 @@ struct PaintChange {
 /// nothing: an empty change (the CLI calls that "off the surface").
 PaintChange stamp(MeshColors& colors, const PointIndex& index, const glm::vec3& centre,
                   const Brush& brush);
+/// The same stamp through a BlockPointIndex over the same positions (the index that
+/// fits at a billion colors): the same change and the same colors, bit for bit.
+PaintChange stamp(MeshColors& colors, const BlockPointIndex& index, const glm::vec3& centre,
+                  const Brush& brush);
 
 /// The stamp centres of a stroke along `polyline` (at least one point): points of the
 /// polyline at arc lengths 0, h, 2h, ... <= its length, h = spacing * radius, and its last
@@ -100,6 +106,10 @@ std::vector<glm::vec3> stroke_centres(Span<const glm::vec3> polyline, float radi
 /// stamp blends with what the ones before left). One change for the whole stroke; its
 /// undo record restores every color to its value before the first stamp.
 PaintChange stroke(MeshColors& colors, const PointIndex& index, Span<const glm::vec3> polyline,
+                   float spacing, const Brush& brush);
+/// The same stroke through a BlockPointIndex (bit-identical to the PointIndex stroke); the
+/// block positions its stamps compute are kept for the stroke's duration.
+PaintChange stroke(MeshColors& colors, const BlockPointIndex& index, Span<const glm::vec3> polyline,
                    float spacing, const Brush& brush);
 
 /// Restores the bytes saved in `record`. Throws Error(invalid_argument) when the record

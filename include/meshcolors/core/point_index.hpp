@@ -30,7 +30,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <glm/vec3.hpp>
+#include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "meshcolors/core/progress.hpp"
@@ -144,6 +147,98 @@ class PointIndex {
     std::vector<Box> boxes_;       // 2^(depth+1) entries; [0] unused
     std::vector<Record> extra_;    // points added by remap(), in index order
     std::vector<uint32_t> slots_;  // point -> record (>= records_.size(): in extra_)
+};
+
+/// Writes the positions of points [begin, end) into out[0 .. end - begin). BlockPointIndex
+/// calls it concurrently on disjoint ranges and may ask for a range more than once: it
+/// must be safe to call concurrently and give the same values every time.
+using PositionRange = std::function<void(uint64_t begin, uint64_t end, glm::vec3* out)>;
+
+/// Options of BlockPointIndex::build.
+struct BlockPointIndexOptions {
+    /// Most consecutive points per block (16 .. 65536): smaller blocks prune closer and
+    /// compute fewer positions per query, larger ones take less memory.
+    uint32_t block_size = 256;
+    /// Points where a block must begin (besides every block_size points), e.g. the first
+    /// edge and the first face color of a layout, so that no block spans two kinds.
+    std::vector<uint64_t> breaks;
+    /// Threads for build(): 0 = all.
+    uint32_t threads = 0;
+    /// Called as blocks are boxed (done = points boxed, total = points).
+    ProgressFunction progress;
+};
+
+/// A spatial index that holds no point positions: it boxes blocks of consecutive points
+/// (runs of at most block_size indices) and computes the positions of the blocks a query
+/// reaches on the fly, through a PositionRange. For points whose index order follows the
+/// surface (the colors of a layout: a face's colors are consecutive), memory is
+/// proportional to the number of blocks, not of points: what paint needs at a billion
+/// colors, where PointIndex's 36 bytes per point do not fit.
+///
+/// Structure: the blocks, sorted by the Morton code of their box centres (ties by block),
+/// under an implicit binary tree of boxes (node n's children 2n and 2n + 1; leaves of at
+/// most 4 blocks). build() computes every position once, to box the blocks.
+///
+/// Results: query() and any_within() find exactly the points that PointIndex::build over
+/// the same positions finds (within_radius, the same distances), in increasing index
+/// order; the index depends only on the positions and the options, never on the number
+/// of threads. Positions do not change: an edit that moves colors builds a new index.
+///
+/// Memory: 40 bytes per block and 24 per tree node (about half a node per block); a
+/// query holds the positions of the blocks it reaches. A Cache keeps them between the
+/// queries of one stroke. Thread safety: const members may run concurrently (each
+/// thread with its own Cache).
+class BlockPointIndex {
+  public:
+    /// Computed block positions kept between queries (at most max_bytes of them; blocks
+    /// beyond that are computed again when asked for).
+    struct Cache {
+        size_t max_bytes = size_t(256) << 20;
+        size_t bytes = 0;
+        std::unordered_map<uint64_t, std::vector<glm::vec3>> blocks;
+    };
+
+    /// Boxes points [0, count) whose positions `positions` gives. Throws
+    /// Error(invalid_argument) naming the first point with a coordinate that is not
+    /// finite, and for a block_size outside [16, 65536] or a break beyond count.
+    static BlockPointIndex build(uint64_t count, PositionRange positions,
+                                 const BlockPointIndexOptions& options = {});
+
+    BlockPointIndex() = default;
+
+    uint64_t size() const { return size_; }
+    uint64_t blocks() const { return order_.size(); }
+    uint32_t depth() const { return depth_; }
+    /// Bytes held (blocks and tree; not the positions a query computes).
+    size_t memory_bytes() const;
+    /// What build() needs for `count` points at `block_size` (besides what `positions`
+    /// itself holds): to check the memory before building.
+    static size_t memory_estimate(uint64_t count, uint32_t block_size);
+
+    /// Every point p with within_radius(p, centre, radius), into `out` (cleared first), in
+    /// increasing index order, as PointIndex::query. With a cache, block positions are
+    /// taken from it and the ones computed are kept in it.
+    void query(const glm::vec3& centre, float radius, std::vector<PointHit>& out,
+               Cache* cache = nullptr) const;
+    /// True when at least one point lies within `radius` of `centre`.
+    bool any_within(const glm::vec3& centre, float radius, Cache* cache = nullptr) const;
+
+  private:
+    struct Box {
+        float lo[3], hi[3];
+    };
+    // The blocks whose boxes lie within sqrt(r2) of centre, increasing.
+    void blocks_within(const glm::vec3& centre, double r2, std::vector<uint64_t>& out) const;
+    uint64_t block_begin(uint64_t block) const { return begins_[block]; }
+    uint64_t leaf_begin(uint64_t leaf) const;  // first entry of order_ in a leaf
+
+    uint64_t size_ = 0;
+    uint32_t depth_ = 0;
+    PositionRange positions_;
+    std::vector<uint64_t> begins_;  // first point of each block, and size_ last
+    std::vector<Box> block_boxes_;  // per block
+    std::vector<uint32_t> order_;   // blocks in Morton order
+    std::vector<Box> boxes_;        // 2^(depth+1) tree nodes; [0] unused
 };
 
 }  // namespace meshcolors

@@ -116,8 +116,12 @@ public:
     /// Limit position of every color of `layout` (whose division must be division()),
     /// in index order. Colors on hole faces get the position of their cage site.
     std::vector<glm::vec3> color_positions(const ColorLayout& layout) const;
+    /// Positions of colors [begin, end) of `layout` into out[0 .. end - begin): the same
+    /// values as color_positions(layout)'s, for callers that never hold all of them.
+    void color_positions(const ColorLayout& layout, uint64_t begin, uint64_t end,
+                         glm::vec3* out) const;
 
-private:
+  private:
     struct Impl;
     explicit LimitSurface(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
