@@ -108,9 +108,12 @@ PY
             run edit "$mc" edit "$colors" --cage "$cage" --op subdivide-faces --faces 0-15 \
                 --out-cage "$out/edited.obj" --out "$out/edited.mcol" ;;
         paint)
-            echo "stamp 3 0 0 0.05 1 1 0" >"$out/strokes.txt"
+            # One stamp and a stroke of 30 stamps along the outer equator (radius 3);
+            # the JSON report (stdout) has the index's and the painting's times.
+            printf '%s\n' "stamp 3 0 0 0.05 1 1 0" \
+                "stroke 0.05 0.5 0 1 0 : 3 0 0  2.906737 0.742212 0" >"$out/strokes.txt"
             run paint "$mc" paint "$colors" --cage "$cage" --scheme none \
-                --strokes "$out/strokes.txt" --out "$out/painted.mcol" ;;
+                --strokes "$out/strokes.txt" --out "$out/painted.mcol" --json ;;
         bake)
             run bake "$mc" bake "$cage" --texture "$tex" --resolution "$resolution" \
                 --max-colors 4000000000 --out "$baked" ;;

@@ -1,8 +1,10 @@
-// Painting benchmarks (issue 11): the point index over the color positions of a
+// Painting benchmarks (issues 11 and 14): the point index over the color positions of a
 // 1,048,576-face quad torus at R = 4 (16,785,408 colors) — its build time and memory —
 // and the latency of one brush stamp whose radius covers about 1,000 colors (median and
 // worst over every iteration), next to the same stamp found by a brute-force scan, and an
-// index update after an edit next to a rebuild. Numbers go to docs/performance.md.
+// index update after an edit next to a rebuild; and the same builds, stamps and strokes
+// through the BlockPointIndex paint uses at scale (positions computed on the fly). Numbers
+// go to docs/performance.md.
 //
 //   build/bench/paint_bench --benchmark_min_time=1
 
@@ -45,6 +47,13 @@ const Model& model() {
         return out;
     }();
     return m;
+}
+
+/// The cage positions of a range of the model's colors (what BlockPointIndex computes).
+PositionRange cage_positions_of(const Model& m) {
+    return [&m](uint64_t b, uint64_t e, glm::vec3* out) {
+        color_positions(m.cage, m.layout, b, e, out);
+    };
 }
 
 const PointIndex& index() {
@@ -105,6 +114,14 @@ struct Latencies {
     }
 };
 
+/// The counters of an index build: points, MiB and bytes per point of the index.
+void report_index_size(benchmark::State& state, size_t bytes) {
+    const double points = double(model().positions.size());
+    state.counters["points"] = points;
+    state.counters["MiB"] = double(bytes) / (1024.0 * 1024.0);
+    state.counters["bytes_per_point"] = double(bytes) / points;
+}
+
 // Index build: time per build (range(0): threads, 0 = all cores) and bytes per point.
 void BM_PointIndexBuild(benchmark::State& state) {
     const Model& m = model();
@@ -116,9 +133,7 @@ void BM_PointIndexBuild(benchmark::State& state) {
         bytes = built.memory_bytes();
         benchmark::DoNotOptimize(bytes);
     }
-    state.counters["points"] = double(m.positions.size());
-    state.counters["MiB"] = double(bytes) / (1024.0 * 1024.0);
-    state.counters["bytes_per_point"] = double(bytes) / double(m.positions.size());
+    report_index_size(state, bytes);
 }
 BENCHMARK(BM_PointIndexBuild)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(2);
 
@@ -140,19 +155,21 @@ void time_at_random_colors(benchmark::State& state, const Once& once) {
 
 // One stamp (query, undo record, blend, reported elements) of a brush covering ~1,000
 // colors at a random color position, u8 RGB colors; the latency of every iteration.
-void BM_PaintStamp(benchmark::State& state) {
+template <typename Index>
+void stamp_at_random_colors(benchmark::State& state, const Index& index) {
     MeshColors colors(model().layout, 3, ColorType::u8);
     Brush brush;
     brush.radius = radius_for(1000);
     brush.value = {1.0f, 0.2f, 0.1f};
     brush.opacity = 0.5f;
     time_at_random_colors(state, [&](const glm::vec3& centre) {
-        const PaintChange change = stamp(colors, index(), centre, brush);
+        const PaintChange change = stamp(colors, index, centre, brush);
         benchmark::DoNotOptimize(change.colors.data());
         return uint64_t(change.colors.size());
     });
     state.counters["radius"] = brush.radius;
 }
+void BM_PaintStamp(benchmark::State& state) { stamp_at_random_colors(state, index()); }
 BENCHMARK(BM_PaintStamp)->Unit(benchmark::kMicrosecond);
 
 // The same query by a brute-force scan of every color position: what the index saves.
@@ -182,6 +199,65 @@ void BM_StampQueryIndex(benchmark::State& state) {
     });
 }
 BENCHMARK(BM_StampQueryIndex)->Unit(benchmark::kMicrosecond);
+
+// The index paint uses at scale (BlockPointIndex): blocks of 256 consecutive colors boxed,
+// positions computed on the fly (the cage's, color_positions over a range). Build time
+// (range(0): threads, 0 = all) and bytes per color, against BM_PointIndexBuild (whose
+// positions, 12 bytes per color, are computed before it and not counted in its time).
+const BlockPointIndex& block_index() {
+    static const BlockPointIndex i = [] {
+        BlockPointIndexOptions o;
+        const ColorLayout& l = model().layout;
+        o.breaks = {l.num_vertex_colors(), l.num_vertex_colors() + l.num_edge_colors()};
+        return BlockPointIndex::build(l.num_colors(), cage_positions_of(model()), o);
+    }();
+    return i;
+}
+
+void BM_BlockIndexBuild(benchmark::State& state) {
+    const Model& m = model();
+    BlockPointIndexOptions options;
+    options.threads = uint32_t(state.range(0));
+    options.breaks = {m.layout.num_vertex_colors(),
+                      m.layout.num_vertex_colors() + m.layout.num_edge_colors()};
+    size_t bytes = 0;
+    for (auto _ : state) {
+        const BlockPointIndex built =
+            BlockPointIndex::build(m.layout.num_colors(), cage_positions_of(m), options);
+        bytes = built.memory_bytes();
+        benchmark::DoNotOptimize(bytes);
+    }
+    report_index_size(state, bytes);
+}
+BENCHMARK(BM_BlockIndexBuild)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// BM_PaintStamp through the BlockPointIndex: the same stamps, the same colors changed.
+void BM_PaintStampBlocks(benchmark::State& state) { stamp_at_random_colors(state, block_index()); }
+BENCHMARK(BM_PaintStampBlocks)->Unit(benchmark::kMicrosecond);
+
+// A stroke of 64 stamps at spacing 0.25 (each stamp overlaps the ones before): the
+// BlockPointIndex computes a block's positions once per stroke (its cache).
+template <typename Index>
+void stroke_at_random_colors(benchmark::State& state, const Index& index) {
+    MeshColors colors(model().layout, 3, ColorType::u8);
+    Brush brush;
+    brush.radius = radius_for(1000);
+    brush.value = {1.0f, 0.2f, 0.1f};
+    brush.opacity = 0.5f;
+    const float step = 16.0f * brush.radius;  // 64 stamps at 0.25 radius
+    time_at_random_colors(state, [&](const glm::vec3& centre) {
+        const std::vector<glm::vec3> line{centre, centre + glm::vec3(step, 0.0f, 0.0f)};
+        const PaintChange change = stroke(colors, index, line, 0.25f, brush);
+        benchmark::DoNotOptimize(change.colors.data());
+        return uint64_t(change.colors.size());
+    });
+}
+void BM_PaintStroke(benchmark::State& state) { stroke_at_random_colors(state, index()); }
+BENCHMARK(BM_PaintStroke)->Unit(benchmark::kMillisecond);
+void BM_PaintStrokeBlocks(benchmark::State& state) {
+    stroke_at_random_colors(state, block_index());
+}
+BENCHMARK(BM_PaintStrokeBlocks)->Unit(benchmark::kMillisecond);
 
 // A geometry edit: the colors of range(0) neighbouring faces move (a vertex drag on a
 // dense model); PointIndex::move refits their leaves' boxes.

@@ -426,6 +426,7 @@ namespace {
 
 constexpr uint64_t kBlocksPerLeaf = 4;
 constexpr uint64_t kBlocksPerChunk = 64;  // blocks per parallel chunk of build()
+constexpr uint64_t kParallelPoints = 16384;  // a query computes fewer positions serially
 
 /// Spreads the low 21 bits of x to every third bit.
 uint64_t spread3(uint64_t x) {
@@ -622,27 +623,36 @@ void BlockPointIndex::query(const glm::vec3& centre, float radius, std::vector<P
     const double r2 = double(radius) * double(radius);
     std::vector<uint64_t> found;
     blocks_within(centre, r2, found);
-    // Positions of the blocks not in the cache, computed in parallel, then every block's
-    // points tested in block order: increasing indices for any thread count.
-    std::vector<const std::vector<glm::vec3>*> held(found.size(), nullptr);
-    std::vector<std::vector<glm::vec3>> computed(found.size());
+    // Positions of the blocks not in the cache (in parallel when there are many), into one
+    // buffer; then every block's points tested in block order: increasing indices, and the
+    // same hits for any thread count.
+    std::vector<const glm::vec3*> held(found.size(), nullptr);
+    std::vector<uint64_t> offset(found.size() + 1, 0);
     for (size_t k = 0; k < found.size(); ++k) {
-        if (!cache) continue;
-        const auto it = cache->blocks.find(found[k]);
-        if (it != cache->blocks.end()) held[k] = &it->second;
+        if (cache) {
+            const auto it = cache->blocks.find(found[k]);
+            if (it != cache->blocks.end()) held[k] = it->second.data();
+        }
+        const uint64_t n = held[k] ? 0 : block_begin(found[k] + 1) - block_begin(found[k]);
+        offset[k + 1] = offset[k] + n;
     }
-    detail::parallel_chunks(found.size(), 4, 0, [&](uint64_t b, uint64_t e) {
+    std::vector<glm::vec3> computed(offset.back());
+    auto compute = [&](uint64_t b, uint64_t e) {
         for (uint64_t k = b; k < e; ++k) {
             if (held[k]) continue;
-            const uint64_t first = block_begin(found[k]), last = block_begin(found[k] + 1);
-            computed[k].resize(last - first);
-            positions_(first, last, computed[k].data());
+            positions_(block_begin(found[k]), block_begin(found[k] + 1),
+                       computed.data() + offset[k]);
         }
-    });
+    };
+    if (offset.back() >= kParallelPoints) {
+        detail::parallel_chunks(found.size(), 4, 0, compute);
+    } else {
+        compute(0, found.size());
+    }
     for (size_t k = 0; k < found.size(); ++k) {
-        const std::vector<glm::vec3>& p = held[k] ? *held[k] : computed[k];
-        const uint64_t first = block_begin(found[k]);
-        for (size_t i = 0; i < p.size(); ++i) {
+        const glm::vec3* p = held[k] ? held[k] : computed.data() + offset[k];
+        const uint64_t first = block_begin(found[k]), count = block_begin(found[k] + 1) - first;
+        for (uint64_t i = 0; i < count; ++i) {
             const double d2 = distance_squared(p[i], centre);
             if (d2 <= r2) out.push_back({first + i, std::sqrt(d2)});
         }
@@ -650,10 +660,11 @@ void BlockPointIndex::query(const glm::vec3& centre, float radius, std::vector<P
     if (!cache) return;
     for (size_t k = 0; k < found.size(); ++k) {
         if (held[k]) continue;
-        const size_t bytes = computed[k].size() * sizeof(glm::vec3);
+        const size_t bytes = (offset[k + 1] - offset[k]) * sizeof(glm::vec3);
         if (cache->bytes + bytes > cache->max_bytes) break;
         cache->bytes += bytes;
-        cache->blocks.emplace(found[k], std::move(computed[k]));
+        cache->blocks.emplace(found[k], std::vector<glm::vec3>(computed.data() + offset[k],
+                                                               computed.data() + offset[k + 1]));
     }
 }
 
