@@ -229,8 +229,19 @@ def asset_to_usd(obj_path: str | os.PathLike, path: str | os.PathLike, *,
 
     stem = os.path.splitext(os.path.basename(path))[0]
     level_table = table["levels"] if levels else table["levels"][:1]
-    images = [(f"{stem}.png" if e["level"] == 0 else f"{stem}_level{e['level']}.png",
+    # Several pages: each level is UDIM tiles NAME.<UDIM>.png (1001 + page), the token
+    # UsdUVTexture resolves per lookup from the tile the texture coordinate lies in.
+    pages = int(table.get("pages", 1))
+    udim = ".<UDIM>" if pages > 1 else ""
+    images = [(f"{stem}{udim}.png" if e["level"] == 0 else f"{stem}_level{e['level']}{udim}.png",
                os.path.join(source_dir, e["file"]), e) for e in level_table]
+    tiles = [str(1001 + p) for p in range(pages)]
+
+    def tile_files(name: str, src: str):
+        """(layer-relative name, source file) of every tile of one level image."""
+        if pages == 1:
+            return [(name, src)]
+        return [(name.replace("<UDIM>", t), src.replace("<UDIM>", t)) for t in tiles]
     prim_path = prim_path or _stage.default_prim_path(data.name)
     stage = _stage.new_stage(prim_path)
     mesh = _stage.define_mesh(stage, prim_path, data)
@@ -243,17 +254,19 @@ def asset_to_usd(obj_path: str | os.PathLike, path: str | os.PathLike, *,
         "levelFiles": Vt.StringArray(["./" + n for n, _, _ in images]),
         "levelWidths": Vt.IntArray([int(e["width"]) for _, _, e in images]),
         "levelHeights": Vt.IntArray([int(e["height"]) for _, _, e in images]),
+        "pages": pages,
+        "tiles": Vt.IntArray([int(t) for t in tiles]),
     })
-    channels = _png_channels(images[0][1])
+    channels = _png_channels(tile_files(images[0][0], images[0][1])[0][1])
     _author_material(stage, mesh, images[0][0], channels)
     beside = [(n, (lambda src: lambda tmp: shutil.copyfile(src, tmp))(src))
-              for n, src, _ in images]
+              for name, source, _ in images for n, src in tile_files(name, source)]
     files = _stage.save_stage(stage, path, beside)
     first = table["levels"][0]
     return {"format": os.path.splitext(path)[1].lstrip(".").lower(), "files": files,
             "vertices": asset.num_vertices, "faces": asset.num_faces,
             "texcoords": int(len(asset.uvs)), "levels": len(images),
-            "width": int(first["width"]), "height": int(first["height"])}
+            "width": int(first["width"]), "height": int(first["height"]), "pages": pages}
 
 
 def _png_channels(png: str) -> int:
@@ -267,15 +280,17 @@ def _png_channels(png: str) -> int:
 
 def export(cage: Cage, colors: MeshColors, path: str | os.PathLike, *,
            scheme: Optional[str] = "catmark", levels: bool = False, max_width: int = 4096,
-           prim_path: Optional[str] = None,
+           page_size: int = 0, prim_path: Optional[str] = None,
            progress: Optional[Callable[[int, int], bool]] = None) -> Dict:
     """Exports mesh colors as a USD asset for rendering (docs/usd.md, "Export"): packs the
     colors into a mesh color texture and writes the exchange layer's asset (the cage's faces
     in order, divided faces as their quad sub-faces, one texture coordinate per corner) as
     USD with the texture beside it (NAME.png; with levels=True every mip level
-    NAME_level<l>.png). Colors must lie in [0, 1] (8-bit PNG). progress(done, total) as
-    the package's other long calls. Returns {"format", "files", "vertices", "faces",
-    "texcoords", "levels", "width", "height"}."""
+    NAME_level<l>.png). page_size N > 0 packs pages of at most N x N texels, written as UDIM
+    tiles NAME.1001.png, NAME.1002.png, ... that the material reads as NAME.<UDIM>.png.
+    Colors must lie in [0, 1] (8-bit PNG). progress(done, total) as the package's other
+    long calls. Returns {"format", "files", "vertices", "faces", "texcoords", "levels",
+    "width", "height", "pages"}."""
     path = os.fspath(path)
     _stage.check_extension(path)
     scheme = _scheme_arg(scheme)
@@ -288,7 +303,8 @@ def export(cage: Cage, colors: MeshColors, path: str | os.PathLike, *,
         obj = os.path.join(tmp, "asset.obj")
         # The exchange layer's OBJ asset, packed for 8-bit textures as `meshcolors export`
         # packs it, with every level (the levels table carries t_delta).
-        atlas = _meshcolors.pack(colors, max_width=max_width, range="unit", progress=progress)
+        atlas = _meshcolors.pack(colors, max_width=max_width, page_size=page_size, range="unit",
+                                 progress=progress)
         _meshcolors.export(colors, obj, atlas=atlas, all_levels=True, progress=progress)
         return asset_to_usd(obj, path, scheme=scheme, levels=levels, prim_path=prim_path,
                             name=cage.name)

@@ -45,9 +45,14 @@ exchange::ExportResult export_usd(const std::string& python, const std::string& 
     result.files = {out};
     const std::filesystem::path layer(out);
     for (uint32_t l = 0; l < result.levels; ++l) {
-        const std::string name =
-            layer.stem().string() + (l ? "_level" + std::to_string(l) : std::string()) + ".png";
-        result.files.push_back((layer.parent_path() / name).string());
+        // One image per level, or its UDIM tiles (as the Python package names them).
+        const std::string stem =
+            layer.stem().string() + (l ? "_level" + std::to_string(l) : std::string());
+        for (uint32_t p = 0; p < atlas.pages; ++p) {
+            const std::string tile =
+                atlas.pages > 1 ? "." + std::to_string(atlas::udim_tile(p)) : std::string();
+            result.files.push_back((layer.parent_path() / (stem + tile + ".png")).string());
+        }
     }
     return result;
 }
@@ -106,12 +111,6 @@ int run_export(const Args& args) {
         packing.progress = progress.callback();
         atlas = atlas::pack_atlas(colors, packing);
     }
-    if (usd && atlas.pages > 1)
-        throw UsageError("export: " + out + ": the atlas needs " + std::to_string(atlas.pages) +
-                         " pages of " + std::to_string(atlas.width(0)) + "x" +
-                         std::to_string(atlas.height(0)) +
-                         "; USD export writes one texture (export .obj or .glb for UDIM tiles, "
-                         "or raise --page-size)");
     if (usd) {
         result = export_usd(python, out, loaded.cage, colors, choice, atlas, options, quiet);
     } else {

@@ -16,11 +16,11 @@
 #include "meshcolors/bake/bake.hpp"
 #include "meshcolors/bake/unbake.hpp"
 #include "meshcolors/bake/uv_map.hpp"
+#include "meshcolors/core/atomic_file.hpp"
 #include "meshcolors/exchange/export.hpp"
 #include "meshcolors/gl/renderer.hpp"
-#include "meshcolors/io/image.hpp"
-#include "meshcolors/io/image.hpp"
 #include "meshcolors/gl/tessellation.hpp"
+#include "meshcolors/io/image.hpp"
 #include "meshcolors/rt/crack_check.hpp"
 #include "meshcolors/rt/displacement.hpp"
 #include "meshcolors/rt/render.hpp"
@@ -38,6 +38,40 @@ struct PyAtlas {
     std::shared_ptr<const atlas::MeshColorAtlas> atlas;
     PyMeshColors colors;
 };
+
+const atlas::AtlasLevel& checked_level(const PyAtlas& a, uint32_t level) {
+    if (level >= a.atlas->levels.size()) {
+        throw nb::index_error(("level " + std::to_string(level) + " is out of range (" +
+                               std::to_string(a.atlas->levels.size()) + " levels)")
+                                  .c_str());
+    }
+    return a.atlas->levels[level];
+}
+
+void check_page(const PyAtlas& a, uint32_t page) {
+    if (page >= a.atlas->pages) {
+        throw nb::index_error(("page " + std::to_string(page) + " is out of range (" +
+                               std::to_string(a.atlas->pages) + " pages)")
+                                  .c_str());
+    }
+}
+
+/// The face points of an Atlas method's (face, u, v, sub) arguments, validated.
+std::vector<FacePoint> atlas_points(const PyAtlas& a, nb::handle face, nb::handle u, nb::handle v,
+                                    nb::handle sub) {
+    const ColorLayout& layout = a.colors.colors.layout();
+    std::vector<FacePoint> points = face_points(layout.topology().num_faces(), face, u, v, sub);
+    for (size_t i = 0; i < points.size(); ++i) validate_point(layout, points[i], i);
+    return points;
+}
+
+/// write_image's `format` argument.
+io::PixelFormat pixel_format(const std::string& format) {
+    if (format == "f32") return io::PixelFormat::f32;
+    if (format != "u8")
+        throw nb::value_error(("format: '" + format + "' is not 'u8' or 'f32'").c_str());
+    return io::PixelFormat::u8;
+}
 
 /// The surface mesh colors live on: `scheme` as scheme_argument says, checked against the
 /// colors' face division. None: the cage's polygons (natural division only).
@@ -178,9 +212,18 @@ nb::tuple unbake(const PyMeshColors& colors, uint32_t width, uint32_t height, ui
 }
 
 PyAtlas pack(const PyMeshColors& colors, uint32_t max_width, bool share_edges, uint32_t max_rows,
-             uint32_t levels, const std::string& range, nb::handle progress) {
+             uint32_t levels, const std::string& range, uint32_t max_height, uint32_t page_size,
+             nb::handle progress) {
     atlas::AtlasOptions options;
     options.max_width = max_width;
+    options.max_height = max_height;
+    if (page_size != 0) {
+        // Square pages, as `meshcolors pack --page-size N`.
+        if (max_height != 0)
+            throw nb::value_error("page_size: give page_size or max_height, not both");
+        options.max_width = std::min(max_width, page_size);
+        options.max_height = page_size;
+    }
     options.share_edges = share_edges;
     options.max_rows = max_rows;
     options.levels = levels;
@@ -460,6 +503,108 @@ void bind_workflows(nb::module_& m) {
         .def_prop_ro("num_levels", [](const PyAtlas& a) { return a.atlas->levels.size(); })
         .def_prop_ro("channels", [](const PyAtlas& a) { return a.atlas->channels; })
         .def_prop_ro("strips", [](const PyAtlas& a) { return a.atlas->strips; })
+        .def_prop_ro(
+            "num_pages", [](const PyAtlas& a) { return a.atlas->pages; },
+            "Pages of every level (1 unless packed with max_height or page_size).")
+        .def_prop_ro(
+            "tiles",
+            [](const PyAtlas& a) {
+                std::vector<uint32_t> out;
+                for (uint32_t p = 0; p < a.atlas->pages; ++p) out.push_back(atlas::udim_tile(p));
+                return out;
+            },
+            nb::sig("def tiles(self) -> list[int]"),
+            "The UDIM tile of each page: 1001, 1002, ... (tile 1001 + u + 10 v).")
+        .def(
+            "width", [](const PyAtlas& a, uint32_t level) { return checked_level(a, level).width; },
+            "level"_a = 0, "Width in texels of every page of level `level`.")
+        .def(
+            "height",
+            [](const PyAtlas& a, uint32_t level) { return checked_level(a, level).height; },
+            "level"_a = 0, "Height in texels of every page of level `level`.")
+        .def(
+            "page",
+            [](nb::handle self, uint32_t level, uint32_t page) {
+                const PyAtlas& a = nb::cast<const PyAtlas&>(self);
+                const atlas::AtlasLevel& l = checked_level(a, level);
+                check_page(a, page);
+                return view<const float>(a.atlas->page_texels(level, page),
+                                         {l.height, l.width, a.atlas->channels}, self);
+            },
+            "level"_a, "page"_a,
+            nb::sig("def page(self, level: int, page: int) -> numpy.ndarray[numpy.float32]"),
+            "Page `page` of level `level` as a read-only (height, width, channels) float32 "
+            "view, rows bottom-up (one layer of a texture array).")
+        .def(
+            "pages",
+            [](nb::handle self, uint32_t level) {
+                const PyAtlas& a = nb::cast<const PyAtlas&>(self);
+                const atlas::AtlasLevel& l = checked_level(a, level);
+                return view<const float>(
+                    l.texels.data(), {a.atlas->pages, l.height, l.width, a.atlas->channels}, self);
+            },
+            "level"_a, nb::sig("def pages(self, level: int) -> numpy.ndarray[numpy.float32]"),
+            "Every page of level `level` as a read-only (pages, height, width, channels) "
+            "float32 view, rows bottom-up: what a GL texture array's layers hold.")
+        .def(
+            "page_image",
+            [](const PyAtlas& a, uint32_t level, uint32_t page) {
+                const atlas::AtlasLevel& l = checked_level(a, level);
+                check_page(a, page);
+                return image_array(l.width, l.height, a.atlas->channels,
+                                   atlas::level_top_down(*a.atlas, level, page));
+            },
+            "level"_a, "page"_a,
+            nb::sig("def page_image(self, level: int, page: int) -> numpy.ndarray[numpy.float32]"),
+            "Page `page` of level `level` as an image (a new array, rows top-down).")
+        .def(
+            "pages_at",
+            [](const PyAtlas& a, nb::handle face, nb::handle u, nb::handle v, nb::handle sub) {
+                const std::vector<FacePoint> points = atlas_points(a, face, u, v, sub);
+                auto out = new_array<uint32_t>({points.size()});
+                for (size_t i = 0; i < points.size(); ++i)
+                    out.data()[i] = a.atlas->coordinate(points[i]).page;
+                return out;
+            },
+            "face"_a, "u"_a, "v"_a, "sub"_a = nb::none(),
+            nb::sig("def pages_at(self, face: numpy.typing.ArrayLike, u: numpy.typing.ArrayLike, "
+                    "v: numpy.typing.ArrayLike, sub: numpy.typing.ArrayLike | None = None) -> "
+                    "numpy.ndarray[numpy.uint32]"),
+            "(N,) uint32: the page each face point's 4D coordinate names (its block's page, "
+            "the texture array layer; UDIM tile 1001 + page).")
+        .def(
+            "write_pages",
+            [](const PyAtlas& a, const std::string& path, uint32_t level,
+               const std::string& format) {
+                const atlas::AtlasLevel& l = checked_level(a, level);
+                const size_t token = path.find("<UDIM>");
+                if (token == std::string::npos)
+                    throw nb::value_error(
+                        ("path: '" + path + "' has no <UDIM> token for the tile number").c_str());
+                const io::PixelFormat pf = pixel_format(format);
+                std::vector<std::string> files;
+                nb::gil_scoped_release release;
+                AtomicFileSet set;  // every page or none
+                for (uint32_t p = 0; p < a.atlas->pages; ++p) {
+                    std::string name = path;
+                    name.replace(token, 6, std::to_string(atlas::udim_tile(p)));
+                    io::Image image;
+                    image.width = l.width;
+                    image.height = l.height;
+                    image.channels = a.atlas->channels;
+                    image.pixels = atlas::level_top_down(*a.atlas, level, p);
+                    io::write_image(name, image, pf, &set);
+                    files.push_back(name);
+                }
+                set.commit();
+                return files;
+            },
+            "path"_a, "level"_a = 0, "format"_a = "u8",
+            nb::sig("def write_pages(self, path: str, level: int = 0, format: str = 'u8') -> "
+                    "list[str]"),
+            "Writes every page of level `level` as an image, path's <UDIM> token replaced by "
+            "the page's tile (out/hero.<UDIM>.png -> out/hero.1001.png, ...), all or none; "
+            "format 'u8' or 'f32' as write_image. Returns the files written.")
         .def(
             "level",
             [](nb::handle self, uint32_t level) {
@@ -467,6 +612,11 @@ void bind_workflows(nb::module_& m) {
                 if (level >= a.atlas->levels.size()) {
                     throw nb::index_error(("level " + std::to_string(level) + " is out of range (" +
                                            std::to_string(a.atlas->levels.size()) + " levels)")
+                                              .c_str());
+                }
+                if (a.atlas->pages > 1) {
+                    throw nb::value_error(("the atlas has " + std::to_string(a.atlas->pages) +
+                                           " pages: use page(level, page) or pages(level)")
                                               .c_str());
                 }
                 const atlas::AtlasLevel& l = a.atlas->levels[level];
@@ -509,10 +659,7 @@ void bind_workflows(nb::module_& m) {
         .def(
             "coordinates",
             [](const PyAtlas& a, nb::handle face, nb::handle u, nb::handle v, nb::handle sub) {
-                const ColorLayout& layout = a.colors.colors.layout();
-                const std::vector<FacePoint> points =
-                    face_points(layout.topology().num_faces(), face, u, v, sub);
-                for (size_t i = 0; i < points.size(); ++i) validate_point(layout, points[i], i);
+                const std::vector<FacePoint> points = atlas_points(a, face, u, v, sub);
                 auto out = new_array<float>({points.size(), 4});
                 for (size_t i = 0; i < points.size(); ++i) {
                     const atlas::TexCoord4 t = a.atlas->coordinate(points[i]);
@@ -534,10 +681,7 @@ void bind_workflows(nb::module_& m) {
             "sample",
             [](const PyAtlas& a, nb::handle face, nb::handle u, nb::handle v, uint32_t level,
                nb::handle sub) {
-                const ColorLayout& layout = a.colors.colors.layout();
-                const std::vector<FacePoint> points =
-                    face_points(layout.topology().num_faces(), face, u, v, sub);
-                for (size_t i = 0; i < points.size(); ++i) validate_point(layout, points[i], i);
+                const std::vector<FacePoint> points = atlas_points(a, face, u, v, sub);
                 auto out = new_array<float>({points.size(), a.atlas->channels});
                 for (size_t i = 0; i < points.size(); ++i) {
                     atlas::sample_atlas(*a.atlas, points[i], level,
@@ -575,12 +719,7 @@ void bind_workflows(nb::module_& m) {
             image.height = t.height;
             image.channels = t.channels;
             image.pixels = t.pixels;
-            io::PixelFormat pf = io::PixelFormat::u8;
-            if (format == "f32") {
-                pf = io::PixelFormat::f32;
-            } else if (format != "u8") {
-                throw nb::value_error(("format: '" + format + "' is not 'u8' or 'f32'").c_str());
-            }
+            const io::PixelFormat pf = pixel_format(format);
             nb::gil_scoped_release release;
             io::write_image(path.string(), image, pf);
         },
@@ -618,14 +757,19 @@ void bind_workflows(nb::module_& m) {
           "filled by `gutter` texels of dilation.");
     m.def(
         "pack", &pack, "colors"_a, nb::kw_only(), "max_width"_a = 4096, "share_edges"_a = true,
-        "max_rows"_a = 0, "levels"_a = 0, "range"_a = "automatic", "progress"_a = nb::none(),
+        "max_rows"_a = 0, "levels"_a = 0, "range"_a = "automatic", "max_height"_a = 0,
+        "page_size"_a = 0, "progress"_a = nb::none(),
         nb::sig("def pack(colors: MeshColors, *, max_width: int = 4096, share_edges: bool = True, "
                 "max_rows: int = 0, levels: int = 0, range: str = 'automatic', "
+                "max_height: int = 0, page_size: int = 0, "
                 "progress: typing.Callable[[int, int], bool | None] | None = None) -> Atlas"),
         "Packs mesh colors (power-of-two resolutions) into a mesh color texture with its mip "
         "levels (atlas/atlas.hpp), as `meshcolors pack`. levels 0: every level; range "
         "'unit' keeps interpolated texels in [0, 1] (8-bit textures), 'unbounded' does not, "
-        "'automatic' picks unit for u8 colors.");
+        "'automatic' picks unit for u8 colors. max_height > 0: pages of at most max_width x "
+        "max_height texels (a texture array, UDIM tiles 1001, 1002, ...; docs/atlas.md, "
+        "\"Pages\"); page_size N: square pages of N x N (max_width N unless smaller), as "
+        "`meshcolors pack --page-size N`.");
     m.def("export", &export_asset, "colors"_a, "path"_a, nb::kw_only(), "atlas"_a = nb::none(),
           "scheme"_a = "auto", "all_levels"_a = false, "subdivisions"_a = 1,
           "progress"_a = nb::none(),

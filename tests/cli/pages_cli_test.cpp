@@ -82,10 +82,7 @@ TEST_F(PagesCliTest, ExportWritesUdimTiles) {
     for (long long p = 0; p < pages; ++p)
         EXPECT_TRUE(fs::exists(path("obj/car.") + std::to_string(1001 + p) + ".png"));
     EXPECT_NE(read_text(path("obj/car.mtl")).find("map_Kd car.<UDIM>.png"), std::string::npos);
-    const meshcolors::testing::RunResult usd =
-        run({"export", path("car.mcol"), "--cage", cube, "--out", path("car.usda"), "--page-size",
-             "64"});
-    EXPECT_NE(usd.status, 0);
+    // USD writes the same tiles through the Python package: tests/python/test_usd_export.py.
 }
 
 TEST_F(PagesCliTest, PagesThatCannotHoldAreOneLineErrors) {

@@ -110,6 +110,74 @@ def test_export_with_every_level_and_binary_layers(tmp_path):
     assert (tmp_path / "cube.usd").read_bytes()[:8] == b"PXR-USDC"
 
 
+def check_udim_stage(path, texture, pages):
+    """A paged export: the material reads NAME.<UDIM>.png, usd-core resolves one tile per
+    page, and every face's texture coordinates lie in an existing tile (that of its page)."""
+    stage = Usd.Stage.Open(str(path))
+    mesh = UsdGeom.Mesh([p for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)][0])
+    material, _ = UsdShade.MaterialBindingAPI(mesh.GetPrim()).ComputeBoundMaterial()
+    tex, _ = source(material.ComputeSurfaceSource()[0].GetInput("diffuseColor"))
+    asset = tex.GetInput("file").Get()
+    assert asset.path == "./" + texture
+    assert UsdShade.UdimUtils.IsUdimIdentifier(asset.path)
+    tiles = UsdShade.UdimUtils.ResolveUdimTilePaths(asset.path, stage.GetRootLayer())
+    assert sorted(int(t[1]) for t in tiles) == list(range(1001, 1001 + pages))
+    for resolved, _ in tiles:
+        assert Path(str(resolved)).is_file()
+    st = np.asarray(UsdGeom.PrimvarsAPI(mesh).GetPrimvar("st").ComputeFlattened())
+    tile = 1001 + np.floor(st[:, 0]).astype(int) + 10 * np.floor(st[:, 1]).astype(int)
+    assert set(tile) <= set(range(1001, 1001 + pages))
+    custom = UsdGeom.PrimvarsAPI(mesh).GetPrimvar("meshcolors:tdelta").GetAttr() \
+        .GetCustomDataByKey("meshcolors")
+    assert custom["pages"] == pages
+    assert list(custom["tiles"]) == list(range(1001, 1001 + pages))
+    return st
+
+
+def test_export_of_pages_writes_udim_tiles(tmp_path):
+    cage, colors = colors_on("catmark_car.obj")
+    result = usd.export(cage, colors, tmp_path / "car.usda", page_size=64, levels=True)
+    pages = result["pages"]
+    assert pages > 1
+    st = check_udim_stage(tmp_path / "car.usda", "car.<UDIM>.png", pages)
+    # The exchange layer's OBJ asset of the same atlas: the same UVs and the same tiles.
+    obj = tmp_path / "ref" / "car.obj"
+    obj.parent.mkdir()
+    atlas = meshcolors.pack(colors, page_size=64, range="unit")
+    assert atlas.num_pages == pages
+    meshcolors.export(colors, obj, atlas=atlas, all_levels=True)
+    ref = meshcolors.Cage.load(obj)
+    assert np.array_equal(st.view(np.uint32), ref.uvs[ref.uv_indices].view(np.uint32))
+    names = [Path(f).name for f in result["files"]]
+    assert names[0] == "car.usda"
+    for level in range(result["levels"]):
+        level_stem = "car" if level == 0 else f"car_level{level}"
+        for p in range(pages):
+            name = f"{level_stem}.{1001 + p}.png"
+            assert name in names
+            assert (tmp_path / name).read_bytes() == (obj.parent / name).read_bytes()
+    assert len(names) == 1 + result["levels"] * pages
+
+
+@pytest.mark.skipif(not CLI.exists(), reason="the meshcolors command is not built")
+def test_cli_exports_pages_to_usd(tmp_path):
+    env = cli_env()
+    car = str(SHAPES / "catmark_car.obj")
+    r = run_cli(["new", car, "--resolution", "4", "--fill", "position", "--out", "car.mcol",
+                 "--quiet"], env, tmp_path)
+    assert r.returncode == 0, r.stderr
+    r = run_cli(["export", "car.mcol", "--cage", car, "--out", "car.usda", "--page-size", "64",
+                 "--json"], env, tmp_path)
+    assert r.returncode == 0, r.stderr
+    report = json.loads(r.stdout)
+    assert report["pages"] > 1
+    assert report["files"] == ["car.usda"] + [f"car.{1001 + p}.png"
+                                              for p in range(report["pages"])]
+    for f in report["files"]:
+        assert (tmp_path / f).is_file()
+    check_udim_stage(tmp_path / "car.usda", "car.<UDIM>.png", report["pages"])
+
+
 def test_export_refuses_what_an_8_bit_texture_cannot_hold(tmp_path):
     cage = meshcolors.Cage.load(SHAPES / "catmark_cube.obj")
     colors = meshcolors.MeshColors.new(cage, resolution=2, scheme="catmark", dtype="f32")
