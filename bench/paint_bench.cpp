@@ -153,15 +153,21 @@ void time_at_random_colors(benchmark::State& state, const Once& once) {
     latencies.report(state);
 }
 
+/// The brushes of the paint benchmarks: reaching about 1,000 colors, half opacity.
+Brush thousand_color_brush() {
+    Brush brush;
+    brush.radius = radius_for(1000);
+    brush.value = {1.0f, 0.2f, 0.1f};
+    brush.opacity = 0.5f;
+    return brush;
+}
+
 // One stamp (query, undo record, blend, reported elements) of a brush covering ~1,000
 // colors at a random color position, u8 RGB colors; the latency of every iteration.
 template <typename Index>
 void stamp_at_random_colors(benchmark::State& state, const Index& index) {
     MeshColors colors(model().layout, 3, ColorType::u8);
-    Brush brush;
-    brush.radius = radius_for(1000);
-    brush.value = {1.0f, 0.2f, 0.1f};
-    brush.opacity = 0.5f;
+    const Brush brush = thousand_color_brush();
     time_at_random_colors(state, [&](const glm::vec3& centre) {
         const PaintChange change = stamp(colors, index, centre, brush);
         benchmark::DoNotOptimize(change.colors.data());
@@ -240,10 +246,7 @@ BENCHMARK(BM_PaintStampBlocks)->Unit(benchmark::kMicrosecond);
 template <typename Index>
 void stroke_at_random_colors(benchmark::State& state, const Index& index) {
     MeshColors colors(model().layout, 3, ColorType::u8);
-    Brush brush;
-    brush.radius = radius_for(1000);
-    brush.value = {1.0f, 0.2f, 0.1f};
-    brush.opacity = 0.5f;
+    const Brush brush = thousand_color_brush();
     const float step = 16.0f * brush.radius;  // 64 stamps at 0.25 radius
     time_at_random_colors(state, [&](const glm::vec3& centre) {
         const std::vector<glm::vec3> line{centre, centre + glm::vec3(step, 0.0f, 0.0f)};

@@ -159,25 +159,6 @@ def test_export_of_pages_writes_udim_tiles(tmp_path):
     assert len(names) == 1 + result["levels"] * pages
 
 
-@pytest.mark.skipif(not CLI.exists(), reason="the meshcolors command is not built")
-def test_cli_exports_pages_to_usd(tmp_path):
-    env = cli_env()
-    car = str(SHAPES / "catmark_car.obj")
-    r = run_cli(["new", car, "--resolution", "4", "--fill", "position", "--out", "car.mcol",
-                 "--quiet"], env, tmp_path)
-    assert r.returncode == 0, r.stderr
-    r = run_cli(["export", "car.mcol", "--cage", car, "--out", "car.usda", "--page-size", "64",
-                 "--json"], env, tmp_path)
-    assert r.returncode == 0, r.stderr
-    report = json.loads(r.stdout)
-    assert report["pages"] > 1
-    assert report["files"] == ["car.usda"] + [f"car.{1001 + p}.png"
-                                              for p in range(report["pages"])]
-    for f in report["files"]:
-        assert (tmp_path / f).is_file()
-    check_udim_stage(tmp_path / "car.usda", "car.<UDIM>.png", report["pages"])
-
-
 def test_export_refuses_what_an_8_bit_texture_cannot_hold(tmp_path):
     cage = meshcolors.Cage.load(SHAPES / "catmark_cube.obj")
     colors = meshcolors.MeshColors.new(cage, resolution=2, scheme="catmark", dtype="f32")
@@ -206,17 +187,24 @@ def run_cli(args, env, cwd):
                           stdin=subprocess.DEVNULL, timeout=120)
 
 
+def cli_new_and_export(tmp_path, shape, stem, *export_args):
+    """`meshcolors new` (R = 4, checker) on a bundled shape, then `export` of it to
+    STEM.usda with export_args; the export's JSON report."""
+    env = cli_env()
+    cage = str(SHAPES / shape)
+    r = run_cli(["new", cage, "--resolution", "4", "--fill", "checker", "--out", stem + ".mcol",
+                 "--quiet"], env, tmp_path)
+    assert r.returncode == 0, r.stderr
+    r = run_cli(["export", stem + ".mcol", "--cage", cage, "--out", stem + ".usda", *export_args,
+                 "--json"], env, tmp_path)
+    assert r.returncode == 0, r.stderr
+    return json.loads(r.stdout)
+
+
 @pytest.mark.skipif(not CLI.exists(), reason="the meshcolors command is not built")
 def test_cli_exports_usd_and_reads_it_back(tmp_path):
     env = cli_env()
-    cube = str(SHAPES / "catmark_cube.obj")
-    r = run_cli(["new", cube, "--resolution", "4", "--fill", "checker", "--out", "c.mcol",
-                 "--quiet"], env, tmp_path)
-    assert r.returncode == 0, r.stderr
-    r = run_cli(["export", "c.mcol", "--cage", cube, "--out", "c.usda", "--levels", "all",
-                 "--json"], env, tmp_path)
-    assert r.returncode == 0, r.stderr
-    report = json.loads(r.stdout)
+    report = cli_new_and_export(tmp_path, "catmark_cube.obj", "c", "--levels", "all")
     assert report["format"] == "usda" and report["levels"] == 3 and report["faces"] == 6
     assert report["files"] == ["c.usda", "c.png", "c_level1.png", "c_level2.png"]
     for f in report["files"]:
@@ -229,6 +217,17 @@ def test_cli_exports_usd_and_reads_it_back(tmp_path):
     assert (info["vertices"], info["faces"]) == (8, 6)
     assert "subdivisionScheme" in info["scheme_source"]
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".meshcolors")]
+
+
+@pytest.mark.skipif(not CLI.exists(), reason="the meshcolors command is not built")
+def test_cli_exports_pages_to_usd(tmp_path):
+    report = cli_new_and_export(tmp_path, "catmark_car.obj", "car", "--page-size", "64")
+    assert report["pages"] > 1
+    assert report["files"] == ["car.usda"] + [f"car.{1001 + p}.png"
+                                              for p in range(report["pages"])]
+    for f in report["files"]:
+        assert (tmp_path / f).is_file()
+    check_udim_stage(tmp_path / "car.usda", "car.<UDIM>.png", report["pages"])
 
 
 @pytest.mark.skipif(not CLI.exists(), reason="the meshcolors command is not built")
