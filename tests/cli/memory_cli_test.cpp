@@ -79,7 +79,7 @@ TEST_F(MemoryCliTest, EveryLargeStageChecksBeforeAllocating) {
     expect_cannot_fit(run_limited({"paint", tiny, "--cage", cube(), "--strokes",
                                    path("strokes.txt"), "--out", path("painted.mcol")},
                                   "1K"),
-                      "paint: the positions and spatial index of 98 colors", source);
+                      "paint: the spatial index of 98 colors", source);
     EXPECT_FALSE(std::filesystem::exists(path("painted.mcol")));
     expect_cannot_fit(
         run_limited({"edit", tiny, "--cage", cube(), "--op", "subdivide-faces", "--faces", "0",
