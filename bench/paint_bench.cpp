@@ -14,15 +14,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <random>
 #include <vector>
 
+#include "bench_torus.hpp"
 #include "meshcolors/core/fill.hpp"
 #include "meshcolors/core/paint.hpp"
 #include "meshcolors/core/point_index.hpp"
-
-#include "bench_torus.hpp"
 
 using namespace meshcolors;
 
@@ -210,14 +210,21 @@ BENCHMARK(BM_StampQueryIndex)->Unit(benchmark::kMicrosecond);
 // positions computed on the fly (the cage's, color_positions over a range). Build time
 // (range(0): threads, 0 = all) and bytes per color, against BM_PointIndexBuild (whose
 // positions, 12 bytes per color, are computed before it and not counted in its time).
-const BlockPointIndex& block_index() {
-    static const BlockPointIndex i = [] {
+/// The model's BlockPointIndex with blocks of `block_size` colors (built once per size).
+const BlockPointIndex& block_index(uint32_t block_size = 256) {
+    static std::map<uint32_t, BlockPointIndex> built;
+    auto it = built.find(block_size);
+    if (it == built.end()) {
         BlockPointIndexOptions o;
+        o.block_size = block_size;
         const ColorLayout& l = model().layout;
         o.breaks = {l.num_vertex_colors(), l.num_vertex_colors() + l.num_edge_colors()};
-        return BlockPointIndex::build(l.num_colors(), cage_positions_of(model()), o);
-    }();
-    return i;
+        it = built
+                 .emplace(block_size,
+                          BlockPointIndex::build(l.num_colors(), cage_positions_of(model()), o))
+                 .first;
+    }
+    return it->second;
 }
 
 void BM_BlockIndexBuild(benchmark::State& state) {
@@ -238,8 +245,14 @@ void BM_BlockIndexBuild(benchmark::State& state) {
 BENCHMARK(BM_BlockIndexBuild)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 // BM_PaintStamp through the BlockPointIndex: the same stamps, the same colors changed.
-void BM_PaintStampBlocks(benchmark::State& state) { stamp_at_random_colors(state, block_index()); }
-BENCHMARK(BM_PaintStampBlocks)->Unit(benchmark::kMicrosecond);
+// range(0): colors per block (the CLI's 256, and smaller blocks: fewer positions computed
+// per stamp, more memory).
+void BM_PaintStampBlocks(benchmark::State& state) {
+    const BlockPointIndex& index = block_index(uint32_t(state.range(0)));
+    state.counters["index_MiB"] = double(index.memory_bytes()) / (1024.0 * 1024.0);
+    stamp_at_random_colors(state, index);
+}
+BENCHMARK(BM_PaintStampBlocks)->Arg(256)->Arg(64)->Arg(32)->Unit(benchmark::kMicrosecond);
 
 // A stroke of 64 stamps at spacing 0.25 (each stamp overlaps the ones before): the
 // BlockPointIndex computes a block's positions once per stroke (its cache).
