@@ -98,13 +98,14 @@ TEST(BlockPointIndex, SameIndexForOneAndTwoThreads) {
         const glm::vec3 centre = positions[rng() % positions.size()];
         {
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-            one.query(centre, 0.1f, a);
+            one.query(centre, k % 2 ? 0.1f : 0.6f, a);
         }
         {
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-            two.query(centre, 0.1f, b);
+            two.query(centre, k % 2 ? 0.1f : 0.6f, b);
         }
         expect_same_hits(a, b);
+        if (k % 2 == 0) EXPECT_GT(a.size(), 16384u);  // positions computed in parallel
     }
 }
 
