@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <glm/common.hpp>
 #include <limits>
 #include <string>
@@ -29,6 +30,7 @@ namespace {
 constexpr uint32_t kMaxSegments = 256;   // tessellation of one patch, per side
 constexpr uint32_t kCoarseSegments = 4;  // first pass, to measure each patch's footprint
 constexpr uint32_t kTile = 32;           // texels per tile side
+constexpr uint32_t kStripCells = 8;      // cells of one tessellation row per strip
 constexpr int64_t kSubpixel = 256;       // fixed-point steps per texel
 // Vertices further out than this (in fixed point) are dropped: the edge functions below
 // must not overflow int64.
@@ -41,8 +43,9 @@ struct Patch {
     uint32_t face;
     uint32_t sub;
     uint32_t segments;
-    bool triangle;
-    uint64_t first_vertex;  // into the vertex arrays
+    bool triangle;  // a triangle face: a triangular grid, face points with u + v <= 1
+    uint64_t first_vertex = 0;  // into the vertex array
+    uint64_t first_strip = 0;   // into the strip array
 
     uint64_t num_vertices() const {
         const uint64_t n = segments + 1;
@@ -54,6 +57,28 @@ struct Patch {
         if (!triangle) return uint64_t(j) * n + i;
         return uint64_t(j) * n - uint64_t(j) * (j - 1) / 2 + i;
     }
+    /// Cells of tessellation row j (between grid rows j and j + 1).
+    uint32_t row_cells(uint32_t j) const { return triangle ? segments - j : segments; }
+    uint64_t num_strips() const {
+        uint64_t n = 0;
+        for (uint32_t j = 0; j < segments; ++j) n += (row_cells(j) + kStripCells - 1) / kStripCells;
+        return n;
+    }
+};
+
+/// Cells [first, first + kStripCells) (fewer at the row's end) of tessellation row `row`
+/// of a patch: the unit the tiles list. Strips are numbered patch by patch, row by row, so
+/// a tile that draws its strips in increasing order draws the triangles in the order of
+/// the patches, their rows and cells.
+struct Strip {
+    uint32_t patch;
+    uint16_t row;
+    uint16_t first;
+};
+
+/// Tiles (inclusive) holding the texel centres within a strip's box; x0 > x1 when none.
+struct TileBox {
+    int32_t x0, y0, x1, y1;
 };
 
 struct FixedPoint {
@@ -109,6 +134,31 @@ bool owns_edge(const FixedPoint& from, const FixedPoint& to) {
     return dy < 0 || (dy == 0 && dx > 0);
 }
 
+/// Box of fixed-point points, grown by `q` (invalid points ignored).
+struct FixedBox {
+    int64_t lx = std::numeric_limits<int64_t>::max(), ly = lx;
+    int64_t hx = std::numeric_limits<int64_t>::min(), hy = hx;
+    void add(const FixedPoint& q) {
+        if (q.x == kInvalid) return;
+        lx = std::min(lx, q.x);
+        hx = std::max(hx, q.x);
+        ly = std::min(ly, q.y);
+        hy = std::max(hy, q.y);
+    }
+    /// The tiles holding the texel centres within the box: every texel its triangles can
+    /// cover, exactly (no tile visited for nothing).
+    TileBox tiles(uint32_t width, uint32_t height) const {
+        if (lx > hx) return {0, 0, -1, -1};
+        const int64_t tx0 = std::max<int64_t>(0, first_centre(lx));
+        const int64_t ty0 = std::max<int64_t>(0, first_centre(ly));
+        const int64_t tx1 = std::min<int64_t>(int64_t(width) - 1, last_centre(hx));
+        const int64_t ty1 = std::min<int64_t>(int64_t(height) - 1, last_centre(hy));
+        if (tx0 > tx1 || ty0 > ty1) return {0, 0, -1, -1};
+        return {int32_t(tx0 / kTile), int32_t(ty0 / kTile), int32_t(tx1 / kTile),
+                int32_t(ty1 / kTile)};
+    }
+};
+
 /// The face point each texel of one tile (kTile x kTile, from texel (x0, y0)) shows: the
 /// last patch to cover a texel centre overwrites what earlier ones drew there.
 struct TilePoints {
@@ -124,15 +174,16 @@ struct Raster {
     uint32_t width, height;
     const std::vector<Patch>& patches;
     const std::vector<FixedPoint>& vertices;
+    const std::vector<Strip>& strips;
     io::Image& image;
     std::vector<uint8_t>& covered;
 
+    /// Draws the triangle of grid vertices (ia, ja), (ib, jb), (ic, jc) at a, b, c into
+    /// the texels [x0, x1) x [y0, y1) of `tile`. Coverage is exact (integer edge functions
+    /// with the top-left rule); the face point is the barycentric blend of the grid points.
     void draw_triangle(const Patch& p, uint32_t ia, uint32_t ja, uint32_t ib, uint32_t jb,
-                       uint32_t ic, uint32_t jc, int64_t x0, int64_t y0, int64_t x1, int64_t y1,
-                       TilePoints& tile) const {
-        FixedPoint a = vertices[p.first_vertex + p.vertex(ia, ja)];
-        FixedPoint b = vertices[p.first_vertex + p.vertex(ib, jb)];
-        FixedPoint c = vertices[p.first_vertex + p.vertex(ic, jc)];
+                       uint32_t ic, uint32_t jc, FixedPoint a, FixedPoint b, FixedPoint c,
+                       int64_t x0, int64_t y0, int64_t x1, int64_t y1, TilePoints& tile) const {
         if (a.x == kInvalid || b.x == kInvalid || c.x == kInvalid) return;
         // Texel centres (x + 1/2, y + 1/2) inside the triangle's box and the tile.
         const int64_t bx0 = std::max(x0, first_centre(std::min({a.x, b.x, c.x})));
@@ -150,7 +201,6 @@ struct Raster {
             area = -area;
         }
         const bool own_a = owns_edge(b, c), own_b = owns_edge(c, a), own_c = owns_edge(a, b);
-        const bool triangle_face = colors.layout().face_shape(p.face) == FaceShape::triangle;
         const double inv = 1.0 / double(area);
         // The edge functions step exactly (integers) from texel to texel along a row.
         const int64_t step_a = (c.y - b.y) * kSubpixel, step_b = (a.y - c.y) * kSubpixel,
@@ -166,7 +216,7 @@ struct Raster {
                     ua * (double(wa) * inv) + ub * (double(wb) * inv) + uc * (double(wc) * inv);
                 FacePoint q{p.face, p.sub, float(std::clamp(uv.x, 0.0, 1.0)),
                             float(std::clamp(uv.y, 0.0, 1.0))};
-                if (triangle_face && q.u + q.v > 1.0f) {
+                if (p.triangle && q.u + q.v > 1.0f) {
                     const float s = q.u + q.v;
                     q.u /= s;
                     q.v /= s;
@@ -178,55 +228,44 @@ struct Raster {
         }
     }
 
-    void draw_patch(const Patch& p, int64_t x0, int64_t y0, int64_t x1, int64_t y1,
+    /// Draws the two triangles of every cell of a strip (one, at a triangular grid's
+    /// diagonal), in the cells' order.
+    void draw_strip(const Strip& s, int64_t x0, int64_t y0, int64_t x1, int64_t y1,
                     TilePoints& tile) const {
-        const uint32_t S = p.segments;
-        // Texel centres of the tile in fixed point: a row of cells whose vertices all lie
-        // off them to one side draws nothing here and is skipped whole.
-        const int64_t cx0 = x0 * kSubpixel + kSubpixel / 2,
-                      cx1 = (x1 - 1) * kSubpixel + kSubpixel / 2;
-        const int64_t cy0 = y0 * kSubpixel + kSubpixel / 2,
-                      cy1 = (y1 - 1) * kSubpixel + kSubpixel / 2;
-        for (uint32_t j = 0; j < S; ++j) {
-            const uint32_t row = p.triangle ? S - j : S;
-            int64_t lx = std::numeric_limits<int64_t>::max(), ly = lx, hx = -lx, hy = -lx;
-            for (uint32_t jj = j; jj <= j + 1; ++jj) {
-                const FixedPoint* v = &vertices[p.first_vertex + p.vertex(0, jj)];
-                const uint32_t count = p.triangle ? S - jj + 1 : S + 1;
-                for (uint32_t i = 0; i < count; ++i) {
-                    if (v[i].x == kInvalid) continue;
-                    lx = std::min(lx, v[i].x);
-                    hx = std::max(hx, v[i].x);
-                    ly = std::min(ly, v[i].y);
-                    hy = std::max(hy, v[i].y);
-                }
-            }
-            if (hx < cx0 || lx > cx1 || hy < cy0 || ly > cy1) continue;
-            for (uint32_t i = 0; i < row; ++i) {
-                if (p.triangle) {
-                    draw_triangle(p, i, j, i + 1, j, i, j + 1, x0, y0, x1, y1, tile);
-                    if (i + 1 < row)
-                        draw_triangle(p, i + 1, j, i + 1, j + 1, i, j + 1, x0, y0, x1, y1, tile);
-                } else {
-                    draw_triangle(p, i, j, i + 1, j, i + 1, j + 1, x0, y0, x1, y1, tile);
-                    draw_triangle(p, i, j, i + 1, j + 1, i, j + 1, x0, y0, x1, y1, tile);
-                }
+        const Patch& p = patches[s.patch];
+        const uint32_t j = s.row, row = p.row_cells(j);
+        const uint32_t end = std::min(row, uint32_t(s.first) + kStripCells);
+        const FixedPoint* r0 = &vertices[p.first_vertex + p.vertex(0, j)];
+        const FixedPoint* r1 = &vertices[p.first_vertex + p.vertex(0, j + 1)];
+        for (uint32_t i = s.first; i < end; ++i) {
+            if (p.triangle) {
+                draw_triangle(p, i, j, i + 1, j, i, j + 1, r0[i], r0[i + 1], r1[i], x0, y0, x1, y1,
+                              tile);
+                if (i + 1 < row)
+                    draw_triangle(p, i + 1, j, i + 1, j + 1, i, j + 1, r0[i + 1], r1[i + 1], r1[i],
+                                  x0, y0, x1, y1, tile);
+            } else {
+                draw_triangle(p, i, j, i + 1, j, i + 1, j + 1, r0[i], r0[i + 1], r1[i + 1], x0, y0,
+                              x1, y1, tile);
+                draw_triangle(p, i, j, i + 1, j + 1, i, j + 1, r0[i], r1[i + 1], r1[i], x0, y0, x1,
+                              y1, tile);
             }
         }
     }
 
-    /// Draws tile `tile_index` (tiles_x per row) from its patches in increasing order, then
+    /// Draws tile `tile_index` (tiles_x per row) from its strips in increasing order, then
     /// evaluates the colors at the face points its texels ended with, in one batch.
-    void draw_tile(size_t tile_index, uint32_t tiles_x, const uint32_t* tile_patches,
-                   uint64_t count, TilePoints& tile, std::vector<FacePoint>& points,
-                   std::vector<uint32_t>& texels, std::vector<float>& values) const {
+    /// Returns the texels covered.
+    uint32_t draw_tile(size_t tile_index, uint32_t tiles_x, const uint32_t* tile_strips,
+                       uint64_t count, TilePoints& tile, std::vector<FacePoint>& points,
+                       std::vector<uint32_t>& texels, std::vector<float>& values) const {
         tile.x0 = int64_t(tile_index % tiles_x) * kTile;
         tile.y0 = int64_t(tile_index / tiles_x) * kTile;
         const int64_t x1 = std::min<int64_t>(width, tile.x0 + kTile);
         const int64_t y1 = std::min<int64_t>(height, tile.y0 + kTile);
         std::fill(tile.set, tile.set + kTile * kTile, false);
         for (uint64_t k = 0; k < count; ++k)
-            draw_patch(patches[tile_patches[k]], tile.x0, tile.y0, x1, y1, tile);
+            draw_strip(strips[tile_strips[k]], tile.x0, tile.y0, x1, y1, tile);
         points.clear();
         texels.clear();
         for (uint32_t at = 0; at < kTile * kTile; ++at) {
@@ -234,7 +273,7 @@ struct Raster {
             points.push_back(tile.point[at]);
             texels.push_back(at);
         }
-        if (points.empty()) return;
+        if (points.empty()) return 0;
         const uint32_t channels = colors.channels();
         values.resize(points.size() * channels);
         evaluate(colors, points, filter, values.data());
@@ -244,13 +283,60 @@ struct Raster {
             std::copy(&values[n * channels], &values[n * channels] + channels, &image.at(x, y, 0));
             covered[size_t(y) * width + x] = 1;
         }
+        return uint32_t(texels.size());
     }
 };
 
+/// Per-worker buffers of the patch passes: grid points and their UV samples.
+struct SampleScratch {
+    std::vector<FacePoint> points;
+    std::vector<UvSample> samples;
+};
+
+/// Calls body(patch index, samples of its grid at `segments(patch)` segments) for every
+/// patch, on TBB: the patches are sampled a range at a time, one UvMap::sample per range.
+template <typename Segments, typename Body>
+void for_each_patch_grid(const std::vector<Patch>& patches, const UvMap& uvs,
+                         const Segments& segments, const Body& body) {
+    tbb::enumerable_thread_specific<SampleScratch> scratch;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, patches.size(), 16),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          SampleScratch& own = scratch.local();
+                          own.points.clear();
+                          for (size_t i = r.begin(); i != r.end(); ++i)
+                              grid_points(patches[i], segments(patches[i]), own.points);
+                          own.samples.resize(own.points.size());
+                          uvs.sample(own.points, own.samples.data());
+                          const UvSample* at = own.samples.data();
+                          for (size_t i = r.begin(); i != r.end(); ++i) {
+                              body(i, at);
+                              const Patch& p = patches[i];
+                              const uint64_t n = uint64_t(segments(p)) + 1;
+                              at += p.triangle ? n * (n + 1) / 2 : n * n;
+                          }
+                      });
+}
+
+/// True when the 8 state bytes from `p` are all filled (1).
+bool all_filled(const uint8_t* p) {
+    uint64_t word;
+    std::memcpy(&word, p, 8);
+    return word == 0x0101010101010101ull;
+}
+/// True when the 8 state bytes from `p` are all empty.
+bool all_empty(const uint8_t* p) {
+    uint64_t word;
+    std::memcpy(&word, p, 8);
+    return word == 0;
+}
+
 /// One pass of gutter dilation: every empty texel with a non-empty 8-neighbour takes the
-/// mean of those neighbours. `state`: 0 empty, else filled. Rows are read in parallel
-/// (each row's new texels kept apart: x and values, no allocation per texel) and written
-/// afterwards, so the pass reads only the previous state whatever the thread count.
+/// mean of those neighbours. `state`: 0 empty, 1 filled. Rows are read in parallel (each
+/// row's new texels kept apart: x and values, no allocation per texel) and written
+/// afterwards, so the pass reads only the previous state whatever the thread count. Runs
+/// of 8 texels that are all filled, or empty with no filled texel around them (most of
+/// the image: the charts' insides and the empty space between them), are skipped a word
+/// at a time: the pass costs what the charts' borders hold.
 void dilate(io::Image& image, std::vector<uint8_t>& state) {
     const uint32_t W = image.width, H = image.height, C = image.channels;
     struct Row {
@@ -265,12 +351,23 @@ void dilate(io::Image& image, std::vector<uint8_t>& state) {
                 const uint8_t* here = &state[size_t(y) * W];
                 const uint8_t* above = y > 0 ? here - W : nullptr;
                 const uint8_t* below = y + 1 < H ? here + W : nullptr;
+                auto filled_at = [&](uint32_t x) {
+                    return here[x] || (above && above[x]) || (below && below[x]);
+                };
                 for (uint32_t x = 0; x < W; ++x) {
+                    if (x % 8 == 0 && x + 8 <= W) {
+                        if (all_filled(here + x) ||
+                            (all_empty(here + x) && (!above || all_empty(above + x)) &&
+                             (!below || all_empty(below + x)) && (x == 0 || !filled_at(x - 1)) &&
+                             (x + 8 == W || !filled_at(x + 8)))) {
+                            x += 7;
+                            continue;
+                        }
+                    }
                     if (here[x]) continue;
                     const uint32_t xa = x > 0 ? x - 1 : x, xb = x + 1 < W ? x + 1 : x;
                     bool any = false;
-                    for (uint32_t nx = xa; nx <= xb && !any; ++nx)
-                        any = here[nx] || (above && above[nx]) || (below && below[nx]);
+                    for (uint32_t nx = xa; nx <= xb && !any; ++nx) any = filled_at(nx);
                     if (!any) continue;
                     std::fill(sum, sum + C, 0.0f);
                     uint32_t n = 0;
@@ -291,13 +388,17 @@ void dilate(io::Image& image, std::vector<uint8_t>& state) {
                 }
             }
         });
-    for (uint32_t y = 0; y < H; ++y) {
-        const Row& row = rows[y];
-        for (size_t k = 0; k < row.x.size(); ++k) {
-            state[size_t(y) * W + row.x[k]] = 1;
-            std::copy(&row.value[k * C], &row.value[k * C] + C, &image.at(row.x[k], y, 0));
-        }
-    }
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, H, 64),
+                      [&](const tbb::blocked_range<uint32_t>& r) {
+                          for (uint32_t y = r.begin(); y != r.end(); ++y) {
+                              const Row& row = rows[y];
+                              for (size_t k = 0; k < row.x.size(); ++k) {
+                                  state[size_t(y) * W + row.x[k]] = 1;
+                                  std::copy(&row.value[k * C], &row.value[k * C] + C,
+                                            &image.at(row.x[k], y, 0));
+                              }
+                          }
+                      });
 }
 
 }  // namespace
@@ -313,117 +414,86 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     const uint32_t min_segments = std::clamp<uint32_t>(options.min_segments, 1, kMaxSegments);
     const Topology& t = layout.topology();
 
-    // Patches, and their footprint from a coarse tessellation.
+    // Patches, and their tessellation from the footprint of a coarse one.
     std::vector<Patch> patches;
     for (uint32_t f = 0; f < t.num_faces(); ++f) {
         const bool triangle = layout.face_shape(f) == FaceShape::triangle;
         for (uint32_t s = 0; s < layout.num_subfaces(f); ++s)
-            patches.push_back({f, s, kCoarseSegments, triangle, 0});
+            patches.push_back({f, s, kCoarseSegments, triangle});
     }
-    constexpr size_t kChunkPoints = size_t(1) << 20;  // UV samples held at once
-    {
-        std::vector<FacePoint> points;
-        std::vector<UvSample> samples;
-        size_t begin = 0;
-        while (begin < patches.size()) {
-            points.clear();
-            size_t end = begin;
-            while (end < patches.size() && points.size() < kChunkPoints) {
-                grid_points(patches[end], kCoarseSegments, points);
-                ++end;
+    for_each_patch_grid(
+        patches, uvs, [](const Patch&) { return kCoarseSegments; },
+        [&](size_t i, const UvSample* samples) {
+            const uint64_t n = patches[i].num_vertices();
+            glm::dvec2 lo(INFINITY), hi(-INFINITY);
+            for (uint64_t v = 0; v < n; ++v) {
+                const glm::dvec2 texel = to_texels(samples[v].uv, W, H);
+                lo = glm::min(lo, texel);
+                hi = glm::max(hi, texel);
             }
-            samples.resize(points.size());
-            uvs.sample(points, samples.data());
-            size_t k = 0;
-            for (size_t i = begin; i < end; ++i) {
-                const uint64_t n = patches[i].num_vertices();
-                glm::dvec2 lo(INFINITY), hi(-INFINITY);
-                for (uint64_t v = 0; v < n; ++v, ++k) {
-                    const glm::dvec2 texel = to_texels(samples[k].uv, W, H);
-                    lo = glm::min(lo, texel);
-                    hi = glm::max(hi, texel);
-                }
-                const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
-                const double wanted = std::isfinite(extent) ? std::ceil(extent / 2.0) : 0.0;
-                patches[i].segments =
-                    uint32_t(std::clamp(wanted, double(min_segments), double(kMaxSegments)));
-            }
-            begin = end;
-        }
-    }
-    uint64_t num_vertices = 0;
+            const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+            const double wanted = std::isfinite(extent) ? std::ceil(extent / 2.0) : 0.0;
+            patches[i].segments =
+                uint32_t(std::clamp(wanted, double(min_segments), double(kMaxSegments)));
+        });
+    uint64_t num_vertices = 0, num_strips = 0;
     for (Patch& p : patches) {
         p.first_vertex = num_vertices;
         num_vertices += p.num_vertices();
+        p.first_strip = num_strips;
+        num_strips += p.num_strips();
     }
+    if (num_strips > std::numeric_limits<uint32_t>::max())
+        throw Error(ErrorCode::invalid_argument,
+                    "unbake: " + std::to_string(num_strips) +
+                        " tessellation strips exceed 2^32 (the image is too large for the cage)");
 
-    // Every grid vertex in fixed-point texel coordinates, and each patch's texel box.
+    // Every grid vertex in fixed-point texel coordinates, the strips, and their tile boxes.
     std::vector<FixedPoint> vertices(num_vertices);
-    struct Box {
-        int64_t x0, y0, x1, y1;  // tiles, inclusive; x0 > x1 when off the image
-    };
-    std::vector<Box> boxes(patches.size());
-    {
-        std::vector<FacePoint> points;
-        std::vector<UvSample> samples;
-        size_t begin = 0;
-        while (begin < patches.size()) {
-            points.clear();
-            size_t end = begin;
-            while (end < patches.size() && points.size() < kChunkPoints) {
-                grid_points(patches[end], patches[end].segments, points);
-                ++end;
-            }
-            samples.resize(points.size());
-            uvs.sample(points, samples.data());
-            size_t k = 0;
-            for (size_t i = begin; i < end; ++i) {
-                const Patch& p = patches[i];
-                int64_t lx = std::numeric_limits<int64_t>::max(), ly = lx;
-                int64_t hx = std::numeric_limits<int64_t>::min(), hy = hx;
-                for (uint64_t v = 0; v < p.num_vertices(); ++v, ++k) {
-                    const FixedPoint q = to_fixed(to_texels(samples[k].uv, W, H));
-                    vertices[p.first_vertex + v] = q;
-                    if (q.x == kInvalid) continue;
-                    lx = std::min(lx, q.x);
-                    hx = std::max(hx, q.x);
-                    ly = std::min(ly, q.y);
-                    hy = std::max(hy, q.y);
+    std::vector<Strip> strips(num_strips);
+    std::vector<TileBox> boxes(num_strips);
+    for_each_patch_grid(
+        patches, uvs, [](const Patch& p) { return p.segments; },
+        [&](size_t i, const UvSample* samples) {
+            const Patch& p = patches[i];
+            FixedPoint* v = &vertices[p.first_vertex];
+            for (uint64_t k = 0; k < p.num_vertices(); ++k)
+                v[k] = to_fixed(to_texels(samples[k].uv, W, H));
+            uint64_t s = p.first_strip;
+            for (uint32_t j = 0; j < p.segments; ++j) {
+                const FixedPoint* r0 = v + p.vertex(0, j);
+                const FixedPoint* r1 = v + p.vertex(0, j + 1);
+                const uint32_t row = p.row_cells(j);
+                const uint32_t next_row_vertices = p.triangle ? row : row + 1;
+                for (uint32_t first = 0; first < row; first += kStripCells, ++s) {
+                    const uint32_t end = std::min(row, first + kStripCells);
+                    FixedBox box;
+                    for (uint32_t k = first; k <= end; ++k) box.add(r0[k]);
+                    for (uint32_t k = first; k <= end && k < next_row_vertices; ++k) box.add(r1[k]);
+                    strips[s] = {uint32_t(i), uint16_t(j), uint16_t(first)};
+                    boxes[s] = box.tiles(W, H);
                 }
-                // The tiles holding the texel centres within the patch's box: every texel
-                // the patch can cover, exactly (no tile visited for nothing).
-                Box b{0, 0, -1, -1};
-                if (lx <= hx) {
-                    const int64_t tx0 = std::max<int64_t>(0, first_centre(lx));
-                    const int64_t ty0 = std::max<int64_t>(0, first_centre(ly));
-                    const int64_t tx1 = std::min<int64_t>(int64_t(W) - 1, last_centre(hx));
-                    const int64_t ty1 = std::min<int64_t>(int64_t(H) - 1, last_centre(hy));
-                    if (tx0 <= tx1 && ty0 <= ty1)
-                        b = {tx0 / kTile, ty0 / kTile, tx1 / kTile, ty1 / kTile};
-                }
-                boxes[i] = b;
             }
-            begin = end;
-        }
-    }
+        });
 
-    // Tile lists (patches in increasing order).
+    // Tile lists (strips in increasing order).
     const uint32_t tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
     const size_t num_tiles = size_t(tiles_x) * tiles_y;
     std::vector<uint64_t> tile_first(num_tiles + 1, 0);
-    for (const Box& b : boxes)
+    for (const TileBox& b : boxes)
         for (int64_t ty = b.y0; ty <= b.y1; ++ty)
             for (int64_t tx = b.x0; tx <= b.x1; ++tx)
                 ++tile_first[size_t(ty) * tiles_x + size_t(tx) + 1];
     for (size_t i = 0; i < num_tiles; ++i) tile_first[i + 1] += tile_first[i];
-    std::vector<uint32_t> tile_patches(tile_first.back());
+    std::vector<uint32_t> tile_strips(tile_first.back());
     {
         std::vector<uint64_t> fill(tile_first.begin(), tile_first.end() - 1);
         for (size_t i = 0; i < boxes.size(); ++i)
             for (int64_t ty = boxes[i].y0; ty <= boxes[i].y1; ++ty)
                 for (int64_t tx = boxes[i].x0; tx <= boxes[i].x1; ++tx)
-                    tile_patches[fill[size_t(ty) * tiles_x + size_t(tx)]++] = uint32_t(i);
+                    tile_strips[fill[size_t(ty) * tiles_x + size_t(tx)]++] = uint32_t(i);
     }
+    std::vector<TileBox>().swap(boxes);
 
     UnbakeResult result;
     result.image.width = W;
@@ -431,8 +501,8 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     result.image.channels = colors.channels();
     result.image.pixels.assign(size_t(W) * H * colors.channels(), 0.0f);
     result.covered.assign(size_t(W) * H, 0);
-    const Raster raster{colors,       options.filter, W, H, patches, vertices,
-                        result.image, result.covered};
+    const Raster raster{colors,   options.filter, W, H, patches, vertices, strips, result.image,
+                        result.covered};
 
     struct Scratch {  // per worker
         TilePoints tile;
@@ -441,6 +511,7 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
         std::vector<float> values;
     };
     tbb::enumerable_thread_specific<Scratch> scratch;
+    std::vector<uint32_t> tile_covered(num_tiles, 0);
     const uint64_t total = num_tiles + options.gutter;
     constexpr size_t kTilesPerBatch = 256;
     for (size_t begin = 0; begin < num_tiles; begin += kTilesPerBatch) {
@@ -449,14 +520,15 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                           [&](const tbb::blocked_range<size_t>& r) {
                               Scratch& own = scratch.local();
                               for (size_t tile = r.begin(); tile != r.end(); ++tile)
-                                  raster.draw_tile(tile, tiles_x, &tile_patches[tile_first[tile]],
-                                                   tile_first[tile + 1] - tile_first[tile],
-                                                   own.tile, own.points, own.texels, own.values);
+                                  tile_covered[tile] = raster.draw_tile(
+                                      tile, tiles_x, &tile_strips[tile_first[tile]],
+                                      tile_first[tile + 1] - tile_first[tile], own.tile,
+                                      own.points, own.texels, own.values);
                           });
         if (options.progress && !options.progress(end, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
     }
-    for (uint8_t c : result.covered) result.covered_texels += c;
+    for (uint32_t c : tile_covered) result.covered_texels += c;
 
     std::vector<uint8_t> state = result.covered;
     for (uint32_t pass = 0; pass < options.gutter; ++pass) {

@@ -1,5 +1,6 @@
 // unbake and psnr: exact coverage with the fill rule on a regular atlas, gutter dilation,
-// determinism, and the bake -> unbake round trip of the spot cow.
+// determinism, the images of the rasterizer before issue 14's rewrite (every bundled cage
+// with UVs), and the bake -> unbake round trip of the spot cow.
 
 #include "meshcolors/bake/unbake.hpp"
 
@@ -7,7 +8,10 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <map>
+#include <string>
 
 #include "fixtures.hpp"
 #include "meshcolors/core/error.hpp"
@@ -135,6 +139,196 @@ TEST(Unbake, CowIsTheSameImageForAnyThreadCount) {
     EXPECT_GT(by_thread[0].covered_texels, 384u * 320u / 4);
     EXPECT_EQ(by_thread[0].covered, by_thread[1].covered);
     EXPECT_TRUE(by_thread[0].image.pixels == by_thread[1].image.pixels);
+}
+
+/// FNV-1a over the image's floats and the coverage bytes.
+uint64_t fingerprint(const UnbakeResult& r) {
+    uint64_t h = 1469598103934665603ull;
+    auto mix = [&h](const void* data, size_t bytes) {
+        const auto* p = static_cast<const uint8_t*>(data);
+        for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    };
+    mix(r.image.pixels.data(), r.image.pixels.size() * sizeof(float));
+    mix(r.covered.data(), r.covered.size());
+    return h;
+}
+
+/// Colors at R = 4, f32 RGB, each channel a fixed pseudo-random value of its index.
+MeshColors numbered_colors(const std::shared_ptr<const Topology>& topology, FaceDivision division) {
+    MeshColors colors(ColorLayout::uniform(topology, 4, Positioning::quad, division), 3,
+                      ColorType::f32);
+    for (uint64_t i = 0; i < colors.num_colors(); ++i)
+        for (uint32_t c = 0; c < 3; ++c)
+            colors.colors().set(i, c, float((i * 2654435761u + c * 40503u) % 1000) / 999.0f);
+    return colors;
+}
+
+// Fingerprints of the images the rasterizer of d3169cb (a box test per tessellation
+// triangle) drew, before issue 14's strips: the rewrite draws the same texels from the same
+// face points, in the same order, so every float and coverage byte is the same. 200 x 150
+// texels (no multiple of the 32-texel tiles), 3 gutter passes, linear filter; the cow also
+// nearest at 700 x 600 and through Loop limit UVs (sub-faces).
+TEST(Unbake, SameImagesAsTheBoxRasterizerOnEveryCageWithUvs) {
+    const std::map<std::string, uint64_t> expected = {
+        {"bilinear_cube", 0x9d60964e87f2768dull},
+        {"bilinear_nonplanar", 0xbf4dd58399c94ab1ull},
+        {"bilinear_nonquads0", 0x2dbe14a41f2291b4ull},
+        {"bilinear_nonquads1", 0x9d258a150cb20a51ull},
+        {"catmark_bishop", 0xc1d83fbdaae83419ull},
+        {"catmark_car", 0xcb590176a8582e93ull},
+        {"catmark_cube", 0x9d60964e87f2768dull},
+        {"catmark_cube_corner0", 0x9d60964e87f2768dull},
+        {"catmark_cube_corner1", 0x9d60964e87f2768dull},
+        {"catmark_cube_corner2", 0x9d60964e87f2768dull},
+        {"catmark_cube_corner3", 0x9d60964e87f2768dull},
+        {"catmark_cube_corner4", 0x9d60964e87f2768dull},
+        {"catmark_cube_creases0", 0x9d60964e87f2768dull},
+        {"catmark_cube_creases1", 0x9d60964e87f2768dull},
+        {"catmark_cube_creases2", 0x9d60964e87f2768dull},
+        {"catmark_cubes_infsharp", 0x96d84afff0f1664aull},
+        {"catmark_cubes_semisharp", 0x96d84afff0f1664aull},
+        {"catmark_dart_edgecorner", 0xb9dd61af5dda634eull},
+        {"catmark_dart_edgeonly", 0xb9dd61af5dda634eull},
+        {"catmark_edgecorner", 0xd2aacab0bd463ca9ull},
+        {"catmark_edgenone", 0x694d5025e24ac9adull},
+        {"catmark_edgeonly", 0x9225a0f69754e345ull},
+        {"catmark_fan", 0x998a99517c6db6eeull},
+        {"catmark_flap", 0x2d264c3ecd060175ull},
+        {"catmark_flap2", 0x0f9bad4cee8ff436ull},
+        {"catmark_fvar_bound0", 0xf2bce7bf70936a12ull},
+        {"catmark_fvar_bound1", 0xf5d8ce6cdcb23081ull},
+        {"catmark_fvar_bound2", 0xea82d87e22290717ull},
+        {"catmark_fvar_bound3", 0x1ea74a0d3d829987ull},
+        {"catmark_fvar_bound4", 0x7528ddc90fd8958full},
+        {"catmark_fvar_project0", 0x625527f1c5a5812bull},
+        {"catmark_gregory_test0", 0x22c2af67a3940fedull},
+        {"catmark_gregory_test1", 0xc5b81b96ff027b44ull},
+        {"catmark_gregory_test2", 0xff5e591080903ba9ull},
+        {"catmark_gregory_test3", 0xcbf43275576f9a88ull},
+        {"catmark_gregory_test4", 0x9cde2a10450960d2ull},
+        {"catmark_gregory_test6", 0xa345cc70c76bac18ull},
+        {"catmark_gregory_test7", 0xa345cc70c76bac18ull},
+        {"catmark_gregory_test8", 0x9a4fa7bbbe6e51a5ull},
+        {"catmark_helmet", 0x053d3d70f0a93428ull},
+        {"catmark_hole_test1", 0x9d60964e87f2768dull},
+        {"catmark_hole_test2", 0xe024ee670e1dfbcaull},
+        {"catmark_hole_test3", 0xd70a6ed760deea9dull},
+        {"catmark_inf_crease0", 0xf5d8ce6cdcb23081ull},
+        {"catmark_nonman_bareverts", 0x32fcfbcfbcf22b93ull},
+        {"catmark_nonman_verts", 0x215c683855006136ull},
+        {"catmark_nonquads", 0x485aa92f820562bfull},
+        {"catmark_pawn", 0xde8c0b6cc76834faull},
+        {"catmark_pyramid", 0xd28b369ef12016f1ull},
+        {"catmark_pyramid_creases0", 0x0f4038883d226dd8ull},
+        {"catmark_pyramid_creases1", 0x0f4038883d226dd8ull},
+        {"catmark_quadstrips", 0x20a4c216992719c3ull},
+        {"catmark_rook", 0xe1c1109ff7a5c726ull},
+        {"catmark_single_crease", 0x3ae03aa429755123ull},
+        {"catmark_smoothtris0", 0xf0950f2985920f14ull},
+        {"catmark_smoothtris1", 0xf0950f2985920f14ull},
+        {"catmark_square_hedit0", 0x053036e27a9d7bc2ull},
+        {"catmark_square_hedit1", 0x053036e27a9d7bc2ull},
+        {"catmark_square_hedit2", 0x053036e27a9d7bc2ull},
+        {"catmark_square_hedit3", 0x053036e27a9d7bc2ull},
+        {"catmark_square_hedit4", 0x053036e27a9d7bc2ull},
+        {"catmark_tent", 0xb4a5b921bbd04d5full},
+        {"catmark_tent_creases0", 0xb4a5b921bbd04d5full},
+        {"catmark_tent_creases1", 0xb4a5b921bbd04d5full},
+        {"catmark_toroidal_tet", 0xe4367ceb46f35e84ull},
+        {"catmark_torus", 0x247004ffa0b88056ull},
+        {"catmark_torus_creases0", 0x49324b2df5fa915eull},
+        {"catmark_val2_back2back", 0x8289ddbf7248eaa2ull},
+        {"catmark_val2_foldover", 0xc91b825aff42b5fcull},
+        {"catmark_val2_nonman", 0x659cee090b97c38dull},
+        {"catmark_xord_boundary", 0x59faa0d9be4d077bull},
+        {"catmark_xord_interior", 0xc7b7068fe5eb7347ull},
+        {"loop_cube", 0x0b93a34a66733641ull},
+        {"loop_cube_asymmetric", 0x6bd97f7cbf37fe09ull},
+        {"loop_cube_creases0", 0x6bd97f7cbf37fe09ull},
+        {"loop_cube_creases1", 0x6bd97f7cbf37fe09ull},
+        {"loop_cubes_infsharp", 0x538f534d6a2fff22ull},
+        {"loop_cubes_semisharp", 0x538f534d6a2fff22ull},
+        {"loop_fvar_bound0", 0x77aeb88325eb65b2ull},
+        {"loop_fvar_bound1", 0xb47cb91f6b6aa658ull},
+        {"loop_fvar_bound2", 0xc37ced930e40db33ull},
+        {"loop_fvar_bound3", 0x1421da44c1ade2f8ull},
+        {"loop_icos_infsharp", 0xa2a47130344c782eull},
+        {"loop_icos_semisharp", 0xa2a47130344c782eull},
+        {"loop_icosahedron", 0xc1f2a4105a991295ull},
+        {"loop_nonman_verts", 0x8d16454c1ff93378ull},
+        {"loop_saddle_edgecorner", 0x76d0a77ccbf28cc3ull},
+        {"loop_saddle_edgeonly", 0x76d0a77ccbf28cc3ull},
+        {"loop_tetrahedron", 0x30f82fc4c87ff6a8ull},
+        {"loop_toroidal_tet", 0x7b1c184c94f580caull},
+        {"loop_triangle_edgecorner", 0xd8a871ed535331d7ull},
+        {"loop_triangle_edgenone", 0x639d9da13f32228eull},
+        {"loop_triangle_edgeonly", 0xf5f76ef98c16c7e1ull},
+        {"loop_val2_interior", 0x59ab3cf8356e7237ull},
+        {"loop_xord_boundary", 0xed80c03d4cfc317aull},
+        {"loop_xord_interior", 0x6e962a9df55f51ebull},
+        {"cow", 0x52ca1de9fa2235a8ull},
+        {"cow nearest", 0x21dbaa6c211eb07bull},
+        {"cow quads", 0x6fa920f0e68fcf42ull},
+        {"cow loop", 0xd77d063bc2915ff4ull},
+    };
+    struct Case {
+        std::string name;
+        std::shared_ptr<const Topology> topology;
+        FaceDivision division;
+        UvMap uvs;
+        UnbakeOptions options;
+    };
+    std::vector<Case> cases;
+    UnbakeOptions small;
+    small.width = 200;
+    small.height = 150;
+    small.gutter = 3;
+    for (const std::string& path : testing::all_cages()) {
+        testing::BakeCage c;
+        try {
+            c = testing::load_bake_cage(path);
+        } catch (const Error&) {
+            continue;  // degenerate faces that no layout accepts
+        }
+        if (!c.cage.has_uvs()) continue;
+        try {
+            cases.push_back({testing::shape_name(path), c.topology, FaceDivision::natural,
+                             UvMap::from_cage(c.cage, FaceDivision::natural), small});
+        } catch (const Error&) {
+            continue;  // UV polygons of zero area, which from_cage refuses
+        }
+    }
+    UnbakeOptions large = small;
+    large.width = 700;
+    large.height = 600;
+    large.filter = Filter::nearest;
+    cases.push_back({"cow nearest", cow().topology, FaceDivision::natural,
+                     UvMap::from_cage(cow().cage, FaceDivision::natural), large});
+    cases.push_back({"cow quads", cow().topology, FaceDivision::quads,
+                     UvMap::from_cage(cow().cage, FaceDivision::quads), small});
+    subdiv::SurfaceOptions loop;
+    loop.scheme = subdiv::Scheme::loop;
+    const subdiv::LimitSurface surface = subdiv::LimitSurface::build(cow().cage, loop);
+    cases.push_back({"cow loop", cow().topology, surface.division(),
+                     UvMap::from_surface(cow().cage, surface), small});
+    ASSERT_GT(cases.size(), 10u);
+    std::string missing;
+    for (const Case& c : cases) {
+        const MeshColors colors = numbered_colors(c.topology, c.division);
+        uint64_t by_threads[2];
+        for (int threads : {1, 2}) {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+            by_threads[threads - 1] = fingerprint(unbake(colors, c.uvs, c.options));
+        }
+        EXPECT_EQ(by_threads[0], by_threads[1]) << c.name << ": 1 and 2 threads differ";
+        char line[128];
+        std::snprintf(line, sizeof line, "        {\"%s\", 0x%016llxull},\n", c.name.c_str(),
+                      static_cast<unsigned long long>(by_threads[0]));
+        const auto it = expected.find(c.name);
+        if (it == expected.end()) missing += line;
+        else EXPECT_EQ(it->second, by_threads[0]) << c.name << " draws another image";
+    }
+    EXPECT_TRUE(missing.empty()) << "no fingerprint for:\n" << missing;
 }
 
 TEST(Unbake, GutterFillsTheGivenNumberOfTexels) {
