@@ -94,14 +94,27 @@ void positions_unchecked(const Cage& cage, const ColorLayout& layout, uint64_t b
     const ColorSite start = layout.locate(i);
     uint32_t f = start.element;
     if (start.kind == SiteKind::edge) {
+        // cage_position at edge_point, with the patch corners fetched once per sub-face.
+        glm::vec3 c[4];
+        uint32_t corners_face = kInvalidIndex, corners_sub = 0;
+        bool triangle = false;
         for (uint32_t e = start.element; e < t.num_edges() && i < end; ++e) {
             const uint32_t R = layout.edge_resolution(e);
             if (R <= 1) continue;
             const FaceCorner fc = t.edge_faces(e)[0];
             const uint64_t offset = layout.edge_color_offset(e);
-            for (uint32_t k = uint32_t(i - offset) + 1; k < R && i < end; ++k, ++i)
-                out[i - begin] =
-                    cage_position(cage, layout, layout.edge_point(fc.face, fc.corner, k, R));
+            for (uint32_t k = uint32_t(i - offset) + 1; k < R && i < end; ++k, ++i) {
+                const FacePoint p = layout.edge_point(fc.face, fc.corner, k, R);
+                if (p.face != corners_face || p.sub != corners_sub) {
+                    detail::patch_corners(
+                        layout, p.face, p.sub,
+                        [&](uint32_t n) { return cage.positions[t.face_vertex(p.face, n)]; }, c);
+                    corners_face = p.face;
+                    corners_sub = p.sub;
+                    triangle = layout.face_shape(p.face) == FaceShape::triangle;
+                }
+                out[i - begin] = detail::interpolate_patch(triangle, c, p.u, p.v);
+            }
         }
         f = 0;
     }
@@ -109,15 +122,6 @@ void positions_unchecked(const Cage& cage, const ColorLayout& layout, uint64_t b
         i = face_positions(cage, layout, f, i, end, out + (i - begin));
 }
 
-// Sets colors [begin, end) from fn at positions[0 .. end - begin).
-void fill_range(ColorBuffer& buffer, const glm::vec3* positions, uint64_t begin, uint64_t end,
-                const FillFunction& fn) {
-    float value[kMaxChannels];
-    for (uint64_t i = begin; i < end; ++i) {
-        fn(positions[i - begin], value);
-        buffer.set_color(i, value);  // distinct colors per chunk: no data race
-    }
-}
 
 }  // namespace
 
@@ -172,6 +176,84 @@ float value_noise(const glm::vec3& p) {
     return lerp(y0, y1, t.z);
 }
 
+enum class FillKind : uint8_t { checker, noise, position, linear, constant };
+
+/// The built-in fills. A FillFunction holding one is recognised by the fills below
+/// (std::function::target), which then call fill_block once per block of positions: no
+/// call through the std::function per color. One call and a block give the same floats.
+struct BuiltinFill {
+    FillKind kind;
+    glm::vec3 box_min, extent;
+    float size;
+    uint32_t channels;
+    float value;  // constant
+
+    void write(float* out, float a, float b, float c) const {
+        const float v[3] = {a, b, c};
+        for (uint32_t k = 0; k < channels; ++k) out[k] = channels == 1 ? a : v[k % 3];
+    }
+    template <FillKind Kind>
+    void at(const glm::vec3& p, float* out) const {
+        if constexpr (Kind == FillKind::checker) {
+            const glm::vec3 q = glm::floor((p - box_min) * (8.0f / size));
+            const bool odd = (int64_t(q.x) + int64_t(q.y) + int64_t(q.z)) & 1;
+            const float a = odd ? 0.9f : 0.1f;
+            if (channels >= 3) write(out, a, odd ? 0.2f : 0.5f, odd ? 0.1f : 0.8f);
+            else write(out, a, a, a);
+        } else if constexpr (Kind == FillKind::noise) {
+            const glm::vec3 q = (p - box_min) * (6.0f / size);
+            const float n0 = 0.5f * value_noise(q) + 0.3f * value_noise(2.03f * q + 17.0f) +
+                             0.2f * value_noise(4.07f * q + 31.0f);
+            write(out, n0, value_noise(q + 101.0f), value_noise(q + 203.0f));
+        } else if constexpr (Kind == FillKind::position) {
+            const glm::vec3 q = (p - box_min) / extent;
+            write(out, q.x, q.y, q.z);
+        } else if constexpr (Kind == FillKind::linear) {
+            const glm::vec3 q = (p - box_min) / size;
+            const float a = (q.x + 2.0f * q.y + 3.0f * q.z) / 6.0f;
+            write(out, a, q.x, q.y);
+        } else {
+            for (uint32_t k = 0; k < channels; ++k) out[k] = value;
+        }
+    }
+    template <FillKind Kind>
+    void block(const glm::vec3* p, size_t count, float* out) const {
+        for (size_t i = 0; i < count; ++i) at<Kind>(p[i], out + i * channels);
+    }
+    /// fn(p[i], out + i * channels) for i < count.
+    void fill_block(const glm::vec3* p, size_t count, float* out) const {
+        switch (kind) {
+            case FillKind::checker: return block<FillKind::checker>(p, count, out);
+            case FillKind::noise: return block<FillKind::noise>(p, count, out);
+            case FillKind::position: return block<FillKind::position>(p, count, out);
+            case FillKind::linear: return block<FillKind::linear>(p, count, out);
+            case FillKind::constant: return block<FillKind::constant>(p, count, out);
+        }
+    }
+    void operator()(const glm::vec3& p, float* out) const { fill_block(&p, 1, out); }
+};
+
+// Sets colors [begin, end) from fn at positions[0 .. end - begin), a block of colors per
+// ColorBuffer::set_colors; a built-in fill computes each block in one call.
+void fill_range(ColorBuffer& buffer, const glm::vec3* positions, uint64_t begin, uint64_t end,
+                const FillFunction& fn) {
+    constexpr uint32_t kValues = 4096;  // floats per block (16 KB on the stack)
+    float values[kValues];
+    const uint32_t channels = buffer.channels();
+    const uint64_t block = kValues / channels;
+    const BuiltinFill* builtin = fn.target<BuiltinFill>();
+    for (uint64_t i = begin; i < end; i += block) {
+        const uint64_t count = std::min(block, end - i);
+        const glm::vec3* p = positions + (i - begin);
+        if (builtin) {
+            builtin->fill_block(p, count, values);
+        } else {
+            for (uint64_t k = 0; k < count; ++k) fn(p[k], values + k * channels);
+        }
+        buffer.set_colors(i, count, values);  // distinct colors per chunk: no data race
+    }
+}
+
 }  // namespace
 
 std::vector<std::string> builtin_fill_names() {
@@ -182,39 +264,19 @@ FillFunction builtin_fill(const std::string& name, const glm::vec3& box_min,
                           const glm::vec3& box_max, uint32_t channels) {
     const glm::vec3 extent = glm::max(box_max - box_min, glm::vec3(1e-20f));
     const float size = std::max(extent.x, std::max(extent.y, extent.z));
-    auto write = [channels](float* out, float a, float b, float c) {
-        const float v[3] = {a, b, c};
-        for (uint32_t k = 0; k < channels; ++k) out[k] = channels == 1 ? a : v[k % 3];
-    };
-    if (name == "checker") {
-        return [=](const glm::vec3& p, float* out) {
-            const glm::vec3 q = glm::floor((p - box_min) * (8.0f / size));
-            const bool odd = (int64_t(q.x) + int64_t(q.y) + int64_t(q.z)) & 1;
-            const float a = odd ? 0.9f : 0.1f;
-            if (channels >= 3) write(out, a, odd ? 0.2f : 0.5f, odd ? 0.1f : 0.8f);
-            else write(out, a, a, a);
-        };
-    }
+    BuiltinFill fill{FillKind::checker, box_min, extent, size, channels, 0.0f};
+    if (name == "checker") return fill;
     if (name == "noise") {
-        return [=](const glm::vec3& p, float* out) {
-            const glm::vec3 q = (p - box_min) * (6.0f / size);
-            const float n0 = 0.5f * value_noise(q) + 0.3f * value_noise(2.03f * q + 17.0f) +
-                             0.2f * value_noise(4.07f * q + 31.0f);
-            write(out, n0, value_noise(q + 101.0f), value_noise(q + 203.0f));
-        };
+        fill.kind = FillKind::noise;
+        return fill;
     }
     if (name == "position") {
-        return [=](const glm::vec3& p, float* out) {
-            const glm::vec3 q = (p - box_min) / extent;
-            write(out, q.x, q.y, q.z);
-        };
+        fill.kind = FillKind::position;
+        return fill;
     }
     if (name == "linear") {
-        return [=](const glm::vec3& p, float* out) {
-            const glm::vec3 q = (p - box_min) / size;
-            const float a = (q.x + 2.0f * q.y + 3.0f * q.z) / 6.0f;
-            write(out, a, q.x, q.y);
-        };
+        fill.kind = FillKind::linear;
+        return fill;
     }
     if (name.rfind("constant:", 0) == 0) {
         const std::string text = name.substr(9);
@@ -223,9 +285,9 @@ FillFunction builtin_fill(const std::string& name, const glm::vec3& box_min,
         if (text.empty() || *end != '\0' || !std::isfinite(value))
             throw Error(ErrorCode::invalid_argument,
                         "fill " + name + ": '" + text + "' is not a finite number");
-        return [=](const glm::vec3&, float* out) {
-            for (uint32_t k = 0; k < channels; ++k) out[k] = value;
-        };
+        fill.kind = FillKind::constant;
+        fill.value = value;
+        return fill;
     }
     std::string known;
     for (const auto& n : builtin_fill_names()) known += (known.empty() ? "" : ", ") + n;

@@ -155,6 +155,49 @@ TEST(Parallel, PositionsWalkEveryLatticeAsLocateAndSitePointDo) {
     }
 }
 
+TEST(Parallel, BuiltinFillsWriteBlocksAsOneCallPerColorDoes) {
+    // fill and fill_on_cage hand a built-in fill whole blocks of positions and write each
+    // block with one ColorBuffer::set_colors; any other FillFunction is called per color.
+    // Both give the bytes of calling the fill per color and setting every channel, for
+    // every built-in fill, color type and 1 or 4 channels (RGB and a repeat), at 1 and 2
+    // threads.
+    for (const Model& m : models()) {
+        SCOPED_TRACE(m.name);
+        const ColorLayout layout = ColorLayout::uniform(m.topology, 5);
+        const std::vector<glm::vec3> positions = color_positions(m.cage, layout);
+        for (const char* name : {"checker", "noise", "position", "linear", "constant:0.3"}) {
+            for (uint32_t channels : {1u, 4u}) {
+                const FillFunction builtin = builtin_fill(name, m.cage, channels);
+                const FillFunction wrapped = [&](const glm::vec3& p, float* out) {
+                    builtin(p, out);
+                };
+                for (ColorType type : {ColorType::u8, ColorType::f16, ColorType::f32}) {
+                    SCOPED_TRACE(std::string(name) + ", " + std::to_string(channels) + " " +
+                                 to_string(type));
+                    MeshColors expected(layout, channels, type);
+                    float value[kMaxChannels];
+                    for (uint64_t i = 0; i < positions.size(); ++i) {
+                        builtin(positions[i], value);
+                        for (uint32_t c = 0; c < channels; ++c) expected.colors().set(i, c, value[c]);
+                    }
+                    for (size_t threads : {1, 2}) {
+                        for (const FillFunction* fn : {&builtin, &wrapped}) {
+                            MeshColors on_cage(layout, channels, type), given(layout, channels, type);
+                            with_threads(threads, [&] {
+                                fill_on_cage(on_cage, m.cage, *fn);
+                                fill(given, positions, *fn);
+                                return 0;
+                            });
+                            EXPECT_TRUE(on_cage.colors() == expected.colors()) << threads;
+                            EXPECT_TRUE(given.colors() == expected.colors()) << threads;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
 TEST(Parallel, FillOnCageReportsProgressAndCancels) {
     Cage torus = bench::torus_cage(256, 256);
     MeshColors colors(ColorLayout::uniform(std::make_shared<const Topology>(torus.topology()), 8),

@@ -65,6 +65,9 @@ public:
     void set_color(uint64_t i, const float* values) {
         for (uint32_t c = 0; c < channels_; ++c) set(i, c, values[c]);
     }
+    /// Sets colors [first, first + count) from values[0 .. count * channels): set_color for
+    /// each, the type chosen once for the whole run.
+    void set_colors(uint64_t first, uint64_t count, const float* values);
     bool operator==(const ColorBuffer& o) const {
         return count_ == o.count_ && channels_ == o.channels_ && type_ == o.type_ &&
                bytes_ == o.bytes_;
