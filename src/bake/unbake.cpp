@@ -134,6 +134,12 @@ bool owns_edge(const FixedPoint& from, const FixedPoint& to) {
     return dy < 0 || (dy == 0 && dx > 0);
 }
 
+/// The `channels` floats of one texel (a plain loop: std::copy of a few floats of a count
+/// known only at run time becomes a call to memmove per texel).
+void copy_channels(const float* from, uint32_t channels, float* to) {
+    for (uint32_t c = 0; c < channels; ++c) to[c] = from[c];
+}
+
 /// Box of fixed-point points, grown by `q` (invalid points ignored).
 struct FixedBox {
     int64_t lx = std::numeric_limits<int64_t>::max(), ly = lx;
@@ -229,7 +235,8 @@ struct Raster {
     }
 
     /// Draws the two triangles of every cell of a strip (one, at a triangular grid's
-    /// diagonal), in the cells' order.
+    /// diagonal), in the cells' order. A cell whose corners all lie off the tile's texel
+    /// centres to one side draws nothing there and is skipped on four comparisons.
     void draw_strip(const Strip& s, int64_t x0, int64_t y0, int64_t x1, int64_t y1,
                     TilePoints& tile) const {
         const Patch& p = patches[s.patch];
@@ -237,7 +244,19 @@ struct Raster {
         const uint32_t end = std::min(row, uint32_t(s.first) + kStripCells);
         const FixedPoint* r0 = &vertices[p.first_vertex + p.vertex(0, j)];
         const FixedPoint* r1 = &vertices[p.first_vertex + p.vertex(0, j + 1)];
+        const int64_t cx0 = x0 * kSubpixel + kSubpixel / 2,
+                      cx1 = (x1 - 1) * kSubpixel + kSubpixel / 2;
+        const int64_t cy0 = y0 * kSubpixel + kSubpixel / 2,
+                      cy1 = (y1 - 1) * kSubpixel + kSubpixel / 2;
         for (uint32_t i = s.first; i < end; ++i) {
+            // Invalid corners (kInvalid, the lowest int64) lower the minima, which keeps the
+            // test on the safe side; their triangles are dropped in draw_triangle.
+            const FixedPoint& d = p.triangle && i + 1 == row ? r1[i] : r1[i + 1];
+            const int64_t lx = std::min({r0[i].x, r0[i + 1].x, r1[i].x, d.x});
+            const int64_t hx = std::max({r0[i].x, r0[i + 1].x, r1[i].x, d.x});
+            const int64_t ly = std::min({r0[i].y, r0[i + 1].y, r1[i].y, d.y});
+            const int64_t hy = std::max({r0[i].y, r0[i + 1].y, r1[i].y, d.y});
+            if (hx < cx0 || lx > cx1 || hy < cy0 || ly > cy1) continue;
             if (p.triangle) {
                 draw_triangle(p, i, j, i + 1, j, i, j + 1, r0[i], r0[i + 1], r1[i], x0, y0, x1, y1,
                               tile);
@@ -280,7 +299,7 @@ struct Raster {
         for (size_t n = 0; n < texels.size(); ++n) {
             const uint32_t x = uint32_t(tile.x0) + texels[n] % kTile;
             const uint32_t y = uint32_t(tile.y0) + texels[n] / kTile;
-            std::copy(&values[n * channels], &values[n * channels] + channels, &image.at(x, y, 0));
+            copy_channels(&values[n * channels], channels, &image.at(x, y, 0));
             covered[size_t(y) * width + x] = 1;
         }
         return uint32_t(texels.size());
@@ -394,8 +413,7 @@ void dilate(io::Image& image, std::vector<uint8_t>& state) {
                               const Row& row = rows[y];
                               for (size_t k = 0; k < row.x.size(); ++k) {
                                   state[size_t(y) * W + row.x[k]] = 1;
-                                  std::copy(&row.value[k * C], &row.value[k * C] + C,
-                                            &image.at(row.x[k], y, 0));
+                                  copy_channels(&row.value[k * C], C, &image.at(row.x[k], y, 0));
                               }
                           }
                       });
