@@ -41,24 +41,28 @@ void at_one_and_two_threads(benchmark::internal::Benchmark* b) {
 }
 
 // fill_on_cage, 512 x 512 quads at R = 8 (16.8M u8 RGB colors), fill range(1): 0 checker,
-// 1 noise; range(0): threads.
+// 1 noise, 2 checker wrapped in a lambda (a FillFunction the fill does not know: one call
+// through the std::function per color, as before issue 14); range(0): threads.
 void BM_FillOnCage(benchmark::State& state) {
     const size_t threads = size_t(state.range(0));
-    const char* name = state.range(1) ? "noise" : "checker";
+    const char* name = state.range(1) == 1 ? "noise" : "checker";
     const Cage& cage = torus512();
     MeshColors colors(ColorLayout::uniform(torus512_topology(), 8), 3, ColorType::u8);
-    const FillFunction fn = builtin_fill(name, glm::vec3(-3.0f), glm::vec3(3.0f), 3);
+    const FillFunction builtin = builtin_fill(name, glm::vec3(-3.0f), glm::vec3(3.0f), 3);
+    const FillFunction fn =
+        state.range(1) == 2 ? FillFunction([&](const glm::vec3& p, float* out) { builtin(p, out); })
+                            : builtin;
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     for (auto _ : state) {
         fill_on_cage(colors, cage, fn);
         benchmark::DoNotOptimize(colors.colors().data());
     }
-    state.SetLabel(name);
+    state.SetLabel(state.range(1) == 2 ? "checker, per color" : name);
     state.counters["colors_per_s"] = benchmark::Counter(
         double(colors.num_colors()) * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_FillOnCage)
-    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2}})
     ->ArgNames({"threads", "noise"})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
