@@ -43,7 +43,7 @@ struct Patch {
     uint32_t face;
     uint32_t sub;
     uint32_t segments;
-    bool triangle;  // a triangle face: a triangular grid, face points with u + v <= 1
+    bool triangle;              // a triangle face: a triangular grid, face points with u + v <= 1
     uint64_t first_vertex = 0;  // into the vertex array
     uint64_t first_strip = 0;   // into the strip array
 
@@ -519,8 +519,8 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     result.image.channels = colors.channels();
     result.image.pixels.assign(size_t(W) * H * colors.channels(), 0.0f);
     result.covered.assign(size_t(W) * H, 0);
-    const Raster raster{colors,   options.filter, W, H, patches, vertices, strips, result.image,
-                        result.covered};
+    const Raster raster{colors,       options.filter, W, H, patches, vertices, strips,
+                        result.image, result.covered};
 
     struct Scratch {  // per worker
         TilePoints tile;
@@ -540,8 +540,8 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                               for (size_t tile = r.begin(); tile != r.end(); ++tile)
                                   tile_covered[tile] = raster.draw_tile(
                                       tile, tiles_x, &tile_strips[tile_first[tile]],
-                                      tile_first[tile + 1] - tile_first[tile], own.tile,
-                                      own.points, own.texels, own.values);
+                                      tile_first[tile + 1] - tile_first[tile], own.tile, own.points,
+                                      own.texels, own.values);
                           });
         if (options.progress && !options.progress(end, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");

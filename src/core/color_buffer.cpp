@@ -56,7 +56,9 @@ uint8_t to_u8(float value) {
 void ColorBuffer::set(uint64_t i, uint32_t c, float value) {
     const size_t k = size_t(i) * channels_ + c;
     switch (type_) {
-        case ColorType::u8: bytes_[k] = to_u8(value); break;
+        case ColorType::u8:
+            bytes_[k] = to_u8(value);
+            break;
         case ColorType::f16: {
             const uint16_t h = float_to_half(value);
             std::memcpy(&bytes_[k * 2], &h, 2);
@@ -79,7 +81,9 @@ void ColorBuffer::set_colors(uint64_t first, uint64_t count, const float* values
                 std::memcpy(out + k * 2, &h, 2);
             }
             break;
-        case ColorType::f32: std::memcpy(out, values, n * 4); break;
+        case ColorType::f32:
+            std::memcpy(out, values, n * 4);
+            break;
     }
 }
 

@@ -223,11 +223,16 @@ struct BuiltinFill {
     /// fn(p[i], out + i * channels) for i < count.
     void fill_block(const glm::vec3* p, size_t count, float* out) const {
         switch (kind) {
-            case FillKind::checker: return block<FillKind::checker>(p, count, out);
-            case FillKind::noise: return block<FillKind::noise>(p, count, out);
-            case FillKind::position: return block<FillKind::position>(p, count, out);
-            case FillKind::linear: return block<FillKind::linear>(p, count, out);
-            case FillKind::constant: return block<FillKind::constant>(p, count, out);
+            case FillKind::checker:
+                return block<FillKind::checker>(p, count, out);
+            case FillKind::noise:
+                return block<FillKind::noise>(p, count, out);
+            case FillKind::position:
+                return block<FillKind::position>(p, count, out);
+            case FillKind::linear:
+                return block<FillKind::linear>(p, count, out);
+            case FillKind::constant:
+                return block<FillKind::constant>(p, count, out);
         }
     }
     void operator()(const glm::vec3& p, float* out) const { fill_block(&p, 1, out); }

@@ -325,8 +325,10 @@ TEST(Unbake, SameImagesAsTheBoxRasterizerOnEveryCageWithUvs) {
         std::snprintf(line, sizeof line, "        {\"%s\", 0x%016llxull},\n", c.name.c_str(),
                       static_cast<unsigned long long>(by_threads[0]));
         const auto it = expected.find(c.name);
-        if (it == expected.end()) missing += line;
-        else EXPECT_EQ(it->second, by_threads[0]) << c.name << " draws another image";
+        if (it == expected.end())
+            missing += line;
+        else
+            EXPECT_EQ(it->second, by_threads[0]) << c.name << " draws another image";
     }
     EXPECT_TRUE(missing.empty()) << "no fingerprint for:\n" << missing;
 }

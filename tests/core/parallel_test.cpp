@@ -178,11 +178,13 @@ TEST(Parallel, BuiltinFillsWriteBlocksAsOneCallPerColorDoes) {
                     float value[kMaxChannels];
                     for (uint64_t i = 0; i < positions.size(); ++i) {
                         builtin(positions[i], value);
-                        for (uint32_t c = 0; c < channels; ++c) expected.colors().set(i, c, value[c]);
+                        for (uint32_t c = 0; c < channels; ++c)
+                            expected.colors().set(i, c, value[c]);
                     }
                     for (size_t threads : {1, 2}) {
                         for (const FillFunction* fn : {&builtin, &wrapped}) {
-                            MeshColors on_cage(layout, channels, type), given(layout, channels, type);
+                            MeshColors on_cage(layout, channels, type),
+                                given(layout, channels, type);
                             with_threads(threads, [&] {
                                 fill_on_cage(on_cage, m.cage, *fn);
                                 fill(given, positions, *fn);
