@@ -77,24 +77,43 @@ MeshColors downsample(const MeshColors& fine) {
         const ColorSite s = cl.locate(index);
         return s.kind == SiteKind::edge && t.is_boundary_edge(s.element);
     };
-    std::vector<uint8_t> coarse_boundary(cl.num_colors());
-    detail::parallel_chunks(cl.num_vertex_colors() + cl.num_edge_colors(), kColorGrain, 0,
-                            [&](uint64_t b, uint64_t e) {
-                                for (uint64_t i = b; i < e; ++i)
-                                    coarse_boundary[i] = coarse_on_boundary(i);
-                            });
+    // Only vertex and edge coarse colors ("shared", the first indices) can be on the
+    // boundary, and only they gather from several faces: the per-color arrays below cover
+    // them alone, a face's interior coarse colors are summed per face (docs/design.md).
+    const uint64_t shared = cl.num_vertex_colors() + cl.num_edge_colors();
+    std::vector<uint8_t> coarse_boundary(shared);
+    detail::parallel_chunks(shared, kColorGrain, 0, [&](uint64_t b, uint64_t e) {
+        for (uint64_t i = b; i < e; ++i) coarse_boundary[i] = coarse_on_boundary(i);
+    });
 
     const uint32_t C = fine.channels();
     const ColorBuffer& fb = fine.colors();
-    std::vector<double> num(size_t(cl.num_colors()) * C, 0.0), den(cl.num_colors(), 0.0);
+    std::vector<double> num(size_t(shared) * C, 0.0), den(shared, 0.0);
+    MeshColors coarse(std::move(cl), C, fine.type());
+    const ColorLayout& layout = coarse.layout();
+    ColorBuffer& cb = coarse.colors();
+    // The color of coarse color p from its sums (num: C values), as the serial loop did.
+    auto finish = [&](uint64_t p, const double* p_num, double p_den, float* value) {
+        const bool keep = p < V && (vertex_corner[p] || t.vertex_faces(uint32_t(p)).empty());
+        if (keep) {
+            fb.get_color(p, value);
+        } else if (p_den > 1e-12) {
+            for (uint32_t c = 0; c < C; ++c) value[c] = float(p_num[c] / p_den);
+        } else {
+            // Nothing gathered (cannot happen for manifold cages): sample the fine level.
+            const FacePoint site = layout.site_point(layout.locate(p));
+            evaluate(fine, Span<const FacePoint>(&site, 1), Filter::linear, value);
+        }
+        cb.set_color(p, value);
+    };
 
     // The gather runs on TBB and adds exactly what the serial loop over faces added, in the
     // same order, so the result is the same bytes for any thread count (and as the serial
-    // loop's). A face's interior coarse colors gather only from that face: chunks of faces
-    // add into them directly. Vertex and edge coarse colors ("shared") gather from several
-    // faces: each chunk records its contributions to them in order, split by target range,
-    // and the ranges are then summed in parallel, each in chunk order = face order.
-    const uint64_t shared = cl.num_vertex_colors() + cl.num_edge_colors();
+    // loop's). A face's interior coarse colors gather only from that face: each face sums
+    // them in a small buffer of its own and writes them as soon as it is done. Vertex and
+    // edge coarse colors gather from several faces: each chunk records its contributions to
+    // them in order, split by target range, and the ranges are then summed in parallel,
+    // each in chunk order = face order.
     std::vector<std::vector<SharedContribution>> records(size_t(kRoundChunks) * kBuckets);
     auto bucket_of = [&](uint64_t p) { return size_t(p * kBuckets / shared); };
     const uint64_t round_faces = uint64_t(kFaceGrain) * kRoundChunks;
@@ -102,10 +121,15 @@ MeshColors downsample(const MeshColors& fine) {
         const uint64_t last = std::min<uint64_t>(t.num_faces(), first + round_faces);
         detail::parallel_chunks(last - first, kFaceGrain, 0, [&](uint64_t b, uint64_t e) {
             std::vector<SharedContribution>* mine = &records[size_t(b / kFaceGrain) * kBuckets];
+            std::vector<double> face_num, face_den;
             float value[kMaxChannels];
             for (uint64_t f = first + b; f < first + e; ++f) {
+                const uint64_t begin = layout.face_color_offset(uint32_t(f));
+                const uint64_t count = layout.face_color_count(uint32_t(f));
+                face_num.assign(size_t(count) * C, 0.0);
+                face_den.assign(size_t(count), 0.0);
                 detail::for_each_face_color(
-                    fl, cl, uint32_t(f),
+                    fl, layout, uint32_t(f),
                     [&](uint64_t q, detail::FineKind kind, uint32_t element, float m,
                         const ColorWeights& w) {
                         const bool q_boundary =
@@ -114,19 +138,27 @@ MeshColors downsample(const MeshColors& fine) {
                         bool have_value = false;
                         for (uint32_t k = 0; k < w.count; ++k) {
                             const uint64_t p = w.index[k];
-                            if (coarse_boundary[p] && !q_boundary) continue;
                             const double weight = double(m) * double(w.weight[k]);
                             if (p < shared) {
+                                if (coarse_boundary[p] && !q_boundary) continue;
                                 mine[bucket_of(p)].push_back({p, q, weight});
                                 continue;
                             }
                             if (!have_value) fb.get_color(q, value);
                             have_value = true;
-                            den[p] += weight;
+                            if (p < begin || p - begin >= count)
+                                throw Error(ErrorCode::internal,
+                                            "downsample: face " + std::to_string(f) +
+                                                " gathers into coarse color " +
+                                                std::to_string(p) + " of another face");
+                            const size_t i = size_t(p - begin);
+                            face_den[i] += weight;
                             for (uint32_t c = 0; c < C; ++c)
-                                num[p * C + c] += weight * double(value[c]);
+                                face_num[i * C + c] += weight * double(value[c]);
                         }
                     });
+                for (uint64_t i = 0; i < count; ++i)
+                    finish(begin + i, face_num.data() + i * C, face_den[size_t(i)], value);
             }
         });
         detail::parallel_chunks(kBuckets, 1, 0, [&](uint64_t b, uint64_t) {
@@ -139,29 +171,17 @@ MeshColors downsample(const MeshColors& fine) {
                     for (uint32_t c = 0; c < C; ++c)
                         num[r.target * C + c] += r.weight * double(value[c]);
                 }
-                list.clear();  // keeps its capacity for the next round
+                // Freed, not cleared: the next rounds' faces add to other target ranges,
+                // so a kept capacity would add up over the rounds to every record at once.
+                std::vector<SharedContribution>().swap(list);
             }
         });
     }
+    std::vector<std::vector<SharedContribution>>().swap(records);
 
-    MeshColors coarse(std::move(cl), C, fine.type());
-    const ColorLayout& layout = coarse.layout();
-    ColorBuffer& cb = coarse.colors();
-    detail::parallel_chunks(layout.num_colors(), kColorGrain, 0, [&](uint64_t b, uint64_t e) {
+    detail::parallel_chunks(shared, kColorGrain, 0, [&](uint64_t b, uint64_t e) {
         float value[kMaxChannels];
-        for (uint64_t p = b; p < e; ++p) {
-            const bool keep = p < V && (vertex_corner[p] || t.vertex_faces(uint32_t(p)).empty());
-            if (keep) {
-                fb.get_color(p, value);
-            } else if (den[p] > 1e-12) {
-                for (uint32_t c = 0; c < C; ++c) value[c] = float(num[p * C + c] / den[p]);
-            } else {
-                // Nothing gathered (cannot happen for manifold cages): sample the fine level.
-                const FacePoint site = layout.site_point(layout.locate(p));
-                evaluate(fine, Span<const FacePoint>(&site, 1), Filter::linear, value);
-            }
-            cb.set_color(p, value);
-        }
+        for (uint64_t p = b; p < e; ++p) finish(p, num.data() + p * C, den[p], value);
     });
     return coarse;
 }
