@@ -3,6 +3,7 @@
 
 #include "meshcolors/atlas/atlas_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -573,6 +574,14 @@ AtlasDescription describe_atlas(const MeshColorAtlas& atlas, const MeshColors& c
 void write_atlas_page(const std::string& dir, const AtlasDescription& description, uint32_t level,
                       uint32_t page, const float* texels, AtomicFileSet& files) {
     const MeshColorAtlas& a = description.atlas;
+    const size_t values = level < a.levels.size() ? size_t(a.page_values(level)) : 0;
+    write_atlas_page(dir, description, level, page, std::vector<float>(texels, texels + values),
+                     files);
+}
+
+void write_atlas_page(const std::string& dir, const AtlasDescription& description, uint32_t level,
+                      uint32_t page, std::vector<float>&& texels, AtomicFileSet& files) {
+    const MeshColorAtlas& a = description.atlas;
     if (level >= a.levels.size() || page >= a.pages)
         throw Error(ErrorCode::invalid_argument,
                     "write_atlas_page: level " + str(level) + " page " + str(page) + " of " +
@@ -581,7 +590,17 @@ void write_atlas_page(const std::string& dir, const AtlasDescription& descriptio
     image.width = a.levels[level].width;
     image.height = a.levels[level].height;
     image.channels = a.channels;
-    image.pixels = rows_top_down(texels, image.width, image.height, a.channels);
+    image.pixels = std::move(texels);
+    if (image.pixels.size() != a.page_values(level))
+        throw Error(ErrorCode::invalid_argument,
+                    "write_atlas_page: " + str(image.pixels.size()) + " texel values for level " +
+                        str(level) + ", not " + str(a.page_values(level)));
+    // Rows bottom-up (OpenGL's order) to top-down (the image files'), in place.
+    const size_t row = size_t(image.width) * image.channels;
+    for (uint32_t y = 0; y < image.height / 2; ++y)
+        std::swap_ranges(image.pixels.begin() + std::ptrdiff_t(size_t(y) * row),
+                         image.pixels.begin() + std::ptrdiff_t(size_t(y + 1) * row),
+                         image.pixels.begin() + std::ptrdiff_t(size_t(image.height - 1 - y) * row));
     io::write_image(
         (std::filesystem::path(dir) / level_file_name(level, description.format, page, a.pages))
             .string(),

@@ -159,7 +159,7 @@ int run_pack(const Args& args) {
             for (uint32_t p = 0; p < atlas.pages; ++p) {
                 if (!report(done, total)) throw Error(ErrorCode::cancelled, "packing cancelled");
                 atlas::fill_atlas_page(level, atlas, l, p, page, options.range);
-                atlas::write_atlas_page(out_dir, description, l, p, page.data(), files);
+                atlas::write_atlas_page(out_dir, description, l, p, std::move(page), files);
                 done += atlas.page_values(l) / atlas.channels;
             }
         }

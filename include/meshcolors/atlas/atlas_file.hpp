@@ -123,6 +123,10 @@ void write_atlas_directory(const std::string& dir, const Cage& cage,
 /// (atlas.page_values(level) floats, rows bottom-up) ...
 void write_atlas_page(const std::string& dir, const AtlasDescription& description, uint32_t level,
                       uint32_t page, const float* texels, AtomicFileSet& files);
+/// The same from a page buffer that it takes over (`texels` is left empty): its rows are
+/// turned top-down in place for the image writer, without a copy of the page.
+void write_atlas_page(const std::string& dir, const AtlasDescription& description, uint32_t level,
+                      uint32_t page, std::vector<float>&& texels, AtomicFileSet& files);
 /// ... and DIR/cage.obj and DIR/atlas.mca (description.atlas's texels are not needed).
 void write_atlas_index(const std::string& dir, const Cage& cage,
                        const AtlasDescription& description, AtomicFileSet& files);
