@@ -283,10 +283,12 @@ int run_info(const Args& args) {
     const FaceDivision division = division_for(choice.scheme);
     InfoReport report;
     if (colors_path) {
-        // The report reads faces from the topology, which holds its own corner array: the
-        // cage's copy goes before the colors are read (peak memory, docs/performance.md).
+        // The report reads faces from the topology, which holds its own corner array, and
+        // no position: the cage's corner lists and positions go before the colors are read
+        // (peak memory, docs/performance.md).
         std::vector<uint32_t>().swap(loaded.cage.face_vertices);
         std::vector<uint32_t>().swap(loaded.cage.face_sizes);
+        std::vector<glm::vec3>().swap(loaded.cage.positions);
         const MeshColors colors = load_mesh_colors(*colors_path, loaded.topology, args);
         report = make_report(loaded, colors.layout());
         ColorsFileReport file;

@@ -8,6 +8,10 @@
 #include <system_error>
 #include <vector>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "commands.hpp"
 #include "meshcolors/core/error.hpp"
 #include "progress.hpp"
@@ -122,6 +126,13 @@ int main(int argc, char** argv) {
     std::string error;
     int error_status = kExitError;
     install_interrupt_handler();
+#if defined(__GLIBC__)
+    // Buffers of 1 MiB and more get mappings of their own, so that a freed one (a reader's
+    // or a build's temporary) goes back to the system at once instead of staying in the
+    // heap, and in the peak, under the next large buffer (glibc otherwise raises this
+    // threshold each time it frees such a mapping; docs/performance.md, peak memory).
+    mallopt(M_MMAP_THRESHOLD, 1 << 20);
+#endif
     try {
         status = dispatch(std::vector<std::string>(argv + 1, argv + argc));
     } catch (const std::bad_alloc&) {

@@ -424,6 +424,29 @@ ColorLayout decode_layout(const Parsed& p, const uint8_t* sections,
     const uint32_t num_edges = info.num_edges;
     const uint8_t* face_bytes = sections;
     const uint8_t* edge_bytes = sections + 4 * p.face_res_count;
+    const auto count_mismatch = [&](uint64_t count) {
+        corrupt(name, "has resolutions that give " + str(count) + " colors, but its header says " +
+                          str(info.num_colors));
+    };
+    const auto build_failed = [&](const Error& e) {
+        corrupt(name, std::string("has resolutions the layout rejects: ") + e.what());
+    };
+    if (p.face_res_count == 1 && p.edge_res_count == 0) {
+        // One resolution and the default edges: ColorLayout::uniform, which stores nothing
+        // per element on a cage of one face size, so reading holds no per-face arrays.
+        const uint32_t r = get_u32(face_bytes);
+        if (r < 1 || r > kMaxResolution)
+            corrupt(name, "gives face 0 resolution " + str(r) + ", outside [1, " +
+                              str(kMaxResolution) + "]");
+        ColorLayout layout;
+        try {
+            layout = ColorLayout::uniform(topology, r, info.positioning, info.division);
+        } catch (const Error& e) {
+            build_failed(e);
+        }
+        if (layout.num_colors() != info.num_colors) count_mismatch(layout.num_colors());
+        return layout;
+    }
     std::vector<uint32_t> face_res(num_faces);
     for (uint32_t f = 0; f < num_faces; ++f) {
         const size_t k = p.face_res_count == 1 ? 0 : f;
@@ -452,15 +475,13 @@ ColorLayout decode_layout(const Parsed& p, const uint8_t* sections,
     }
     for (uint32_t f = 0; f < num_faces; ++f)
         count += interior_colors(topology->face_size(f), face_res[f], info.division);
-    if (count != info.num_colors)
-        corrupt(name, "has resolutions that give " + str(count) + " colors, but its header says " +
-                          str(info.num_colors));
+    if (count != info.num_colors) count_mismatch(count);
 
     ColorLayout layout;
     try {
         layout = ColorLayout::build(topology, face_res, edge_res, info.positioning, info.division);
     } catch (const Error& e) {
-        corrupt(name, std::string("has resolutions the layout rejects: ") + e.what());
+        build_failed(e);
     }
     if (layout.num_colors() != info.num_colors)
         corrupt(name, "has resolutions whose layout holds " + str(layout.num_colors()) +

@@ -137,8 +137,8 @@ ColorLayout ColorLayout::build(std::shared_ptr<const Topology> topology,
         if (std::all_of(l.face_res_.begin(), l.face_res_.end(), same) &&
             std::all_of(l.edge_res_.begin(), l.edge_res_.end(), same)) {
             l.uniform_res_ = r;
-            l.face_res_ = {};
-            l.edge_res_ = {};
+            std::vector<uint32_t>().swap(l.face_res_);  // `= {}` would keep the capacity
+            std::vector<uint32_t>().swap(l.edge_res_);
         }
     }
     l.finish();

@@ -96,6 +96,7 @@ Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
         t.face_offsets_[num_faces] = c;
     }
     t.corner_vertices_ = std::move(face_vertices);
+    t.corner_vertices_.shrink_to_fit();  // a cage read with push_back may hold up to twice
     face_vertices = {};
 
     std::vector<uint32_t> scratch;
@@ -132,42 +133,56 @@ Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
 
     // Edges: bucket the corners by their lower vertex (counting sort), then sort each bucket
     // by the higher vertex, so edges come out ordered by (lo, hi) deterministically. A
-    // half-edge is (higher vertex, corner); corners increase with the face.
-    struct HalfEdge {
-        uint32_t hi, corner;
-    };
-    std::vector<uint32_t> bucket(size_t(num_vertices) + 1, 0);
+    // half-edge is its corner (4 bytes: the scratch of the build); its higher vertex is
+    // looked up (HalfEdge); corners increase with the face.
     const auto next_vertex = [&](uint32_t f, uint32_t k) {
         return t.corner_vertices_[t.face_offset(f) + (k + 1 == face_sizes[f] ? 0 : k + 1)];
     };
+    const auto next_corner_vertex = [&](uint32_t c) {
+        const FaceCorner fc = t.corner_face(c);
+        return next_vertex(fc.face, fc.corner);
+    };
+    struct HalfEdge {
+        uint32_t hi, corner;
+    };
+    const auto half_edge = [&](uint32_t c) {
+        return HalfEdge{std::max(t.corner_vertices_[c], next_corner_vertex(c)), c};
+    };
+    std::vector<uint32_t> bucket(size_t(num_vertices) + 1, 0);
     for (size_t f = 0; f < num_faces; ++f) {
         const uint32_t n = face_sizes[f];
         const uint32_t* verts = t.corner_vertices_.data() + t.face_offset(uint32_t(f));
         for (uint32_t k = 0; k < n; ++k) ++bucket[std::min(verts[k], verts[(k + 1) % n]) + 1];
     }
     for (size_t v = 0; v < num_vertices; ++v) bucket[v + 1] += bucket[v];
-    std::vector<HalfEdge> halves(corners);
+    std::vector<uint32_t> halves(corners);
     {
         std::vector<uint32_t> fill(bucket.begin(), bucket.end() - 1);
         uint32_t c = 0;
         for (size_t f = 0; f < num_faces; ++f) {
             for (uint32_t k = 0; k < face_sizes[f]; ++k, ++c) {
                 const uint32_t a = t.corner_vertices_[c], b = next_vertex(uint32_t(f), k);
-                halves[fill[std::min(a, b)]++] = {std::max(a, b), c};
+                halves[fill[std::min(a, b)]++] = c;
             }
         }
     }
     // Sort each bucket and count the edges (one per run of equal (lo, hi); a degenerate
     // half-edge, hi == lo, is an edge of its own), so the edge array is allocated once.
+    // A bucket is sorted through a small buffer of (hi, corner) pairs, reused.
     uint64_t num_edges = 0;
+    std::vector<HalfEdge> sorted;
     for (uint32_t lo = 0; lo < num_vertices; ++lo) {
-        HalfEdge* begin = halves.data() + bucket[lo];
-        HalfEdge* end = halves.data() + bucket[lo + 1];
-        std::sort(begin, end, [](const HalfEdge& x, const HalfEdge& y) {
+        uint32_t* begin = halves.data() + bucket[lo];
+        uint32_t* end = halves.data() + bucket[lo + 1];
+        sorted.clear();
+        for (uint32_t* c = begin; c != end; ++c) sorted.push_back(half_edge(*c));
+        std::sort(sorted.begin(), sorted.end(), [](const HalfEdge& x, const HalfEdge& y) {
             return x.hi != y.hi ? x.hi < y.hi : x.corner < y.corner;
         });
-        for (HalfEdge* h = begin; h != end; ++h)
-            if (h->hi == lo || h == begin || h[-1].hi != h->hi) ++num_edges;
+        for (size_t k = 0; k < sorted.size(); ++k) {
+            begin[k] = sorted[k].corner;
+            if (sorted[k].hi == lo || k == 0 || sorted[k - 1].hi != sorted[k].hi) ++num_edges;
+        }
     }
     if (num_edges >= kOverflow) fail("too many edges");
     t.num_edges_ = uint32_t(num_edges);
@@ -176,8 +191,10 @@ Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
     t.overflow_offsets_.clear();
     uint32_t e = 0;
     for (uint32_t lo = 0; lo < num_vertices; ++lo) {
-        HalfEdge* begin = halves.data() + bucket[lo];
-        HalfEdge* end = halves.data() + bucket[lo + 1];
+        sorted.clear();
+        for (uint32_t k = bucket[lo]; k != bucket[lo + 1]; ++k) sorted.push_back(half_edge(halves[k]));
+        HalfEdge* begin = sorted.data();
+        HalfEdge* end = sorted.data() + sorted.size();
         for (HalfEdge* h = begin; h != end; ++e) {
             HalfEdge* run = h + 1;
             if (h->hi != lo)
@@ -219,8 +236,8 @@ Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
             h = run;
         }
     }
-    halves = {};
-    bucket = {};
+    std::vector<uint32_t>().swap(halves);  // `= {}` would keep the capacity
+    std::vector<uint32_t>().swap(bucket);
     t.overflow_offsets_.shrink_to_fit();
     t.overflow_corners_.shrink_to_fit();
 
