@@ -23,6 +23,11 @@
 namespace meshcolors::cli {
 namespace {
 
+// What an edit holds per face of the cage beside the old and the new colors: its plan, the
+// new cage and topology, the old -> new map (measured on the 1M-quad torus, "Peak memory
+// of `edit`" in docs/performance.md, rounded up).
+constexpr uint64_t kEditBytesPerFace = 1024;
+
 enum class Op : uint8_t {
     set_resolution,
     subdivide_faces,
@@ -203,13 +208,13 @@ void write_map(JsonWriter& json, const EditResult& r) {
     json.end_object();
 }
 
-void write_counts(JsonWriter& json, const std::string& key, const MeshColors& colors) {
-    const Topology& t = colors.topology();
+void write_counts(JsonWriter& json, const std::string& key, const Topology& t,
+                  uint64_t num_colors) {
     json.key(key).begin_object();
     json.field("vertices", t.num_vertices())
         .field("edges", t.num_edges())
         .field("faces", t.num_faces())
-        .field("colors", colors.num_colors())
+        .field("colors", num_colors)
         .end_object();
 }
 
@@ -271,14 +276,14 @@ int run_edit(const Args& args) {
     check_output_file("--out", out_colors);
 
     const LoadedCage loaded = load_cage(cage_path, args);
-    const MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
+    MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
     const Topology& topology = *loaded.topology;
-    // The edited colors beside the old ones (about as many) and the edit's own copy on the
-    // way: measured 2.2x the color bytes above the loaded file (docs/performance.md, "A
-    // billion colors").
+    // The edited colors beside the old ones (about as many) and the edit's plan, the new
+    // cage and its topology (kEditBytesPerFace); the files are then written from them
+    // without a copy (docs/performance.md, "Peak memory of `edit`").
     check_memory(
         "edit: mesh colors beside " + colors_path + "'s " + std::to_string(colors.num_colors()),
-        uint64_t(colors.colors().size_bytes()) * 9 / 4);
+        uint64_t(colors.colors().size_bytes()) + uint64_t(topology.num_faces()) * kEditBytesPerFace);
     EditResult r;
     switch (op) {
         case Op::subdivide_faces:
@@ -336,20 +341,25 @@ int run_edit(const Args& args) {
         }
     }
 
+    // The old colors go before the files are written (only their counts are reported);
+    // the new ones are streamed to the file (save_mesh_colors), never encoded in memory.
+    const uint64_t old_colors = colors.num_colors();
+    colors = MeshColors();
     // Both files, or neither.
-    const std::string obj = io::format_obj(r.cage);
-    const std::vector<uint8_t> mcol = encode_mesh_colors(r.colors);
     AtomicFileSet files;
-    write_file_atomically(files.add(out_cage), obj.data(), obj.size());
-    write_file_atomically(files.add(out_colors), mcol.data(), mcol.size());
+    {
+        const std::string obj = io::format_obj(r.cage);
+        write_file_atomically(files.add(out_cage), obj.data(), obj.size());
+    }
+    save_mesh_colors(files.add(out_colors), r.colors, args);
     files.commit();
 
     if (args.has("json")) {
         JsonWriter json;
         json.begin_object();
         json.field("op", op_name).field("cage", out_cage).field("colors_file", out_colors);
-        write_counts(json, "before", colors);
-        write_counts(json, "after", r.colors);
+        write_counts(json, "before", topology, old_colors);
+        write_counts(json, "after", r.colors.topology(), r.colors.num_colors());
         json.field("colors_copied", r.colors_copied).field("colors_resampled", r.colors_resampled);
         write_map(json, r);
         json.end_object();

@@ -195,7 +195,6 @@ EditResult split_faces(const Cage& cage, const MeshColors& colors, std::vector<u
     const Topology& t = l.topology();
     EditPlan plan;
     plan.op = op;
-    keep_old_vertices(cage, plan);
     std::vector<char> selected(t.num_faces(), 0);
     for (uint32_t f : faces) selected[f] = 1;
     auto add_split = [&](uint32_t e, float tt) { edge_splits.emplace(e, tt); };
@@ -219,6 +218,14 @@ EditResult split_faces(const Cage& cage, const MeshColors& colors, std::vector<u
                 break;
         }
     }
+    // Room for every face and vertex of the plan at once (at a million faces, growing by
+    // doubling would hold up to twice the plan): a kept face each, at most one new face per
+    // corner of a split face; the old vertices, one per split edge and one per split face.
+    uint64_t split_corners = 0;
+    for (uint32_t f : faces) split_corners += t.face_size(f);
+    plan.faces.reserve(size_t(t.num_faces() + split_corners));
+    plan.vertices.reserve(size_t(uint64_t(cage.num_vertices()) + edge_splits.size() + faces.size()));
+    keep_old_vertices(cage, plan);
     // New vertices on edges, in edge order.
     std::map<uint32_t, std::pair<uint32_t, float>> splits;
     for (const auto& [e, tt] : edge_splits) {
