@@ -592,9 +592,9 @@ void write_atlas_page(const std::string& dir, const AtlasDescription& descriptio
     image.channels = a.channels;
     image.pixels = std::move(texels);
     if (image.pixels.size() != a.page_values(level))
-        throw Error(ErrorCode::invalid_argument,
-                    "write_atlas_page: " + str(image.pixels.size()) + " texel values for level " +
-                        str(level) + ", not " + str(a.page_values(level)));
+        throw Error(ErrorCode::invalid_argument, "write_atlas_page: " + str(image.pixels.size()) +
+                                                     " texel values for level " + str(level) +
+                                                     ", not " + str(a.page_values(level)));
     // Rows bottom-up (OpenGL's order) to top-down (the image files'), in place.
     const size_t row = size_t(image.width) * image.channels;
     for (uint32_t y = 0; y < image.height / 2; ++y)

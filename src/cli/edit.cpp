@@ -283,7 +283,8 @@ int run_edit(const Args& args) {
     // without a copy (docs/performance.md, "Peak memory of `edit`").
     check_memory(
         "edit: mesh colors beside " + colors_path + "'s " + std::to_string(colors.num_colors()),
-        uint64_t(colors.colors().size_bytes()) + uint64_t(topology.num_faces()) * kEditBytesPerFace);
+        uint64_t(colors.colors().size_bytes()) +
+            uint64_t(topology.num_faces()) * kEditBytesPerFace);
     EditResult r;
     switch (op) {
         case Op::subdivide_faces:

@@ -224,7 +224,8 @@ EditResult split_faces(const Cage& cage, const MeshColors& colors, std::vector<u
     uint64_t split_corners = 0;
     for (uint32_t f : faces) split_corners += t.face_size(f);
     plan.faces.reserve(size_t(t.num_faces() + split_corners));
-    plan.vertices.reserve(size_t(uint64_t(cage.num_vertices()) + edge_splits.size() + faces.size()));
+    plan.vertices.reserve(
+        size_t(uint64_t(cage.num_vertices()) + edge_splits.size() + faces.size()));
     keep_old_vertices(cage, plan);
     // New vertices on edges, in edge order.
     std::map<uint32_t, std::pair<uint32_t, float>> splits;

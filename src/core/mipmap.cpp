@@ -149,8 +149,8 @@ MeshColors downsample(const MeshColors& fine) {
                             if (p < begin || p - begin >= count)
                                 throw Error(ErrorCode::internal,
                                             "downsample: face " + std::to_string(f) +
-                                                " gathers into coarse color " +
-                                                std::to_string(p) + " of another face");
+                                                " gathers into coarse color " + std::to_string(p) +
+                                                " of another face");
                             const size_t i = size_t(p - begin);
                             face_den[i] += weight;
                             for (uint32_t c = 0; c < C; ++c)

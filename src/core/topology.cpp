@@ -192,7 +192,8 @@ Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
     uint32_t e = 0;
     for (uint32_t lo = 0; lo < num_vertices; ++lo) {
         sorted.clear();
-        for (uint32_t k = bucket[lo]; k != bucket[lo + 1]; ++k) sorted.push_back(half_edge(halves[k]));
+        for (uint32_t k = bucket[lo]; k != bucket[lo + 1]; ++k)
+            sorted.push_back(half_edge(halves[k]));
         HalfEdge* begin = sorted.data();
         HalfEdge* end = sorted.data() + sorted.size();
         for (HalfEdge* h = begin; h != end; ++e) {
