@@ -648,6 +648,13 @@ TEST(FileFormat, RejectsResolutionsOutOfRangeNamingTheElement) {
     put_u32(uniform, kHeaderSize, 0);
     fix_crc(uniform);
     expect_corrupt(uniform, topology, "face 0 resolution 0");
+    // In range, but another number of colors than the header says (a uniform file is read
+    // through ColorLayout::uniform, without per-face arrays: the count is checked there too).
+    for (uint32_t r : {2u, 3u}) {
+        put_u32(uniform, kHeaderSize, r);
+        fix_crc(uniform);
+        expect_corrupt(uniform, topology, "colors, but its header says");
+    }
 }
 
 TEST(FileFormat, RefusesToEncodeWithoutALayout) {
