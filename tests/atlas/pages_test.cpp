@@ -295,5 +295,42 @@ TEST(AtlasPages, DirectoriesRoundTripAndOnePageStaysVersionOne) {
     }
 }
 
+TEST(AtlasPages, APageBufferHandedOverWritesTheSameFiles) {
+    // pack's path: fill a page, hand the buffer to write_atlas_page (its rows turned in
+    // place, no copy); the files are those of the pointer overload, page by page.
+    std::mt19937 rng(28);
+    const std::string root = scratch_dir("AtlasPages.APageBufferHandedOver");
+    const Cage cage = io::read_cage(data_path("opensubdiv-shapes/catmark_car.obj"));
+    auto topology = std::make_shared<const Topology>(cage.topology());
+    const MeshColors colors = random_mesh_colors(
+        ColorLayout::uniform(topology, 4, Positioning::quad), 3, ColorType::u8, rng);
+    const atlas::AtlasOptions options = small_pages(48);
+    const atlas::MeshColorAtlas a = atlas::place_atlas(colors, options);
+    ASSERT_GT(a.pages, 1u);
+    const atlas::AtlasDescription d =
+        atlas::describe_atlas(a, colors, options, atlas::LevelFormat::u8);
+    const std::string by_pointer = root + "/pointer", handed = root + "/handed";
+    std::filesystem::create_directories(by_pointer);
+    std::filesystem::create_directories(handed);
+    AtomicFileSet files;
+    for (uint32_t p = 0; p < a.pages; ++p) {
+        std::vector<float> page;
+        atlas::fill_atlas_page(colors, a, 0, p, page);
+        atlas::write_atlas_page(by_pointer, d, 0, p, page.data(), files);
+        atlas::write_atlas_page(handed, d, 0, p, std::move(page), files);
+        EXPECT_TRUE(page.empty()) << "page " << p;  // NOLINT(bugprone-use-after-move)
+    }
+    files.commit();
+    for (uint32_t p = 0; p < a.pages; ++p) {
+        const std::string name = atlas::level_file_name(0, atlas::LevelFormat::u8, p, a.pages);
+        EXPECT_EQ(read_whole_file(handed + "/" + name), read_whole_file(by_pointer + "/" + name))
+            << name;
+    }
+    // A buffer of another size than the page is refused, nothing written.
+    AtomicFileSet refused;
+    EXPECT_THROW(atlas::write_atlas_page(handed, d, 0, 0, std::vector<float>(5, 0.0f), refused),
+                 Error);
+}
+
 }  // namespace
 }  // namespace meshcolors::testing
