@@ -95,7 +95,10 @@ LoadedCage load_cage(const std::string& path, const Args& args);
 /// colors that cannot fit in memory (core/memory.hpp) before allocating them.
 MeshColors load_mesh_colors(const std::string& path, std::shared_ptr<const Topology> topology,
                             const Args& args);
-void save_mesh_colors(const std::string& path, const MeshColors& colors, const Args& args);
+/// `shown`: the name the progress line gives (default `path`; a temporary of an
+/// AtomicFileSet shows its target).
+void save_mesh_colors(const std::string& path, const MeshColors& colors, const Args& args,
+                      const std::string& shown = std::string());
 
 /// Prints "meshcolors: warning: <text>" on stderr unless the command has --quiet.
 void warn(const Args& args, const std::string& text);

@@ -352,7 +352,7 @@ int run_edit(const Args& args) {
         const std::string obj = io::format_obj(r.cage);
         write_file_atomically(files.add(out_cage), obj.data(), obj.size());
     }
-    save_mesh_colors(files.add(out_colors), r.colors, args);
+    save_mesh_colors(files.add(out_colors), r.colors, args, out_colors);
     files.commit();
 
     if (args.has("json")) {

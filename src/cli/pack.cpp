@@ -125,10 +125,10 @@ int run_pack(const Args& args) {
     const ColorLayout& layout = colors.layout();
     const uint64_t shared_sums = uint64_t(8) * (colors.channels() + 1) *
                                  (layout.num_vertex_colors() + layout.num_edge_colors() / 2);
-    check_memory("pack: a page of " + std::to_string(atlas.page_values(0) / atlas.channels) +
-                     " texels and the coarser levels",
-                 atlas.page_values(0) * sizeof(float) + colors.colors().size_bytes() / 3 +
-                     shared_sums);
+    check_memory(
+        "pack: a page of " + std::to_string(atlas.page_values(0) / atlas.channels) +
+            " texels and the coarser levels",
+        atlas.page_values(0) * sizeof(float) + colors.colors().size_bytes() / 3 + shared_sums);
 
     // Every file of the set goes to a temporary name and is renamed only once all were
     // written; a directory this command created is removed again on failure.

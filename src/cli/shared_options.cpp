@@ -83,8 +83,9 @@ MeshColors load_mesh_colors(const std::string& path, std::shared_ptr<const Topol
         !error && size >= kProgressBytes ? progress.callback() : ProgressFunction());
 }
 
-void save_mesh_colors(const std::string& path, const MeshColors& colors, const Args& args) {
-    ProgressLine progress("save " + path, args.has("quiet"));
+void save_mesh_colors(const std::string& path, const MeshColors& colors, const Args& args,
+                      const std::string& shown) {
+    ProgressLine progress("save " + (shown.empty() ? path : shown), args.has("quiet"));
     write_mesh_colors(
         path, colors,
         colors.colors().size_bytes() >= kProgressBytes ? progress.callback() : ProgressFunction());
