@@ -282,6 +282,9 @@ TEST(CompactLayout, UniformLayoutsAreImplicitAndNumberLikeExplicitOnes) {
             // Built from the same resolutions, the layout is the same one.
             const ColorLayout b = ColorLayout::build(c.topology, l.face_resolutions());
             EXPECT_EQ(b.uniform_resolution(), l.uniform_resolution());
+            // ... and holds nothing either: the resolution arrays it built on the way are
+            // freed, capacity included.
+            if (implicit) EXPECT_EQ(b.memory_bytes(), 0u);
             ASSERT_EQ(b.num_colors(), l.num_colors());
             std::mt19937 rng(R);
             std::uniform_int_distribution<uint64_t> pick(0, l.num_colors() - 1);
