@@ -656,6 +656,161 @@ class FastPath {
     bool reversed_[4] = {};
 };
 
+// ---- uniform layouts of quads ---------------------------------------------------------------
+//
+// The common case (a quad cage at one resolution: ColorLayout::uniform_lattice_resolution()
+// with quad faces) in one pass over the batch: each point is checked as validate_point
+// would (it is called to name the first bad one), its cell found with quad_cell, its corners
+// and weights listed with quad_corners / quad_nearest and summed in that order straight into
+// registers (no ColorWeights). A face's colors start at an offset computed from its index;
+// interior corners are named from it without touching the topology, border corners (vertex
+// and edge colors) from the face's corner vertices and edges. Points exactly on the border
+// take the general path, as in FastPath. Same weights, same order, so the general path's
+// bytes.
+class UniformQuads {
+  public:
+    UniformQuads(const ColorLayout& layout, Filter filter, const uint8_t* colors,
+                 size_t bytes_per_color)
+        : L_(layout.uniform_lattice_resolution()),
+          num_faces_(layout.topology().num_faces()),
+          nearest_(filter == Filter::nearest),
+          tri_pair_(layout.positioning() == Positioning::triangle_pair),
+          face0_(layout.face_color_offset(0)),
+          face_count_(layout.face_color_count(0)),
+          edge0_(layout.topology().num_vertices()),
+          t_(layout.topology()),
+          corner_vertices_(t_.corner_vertices().data()),
+          colors_(colors),
+          bytes_per_color_(bytes_per_color) {}
+
+    // validate_point's test for a face of this layout (NaN fails every comparison).
+    bool valid(const FacePoint& p) const {
+        return p.face < num_faces_ && p.sub == 0 && p.u >= 0.0f && p.u <= 1.0f && p.v >= 0.0f &&
+               p.v <= 1.0f;
+    }
+
+    // The color at p (a valid point) into out[0 .. channels); false for a point on the
+    // face's border (the general path's). kU8: the colors are u8, so every term of the sum
+    // is +0 or more and a zero weight's term (+0) changes no bit: it is added instead of
+    // skipped (Acc skips it), which leaves the bilinear sum without branches.
+    template <uint32_t kFixed, bool kU8, typename Read>
+    bool eval(const FacePoint& p, uint32_t channels, Read read, float* out) const {
+        const float u = p.u, v = p.v;
+        if (v == 0.0f || u == 0.0f || u == 1.0f || v == 1.0f) return false;
+        const uint32_t ch = kFixed != 0 ? kFixed : channels;
+        float sum[kFixed != 0 ? kFixed : kMaxChannels];
+        for (uint32_t c = 0; c < ch; ++c) sum[c] = 0.0f;
+        auto add = [&](uint64_t index, float weight) {
+            if (!kU8 && weight == 0.0f) return;  // as Acc::add_distinct
+            for (uint32_t c = 0; c < ch; ++c) sum[c] += weight * read(index, c);
+        };
+        const uint32_t L = L_;
+        const QuadCell c = quad_cell(u, v, L);
+        const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
+        auto index = [&](uint32_t i, uint32_t j) {
+            return i > 0 && j > 0 && i < L && j < L ? base + uint64_t(j - 1) * (L - 1) + (i - 1)
+                                                    : border_index(p.face, i, j);
+        };
+        if (nearest_) {
+            uint32_t i, j;
+            quad_nearest(c, L, tri_pair_, i, j);
+            add(index(i, j), 1.0f);
+        } else if (!tri_pair_) {  // corners (0, 0), (1, 0), (0, 1), (1, 1) of the cell
+            const CellCorners k = quad_corners(c, false);
+            uint64_t i00, i10, i01, i11;
+            if (c.ci > 0 && c.cj > 0 && c.ci + 1 < L && c.cj + 1 < L) {  // an interior cell
+                i00 = base + uint64_t(c.cj - 1) * (L - 1) + (c.ci - 1);
+                i10 = i00 + 1;
+                i01 = i00 + (L - 1);
+                i11 = i01 + 1;
+            } else {
+                i00 = index(c.ci, c.cj);
+                i10 = index(c.ci + 1, c.cj);
+                i01 = index(c.ci, c.cj + 1);
+                i11 = index(c.ci + 1, c.cj + 1);
+            }
+            add(i00, k.w[0]);
+            add(i10, k.w[1]);
+            add(i01, k.w[2]);
+            add(i11, k.w[3]);
+        } else {
+            const CellCorners k = quad_corners(c, true);
+            for (uint32_t m = 0; m < k.count; ++m) {
+                if (k.w[m] == 0.0f) continue;  // as Acc::add_distinct
+                add(index(c.ci + k.di[m], c.cj + k.dj[m]), k.w[m]);
+            }
+        }
+        for (uint32_t k = 0; k < ch; ++k) out[k] = sum[k];
+        return true;
+    }
+
+    // Software prefetch, in two stages for a point some places ahead: topology(p) first (the
+    // face's corner vertices, where its cell reaches the border), colors(p) later
+    // (the two lattice rows of its cell in the face's colors, and the vertex and edge colors
+    // of its border corners, named from the topology fetched before).
+    void prefetch_topology(const FacePoint& p) const {
+        uint32_t ci, cj;
+        if (!border_cell(p, ci, cj)) return;
+        // (The corner edges follow the same face order: in a batch grouped or sorted by face
+        // they stream in with the hardware prefetcher.)
+        __builtin_prefetch(corner_vertices_ + size_t(p.face) * 4);
+    }
+    void prefetch_colors(const FacePoint& p) const {
+        const uint32_t L = L_;
+        if (L < 2 || !(p.face < num_faces_)) return;  // (not validated yet)
+        uint32_t ci, cj;
+        const bool border = border_cell(p, ci, cj);
+        const uint8_t* face =
+            colors_ + (face0_ + uint64_t(p.face) * face_count_) * bytes_per_color_;
+        const uint64_t i = std::max<uint32_t>(ci, 1) - 1;
+        const uint64_t j0 = std::max<uint32_t>(cj, 1) - 1;
+        const uint64_t j1 = std::min<uint32_t>(cj + 1, L - 1) - 1;
+        __builtin_prefetch(face + (j0 * (L - 1) + i) * bytes_per_color_);
+        __builtin_prefetch(face + (j1 * (L - 1) + i) * bytes_per_color_);
+        if (!border) return;
+        for (uint32_t dj = 0; dj < 2; ++dj)
+            for (uint32_t di = 0; di < 2; ++di) {
+                const uint32_t a = ci + di, b = cj + dj;
+                if (a == 0 || b == 0 || a == L || b == L)
+                    __builtin_prefetch(colors_ + border_index(p.face, a, b) * bytes_per_color_);
+            }
+    }
+
+  private:
+    // The cell of p as quad_cell finds it (clamped: p may not be validated yet); true where it
+    // reaches the face's border.
+    bool border_cell(const FacePoint& p, uint32_t& ci, uint32_t& cj) const {
+        const uint32_t L = L_;
+        const float x = p.u * float(L), y = p.v * float(L);
+        ci = x > 0.0f ? std::min<uint32_t>(uint32_t(std::min(x, float(L))), L - 1) : 0;
+        cj = y > 0.0f ? std::min<uint32_t>(uint32_t(std::min(y, float(L))), L - 1) : 0;
+        return ci == 0 || cj == 0 || ci + 1 == L || cj + 1 == L;
+    }
+
+    // The vertex or edge color at border lattice point (i, j) of face f (FastPath's
+    // border_index for a quad).
+    uint64_t border_index(uint32_t f, uint32_t i, uint32_t j) const {
+        const uint32_t L = L_;
+        const uint32_t* vertex = corner_vertices_ + size_t(f) * 4;
+        auto edge_color = [&](uint32_t k, uint32_t s) {
+            const bool reversed = vertex[k] > vertex[(k + 1) % 4];  // face_edge_reversed
+            return edge0_ + uint64_t(t_.face_edge(f, k)) * (L - 1) +
+                   (reversed ? L - s : s) - 1;
+        };
+        if (j == 0) return i == 0 ? vertex[0] : (i == L ? vertex[1] : edge_color(0, i));
+        if (j == L) return i == L ? vertex[2] : (i == 0 ? vertex[3] : edge_color(2, L - i));
+        return i == L ? edge_color(1, j) : edge_color(3, L - j);
+    }
+
+    const uint32_t L_, num_faces_;
+    const bool nearest_, tri_pair_;
+    const uint64_t face0_, face_count_, edge0_;
+    const Topology& t_;
+    const uint32_t* corner_vertices_;
+    const uint8_t* colors_;
+    const size_t bytes_per_color_;
+};
+
 // How far ahead the as-given order prefetches (points).
 constexpr size_t kPrefetchDistance = 24;
 // BatchOrder::by_face groups chunks of this many points at a time (bounded scratch: 20
@@ -694,13 +849,17 @@ struct GroupedPoint {
 // counting sort on face >> shift, the shift chosen so that there are no more buckets than
 // points (O(points) time and memory, whatever the face count; faces within one bucket are
 // neighbours in memory). The copy is read in order afterwards, so evaluation reads no
-// point out of order.
+// point out of order. check(point, i) sees every point, in order, before its face is used.
+template <typename Check>
 void group_by_face(const FacePoint* points, size_t n, uint32_t num_faces,
-                   std::vector<uint32_t>& start, std::vector<GroupedPoint>& out) {
+                   std::vector<uint32_t>& start, std::vector<GroupedPoint>& out, Check check) {
     uint32_t shift = 0;
     while ((uint64_t(num_faces - 1) >> shift) + 1 > n) ++shift;
     start.assign(((size_t(num_faces) - 1) >> shift) + 2, 0);
-    for (size_t i = 0; i < n; ++i) ++start[(points[i].face >> shift) + 1];
+    for (size_t i = 0; i < n; ++i) {
+        check(points[i], i);
+        ++start[(points[i].face >> shift) + 1];
+    }
     for (size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
     out.resize(n);
     for (size_t i = 0; i < n; ++i) out[start[points[i].face >> shift]++] = {points[i], uint32_t(i)};
@@ -722,15 +881,19 @@ const char* to_string(BatchOrder o) noexcept {
 void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter filter, float* out,
               size_t out_stride, BatchOrder order) {
     const ColorLayout& layout = colors.layout();
-    if (layout.uniform_lattice_resolution() != 0) {
-        // Every face has the same shape: a point is valid without looking its face up
+    // Uniform layouts of quads check each point where they reach it (UniformQuads: one pass
+    // over the batch); the others validate the batch first.
+    const bool uniform_quads =
+        layout.uniform_lattice_resolution() != 0 && layout.face_shape(0) == FaceShape::quad;
+    if (uniform_quads) {
+    } else if (layout.uniform_lattice_resolution() != 0) {
+        // Every face is a triangle: a point is valid without looking its face up
         // (validate_point names the first invalid one).
         const uint32_t F = layout.topology().num_faces();
-        const bool tri = layout.face_shape(0) == FaceShape::triangle;
         for (size_t i = 0; i < points.size(); ++i) {
             const FacePoint& p = points[i];
             const bool ok = p.face < F && p.sub == 0 && p.u >= 0.0f && p.u <= 1.0f && p.v >= 0.0f &&
-                            p.v <= 1.0f && (!tri || p.u + p.v <= 1.0f + 1e-6f);
+                            p.v <= 1.0f && p.u + p.v <= 1.0f + 1e-6f;
             if (!ok) validate_point(layout, p, i);
         }
     } else {
@@ -745,56 +908,76 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
                                                                         : BatchOrder::as_given;
     const uint8_t* bytes = buf.data();
     FastPath fast(layout, filter, bytes, buf.bytes_per_color());
+    const UniformQuads quads(layout, filter, bytes, buf.bytes_per_color());
     ColorWeights w;
     // Run with the channel count as a constant where it is a common one (1, 3, 4), so the
     // sums unroll; the arithmetic is the same either way.
-    auto run_channels = [&](auto read, auto fixed) {
+    auto run_channels = [&](auto read, auto fixed, auto u8) {
         constexpr uint32_t kFixed = decltype(fixed)::value;
+        constexpr bool kU8 = decltype(u8)::value;
         const uint32_t ch = kFixed != 0 ? kFixed : channels;
-        const size_t n = points.size();
-        // Software prefetch for the point kPrefetchDistance ahead, unless the point before it
-        // is on the same face (dense batches in face order: its colors are on their way or
+        constexpr size_t D = kPrefetchDistance;
+        // Visits m points in order: at(k) is the k-th, out_at(k) where its color goes;
+        // `checked`: validated already (else k names it). Software prefetch for the points
+        // D (and, for the topology of uniform quads, 2D) ahead, unless the point before is
+        // on the same face (dense batches in face order: its colors are on their way or
         // cached already, and a prefetch per point measured 15-25% slower there).
-        auto prefetch = [&](const FacePoint& before, const FacePoint& p) {
-            if (p.face != before.face) fast.prefetch(p);
+        auto visit = [&](auto quads_tag, size_t m, auto at, auto out_at, bool checked) {
+            auto new_face = [&](size_t k) { return at(k).face != at(k - 1).face; };
+            for (size_t k = 0; k < m; ++k) {
+                const FacePoint& p = at(k);
+                float* o = out_at(k);
+                if constexpr (decltype(quads_tag)::value) {
+                    if (k + 2 * D < m && new_face(k + 2 * D)) quads.prefetch_topology(at(k + 2 * D));
+                    if (k + D < m && new_face(k + D)) quads.prefetch_colors(at(k + D));
+                    if (!checked && !quads.valid(p)) validate_point(layout, p, k);
+                    if (quads.template eval<kFixed, kU8>(p, ch, read, o)) continue;
+                    color_weights(layout, p, filter, w);
+                } else {
+                    if (k + D < m && new_face(k + D)) fast.prefetch(at(k + D));
+                    if (!fast.weights(p, w)) color_weights(layout, p, filter, w);
+                }
+                accumulate(w, ch, read, o);
+            }
         };
-        auto one = [&](const FacePoint& p, float* o) {
-            if (!fast.weights(p, w)) color_weights(layout, p, filter, w);
-            accumulate(w, ch, read, o);
-        };
-        if (order == BatchOrder::by_face) {
+        auto run_order = [&](auto quads_tag) {
+            if (order != BatchOrder::by_face) {
+                visit(
+                    quads_tag, points.size(), [&](size_t k) -> const FacePoint& { return points[k]; },
+                    [&](size_t k) { return out + k * out_stride; }, false);
+                return;
+            }
             std::vector<uint32_t> start;
             std::vector<GroupedPoint> grouped;
-            for (size_t begin = 0; begin < n; begin += kGroupChunk) {
-                const size_t m = std::min(kGroupChunk, n - begin);
+            for (size_t begin = 0; begin < points.size(); begin += kGroupChunk) {
+                const size_t m = std::min(kGroupChunk, points.size() - begin);
                 group_by_face(points.data() + begin, m, layout.topology().num_faces(), start,
-                              grouped);
+                              grouped, [&](const FacePoint& p, size_t i) {
+                                  if (decltype(quads_tag)::value && !quads.valid(p))
+                                      validate_point(layout, p, begin + i);
+                              });
                 float* chunk_out = out + begin * out_stride;
-                for (size_t k = 0; k < m; ++k) {
-                    if (k + kPrefetchDistance < m)
-                        prefetch(grouped[k + kPrefetchDistance - 1].point,
-                                 grouped[k + kPrefetchDistance].point);
-                    one(grouped[k].point, chunk_out + size_t(grouped[k].index) * out_stride);
-                }
+                visit(
+                    quads_tag, m, [&](size_t k) -> const FacePoint& { return grouped[k].point; },
+                    [&](size_t k) { return chunk_out + size_t(grouped[k].index) * out_stride; },
+                    true);
             }
-            return;
-        }
-        for (size_t i = 0; i < n; ++i) {
-            if (i + kPrefetchDistance < n)
-                prefetch(points[i + kPrefetchDistance - 1], points[i + kPrefetchDistance]);
-            one(points[i], out + i * out_stride);
-        }
+        };
+        if (uniform_quads)
+            run_order(std::true_type{});
+        else
+            run_order(std::false_type{});
     };
-    auto run = [&](auto read) {
+    auto run = [&](auto read, auto u8) {
         switch (channels) {
             case 1:
-                return run_channels(read, std::integral_constant<uint32_t, 1>{});
+                return run_channels(read, std::integral_constant<uint32_t, 1>{}, u8);
             case 3:
-                return run_channels(read, std::integral_constant<uint32_t, 3>{});
+                return run_channels(read, std::integral_constant<uint32_t, 3>{}, u8);
             case 4:
-                return run_channels(read, std::integral_constant<uint32_t, 4>{});
+                return run_channels(read, std::integral_constant<uint32_t, 4>{}, u8);
             default:
-                return run_channels(read, std::integral_constant<uint32_t, 0>{});
+                return run_channels(read, std::integral_constant<uint32_t, 0>{}, u8);
         }
     };
     // The type is chosen once per batch, not per channel; u8 and f16 decode inline (the same
@@ -803,21 +986,21 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         case ColorType::u8:
             run([&](uint64_t index, uint32_t c) {
                 return ColorBuffer::u8_to_float(bytes[size_t(index) * channels + c]);
-            });
+            }, std::true_type{});
             break;
         case ColorType::f16:
             run([&](uint64_t index, uint32_t c) {
                 uint16_t h;
                 std::memcpy(&h, bytes + (size_t(index) * channels + c) * 2, 2);
                 return half_to_float(h);
-            });
+            }, std::false_type{});
             break;
         default:
             run([&](uint64_t index, uint32_t c) {
                 float f;
                 std::memcpy(&f, bytes + (size_t(index) * channels + c) * 4, 4);
                 return f;
-            });
+            }, std::false_type{});
             break;
     }
 }

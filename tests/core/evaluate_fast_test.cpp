@@ -7,12 +7,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "fixtures.hpp"
+#include "meshcolors/core/error.hpp"
 #include "meshcolors/core/evaluate.hpp"
 
 namespace meshcolors {
@@ -104,7 +106,7 @@ void expect_same_bytes(const std::vector<float>& want, const std::vector<float>&
 // divisions, u8 / f16 / f32, 1 and 3 channels, both filters, every batch order.
 TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
     std::mt19937 rng(2026);
-    uint64_t points = 0, uniform_layouts = 0;
+    uint64_t points = 0, uniform_layouts = 0, uniform_quads = 0;
     const uint32_t resolutions[] = {1, 2, 3, 4, 5, 8};
     for (const auto& c : loaded_cages()) {
         SCOPED_TRACE(c.name);
@@ -114,7 +116,10 @@ TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
             const ColorLayout l =
                 trial < 4 ? ColorLayout::uniform(c.topology, resolutions[rng() % 6], pos, div)
                           : testing::random_layout(c.topology, rng, 9, false, trial == 5, pos, div);
-            if (l.uniform_lattice_resolution() != 0) ++uniform_layouts;
+            if (l.uniform_lattice_resolution() != 0) {
+                ++uniform_layouts;
+                if (l.face_shape(0) == FaceShape::quad) ++uniform_quads;  // one-pass kernel
+            }
             const std::vector<FacePoint> pts = test_points(l, rng);
             for (ColorType type : {ColorType::u8, ColorType::f16, ColorType::f32}) {
                 const uint32_t channels = rng() % 4 == 0 ? 1 : 3;
@@ -136,7 +141,56 @@ TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
         }
     }
     EXPECT_GT(uniform_layouts, 200u);
+    EXPECT_GT(uniform_quads, 50u);
     EXPECT_GT(points, 1000000u);
+}
+
+// Uniform layouts of quads check each point in the pass that evaluates it (and prefetch
+// points they have not checked yet): whatever the order, the error names the first invalid
+// point in input order and says what is wrong with it, on every all-quad cage.
+TEST(EvaluateFast, OnePassValidationNamesTheFirstInvalidPoint) {
+    const float nan = std::nanf("");
+    const std::vector<std::pair<FacePoint, std::string>> cases = {
+        {{0xffffffffu, 0, 0.1f, 0.1f}, "face is out of range"},
+        {{0, 1, 0.1f, 0.1f}, "sub-face is out of range"},
+        {{0, 0, nan, 0.1f}, "finite"},
+        {{0, 0, 0.1f, -INFINITY}, "finite"},
+        {{0, 0, -0.5f, 0.1f}, "[0, 1]"},
+        {{0, 0, 0.5f, 1.5f}, "[0, 1]"},
+    };
+    std::mt19937 rng(77);
+    std::uniform_real_distribution<float> d(0.0f, 1.0f);
+    size_t cages = 0;
+    for (const auto& c : loaded_cages()) {
+        const ColorLayout l = ColorLayout::uniform(c.topology, 1 + rng() % 5);
+        if (l.uniform_lattice_resolution() == 0 || l.face_shape(0) != FaceShape::quad) continue;
+        SCOPED_TRACE(c.name);
+        ++cages;
+        const MeshColors mc(l, 3, ColorType::u8);
+        const uint32_t F = c.topology->num_faces();
+        for (const auto& [bad, expect] : cases) {
+            std::vector<FacePoint> pts(3000);
+            for (auto& p : pts) p = {uint32_t(rng() % F), 0, d(rng), d(rng)};
+            const size_t first = 1000 + rng() % 1000;
+            pts[first] = bad;
+            pts[first + 1 + rng() % 500] = {F, 0, 0.5f, 0.5f};  // a later invalid point
+            for (BatchOrder order :
+                 {BatchOrder::automatic, BatchOrder::as_given, BatchOrder::by_face}) {
+                std::vector<float> out(pts.size() * 3);
+                try {
+                    evaluate(mc, pts, Filter::linear, out.data(), 0, order);
+                    ADD_FAILURE() << expect << ", " << to_string(order);
+                } catch (const Error& e) {
+                    EXPECT_EQ(e.code(), ErrorCode::invalid_argument);
+                    const std::string what = e.what();
+                    EXPECT_NE(what.find(expect), std::string::npos) << what;
+                    EXPECT_NE(what.find("point " + std::to_string(first) + " ("), std::string::npos)
+                        << to_string(order) << ": " << what;
+                }
+            }
+        }
+    }
+    EXPECT_GT(cages, 10u);
 }
 
 // A batch large enough for BatchOrder::automatic to group it (a 256 x 256 quad torus at
