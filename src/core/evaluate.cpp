@@ -794,8 +794,7 @@ class UniformQuads {
         const uint32_t* vertex = corner_vertices_ + size_t(f) * 4;
         auto edge_color = [&](uint32_t k, uint32_t s) {
             const bool reversed = vertex[k] > vertex[(k + 1) % 4];  // face_edge_reversed
-            return edge0_ + uint64_t(t_.face_edge(f, k)) * (L - 1) +
-                   (reversed ? L - s : s) - 1;
+            return edge0_ + uint64_t(t_.face_edge(f, k)) * (L - 1) + (reversed ? L - s : s) - 1;
         };
         if (j == 0) return i == 0 ? vertex[0] : (i == L ? vertex[1] : edge_color(0, i));
         if (j == L) return i == L ? vertex[2] : (i == 0 ? vertex[3] : edge_color(2, L - i));
@@ -928,7 +927,8 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
                 const FacePoint& p = at(k);
                 float* o = out_at(k);
                 if constexpr (decltype(quads_tag)::value) {
-                    if (k + 2 * D < m && new_face(k + 2 * D)) quads.prefetch_topology(at(k + 2 * D));
+                    if (k + 2 * D < m && new_face(k + 2 * D))
+                        quads.prefetch_topology(at(k + 2 * D));
                     if (k + D < m && new_face(k + D)) quads.prefetch_colors(at(k + D));
                     if (!checked && !quads.valid(p)) validate_point(layout, p, k);
                     if (quads.template eval<kFixed, kU8>(p, ch, read, o)) continue;
@@ -943,7 +943,8 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         auto run_order = [&](auto quads_tag) {
             if (order != BatchOrder::by_face) {
                 visit(
-                    quads_tag, points.size(), [&](size_t k) -> const FacePoint& { return points[k]; },
+                    quads_tag, points.size(),
+                    [&](size_t k) -> const FacePoint& { return points[k]; },
                     [&](size_t k) { return out + k * out_stride; }, false);
                 return;
             }
@@ -984,23 +985,29 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
     // values as ColorBuffer::get).
     switch (buf.type()) {
         case ColorType::u8:
-            run([&](uint64_t index, uint32_t c) {
-                return ColorBuffer::u8_to_float(bytes[size_t(index) * channels + c]);
-            }, std::true_type{});
+            run(
+                [&](uint64_t index, uint32_t c) {
+                    return ColorBuffer::u8_to_float(bytes[size_t(index) * channels + c]);
+                },
+                std::true_type{});
             break;
         case ColorType::f16:
-            run([&](uint64_t index, uint32_t c) {
-                uint16_t h;
-                std::memcpy(&h, bytes + (size_t(index) * channels + c) * 2, 2);
-                return half_to_float(h);
-            }, std::false_type{});
+            run(
+                [&](uint64_t index, uint32_t c) {
+                    uint16_t h;
+                    std::memcpy(&h, bytes + (size_t(index) * channels + c) * 2, 2);
+                    return half_to_float(h);
+                },
+                std::false_type{});
             break;
         default:
-            run([&](uint64_t index, uint32_t c) {
-                float f;
-                std::memcpy(&f, bytes + (size_t(index) * channels + c) * 4, 4);
-                return f;
-            }, std::false_type{});
+            run(
+                [&](uint64_t index, uint32_t c) {
+                    float f;
+                    std::memcpy(&f, bytes + (size_t(index) * channels + c) * 4, 4);
+                    return f;
+                },
+                std::false_type{});
             break;
     }
 }
