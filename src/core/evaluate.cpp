@@ -678,8 +678,8 @@ class UniformQuads {
           face0_(layout.face_color_offset(0)),
           face_count_(layout.face_color_count(0)),
           edge0_(layout.topology().num_vertices()),
-          t_(layout.topology()),
-          corner_vertices_(t_.corner_vertices().data()),
+          corner_vertices_(layout.topology().corner_vertices().data()),
+          corner_edges_(layout.topology().corner_edges().data()),
           colors_(colors),
           bytes_per_color_(bytes_per_color) {}
 
@@ -745,15 +745,14 @@ class UniformQuads {
     }
 
     // Software prefetch, in two stages for a point some places ahead: topology(p) first (the
-    // face's corner vertices, where its cell reaches the border), colors(p) later
+    // face's corner vertices and edges, where its cell reaches the border), colors(p) later
     // (the two lattice rows of its cell in the face's colors, and the vertex and edge colors
     // of its border corners, named from the topology fetched before).
     void prefetch_topology(const FacePoint& p) const {
         uint32_t ci, cj;
         if (!border_cell(p, ci, cj)) return;
-        // (The corner edges follow the same face order: in a batch grouped or sorted by face
-        // they stream in with the hardware prefetcher.)
         __builtin_prefetch(corner_vertices_ + size_t(p.face) * 4);
+        __builtin_prefetch(corner_edges_ + size_t(p.face) * 4);
     }
     void prefetch_colors(const FacePoint& p) const {
         const uint32_t L = L_;
@@ -794,7 +793,8 @@ class UniformQuads {
         const uint32_t* vertex = corner_vertices_ + size_t(f) * 4;
         auto edge_color = [&](uint32_t k, uint32_t s) {
             const bool reversed = vertex[k] > vertex[(k + 1) % 4];  // face_edge_reversed
-            return edge0_ + uint64_t(t_.face_edge(f, k)) * (L - 1) + (reversed ? L - s : s) - 1;
+            return edge0_ + uint64_t(corner_edges_[size_t(f) * 4 + k]) * (L - 1) +
+                   (reversed ? L - s : s) - 1;
         };
         if (j == 0) return i == 0 ? vertex[0] : (i == L ? vertex[1] : edge_color(0, i));
         if (j == L) return i == L ? vertex[2] : (i == 0 ? vertex[3] : edge_color(2, L - i));
@@ -804,8 +804,8 @@ class UniformQuads {
     const uint32_t L_, num_faces_;
     const bool nearest_, tri_pair_;
     const uint64_t face0_, face_count_, edge0_;
-    const Topology& t_;
     const uint32_t* corner_vertices_;
+    const uint32_t* corner_edges_;
     const uint8_t* colors_;
     const size_t bytes_per_color_;
 };

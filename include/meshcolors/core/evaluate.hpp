@@ -73,12 +73,14 @@ enum class BatchOrder : uint8_t {
 const char* to_string(BatchOrder o) noexcept;
 
 /// Evaluates `points` into `out`: point i's channel c goes to out[i * out_stride + c]
-/// (out_stride 0 means channels()). Validates every point first and throws naming the
-/// first invalid one; then evaluates without allocating (BatchOrder::by_face allocates its
-/// scratch once per call). Same bytes as color_weights() followed by the weighted sum in
-/// weight order, for every point, whatever the order: interior cells of quads and
-/// triangles (every cell in a uniform layout, ColorLayout::uniform_lattice_resolution()) take a
-/// fast path that names their colors directly. Thread-safe on a const object.
+/// (out_stride 0 means channels()). Throws invalid_argument naming the first invalid point
+/// (in input order; what `out` holds then is unspecified): uniform layouts of quads check
+/// each point in the pass that evaluates it, other layouts validate the batch first.
+/// Evaluates without allocating (BatchOrder::by_face allocates its scratch once per call).
+/// Same bytes as color_weights() followed by the weighted sum in weight order, for every
+/// point, whatever the order: interior cells of quads and triangles (every cell in a
+/// uniform layout, ColorLayout::uniform_lattice_resolution()) take a fast path that names
+/// their colors directly. Thread-safe on a const object.
 void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter filter, float* out,
               size_t out_stride = 0, BatchOrder order = BatchOrder::automatic);
 

@@ -231,6 +231,8 @@ public:
 
     /// Raw arrays, for serialisation and bindings.
     const std::vector<uint32_t>& corner_vertices() const { return corner_vertices_; }
+    /// The edge after each corner: face_edge(f, k) is corner_edges()[face_offset(f) + k].
+    const std::vector<uint32_t>& corner_edges() const { return corner_edges_; }
     /// Face offsets (num_faces() + 1 entries; a copy: they are implicit when every face has
     /// one size).
     std::vector<uint32_t> face_offsets() const;
