@@ -11,6 +11,10 @@
 // (16,777,216 points, as a renderer or a bake asks), in random order and in face order.
 //
 //   taskset -c 1 build/bench/eval_bench --benchmark_min_time=0.3
+//
+// docs/performance.md compares builds with medians of repetitions, the binaries alternating
+// (--benchmark_repetitions=5 --benchmark_report_aggregates_only=true), and dense sets on
+// methods 0 and 3 only (the general path takes seconds per dense batch).
 
 #include <benchmark/benchmark.h>
 
