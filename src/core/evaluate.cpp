@@ -750,7 +750,7 @@ class UniformQuads {
     // of its border corners, named from the topology fetched before).
     void prefetch_topology(const FacePoint& p) const {
         uint32_t ci, cj;
-        if (!border_cell(p, ci, cj)) return;
+        if (!(p.face < num_faces_) || !border_cell(p, ci, cj)) return;  // (not validated yet)
         __builtin_prefetch(corner_vertices_ + size_t(p.face) * 4);
         __builtin_prefetch(corner_edges_ + size_t(p.face) * 4);
     }
