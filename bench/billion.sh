@@ -15,7 +15,9 @@
 #                      stages' memory checks (core/memory.hpp) see it as their budget
 #     STAGE...         only these stages (default all, in this order): cage texture new
 #                      info sample edit paint pack gl embree crackcheck bake (all but
-#                      bake read new's colors; bake writes its own)
+#                      bake read new's colors; bake writes its own); also newlimit (not
+#                      in the default list: `new --scheme catmark`, the fill on the limit
+#                      surface, into DIR/newlimit.mcol)
 # Needs build/bin/meshcolors (scripts/build.sh; the environment variable MESHCOLORS names
 # another binary, e.g. a copy that a rebuild cannot change under a long run), oiiotool
 # (OpenImageIO's tools) and GNU time. Stages that fail are recorded with their exit status and last message line;
@@ -93,6 +95,12 @@ for stage in "${stages[@]}"; do
                 "${texture_size}x${texture_size}" 3 -d uint8 -otex "$tex" ;;
         new)
             run new "$mc" new "$cage" --resolution "$resolution" --fill checker --out "$colors" ;;
+        # The fill on the Catmull-Clark limit surface (positions chunk by chunk): 'quads'
+        # colors, deleted once measured (3.2 GB).
+        newlimit)
+            run newlimit "$mc" new "$cage" --scheme catmark --resolution "$resolution" \
+                --fill checker --out "$out/newlimit.mcol"
+            rm -f "$out/newlimit.mcol" ;;
         info) run info "$mc" info "$cage" --colors "$colors" ;;
         sample)
             python3 - "$faces" "$out/points.txt" <<'PY'

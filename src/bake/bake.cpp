@@ -108,7 +108,7 @@ namespace detail {
 
 void check_same_cage(const ColorLayout& layout, const UvMap& uvs) {
     const Topology& t = layout.topology();
-    if (uvs.division() != layout.division())
+    if (!divisions_agree(t, uvs.division(), layout.division()))
         throw Error(ErrorCode::invalid_argument,
                     std::string("the color layout divides faces as '") +
                         to_string(layout.division()) + "' but the UV map as '" +

@@ -128,12 +128,13 @@ SchemeChoice choose_scheme(const Args& args, const std::string& cage_path);
 /// the scheme; docs/nurbs.md), before the file name rule. Commands call the path form
 /// first (to check --scheme before reading) and this one after load_cage.
 SchemeChoice choose_scheme(const Args& args, const LoadedCage& cage);
-/// Throws Error(invalid_argument) naming `path` when mesh colors of face division
-/// `division` do not fit `scheme` (none: the cage's own polygons, natural division), with
-/// the fix that fits: the --scheme that divides faces as the file does ("none" only where
-/// `polygons` says the command can work on the cage's own polygons), or making the file
-/// again with the scheme asked for.
-void check_scheme_fits(const std::string& path, FaceDivision division,
+/// Throws Error(invalid_argument) naming `path` when mesh colors of `layout` do not fit
+/// `scheme` (none: the cage's own polygons, natural division): when its face division is
+/// not the scheme's and the two are not one lattice on this cage (divisions_agree: a cage
+/// with a triangle), with the fix that fits: the --scheme that divides faces as the file
+/// does ("none" only where `polygons` says the command can work on the cage's own
+/// polygons), or making the file again with the scheme asked for.
+void check_scheme_fits(const std::string& path, const ColorLayout& layout,
                        const std::optional<subdiv::Scheme>& scheme, bool polygons);
 /// The rule's text for --help (the `details` of the commands that take --scheme).
 std::string scheme_rule_help();

@@ -323,7 +323,7 @@ int run_edit(const Args& args) {
                 const SchemeChoice choice = choose_scheme(args, loaded);
                 std::optional<subdiv::LimitSurface> surface;
                 if (choice.scheme) {
-                    check_scheme_fits(colors_path, colors.layout().division(), choice.scheme, true);
+                    check_scheme_fits(colors_path, colors.layout(), choice.scheme, true);
                     surface.emplace(build_surface(loaded, *choice.scheme, args));
                 }
                 resolutions = subdiv::resolutions_for_density(

@@ -78,7 +78,7 @@ int run_export(const Args& args) {
     // the scheme's limit surface.
     std::optional<subdiv::LimitSurface> surface;
     if (choice.scheme) {
-        check_scheme_fits(colors_path, colors.layout().division(), choice.scheme, true);
+        check_scheme_fits(colors_path, colors.layout(), choice.scheme, true);
         if (format == exchange::AssetFormat::glb)
             surface.emplace(build_surface(loaded, *choice.scheme, args));
     }

@@ -21,19 +21,18 @@ std::string fill_names() {
 }
 
 /// Sets every color from `function` at its place in 3D: on the limit surface with a
-/// scheme (whose positions come as one array, 12 bytes per color), on the cage polygons
-/// without one (computed chunk by chunk into the colors: nothing beside them).
+/// scheme, on the cage polygons without one; either way the positions are computed chunk
+/// by chunk into the colors (fill_from_positions): nothing beside them.
 void fill_colors(MeshColors& colors, const LoadedCage& cage,
                  const std::optional<subdiv::Scheme>& scheme, const FillFunction& function,
                  const Args& args) {
     // Progress (and interruption) only where the fill takes a while: small runs stay silent.
     constexpr uint64_t kProgressColors = uint64_t(1) << 22;
     ProgressLine progress("new: fill", args.has("quiet"));
-    if (!scheme)
-        return fill_on_cage(colors, cage.cage, function,
-                            colors.num_colors() >= kProgressColors ? progress.callback()
-                                                                   : ProgressFunction());
-    fill(colors, build_surface(cage, *scheme, args).color_positions(colors.layout()), function);
+    const ProgressFunction report =
+        colors.num_colors() >= kProgressColors ? progress.callback() : ProgressFunction();
+    if (!scheme) return fill_on_cage(colors, cage.cage, function, report);
+    build_surface(cage, *scheme, args).fill(colors, function, report);
 }
 
 int run_new(const Args& args) {
@@ -66,13 +65,10 @@ int run_new(const Args& args) {
 
     ColorLayout layout =
         ColorLayout::uniform(loaded.topology, resolution, positioning, division_for(scheme));
-    // With a scheme, LimitSurface::color_positions holds per color its face point (twice),
-    // its limit point and its position at once.
-    const uint64_t per_limit_color =
-        2 * sizeof(FacePoint) + sizeof(subdiv::LimitPoint) + sizeof(glm::vec3) + 9;
+    // The fill holds nothing per color beside the colors, with a scheme too (the limit
+    // surface's patches are per face, like the topology).
     check_memory("new: " + std::to_string(layout.num_colors()) + " colors",
-                 layout.num_colors() *
-                     (channels * bytes_per_channel(type) + (scheme ? per_limit_color : 0)));
+                 layout.num_colors() * channels * bytes_per_channel(type));
     MeshColors colors(std::move(layout), channels, type);
     fill_colors(colors, loaded, scheme, function, args);
     save_mesh_colors(out_path, colors, args);  // atomic: no partial file on failure

@@ -215,7 +215,7 @@ int run_paint(const Args& args) {
                  colors.num_colors() * (sizeof(glm::vec3) + 20 + 4));
     std::vector<glm::vec3> positions;
     if (scheme) {
-        check_scheme_fits(colors_path, colors.layout().division(), scheme, true);
+        check_scheme_fits(colors_path, colors.layout(), scheme, true);
         positions = build_surface(loaded, *scheme, args).color_positions(colors.layout());
     } else {
         positions = color_positions(loaded.cage, colors.layout());

@@ -178,7 +178,8 @@ void load_atlas_job(const Args& args, RenderJob& job) {
             loaded->description.allow_inconsistent_orientation;
         job.surface = std::make_unique<subdiv::LimitSurface>(
             subdiv::LimitSurface::build(loaded->cage, options));
-        if (job.surface->division() != loaded->layout.division())
+        if (!divisions_agree(loaded->layout.topology(), job.surface->division(),
+                             loaded->layout.division()))
             throw Error(ErrorCode::corrupt_file,
                         args.required("atlas") + "/atlas.mca: scheme " + scheme +
                             " divides faces " + to_string(job.surface->division()) +

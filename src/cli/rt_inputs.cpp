@@ -98,7 +98,7 @@ SchemeChoice rt_scheme(const Args& args, const LoadedCage& cage, const std::stri
 }
 
 void check_division(const std::string& path, const MeshColors& colors, subdiv::Scheme scheme) {
-    check_scheme_fits(path, colors.layout().division(), scheme, false);
+    check_scheme_fits(path, colors.layout(), scheme, false);
 }
 
 rt::Texture to_texture(io::Image image, WrapMode wrap) {

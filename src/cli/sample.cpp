@@ -142,7 +142,7 @@ int run_sample(const Args& args) {
     const MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
     std::optional<subdiv::LimitSurface> surface;
     if (scheme) {  // without one, the cage's polygons take either division
-        check_scheme_fits(colors_path, colors.layout().division(), scheme, true);
+        check_scheme_fits(colors_path, colors.layout(), scheme, true);
         surface.emplace(build_surface(loaded, *scheme, args));
     }
 

@@ -167,10 +167,11 @@ SchemeChoice choose_scheme(const Args& args, const LoadedCage& cage) {
     return choice;
 }
 
-void check_scheme_fits(const std::string& path, FaceDivision division,
+void check_scheme_fits(const std::string& path, const ColorLayout& layout,
                        const std::optional<subdiv::Scheme>& scheme, bool polygons) {
+    const FaceDivision division = layout.division();
     const FaceDivision wanted = division_for(scheme);
-    if (division == wanted) return;
+    if (divisions_agree(layout.topology(), division, wanted)) return;
     const std::string name = scheme ? to_string(*scheme) : "none";
     const std::string fits = division == FaceDivision::natural
                                  ? (polygons ? "--scheme none (the cage's own polygons) or "

@@ -42,7 +42,7 @@ int run_transfer(const Args& args) {
     const LoadedCage new_cage = load_cage(new_path, args);
     const MeshColors old_colors = load_mesh_colors(colors_path, old_cage.topology, args);
     const ColorLayout& old_layout = old_colors.layout();
-    check_scheme_fits(colors_path, old_layout.division(), scheme, true);
+    check_scheme_fits(colors_path, old_layout, scheme, true);
     std::optional<subdiv::LimitSurface> old_surface, new_surface;
     if (scheme) {
         old_surface.emplace(build_surface(old_cage, *scheme, args));

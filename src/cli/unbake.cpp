@@ -66,7 +66,7 @@ int run_unbake(const Args& args) {
     choice = choose_scheme(args, loaded);  // a NURBS cage has its exact surface
     const MeshColors colors = load_mesh_colors(colors_path, loaded.topology, args);
     const FaceDivision division = colors.layout().division();
-    if (scheme) check_scheme_fits(colors_path, division, scheme, true);
+    if (scheme) check_scheme_fits(colors_path, colors.layout(), scheme, true);
     std::optional<subdiv::LimitSurface> surface;
     if (scheme) surface.emplace(build_surface(loaded, *scheme, args));
     const bake::UvMap uvs = surface ? bake::UvMap::from_surface(loaded.cage, *surface)

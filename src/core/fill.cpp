@@ -253,10 +253,8 @@ void fill(MeshColors& colors, const std::vector<glm::vec3>& positions, const Fil
     });
 }
 
-void fill_on_cage(MeshColors& colors, const Cage& cage, const FillFunction& fn,
-                  const ProgressFunction& progress) {
-    const ColorLayout& layout = colors.layout();
-    check_cage_fits(cage, layout);
+void fill_from_positions(MeshColors& colors, const PositionsFunction& positions,
+                         const FillFunction& fn, const ProgressFunction& progress) {
     ColorBuffer& buffer = colors.colors();
     const uint64_t total = colors.num_colors();
     // Rounds of many chunks between progress reports (reported from this thread only).
@@ -265,15 +263,27 @@ void fill_on_cage(MeshColors& colors, const Cage& cage, const FillFunction& fn,
         const uint64_t last = std::min(total, first + round);
         detail::parallel_chunks(last - first, kFillGrain, 0, [&](uint64_t b, uint64_t e) {
             constexpr uint64_t kBlock = 1024;  // positions on the stack at a time
-            glm::vec3 positions[kBlock];
+            glm::vec3 block[kBlock];
             for (uint64_t i = first + b; i < first + e; i += kBlock) {
                 const uint64_t j = std::min(first + e, i + kBlock);
-                positions_unchecked(cage, layout, i, j, positions);
-                fill_range(buffer, positions, i, j, fn);
+                positions(i, j, block);
+                fill_range(buffer, block, i, j, fn);
             }
         });
         if (progress && !progress(last, total)) throw Error(ErrorCode::cancelled, "fill cancelled");
     }
+}
+
+void fill_on_cage(MeshColors& colors, const Cage& cage, const FillFunction& fn,
+                  const ProgressFunction& progress) {
+    const ColorLayout& layout = colors.layout();
+    check_cage_fits(cage, layout);
+    fill_from_positions(
+        colors,
+        [&](uint64_t begin, uint64_t end, glm::vec3* out) {
+            positions_unchecked(cage, layout, begin, end, out);
+        },
+        fn, progress);
 }
 
 }  // namespace meshcolors

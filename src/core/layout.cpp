@@ -71,6 +71,14 @@ const char* to_string(FaceDivision d) noexcept {
     return d == FaceDivision::natural ? "natural" : "quads";
 }
 
+bool divisions_agree(const Topology& topology, FaceDivision a, FaceDivision b) {
+    if (a == b) return true;
+    if (const uint32_t n = topology.uniform_face_size()) return n != 3;
+    for (uint32_t f = 0; f < topology.num_faces(); ++f)
+        if (topology.face_size(f) == 3) return false;
+    return true;
+}
+
 ColorLayout ColorLayout::uniform(std::shared_ptr<const Topology> topology, uint32_t resolution,
                                  Positioning positioning, FaceDivision division) {
     if (!topology) fail("color layout without a topology");

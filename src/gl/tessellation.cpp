@@ -323,7 +323,7 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
         throw Error(ErrorCode::invalid_argument,
                     "tessellation: the layout is not of cage " + cage.name);
     }
-    if (surface != nullptr && surface->division() != layout.division()) {
+    if (surface != nullptr && !divisions_agree(topology, surface->division(), layout.division())) {
         throw Error(ErrorCode::invalid_argument,
                     std::string("tessellation: the layout divides faces as '") +
                         to_string(layout.division()) + "' but the " + to_string(surface->scheme()) +

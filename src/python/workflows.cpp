@@ -40,7 +40,8 @@ struct PyAtlas {
 };
 
 /// The surface mesh colors live on: `scheme` as scheme_argument says, checked against the
-/// colors' face division. None: the cage's polygons (natural division only).
+/// colors' face division (divisions_agree: either division on a cage without triangles).
+/// None: the cage's polygons (natural division, or either without triangles).
 std::optional<PySurface> surface_for_colors(const PyMeshColors& colors, nb::handle scheme_arg,
                                             bool polygons_allowed) {
     const PyCage cage{colors.cage};
@@ -60,7 +61,7 @@ std::optional<PySurface> surface_for_colors(const PyMeshColors& colors, nb::hand
         }
     }
     const FaceDivision wanted = scheme ? subdiv::face_division(*scheme) : FaceDivision::natural;
-    if (wanted != division) {
+    if (!divisions_agree(colors.colors.layout().topology(), wanted, division)) {
         throw nb::value_error(
             (std::string("the mesh colors divide faces as '") + to_string(division) + "' but the " +
              (scheme ? std::string(subdiv::to_string(*scheme)) + " surface needs '"

@@ -51,7 +51,7 @@ std::vector<double> face_areas(const LimitSurface* surface, const Cage& cage,
     if (surface && surface->topology()->num_faces() != t.num_faces())
         fail("the surface has " + std::to_string(surface->topology()->num_faces()) +
              " faces but the layout " + std::to_string(t.num_faces()));
-    if (surface && surface->division() != layout.division())
+    if (surface && !divisions_agree(t, surface->division(), layout.division()))
         fail(std::string("the layout's face division is ") + to_string(layout.division()) +
              " but the surface's " + to_string(surface->division()));
     for (uint32_t f : faces)

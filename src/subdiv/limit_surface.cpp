@@ -62,6 +62,8 @@ void far_error(Far::ErrorType, const char* message) {
 void far_warning(const char* message) { far_error(Far::FAR_RUNTIME_ERROR, message); }
 
 constexpr int kMaxPatchPoints = 64;
+// Colors per task of color_positions (as core's fills).
+constexpr uint64_t kPositionGrain = uint64_t(1) << 14;
 
 }  // namespace
 
@@ -111,7 +113,51 @@ struct LimitSurface::Impl {
     // the crack test stay watertight).
     FacePoint canonical(const FacePoint& p) const;
     void evaluate_span(const FacePoint& p, LimitPoint& out) const;
+    // The limit point of a polygon face's point at Ptex point q; `sub_face`: the point is on
+    // a sub-face of a divided face (its derivatives are halved, see there).
+    void evaluate_polygon(const PtexPoint& q, bool sub_face, LimitPoint& out) const;
+    // Throws unless `layout` is of this cage and divides its polygon faces as the scheme.
+    void check_layout(const ColorLayout& layout) const;
 };
+
+void LimitSurface::Impl::evaluate_polygon(const PtexPoint& q, bool sub_face, LimitPoint& o) const {
+    o = LimitPoint{};
+    const Far::PatchTable::PatchHandle* h = patch_map->FindPatch(int(q.ptex_face), q.s, q.t);
+    if (!h) return;  // cannot happen for validated, non-hole points
+    double wp[kMaxPatchPoints], wu[kMaxPatchPoints], wv[kMaxPatchPoints];
+    patches->EvaluateBasis(*h, q.s, q.t, wp, wu, wv);
+    const Far::ConstIndexArray cvs = patches->GetPatchVertices(*h);
+    for (int k = 0; k < cvs.size(); ++k) {
+        const Point3& c = points[size_t(cvs[k])];
+        const glm::dvec3 cv(c.x, c.y, c.z);
+        o.position += wp[k] * cv;
+        o.du += wu[k] * cv;
+        o.dv += wv[k] * cv;
+    }
+    // Far's derivatives on the sub-faces of a non-quad face are taken with respect to the
+    // parent face's parameterisation, in which a sub-face spans half: scale them to the
+    // sub-face's own (u, v).
+    if (sub_face) {
+        o.du *= 0.5;
+        o.dv *= 0.5;
+    }
+    const glm::dvec3 n = glm::cross(o.du, o.dv);
+    const double len = glm::length(n);
+    o.normal = len > 0.0 ? n / len : glm::dvec3(0.0);
+}
+
+void LimitSurface::Impl::check_layout(const ColorLayout& layout) const {
+    const Topology& t = layout.topology();
+    if (t.fingerprint() != topology->fingerprint())
+        throw Error(ErrorCode::invalid_argument, "the color layout belongs to another cage");
+    // Span faces are quads under either division: only a polygon part needs the scheme's.
+    const FaceDivision wanted = face_division(scheme);
+    if (num_polygon_faces > 0 && !divisions_agree(t, layout.division(), wanted))
+        throw Error(ErrorCode::invalid_argument,
+                    std::string("the color layout divides faces as '") +
+                        to_string(layout.division()) + "' but the " + to_string(scheme) +
+                        " surface needs '" + to_string(wanted) + "'");
+}
 
 FacePoint LimitSurface::Impl::canonical(const FacePoint& p) const {
     const Topology& t = *topology;
@@ -402,37 +448,13 @@ void LimitSurface::evaluate(Span<const FacePoint> points, LimitPoint* out) const
     for (size_t i = 0; i < points.size(); ++i) validate(points[i], i);
     const Impl& m = *impl_;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-        double wp[kMaxPatchPoints], wu[kMaxPatchPoints], wv[kMaxPatchPoints];
         for (size_t i = r.begin(); i != r.end(); ++i) {
-            LimitPoint& o = out[i];
-            o = LimitPoint{};
             if (m.is_span(points[i].face)) {
-                m.evaluate_span(points[i], o);
-                continue;
+                out[i] = LimitPoint{};
+                m.evaluate_span(points[i], out[i]);
+            } else {
+                m.evaluate_polygon(to_ptex(points[i]), m.subfaces(points[i].face) > 1, out[i]);
             }
-            const PtexPoint q = to_ptex(points[i]);
-            const Far::PatchTable::PatchHandle* h =
-                m.patch_map->FindPatch(int(q.ptex_face), q.s, q.t);
-            if (!h) continue;  // cannot happen for validated, non-hole points
-            m.patches->EvaluateBasis(*h, q.s, q.t, wp, wu, wv);
-            const Far::ConstIndexArray cvs = m.patches->GetPatchVertices(*h);
-            for (int k = 0; k < cvs.size(); ++k) {
-                const Point3& c = m.points[size_t(cvs[k])];
-                const glm::dvec3 cv(c.x, c.y, c.z);
-                o.position += wp[k] * cv;
-                o.du += wu[k] * cv;
-                o.dv += wv[k] * cv;
-            }
-            // Far's derivatives on the sub-faces of a non-quad face are taken with respect
-            // to the parent face's parameterisation, in which a sub-face spans half: scale
-            // them to the sub-face's own (u, v).
-            if (m.subfaces(points[i].face) > 1) {
-                o.du *= 0.5;
-                o.dv *= 0.5;
-            }
-            const glm::dvec3 n = glm::cross(o.du, o.dv);
-            const double len = glm::length(n);
-            o.normal = len > 0.0 ? n / len : glm::dvec3(0.0);
         }
     });
 }
@@ -491,19 +513,30 @@ void LimitSurface::evaluate_uv(Span<const FacePoint> points, glm::dvec2* uv, glm
 }
 
 std::vector<glm::vec3> LimitSurface::color_positions(const ColorLayout& layout) const {
+    impl_->check_layout(layout);
+    std::vector<glm::vec3> out(layout.num_colors());
+    tbb::parallel_for(tbb::blocked_range<uint64_t>(0, out.size(), kPositionGrain),
+                      [&](const tbb::blocked_range<uint64_t>& r) {
+                          positions_unchecked(layout, r.begin(), r.end(), out.data() + r.begin());
+                      });
+    return out;
+}
+
+void LimitSurface::color_positions(const ColorLayout& layout, uint64_t begin, uint64_t end,
+                                   glm::vec3* out) const {
+    impl_->check_layout(layout);
+    if (begin > end || end > layout.num_colors())
+        throw Error(ErrorCode::invalid_argument,
+                    "colors [" + std::to_string(begin) + ", " + std::to_string(end) +
+                        ") are outside the layout's " + std::to_string(layout.num_colors()));
+    positions_unchecked(layout, begin, end, out);
+}
+
+void LimitSurface::positions_unchecked(const ColorLayout& layout, uint64_t begin, uint64_t end,
+                                       glm::vec3* out) const {
     const Impl& m = *impl_;
     const Topology& t = layout.topology();
-    if (t.fingerprint() != m.topology->fingerprint())
-        throw Error(ErrorCode::invalid_argument, "the color layout belongs to another cage");
-    // Span faces are quads under either division: only a polygon part needs the scheme's.
-    if (m.num_polygon_faces > 0 && layout.division() != division())
-        throw Error(ErrorCode::invalid_argument,
-                    std::string("the color layout divides faces as '") + to_string(layout.division()) +
-                        "' but the " + to_string(m.scheme) + " surface needs '" +
-                        to_string(division()) + "'");
-    std::vector<FacePoint> pts(layout.num_colors());
-    std::vector<uint8_t> on_surface(pts.size(), 1);
-    for (uint64_t i = 0; i < pts.size(); ++i) {
+    for (uint64_t i = begin; i < end; ++i) {
         const ColorSite s = layout.locate(i);
         // A point on a face that is not a hole, preferring the lowest face index.
         FacePoint p{kInvalidIndex, 0, 0.0f, 0.0f};
@@ -519,28 +552,35 @@ std::vector<glm::vec3> LimitSurface::color_positions(const ColorLayout& layout) 
         } else if (!m.hole[s.element]) {
             p = layout.site_point(s);
         }
-        if (p.face == kInvalidIndex) {
-            on_surface[i] = 0;
-            p = layout.site_point(s);
+        glm::vec3& o = out[i - begin];
+        if (p.face != kInvalidIndex) {  // on the surface
+            validate(p, i);
+            LimitPoint limit{};
+            if (m.is_span(p.face)) {
+                m.evaluate_span(p, limit);
+            } else {
+                m.evaluate_polygon(to_ptex(p), m.subfaces(p.face) > 1, limit);
+            }
+            o = glm::vec3(limit.position);
+            continue;
         }
-        pts[i] = p;
+        // Only on holes, or an unused vertex (whose index is its vertex).
+        p = layout.site_point(s);
+        o = p.face == kInvalidIndex ? m.cage_positions[i]
+                                    : cage_position(m.cage_geometry, layout, p);
     }
-    std::vector<glm::vec3> out(pts.size());
-    std::vector<FacePoint> live;
-    std::vector<size_t> where;
-    for (size_t i = 0; i < pts.size(); ++i) {
-        if (on_surface[i]) {
-            live.push_back(pts[i]);
-            where.push_back(i);
-        } else {
-            // Only on holes, or an unused vertex (whose index is its vertex).
-            out[i] = pts[i].face == kInvalidIndex ? m.cage_positions[i]
-                                                  : cage_position(m.cage_geometry, layout, pts[i]);
-        }
-    }
-    const auto limit = evaluate(live);
-    for (size_t k = 0; k < live.size(); ++k) out[where[k]] = glm::vec3(limit[k].position);
-    return out;
+}
+
+void LimitSurface::fill(MeshColors& colors, const FillFunction& fn,
+                        const ProgressFunction& progress) const {
+    const ColorLayout& layout = colors.layout();
+    impl_->check_layout(layout);
+    fill_from_positions(
+        colors,
+        [&](uint64_t begin, uint64_t end, glm::vec3* out) {
+            positions_unchecked(layout, begin, end, out);
+        },
+        fn, progress);
 }
 
 }  // namespace meshcolors::subdiv

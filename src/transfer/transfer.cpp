@@ -35,7 +35,7 @@ void check_pair(const char* which, const Cage& cage, const ColorLayout& layout,
     if (surface->topology()->num_faces() != cage.num_faces())
         fail(name + ": its surface has " + std::to_string(surface->topology()->num_faces()) +
              " faces");
-    if (surface->division() != layout.division())
+    if (!divisions_agree(layout.topology(), surface->division(), layout.division()))
         fail(name + ": the colors' face division is " + std::string(to_string(layout.division())) +
              " but the surface's " + to_string(surface->division()));
 }

@@ -37,8 +37,9 @@ class MemoryCliTest : public CliFixture {
 };
 
 TEST_F(MemoryCliTest, NewRefusesColorsBeyondTheAddressSpaceLimit) {
-    // 6 faces at R = 8192: 402,653,186 u8 RGB colors and what their limit positions take
-    // on the way (about 150 bytes each), under a 1 GiB address space.
+    // 6 faces at R = 8192 on the Catmull-Clark surface (the file name's scheme):
+    // 402,653,186 u8 RGB colors, 1.2 GB (the limit positions are computed chunk by chunk
+    // and need nothing per color), under a 1 GiB address space.
     const std::vector<std::string> limit{"/usr/bin/prlimit", "--as=1073741824", "--"};
     const RunResult r = run_cli({"new", cube(), "--resolution", "8192", "--fill", "constant:0.5",
                                  "--out", path("big.mcol")},

@@ -119,6 +119,47 @@ TEST_F(RtCliTest, CrackcheckMeshColorsIsWatertight) {
     EXPECT_NE(r.out.find("\"watertight\": true"), std::string::npos);
 }
 
+// On a cage without triangles the two face divisions are one lattice: colors made on the
+// cage's polygons ('natural') render and crackcheck on the Catmull-Clark surface
+// ('quads'), as `new --scheme none` on the billion-color torus needs. A cage with a
+// triangle still refuses them, naming both divisions.
+TEST_F(RtCliTest, NaturalColorsOfAnAllQuadCageFitTheCatmarkSurface) {
+    const std::string natural = path("natural.mcol");
+    run_ok({"new", kRighthanded, "--scheme", "none", "--resolution", "6", "--fill", "noise",
+            "--channels", "1", "--type", "f32", "--out", natural, "--quiet"});
+    EXPECT_EQ(
+        json_string(run_ok({"info", kRighthanded, "--colors", natural, "--json"}), "division"),
+        "natural");
+    RunResult r = run({"render", kRighthanded, "--scheme", "catmark", "--colors", natural, "--size",
+                       "48x32", "--out", path("r.png"), "--quiet"});
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(fs::exists(path("r.png")));
+    r = run({"crackcheck", kRighthanded, "--scheme", "catmark", "--displacement", natural,
+             "--scale", "0.01", "--views", "1", "--size", "48", "--json", "--quiet"});
+    EXPECT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("\"watertight\": true"), std::string::npos) << r.out;
+    write_text(path("points.txt"), "0 0.5 0.5\n");
+    EXPECT_EQ(run({"sample", natural, "--cage", kRighthanded, "--scheme", "catmark", "--at",
+                   path("points.txt"), "--quiet"})
+                  .status,
+              0);
+
+    const std::string nonquads = data_path("opensubdiv-shapes/catmark_nonquads.obj");
+    const std::string tri = path("tri.mcol");
+    run_ok({"new", nonquads, "--scheme", "none", "--resolution", "4", "--fill", "noise",
+            "--channels", "1", "--type", "f32", "--out", tri, "--quiet"});
+    for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+             {"render", nonquads, "--scheme", "catmark", "--colors", tri, "--size", "32x32",
+              "--out", path("t.png")},
+             {"crackcheck", nonquads, "--scheme", "catmark", "--displacement", tri, "--scale",
+              "0.01", "--views", "1", "--size", "32", "--image", path("t.png")}}) {
+        r = run(args);
+        meshcolors::testing::expect_one_line_error(
+            r, 2, {tri, "divides faces as 'natural' but the catmark surface needs 'quads'"});
+        EXPECT_FALSE(fs::exists(path("t.png")));
+    }
+}
+
 TEST_F(RtCliTest, CrackcheckTextureFindsCracksAndWritesTheOverlay) {
     // A texture whose values jump at the UV seams: the cow's own color texture (red).
     const RunResult r = run({"crackcheck", kRighthanded, "--displacement-texture",

@@ -236,6 +236,80 @@ TEST(Layout, ColorsSitAtTheirSites) {
     }
 }
 
+// The two face divisions differ only on triangles: on a cage without one they are the
+// same lattice (face shapes, sub-faces, offsets, every color's site, the weights of every
+// point), so colors of either fit a surface of the other (divisions_agree). On a cage with
+// a triangle they are two lattices, and divisions_agree says so.
+TEST(Layout, DivisionsAgreeExactlyOnCagesWithoutTriangles) {
+    uint32_t without = 0, with = 0;
+    for (const auto& c : loaded_cages()) {
+        SCOPED_TRACE(c.name);
+        const Topology& t = *c.topology;
+        bool triangles = false;
+        for (uint32_t f = 0; f < t.num_faces(); ++f) triangles |= t.face_size(f) == 3;
+        for (FaceDivision d : {FaceDivision::natural, FaceDivision::quads})
+            EXPECT_TRUE(divisions_agree(t, d, d));
+        ASSERT_EQ(divisions_agree(t, FaceDivision::natural, FaceDivision::quads), !triangles);
+        ASSERT_EQ(divisions_agree(t, FaceDivision::quads, FaceDivision::natural), !triangles);
+        if (triangles) {
+            ++with;
+            EXPECT_NE(ColorLayout::uniform(c.topology, 4, Positioning::quad, FaceDivision::natural)
+                          .num_colors(),
+                      ColorLayout::uniform(c.topology, 4, Positioning::quad, FaceDivision::quads)
+                          .num_colors());
+            continue;
+        }
+        ++without;
+        for (int trial = 0; trial < 3; ++trial) {
+            // The same resolutions under both divisions (one seed per trial).
+            auto make = [&](FaceDivision d) {
+                std::mt19937 rng(100 + trial);
+                return trial == 0 ? ColorLayout::uniform(c.topology, 5, Positioning::quad, d)
+                                  : testing::random_layout(c.topology, rng, 9, trial == 2, true,
+                                                           Positioning::quad, d);
+            };
+            const ColorLayout n = make(FaceDivision::natural), q = make(FaceDivision::quads);
+            ASSERT_EQ(n.num_colors(), q.num_colors());
+            ASSERT_EQ(n.num_edge_colors(), q.num_edge_colors());
+            for (uint32_t e = 0; e < t.num_edges(); ++e)
+                ASSERT_EQ(n.edge_color_offset(e), q.edge_color_offset(e)) << "edge " << e;
+            for (uint32_t f = 0; f < t.num_faces(); ++f) {
+                ASSERT_EQ(n.face_shape(f), q.face_shape(f)) << "face " << f;
+                ASSERT_EQ(n.face_color_offset(f), q.face_color_offset(f)) << "face " << f;
+                ASSERT_EQ(n.face_color_count(f), q.face_color_count(f)) << "face " << f;
+                ASSERT_EQ(n.num_subfaces(f), q.num_subfaces(f)) << "face " << f;
+                ASSERT_EQ(n.lattice_resolution(f), q.lattice_resolution(f)) << "face " << f;
+            }
+            for (uint64_t i = 0; i < n.num_colors(); ++i) {
+                const ColorSite s = n.locate(i);
+                ASSERT_TRUE(s == q.locate(i)) << "color " << i;
+                const FacePoint a = n.site_point(s), b = q.site_point(s);
+                ASSERT_TRUE(a.face == b.face && a.sub == b.sub && a.u == b.u && a.v == b.v)
+                    << "color " << i;
+            }
+            // The same colors evaluate to the same bits at the same points, both filters.
+            std::mt19937 rng(200 + trial);
+            const MeshColors cn = testing::random_colors(n, 3, ColorType::u8, rng);
+            MeshColors cq(q, 3, ColorType::u8);
+            std::copy(cn.colors().data(), cn.colors().data() + cn.colors().size_bytes(),
+                      cq.colors().data());
+            std::uniform_real_distribution<float> d(0.0f, 1.0f);
+            std::vector<FacePoint> points;
+            for (int k = 0; k < 500; ++k) {
+                const uint32_t f = uint32_t(rng() % t.num_faces());
+                points.push_back({f, uint32_t(rng() % n.num_subfaces(f)), d(rng), d(rng)});
+            }
+            for (Filter filter : {Filter::nearest, Filter::linear}) {
+                const std::vector<float> en = evaluate(cn, points, filter);
+                const std::vector<float> eq = evaluate(cq, points, filter);
+                ASSERT_EQ(en, eq) << to_string(filter);
+            }
+        }
+    }
+    EXPECT_GT(without, 50u);  // most OpenSubdiv shapes
+    EXPECT_GT(with, 10u);     // the cow, loop_*, catmark_nonquads, ...
+}
+
 TEST(Layout, RejectsAbsurdResolutions) {
     auto quad = std::make_shared<const Topology>(
         Topology::build(4, std::vector<uint32_t>{4}, std::vector<uint32_t>{0, 1, 2, 3}));

@@ -49,6 +49,18 @@ std::vector<std::string> builtin_fill_names();
 /// Runs on TBB in fixed chunks: the same bytes for any thread count.
 void fill(MeshColors& colors, const std::vector<glm::vec3>& positions, const FillFunction& fn);
 
+/// Positions of colors [begin, end) into out[0 .. end - begin), for fill_from_positions.
+using PositionsFunction = std::function<void(uint64_t begin, uint64_t end, glm::vec3* out)>;
+
+/// Sets color i to fn(position of color i), asking `positions` for them block by block
+/// (at most 1024 colors, on the stack) inside fixed chunks on TBB: no array of positions
+/// is held, and the bytes are the same for any thread count. `positions` is called
+/// concurrently on disjoint ranges. `progress` (optional) sees colors done of
+/// num_colors() and may cancel. fill_on_cage and LimitSurface::fill are this with the
+/// cage's and the limit surface's positions.
+void fill_from_positions(MeshColors& colors, const PositionsFunction& positions,
+                         const FillFunction& fn, const ProgressFunction& progress = {});
+
 /// Sets color i to fn(cage position of color i), computing the positions chunk by chunk
 /// in place: no array of positions (12 bytes per color) is ever held, so filling costs
 /// only the colors themselves. Runs on TBB in fixed chunks (the same bytes for any thread

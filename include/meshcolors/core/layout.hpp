@@ -65,6 +65,13 @@ enum class FaceDivision : uint8_t {
     quads = 1,    ///< Catmull-Clark and bilinear: every non-quad (triangles too) divided
 };
 const char* to_string(FaceDivision d) noexcept;
+/// True when layouts of divisions `a` and `b` on `topology` are one lattice: the same
+/// division, or a cage without triangles. The two divisions differ only in how they hold
+/// a triangle (natural: a triangle lattice; quads: three sub-faces); quads and N-gons
+/// (N >= 5) get the same face shape, sub-face numbering and color order under both, so
+/// the two layouts' colors are byte for byte the same and either fits a surface of the
+/// other. O(1) when every face has one size, else one pass over the faces.
+bool divisions_agree(const Topology& topology, FaceDivision a, FaceDivision b);
 
 /// How a face holds its colors.
 enum class FaceShape : uint8_t {

@@ -8,7 +8,8 @@
 /// face with the same (u, v); sub-face k of a divided face is Ptex face
 /// Far::PtexIndices::GetFaceId(face) + k, whose corner (0,0) is the face's vertex k,
 /// (1,0) the midpoint of edge k, (1,1) the centroid. Layouts used with a surface must
-/// have the surface's division() (face_division(scheme)).
+/// have the surface's division() (face_division(scheme)), or one that is the same lattice
+/// on this cage (divisions_agree: a cage without triangles).
 ///
 /// Cages with NURBS (Cage::nurbs): span faces evaluate their patch exactly
 /// (nurbs::evaluate at the span's knot rectangle, core/nurbs_model.hpp); du and dv are
@@ -32,7 +33,10 @@
 #include <glm/vec3.hpp>
 
 #include "meshcolors/core/cage.hpp"
+#include "meshcolors/core/fill.hpp"
 #include "meshcolors/core/layout.hpp"
+#include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/core/progress.hpp"
 #include "meshcolors/core/span.hpp"
 #include "meshcolors/subdiv/scheme.hpp"
 
@@ -113,12 +117,28 @@ public:
     void evaluate_uv(Span<const FacePoint> points, glm::dvec2* uv, glm::dvec2* duv_du = nullptr,
                      glm::dvec2* duv_dv = nullptr) const;
 
-    /// Limit position of every color of `layout` (whose division must be division()),
-    /// in index order. Colors on hole faces get the position of their cage site.
+    /// Limit position of every color of `layout` (whose division must be division(), or
+    /// one that agrees with it on this cage: divisions_agree), in index order. Colors on
+    /// hole faces get the position of their cage site. On TBB; the same values for any
+    /// thread count. Holds only the positions (12 bytes per color).
     std::vector<glm::vec3> color_positions(const ColorLayout& layout) const;
+    /// The positions of colors [begin, end) of `layout` into out[0 .. end - begin): a range
+    /// of color_positions(layout), the same values, for callers that work chunk by chunk.
+    /// Single-threaded; safe to call concurrently on disjoint outputs.
+    void color_positions(const ColorLayout& layout, uint64_t begin, uint64_t end,
+                         glm::vec3* out) const;
+    /// Sets color i of `colors` to fn(limit position of color i), as core's fill_on_cage
+    /// does on the cage: positions computed and consumed chunk by chunk
+    /// (fill_from_positions), never all at once, so the fill costs only the colors. The
+    /// same bytes as fill(colors, color_positions(layout), fn) for any thread count;
+    /// `progress` (optional) sees colors done and may cancel.
+    void fill(MeshColors& colors, const FillFunction& fn,
+              const ProgressFunction& progress = {}) const;
 
 private:
     struct Impl;
+    void positions_unchecked(const ColorLayout& layout, uint64_t begin, uint64_t end,
+                             glm::vec3* out) const;
     explicit LimitSurface(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
 };
