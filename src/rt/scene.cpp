@@ -25,6 +25,11 @@ namespace meshcolors::rt {
 namespace {
 
 constexpr uint32_t kMaxEmbreeFaceSize = 15;
+// What Embree's subdivision geometry takes, measured (docs/performance.md, "A billion
+// colors"): renders of closed quad tori of 65,536 and 262,144 faces at levels 2 to 32 grow
+// by 29-32 bytes per tessellated grid point, and by about 1.3 kB per face beside them.
+constexpr uint64_t kEmbreeSubdivisionBytesPerFace = 1280;
+constexpr uint64_t kEmbreeSubdivisionBytesPerPoint = 32;
 constexpr float kEmbreeInfiniteSharpness = std::numeric_limits<float>::infinity();
 // OpenSubdiv treats sharpness >= 10 as infinitely sharp.
 constexpr float kOsdInfiniteSharpness = 10.0f;
@@ -304,6 +309,18 @@ Scene Scene::build(const Cage& cage, const subdiv::LimitSurface& surface,
                             name + ": face " + std::to_string(f) + " has " +
                                 std::to_string(topo.face_size(f)) +
                                 " corners; Embree subdivision takes at most 15");
+        // Embree tessellates every face into grids as it builds the scene: (L + 1)^2 points
+        // per quad, (L/2 + 1)^2 per sub-face of another face.
+        uint64_t grid_points = 0;
+        for (uint32_t f = 0; f < num_faces; ++f) {
+            const uint64_t n = topo.face_size(f) == 4 ? m->level : m->level / 2;
+            grid_points += (topo.face_size(f) == 4 ? 1 : topo.face_size(f)) * (n + 1) * (n + 1);
+        }
+        check_memory(name + ": Embree subdivision scene of " + std::to_string(num_faces) +
+                         " faces and " + std::to_string(grid_points) +
+                         " grid points (tessellation level " + std::to_string(m->level) + ")",
+                     num_faces * kEmbreeSubdivisionBytesPerFace +
+                         grid_points * kEmbreeSubdivisionBytesPerPoint);
         g = rtcNewGeometry(m->device, RTC_GEOMETRY_TYPE_SUBDIVISION);
         // rtcInterpolate wants a 16-byte stride: pad every vertex to 4 floats.
         auto* v4 = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,

@@ -73,7 +73,6 @@ struct LimitSurface::Impl {
     SubdivisionRules rules;
     std::vector<glm::vec3> cage_positions;
     Cage cage_geometry;  // positions and faces only, for cage_position fall-backs
-    std::unique_ptr<Far::TopologyRefiner> refiner;
     std::unique_ptr<Far::PatchTable> patches;
     std::unique_ptr<Far::PatchMap> patch_map;
     std::vector<uint32_t> ptex_base;  // first Ptex face of each face
@@ -349,27 +348,30 @@ LimitSurface LimitSurface::build(const Cage& cage, const SurfaceOptions& options
     patch_options.generateVaryingTables = false;
     patch_options.generateFVarTables = impl->uvs;
     patch_options.generateFVarLegacyLinearPatches = false;
+    // Only the build needs the refiner: evaluation reads the patch table and its points,
+    // so the surface does not keep it (on a big cage, most of the surface's memory).
+    std::unique_ptr<Far::TopologyRefiner> refiner_owner;
     {
         std::lock_guard<std::mutex> lock(g_far_mutex);
         std::string messages;
         g_far_messages = &messages;
         Far::SetErrorCallback(far_error);
         Far::SetWarningCallback(far_warning);
-        impl->refiner.reset(Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Create(
+        refiner_owner.reset(Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Create(
             desc, Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Options(type, sdc)));
-        if (impl->refiner) {
-            impl->refiner->RefineAdaptive(patch_options.GetRefineAdaptiveOptions());
-            impl->patches.reset(Far::PatchTableFactory::Create(*impl->refiner, patch_options));
+        if (refiner_owner) {
+            refiner_owner->RefineAdaptive(patch_options.GetRefineAdaptiveOptions());
+            impl->patches.reset(Far::PatchTableFactory::Create(*refiner_owner, patch_options));
         }
         Far::SetErrorCallback(nullptr);
         Far::SetWarningCallback(nullptr);
         g_far_messages = nullptr;
-        if (!impl->refiner || !impl->patches)
+        if (!refiner_owner || !impl->patches)
             fail(ErrorCode::invalid_topology,
                  "OpenSubdiv refuses the cage" + (messages.empty() ? std::string() : ": " + messages));
     }
 
-    Far::PtexIndices ptex(*impl->refiner);
+    Far::PtexIndices ptex(*refiner_owner);
     impl->num_ptex = uint32_t(ptex.GetNumFaces());
     for (uint32_t f = 0; f < num_polygons; ++f)
         impl->ptex_base[f] = uint32_t(ptex.GetFaceId(int(f)));
@@ -381,7 +383,7 @@ LimitSurface LimitSurface::build(const Cage& cage, const SurfaceOptions& options
 
     // Points the patches use, in double: every refined vertex (adaptive patches sit on
     // refined levels), interpolated level by level, followed by the local end-cap points.
-    const Far::TopologyRefiner& refiner = *impl->refiner;
+    const Far::TopologyRefiner& refiner = *refiner_owner;
     const auto* local = impl->patches->GetLocalPointStencilTable<double>();
     const size_t num_refined = size_t(refiner.GetNumVerticesTotal());
     const size_t num_local = local ? size_t(local->GetNumStencils()) : 0;
