@@ -403,14 +403,21 @@ TEST_F(RobustnessCliTest, RenderTakesTheSchemeTheColorsWereMadeFor) {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("scheme: loop (the natural face division of " + colors), std::string::npos)
         << r.err;
-    // A mismatch names the fix that fits.
+    // On a cage without triangles either division fits (the same lattice): the cube's
+    // colors made on its polygons render on its Catmull-Clark surface.
     const std::string cube_none = new_colors(cube(), "cube.mcol", {"--scheme", "none"});
-    expect_failure(
-        2, {"render", cube(), "--colors", cube_none, "--out", path("cube.png"), "--size", "32"},
-        {"cube.mcol", "--scheme catmark"});
+    const RunResult cube_render = run({"render", cube(), "--colors", cube_none, "--out",
+                                       path("cube.png"), "--size", "32", "--quiet"});
+    EXPECT_EQ(cube_render.status, 0) << cube_render.err;
+    // On one with triangles a mismatch names the fix that fits.
+    const std::string nonquads = data_path("opensubdiv-shapes/catmark_nonquads.obj");
+    const std::string none = new_colors(nonquads, "nonquads.mcol", {"--scheme", "none"});
+    expect_failure(2,
+                   {"render", nonquads, "--colors", none, "--out", path("nq.png"), "--size", "32"},
+                   {"nonquads.mcol", "--scheme catmark"});
     // sample and unbake can work on the cage's own polygons: --scheme none fits too.
     const RunResult sampled =
-        run({"sample", cube_none, "--cage", cube(), "--at", "-"});  // the name says catmark
+        run({"sample", none, "--cage", nonquads, "--at", "-"});  // the name says catmark
     EXPECT_EQ(sampled.status, 2);
     EXPECT_NE(sampled.err.find("use --scheme none (the cage's own polygons)"), std::string::npos)
         << sampled.err;

@@ -90,7 +90,8 @@ TEST_F(TransferCliTest, BadInputGivesOneLineAndWritesNothing) {
         {{"--to", path("edited.obj"), "--max-distance", "-1"}, 2, "--max-distance"},
         {{"--to", path("edited.obj"), "--max-distance", "abc"}, 2, "--max-distance"},
         {{"--to", path("edited.obj"), "--resolution", "0"}, 2, "--resolution"},
-        {{"--to", path("edited.obj"), "--scheme", "loop"}, 2, "loop"},
+        // Either face division fits the cube (no triangles); Loop itself refuses it.
+        {{"--to", path("edited.obj"), "--scheme", "loop"}, 2, "the Loop scheme needs triangles"},
     };
     for (const Case& c : cases) {
         std::vector<std::string> args = {

@@ -180,11 +180,29 @@ TEST(ResolutionsForDensity, BadArgumentsGiveClearErrors) {
         EXPECT_NE(std::string(e.what()).find("face " + std::to_string(b.cage.num_faces())),
                   std::string::npos);
     }
-    const FaceDivision other =
-        b.layout.division() == FaceDivision::quads ? FaceDivision::natural : FaceDivision::quads;
-    const ColorLayout wrong =
-        ColorLayout::uniform(b.surface.topology(), 1, Positioning::quad, other);
-    EXPECT_THROW(resolutions_for_density(&b.surface, b.cage, wrong, ok, 1.0), Error);
+    // A layout of the other face division: refused on a cage with a triangle, where it is
+    // another lattice; accepted on one without, where the two are the same (divisions_agree).
+    bool refused = false, accepted = false;
+    for (const Built& c : built()) {
+        const FaceDivision other = c.layout.division() == FaceDivision::quads
+                                       ? FaceDivision::natural
+                                       : FaceDivision::quads;
+        const ColorLayout wrong =
+            ColorLayout::uniform(c.surface.topology(), 1, Positioning::quad, other);
+        if (divisions_agree(*c.surface.topology(), other, c.layout.division())) {
+            EXPECT_EQ(resolutions_for_density(&c.surface, c.cage, wrong, ok, 1.0),
+                      resolutions_for_density(&c.surface, c.cage, c.layout, ok, 1.0))
+                << c.name;
+            accepted = true;
+        } else {
+            EXPECT_THROW(resolutions_for_density(&c.surface, c.cage, wrong, ok, 1.0), Error)
+                << c.name;
+            refused = true;
+        }
+        if (refused && accepted) break;
+    }
+    EXPECT_TRUE(refused);
+    EXPECT_TRUE(accepted);
 }
 
 }  // namespace

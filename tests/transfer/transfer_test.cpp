@@ -335,12 +335,17 @@ TEST(Transfer, BadArgumentsGiveClearErrors) {
     o = {};
     o.seed_tessellation = 0;
     EXPECT_NE(message(cube, o).find("seed tessellation"), std::string::npos);
+    // Colors of another face division than the surface's: accepted where the two are one
+    // lattice (the cube has no triangles), refused where they are not (the cow's
+    // triangles).
     const LimitSurface s = LimitSurface::build(cube, options_for(Scheme::catmark));
-    const ColorLayout natural = ColorLayout::uniform(s.topology(), 2);  // not the surface's?
-    if (natural.division() != s.division()) {
-        const MeshColors mn(natural, 1, ColorType::u8);
-        EXPECT_THROW(transfer_colors(mn, cube, &s, natural, cube, nullptr), Error);
-    }
+    const ColorLayout natural = ColorLayout::uniform(s.topology(), 2);
+    const MeshColors mn(natural, 1, ColorType::u8);
+    EXPECT_NO_THROW((void)transfer_colors(mn, cube, &s, natural, cube, nullptr));
+    const LimitSurface cs = LimitSurface::build(cow, options_for(Scheme::catmark));
+    const ColorLayout cow_natural = ColorLayout::uniform(cs.topology(), 2);
+    const MeshColors cn(cow_natural, 1, ColorType::u8);
+    EXPECT_THROW((void)transfer_colors(cn, cow, &cs, cow_natural, cow, nullptr), Error);
     EXPECT_EQ(message(cube, {}), "no error");
 }
 
