@@ -126,9 +126,14 @@ PY
         gl)
             run gl "$mc" render "$cage" --colors "$colors" --backend gl --size 1024x1024 \
                 --filter trilinear --out "$out/gl.png" ;;
+        # Embree's subdivision geometry tessellates every face as it builds the scene, about
+        # 1.3 kB per face and 32-48 bytes per grid point: at the default level 16 (289 points
+        # a face) 11-16 GB for 1M faces, which does not fit (render refuses it before
+        # building). Level 2 (9 points, 1.8 GB) is finer than the image: 1M faces on 1024^2
+        # pixels.
         embree)
             run embree "$mc" render "$cage" --scheme catmark --colors "$colors" --size 1024x1024 \
-                --out "$out/embree.png" ;;
+                --tessellation 2 --out "$out/embree.png" ;;
         # The displacement: the colors' first channel, the geometric test of the 2M edges
         # and 4 views at 256² of a scene tessellated at level 2 per cage edge.
         crackcheck)

@@ -25,11 +25,13 @@ namespace meshcolors::rt {
 namespace {
 
 constexpr uint32_t kMaxEmbreeFaceSize = 15;
-// What Embree's subdivision geometry takes, measured (docs/performance.md, "A billion
-// colors"): renders of closed quad tori of 65,536 and 262,144 faces at levels 2 to 32 grow
-// by 29-32 bytes per tessellated grid point, and by about 1.3 kB per face beside them.
+// What Embree's subdivision geometry takes (docs/performance.md, "A billion colors"):
+// renders of closed quad tori of 65,536 and 262,144 faces at levels 2 to 32 grow by 29-32
+// bytes of peak RSS per tessellated grid point, and by about 1.3 kB per face beside them;
+// on 1,048,576 faces at level 16 (303M points) Embree ran out of a 12 GiB address space
+// with 10.5 GB resident, so what it maps is more: the estimate takes 48 bytes a point.
 constexpr uint64_t kEmbreeSubdivisionBytesPerFace = 1280;
-constexpr uint64_t kEmbreeSubdivisionBytesPerPoint = 32;
+constexpr uint64_t kEmbreeSubdivisionBytesPerPoint = 48;
 constexpr float kEmbreeInfiniteSharpness = std::numeric_limits<float>::infinity();
 // OpenSubdiv treats sharpness >= 10 as infinitely sharp.
 constexpr float kOsdInfiniteSharpness = 10.0f;
