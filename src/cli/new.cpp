@@ -24,15 +24,15 @@ std::string fill_names() {
 /// scheme, on the cage polygons without one; either way the positions are computed chunk
 /// by chunk into the colors (fill_from_positions): nothing beside them.
 void fill_colors(MeshColors& colors, const LoadedCage& cage,
-                 const std::optional<subdiv::Scheme>& scheme, const FillFunction& function,
+                 const std::optional<subdiv::LimitSurface>& surface, const FillFunction& function,
                  const Args& args) {
     // Progress (and interruption) only where the fill takes a while: small runs stay silent.
     constexpr uint64_t kProgressColors = uint64_t(1) << 22;
     ProgressLine progress("new: fill", args.has("quiet"));
     const ProgressFunction report =
         colors.num_colors() >= kProgressColors ? progress.callback() : ProgressFunction();
-    if (!scheme) return fill_on_cage(colors, cage.cage, function, report);
-    build_surface(cage, *scheme, args).fill(colors, function, report);
+    if (!surface) return fill_on_cage(colors, cage.cage, function, report);
+    surface->fill(colors, function, report);
 }
 
 int run_new(const Args& args) {
@@ -65,12 +65,15 @@ int run_new(const Args& args) {
 
     ColorLayout layout =
         ColorLayout::uniform(loaded.topology, resolution, positioning, division_for(scheme));
-    // The fill holds nothing per color beside the colors, with a scheme too (the limit
-    // surface's patches are per face, like the topology).
+    // The surface first: its build's scratch (OpenSubdiv's refiner) is gone before the
+    // colors exist, and the memory check sees what the surface holds. The fill holds
+    // nothing per color beside the colors, with a scheme too.
+    std::optional<subdiv::LimitSurface> surface;
+    if (scheme) surface.emplace(build_surface(loaded, *scheme, args));
     check_memory("new: " + std::to_string(layout.num_colors()) + " colors",
                  layout.num_colors() * channels * bytes_per_channel(type));
     MeshColors colors(std::move(layout), channels, type);
-    fill_colors(colors, loaded, scheme, function, args);
+    fill_colors(colors, loaded, surface, function, args);
     save_mesh_colors(out_path, colors, args);  // atomic: no partial file on failure
 
     if (!args.has("quiet")) {
