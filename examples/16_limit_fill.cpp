@@ -39,8 +39,8 @@ int main() {
         const mc::Cage torus = mc::io::read_cage(shapes + "catmark_torus.obj");
         const mc::subdiv::LimitSurface surface = mc::subdiv::LimitSurface::build(torus);
         const mc::Topology& topology = *surface.topology();
-        const bool agree = mc::divisions_agree(topology, mc::FaceDivision::natural,
-                                               mc::FaceDivision::quads);
+        const bool agree =
+            mc::divisions_agree(topology, mc::FaceDivision::natural, mc::FaceDivision::quads);
         std::printf("%s: %u faces, natural and quads divisions %s\n", torus.name.c_str(),
                     topology.num_faces(), agree ? "agree (no triangles)" : "differ");
 
@@ -50,8 +50,8 @@ int main() {
         mc::MeshColors reference;
         bool same = agree;
         for (mc::FaceDivision division : {mc::FaceDivision::quads, mc::FaceDivision::natural}) {
-            const mc::ColorLayout layout = mc::ColorLayout::uniform(
-                surface.topology(), 16, mc::Positioning::quad, division);
+            const mc::ColorLayout layout =
+                mc::ColorLayout::uniform(surface.topology(), 16, mc::Positioning::quad, division);
             mc::MeshColors chunked(layout, 3, mc::ColorType::u8);
             surface.fill(chunked, noise);  // positions chunk by chunk
             mc::MeshColors at_once(layout, 3, mc::ColorType::u8);

@@ -350,7 +350,7 @@ LimitSurface LimitSurface::build(const Cage& cage, const SurfaceOptions& options
     patch_options.generateFVarLegacyLinearPatches = false;
     // Only the build needs the refiner: evaluation reads the patch table and its points,
     // so the surface does not keep it (with `new --scheme` building the surface before
-    // the colors, that took 197 MB off the peak on a 1M-quad torus).
+    // the colors, that took 192 MiB off the peak on a 1M-quad torus).
     std::unique_ptr<Far::TopologyRefiner> refiner_owner;
     {
         std::lock_guard<std::mutex> lock(g_far_mutex);

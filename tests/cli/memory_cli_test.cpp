@@ -114,11 +114,11 @@ TEST_F(MemoryCliTest, EveryLargeStageChecksBeforeAllocating) {
                       "Embree scene of 25350 points", source);
     EXPECT_FALSE(std::filesystem::exists(path("cracks.png")));
     // Embree's own subdivision geometry (catmark): 6 x 65^2 grid points at level 64.
-    expect_cannot_fit(run_limited({"render", cube(), "--scheme", "catmark", "--colors", tiny,
-                                   "--tessellation", "64", "--size", "32x32", "--out",
-                                   path("subdiv.png")},
-                                  "256K"),
-                      "Embree subdivision scene of 6 faces and 25350 grid points", source);
+    expect_cannot_fit(
+        run_limited({"render", cube(), "--scheme", "catmark", "--colors", tiny, "--tessellation",
+                     "64", "--size", "32x32", "--out", path("subdiv.png")},
+                    "256K"),
+        "Embree subdivision scene of 6 faces and 25350 grid points", source);
     EXPECT_FALSE(std::filesystem::exists(path("subdiv.png")));
     // The same commands with room to spare succeed.
     EXPECT_EQ(run_limited({"info", cube(), "--colors", big, "--quiet"}, "1G").status, 0);
@@ -128,12 +128,12 @@ TEST_F(MemoryCliTest, EveryLargeStageChecksBeforeAllocating) {
                     "1G")
             .status,
         0);
-    EXPECT_EQ(run_limited({"render", cube(), "--scheme", "catmark", "--colors", tiny,
-                           "--tessellation", "64", "--size", "32x32", "--out",
-                           path("subdiv.png"), "--quiet"},
-                          "1G")
-                  .status,
-              0);
+    EXPECT_EQ(
+        run_limited({"render", cube(), "--scheme", "catmark", "--colors", tiny, "--tessellation",
+                     "64", "--size", "32x32", "--out", path("subdiv.png"), "--quiet"},
+                    "1G")
+            .status,
+        0);
 }
 
 }  // namespace
