@@ -8,6 +8,7 @@
 
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/evaluate.hpp"
+#include "meshcolors/core/memory.hpp"
 #include "meshcolors/core/mipmap.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
@@ -34,11 +35,16 @@ glm::vec3 rgb_of(const float* values, uint32_t channels) {
 
 }  // namespace
 
-ColorSource ColorSource::from_mesh_colors(std::shared_ptr<const MeshColors> colors) {
+ColorSource ColorSource::from_mesh_colors(std::shared_ptr<const MeshColors> colors,
+                                          bool mip_chain) {
     if (!colors) throw Error(ErrorCode::invalid_argument, "shading: no mesh colors");
     ColorSource s;
     s.chain_.push_back(colors);
-    if (colors->layout().is_power_of_two()) {
+    if (mip_chain && colors->layout().is_power_of_two()) {
+        // build_mip_chain copies level 0 beside the coarser levels (a third of it).
+        const uint64_t bytes = colors->colors().size_bytes();
+        check_memory("the mip chain of " + std::to_string(colors->num_colors()) + " colors",
+                     bytes + bytes / 3);
         std::vector<MeshColors> chain = build_mip_chain(*colors);
         for (size_t l = 1; l < chain.size(); ++l)
             s.chain_.push_back(std::make_shared<const MeshColors>(std::move(chain[l])));

@@ -145,6 +145,33 @@ TEST(RenderTest, DisplacedRendersAndErrors) {
     }
 }
 
+// Nearest and bilinear read level 0 only: a source without the mip chain (what `render`
+// asks for unless the filter is trilinear, so a billion colors need no second copy)
+// renders the same bytes, and trilinear refuses it.
+TEST(RenderTest, WithoutTheMipChainNearestAndBilinearAreTheSame) {
+    const auto s = shape("catmark_torus");
+    const auto colors = testing::noise_colors(*s, 8);
+    const rt::Scene scene = rt::Scene::build(s->cage, *s->surface, {});
+    const rt::ColorSource with = rt::ColorSource::from_mesh_colors(colors);
+    const rt::ColorSource without = rt::ColorSource::from_mesh_colors(colors, false);
+    EXPECT_TRUE(with.has_mip_chain());
+    EXPECT_FALSE(without.has_mip_chain());
+    EXPECT_EQ(without.num_levels(), 1u);
+    for (TextureFilter filter : {TextureFilter::nearest, TextureFilter::bilinear}) {
+        rt::RenderOptions o;
+        o.width = 48;
+        o.height = 32;
+        o.filter = filter;
+        const rt::RenderResult a = rt::render(scene, with, o), b = rt::render(scene, without, o);
+        EXPECT_GT(a.hits, 100u);
+        EXPECT_EQ(a.rgba, b.rgba) << int(filter);
+    }
+    rt::RenderOptions o;
+    o.width = o.height = 16;
+    o.filter = TextureFilter::trilinear;
+    EXPECT_THROW(rt::render(scene, without, o), Error);
+}
+
 // Supersampling (samples_per_axis S): every pixel is the mean of its S x S sub-pixel rays,
 // so each pixel equals the mean of the S x S block of a one-ray render S times larger
 // (the same rays), silhouette pixels get partial coverage, and the image is the same for

@@ -44,9 +44,12 @@ struct Lighting {
 class ColorSource {
   public:
     /// Mesh colors (1 channel: grey; 2: grey from channel 0; 3 or more: RGB from the first
-    /// three). The mip chain for trilinear filtering is built here when every resolution is
-    /// a power of two (has_mip_chain()).
-    static ColorSource from_mesh_colors(std::shared_ptr<const MeshColors> colors);
+    /// three). The mip chain for trilinear filtering is built here when `mip_chain` is set
+    /// and every resolution is a power of two (has_mip_chain()); it costs a copy of the
+    /// colors on the way and a third of them kept (checked first: core/memory.hpp). Without
+    /// it the source holds `colors` alone, which is all nearest and bilinear read.
+    static ColorSource from_mesh_colors(std::shared_ptr<const MeshColors> colors,
+                                        bool mip_chain = true);
     /// A texture through the limit UVs of `surface` (must have UVs, outlive the source and
     /// stay where it is).
     static ColorSource from_texture(std::shared_ptr<const Texture> texture,
