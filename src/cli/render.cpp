@@ -61,10 +61,10 @@ RenderOutput render_embree(const RenderJob& job) {
     so.progress = building->callback();
     const rt::Scene scene = rt::Scene::build(job.cage.cage, *job.surface, so);
     building.reset();
-    const rt::ColorSource source = job.colors
-                                       ? rt::ColorSource::from_mesh_colors(
-                                             job.colors, job.filter == TextureFilter::trilinear)
-                                       : rt::ColorSource::from_texture(job.texture, *job.surface);
+    const rt::ColorSource source =
+        job.colors
+            ? rt::ColorSource::from_mesh_colors(job.colors, job.filter == TextureFilter::trilinear)
+            : rt::ColorSource::from_texture(job.texture, *job.surface);
     rt::RenderOptions ro;
     ro.width = job.width;
     ro.height = job.height;

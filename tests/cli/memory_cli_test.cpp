@@ -101,39 +101,34 @@ TEST_F(MemoryCliTest, EveryLargeStageChecksBeforeAllocating) {
                                   "4K"),
                       "GL render of 98 colors", source);
     EXPECT_FALSE(std::filesystem::exists(path("gl.png")));
-    expect_cannot_fit(
-        run_limited({"render", cube(), "--scheme", "bilinear", "--colors", tiny, "--tessellation",
-                     "64", "--size", "32x32", "--out", path("embree.png")},
-                    "256K"),
-        "Embree scene of 25350 points", source);
-    EXPECT_FALSE(std::filesystem::exists(path("embree.png")));
+    // Embree renders at level 64: triangle grids (bilinear) and Embree's own subdivision
+    // geometry (catmark), 6 x 65^2 grid points either way; refused in 256K, run in 1G.
+    struct EmbreeCase {
+        const char* scheme;
+        std::string stage;
+    };
+    const std::vector<EmbreeCase> embree = {
+        {"bilinear", "Embree scene of 25350 points"},
+        {"catmark", "Embree subdivision scene of 6 faces and 25350 grid points"}};
+    auto embree_render = [&](const EmbreeCase& c, const std::string& limit) {
+        return run_limited({"render", cube(), "--scheme", c.scheme, "--colors", tiny,
+                            "--tessellation", "64", "--size", "32x32", "--out",
+                            path("embree.png"), "--quiet"},
+                           limit);
+    };
+    for (const EmbreeCase& c : embree) {
+        expect_cannot_fit(embree_render(c, "256K"), c.stage, source);
+        EXPECT_FALSE(std::filesystem::exists(path("embree.png"))) << c.scheme;
+    }
     expect_cannot_fit(run_limited({"crackcheck", cube(), "--scheme", "bilinear", "--displacement",
                                    tiny, "--scale", "0.01", "--tessellation", "64", "--views", "1",
                                    "--size", "16", "--image", path("cracks.png"), "--quiet"},
                                   "256K"),
                       "Embree scene of 25350 points", source);
     EXPECT_FALSE(std::filesystem::exists(path("cracks.png")));
-    // Embree's own subdivision geometry (catmark): 6 x 65^2 grid points at level 64.
-    expect_cannot_fit(
-        run_limited({"render", cube(), "--scheme", "catmark", "--colors", tiny, "--tessellation",
-                     "64", "--size", "32x32", "--out", path("subdiv.png")},
-                    "256K"),
-        "Embree subdivision scene of 6 faces and 25350 grid points", source);
-    EXPECT_FALSE(std::filesystem::exists(path("subdiv.png")));
     // The same commands with room to spare succeed.
     EXPECT_EQ(run_limited({"info", cube(), "--colors", big, "--quiet"}, "1G").status, 0);
-    EXPECT_EQ(
-        run_limited({"render", cube(), "--scheme", "bilinear", "--colors", tiny, "--tessellation",
-                     "64", "--size", "32x32", "--out", path("embree.png"), "--quiet"},
-                    "1G")
-            .status,
-        0);
-    EXPECT_EQ(
-        run_limited({"render", cube(), "--scheme", "catmark", "--colors", tiny, "--tessellation",
-                     "64", "--size", "32x32", "--out", path("subdiv.png"), "--quiet"},
-                    "1G")
-            .status,
-        0);
+    for (const EmbreeCase& c : embree) EXPECT_EQ(embree_render(c, "1G").status, 0) << c.scheme;
 }
 
 }  // namespace
