@@ -111,10 +111,10 @@ TEST_F(MemoryCliTest, EveryLargeStageChecksBeforeAllocating) {
         {"bilinear", "Embree scene of 25350 points"},
         {"catmark", "Embree subdivision scene of 6 faces and 25350 grid points"}};
     auto embree_render = [&](const EmbreeCase& c, const std::string& limit) {
-        return run_limited({"render", cube(), "--scheme", c.scheme, "--colors", tiny,
-                            "--tessellation", "64", "--size", "32x32", "--out",
-                            path("embree.png"), "--quiet"},
-                           limit);
+        return run_limited(
+            {"render", cube(), "--scheme", c.scheme, "--colors", tiny, "--tessellation", "64",
+             "--size", "32x32", "--out", path("embree.png"), "--quiet"},
+            limit);
     };
     for (const EmbreeCase& c : embree) {
         expect_cannot_fit(embree_render(c, "256K"), c.stage, source);
