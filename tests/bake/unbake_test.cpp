@@ -197,8 +197,16 @@ TEST(Unbake, RejectsBadSizesAndOtherCages) {
     EXPECT_THROW(
         unbake(colors, UvMap::from_cage(quad_atlas(3, 1.0f), FaceDivision::natural), options),
         Error);
-    EXPECT_THROW(
-        unbake(colors, UvMap::from_cage(quad_atlas(2, 1.0f), FaceDivision::quads), options), Error);
+    // A UV map of the other face division: the same lattice on this all-quad cage
+    // (divisions_agree), so the same image; another lattice on the cow's triangles.
+    const UnbakeResult natural =
+        unbake(colors, UvMap::from_cage(quad_atlas(2, 1.0f), FaceDivision::natural), options);
+    const UnbakeResult quads =
+        unbake(colors, UvMap::from_cage(quad_atlas(2, 1.0f), FaceDivision::quads), options);
+    EXPECT_EQ(natural.image.pixels, quads.image.pixels);
+    const MeshColors cow_colors(ColorLayout::uniform(cow().topology, 2), 3, ColorType::u8);
+    EXPECT_THROW(unbake(cow_colors, UvMap::from_cage(cow().cage, FaceDivision::quads), options),
+                 Error);
 }
 
 TEST(Psnr, KnownValues) {
