@@ -219,7 +219,7 @@ int run_paint(const Args& args) {
     std::optional<subdiv::LimitSurface> surface;
     PositionRange positions;
     if (scheme) {
-        check_scheme_fits(colors_path, layout.division(), scheme, true);
+        check_scheme_fits(colors_path, layout, scheme, true);
         surface.emplace(build_surface(loaded, *scheme, args));
         positions = [&](uint64_t b, uint64_t e, glm::vec3* out) {
             surface->color_positions(layout, b, e, out);

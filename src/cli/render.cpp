@@ -61,9 +61,10 @@ RenderOutput render_embree(const RenderJob& job) {
     so.progress = building->callback();
     const rt::Scene scene = rt::Scene::build(job.cage.cage, *job.surface, so);
     building.reset();
-    const rt::ColorSource source = job.colors
-                                       ? rt::ColorSource::from_mesh_colors(job.colors)
-                                       : rt::ColorSource::from_texture(job.texture, *job.surface);
+    const rt::ColorSource source =
+        job.colors
+            ? rt::ColorSource::from_mesh_colors(job.colors, job.filter == TextureFilter::trilinear)
+            : rt::ColorSource::from_texture(job.texture, *job.surface);
     rt::RenderOptions ro;
     ro.width = job.width;
     ro.height = job.height;
@@ -178,7 +179,8 @@ void load_atlas_job(const Args& args, RenderJob& job) {
             loaded->description.allow_inconsistent_orientation;
         job.surface = std::make_unique<subdiv::LimitSurface>(
             subdiv::LimitSurface::build(loaded->cage, options));
-        if (job.surface->division() != loaded->layout.division())
+        if (!divisions_agree(loaded->layout.topology(), job.surface->division(),
+                             loaded->layout.division()))
             throw Error(ErrorCode::corrupt_file,
                         args.required("atlas") + "/atlas.mca: scheme " + scheme +
                             " divides faces " + to_string(job.surface->division()) +

@@ -37,8 +37,9 @@ class MemoryCliTest : public CliFixture {
 };
 
 TEST_F(MemoryCliTest, NewRefusesColorsBeyondTheAddressSpaceLimit) {
-    // 6 faces at R = 8192: 402,653,186 u8 RGB colors and what their limit positions take
-    // on the way (about 150 bytes each), under a 1 GiB address space.
+    // 6 faces at R = 8192 on the Catmull-Clark surface (the file name's scheme):
+    // 402,653,186 u8 RGB colors, 1.2 GB (the limit positions are computed chunk by chunk
+    // and need nothing per color), under a 1 GiB address space.
     const std::vector<std::string> limit{"/usr/bin/prlimit", "--as=1073741824", "--"};
     const RunResult r = run_cli({"new", cube(), "--resolution", "8192", "--fill", "constant:0.5",
                                  "--out", path("big.mcol")},
@@ -100,12 +101,25 @@ TEST_F(MemoryCliTest, EveryLargeStageChecksBeforeAllocating) {
                                   "4K"),
                       "GL render of 98 colors", source);
     EXPECT_FALSE(std::filesystem::exists(path("gl.png")));
-    expect_cannot_fit(
-        run_limited({"render", cube(), "--scheme", "bilinear", "--colors", tiny, "--tessellation",
-                     "64", "--size", "32x32", "--out", path("embree.png")},
-                    "256K"),
-        "Embree scene of 25350 points", source);
-    EXPECT_FALSE(std::filesystem::exists(path("embree.png")));
+    // Embree renders at level 64: triangle grids (bilinear) and Embree's own subdivision
+    // geometry (catmark), 6 x 65^2 grid points either way; refused in 256K, run in 1G.
+    struct EmbreeCase {
+        const char* scheme;
+        std::string stage;
+    };
+    const std::vector<EmbreeCase> embree = {
+        {"bilinear", "Embree scene of 25350 points"},
+        {"catmark", "Embree subdivision scene of 6 faces and 25350 grid points"}};
+    auto embree_render = [&](const EmbreeCase& c, const std::string& limit) {
+        return run_limited(
+            {"render", cube(), "--scheme", c.scheme, "--colors", tiny, "--tessellation", "64",
+             "--size", "32x32", "--out", path("embree.png"), "--quiet"},
+            limit);
+    };
+    for (const EmbreeCase& c : embree) {
+        expect_cannot_fit(embree_render(c, "256K"), c.stage, source);
+        EXPECT_FALSE(std::filesystem::exists(path("embree.png"))) << c.scheme;
+    }
     expect_cannot_fit(run_limited({"crackcheck", cube(), "--scheme", "bilinear", "--displacement",
                                    tiny, "--scale", "0.01", "--tessellation", "64", "--views", "1",
                                    "--size", "16", "--image", path("cracks.png"), "--quiet"},
@@ -114,12 +128,7 @@ TEST_F(MemoryCliTest, EveryLargeStageChecksBeforeAllocating) {
     EXPECT_FALSE(std::filesystem::exists(path("cracks.png")));
     // The same commands with room to spare succeed.
     EXPECT_EQ(run_limited({"info", cube(), "--colors", big, "--quiet"}, "1G").status, 0);
-    EXPECT_EQ(
-        run_limited({"render", cube(), "--scheme", "bilinear", "--colors", tiny, "--tessellation",
-                     "64", "--size", "32x32", "--out", path("embree.png"), "--quiet"},
-                    "1G")
-            .status,
-        0);
+    for (const EmbreeCase& c : embree) EXPECT_EQ(embree_render(c, "1G").status, 0) << c.scheme;
 }
 
 }  // namespace
