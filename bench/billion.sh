@@ -16,6 +16,8 @@
 #     STAGE...         only these stages (default all, in this order): cage texture new
 #                      info sample edit paint pack gl embree crackcheck bake (all but
 #                      bake read new's colors; bake writes its own)
+# The environment variable BILLION_GL_OPTIONS adds options to the gl stage's render (e.g.
+# "--scheme none": the cage's polygons, for colors of the natural division; "--cells N").
 # Needs build/bin/meshcolors (scripts/build.sh; the environment variable MESHCOLORS names
 # another binary, e.g. a copy that a rebuild cannot change under a long run), oiiotool
 # (OpenImageIO's tools) and GNU time. Stages that fail are recorded with their exit status and last message line;
@@ -116,8 +118,9 @@ PY
                 --max-colors 4000000000 --out "$baked" ;;
         pack) run pack "$mc" pack "$colors" --cage "$cage" --out "$out/atlas" ;;
         gl)
+            # shellcheck disable=SC2086 # BILLION_GL_OPTIONS: words of options
             run gl "$mc" render "$cage" --colors "$colors" --backend gl --size 1024x1024 \
-                --filter trilinear --out "$out/gl.png" ;;
+                --filter trilinear ${BILLION_GL_OPTIONS:-} --out "$out/gl.png" ;;
         embree)
             run embree "$mc" render "$cage" --scheme catmark --colors "$colors" --size 1024x1024 \
                 --out "$out/embree.png" ;;

@@ -11,6 +11,17 @@
 // its page's levels in the same regions. The fragment's page is its block's
 // (AtlasBlock::page), looked up by (face, sub) in u_block_pages: constant across a face,
 // so no vertex carries it. One page is layer 0.
+//
+// Several textures: where one texture cannot hold every page (llvmpipe allocates at most
+// 2 GiB per texture), the renderer spreads the pages over MESHCOLORS_ATLAS_TEXTURES
+// (at most 8) array textures u_atlas, u_atlas1, ..., u_layers_per_texture layers each:
+// page p is layer p % u_layers_per_texture of texture p / u_layers_per_texture. Each
+// texture is its own sampler, chosen by an if-chain of constant names (no sampler array,
+// as above); the renderer compiles this file with the count it needs, 1 by default, so
+// single-texture renders run the one lookup they always did.
+#ifndef MESHCOLORS_ATLAS_TEXTURES
+#define MESHCOLORS_ATLAS_TEXTURES 1
+#endif
 
 in vec3 v_position;
 in vec3 v_normal;
@@ -24,6 +35,11 @@ flat in vec4 v_block;           // block origin (ts), resolution, open sides (bi
 flat in float v_lone_triangle;  // 1: also keep to u, v >= 0, u + v <= 1
 
 uniform sampler2DArray u_atlas;
+#if MESHCOLORS_ATLAS_TEXTURES > 1
+uniform sampler2DArray u_atlas1, u_atlas2, u_atlas3, u_atlas4, u_atlas5, u_atlas6, u_atlas7;
+uniform uint u_layers_per_texture;
+int g_texture;  // the fragment's texture (main sets it)
+#endif
 // face_block of every face (u_num_faces entries), then the page of every block.
 layout(std430, binding = 0) readonly buffer BlockPages {
     uint u_block_pages[];
@@ -45,6 +61,29 @@ uniform float u_diffuse;
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out vec4 o_id;
 
+// The fragment's texture at texel `texel` (its layer in z), or at `coord` (normalised).
+#if MESHCOLORS_ATLAS_TEXTURES > 1
+#define MESHCOLORS_PICK_TEXTURE(LOOKUP)                   \
+    if (g_texture == 1) return LOOKUP(u_atlas1);          \
+    if (g_texture == 2) return LOOKUP(u_atlas2);          \
+    if (g_texture == 3) return LOOKUP(u_atlas3);          \
+    if (g_texture == 4) return LOOKUP(u_atlas4);          \
+    if (g_texture == 5) return LOOKUP(u_atlas5);          \
+    if (g_texture == 6) return LOOKUP(u_atlas6);          \
+    if (g_texture == 7) return LOOKUP(u_atlas7);          \
+    return LOOKUP(u_atlas);
+#else
+#define MESHCOLORS_PICK_TEXTURE(LOOKUP) return LOOKUP(u_atlas);
+#endif
+vec4 atlas_fetch(ivec3 texel) {
+#define MESHCOLORS_FETCH(S) texelFetch(S, texel, 0)
+    MESHCOLORS_PICK_TEXTURE(MESHCOLORS_FETCH)
+}
+vec4 atlas_lod(vec3 coord) {
+#define MESHCOLORS_LOD(S) textureLod(S, coord, 0.0)
+    MESHCOLORS_PICK_TEXTURE(MESHCOLORS_LOD)
+}
+
 // Level l at level-0 coordinate ts: bilinear (or nearest) inside level l's own region.
 vec4 sample_level(vec2 ts, int l) {
     vec2 t = ts / exp2(float(l)) + v_td;
@@ -52,10 +91,10 @@ vec4 sample_level(vec2 ts, int l) {
     vec2 origin = u_level_origin[l];
     if (u_filter == 0) {
         ivec2 texel = ivec2(clamp(floor(t), vec2(0.0), size - 1.0) + origin);
-        return texelFetch(u_atlas, ivec3(texel, int(g_layer)), 0);
+        return atlas_fetch(ivec3(texel, int(g_layer)));
     }
     t = clamp(t, vec2(0.5), size - 0.5);
-    return textureLod(u_atlas, vec3((t + origin) / u_atlas_size, g_layer), 0.0);
+    return atlas_lod(vec3((t + origin) / u_atlas_size, g_layer));
 }
 
 // Levels floor(lambda) and floor(lambda) + 1 at ts, blended by the fraction.
@@ -96,7 +135,12 @@ void main() {
     vec2 dy = dFdy(v_ts);
     vec2 duv_dx = dFdx(v_face_uv);
     vec2 duv_dy = dFdy(v_face_uv);
-    g_layer = float(u_block_pages[u_num_faces + u_block_pages[v_face_sub.x] + v_face_sub.y]);
+    uint page = u_block_pages[u_num_faces + u_block_pages[v_face_sub.x] + v_face_sub.y];
+#if MESHCOLORS_ATLAS_TEXTURES > 1
+    g_texture = int(page / u_layers_per_texture);
+    page = page % u_layers_per_texture;
+#endif
+    g_layer = float(page);
     int coarsest = min(u_num_levels - 1, int(v_max_level));
     vec4 color;
     if (u_filter == 2) {

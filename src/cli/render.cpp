@@ -39,6 +39,7 @@ struct RenderJob {
     TextureFilter filter = TextureFilter::bilinear;
     uint32_t anisotropy = 1;  // --filter anisotropic[:N]: trilinear with N samples (gl)
     uint32_t tessellation = 16;
+    uint32_t cells = 0;  // --cells (gl): render-mesh cells per face side at most; 0: budget
     std::string out_path;
     std::string id_pass_path;  // empty: none
     bool quiet = false;
@@ -128,8 +129,11 @@ RenderOutput render_gl_backend(const RenderJob& job) {
     in.filter = job.filter;
     in.anisotropy = job.anisotropy;
     in.id_pass = !job.id_pass_path.empty();
+    in.max_cells = job.cells;
     ProgressLine progress("render: tessellation", job.quiet);
     in.progress = progress.callback();
+    ProgressLine atlas_progress("render: atlas pages", job.quiet);
+    in.atlas_progress = atlas_progress.callback();
     GlRenderOutput gl = render_gl(in);
     RenderOutput out;
     out.image = std::move(gl.image);
@@ -188,10 +192,25 @@ void load_atlas_job(const Args& args, RenderJob& job) {
 }
 
 /// `render CAGE (--colors FILE | --texture TEX)`: the cage, its limit surface and what
-/// colors it; `drawn` gets the scheme chosen and why.
-void load_cage_job(const Args& args, RenderJob& job, std::string& drawn) {
+/// colors it; `drawn` gets the scheme chosen and why. `polygons`: the backend draws the
+/// cage's own polygons with --scheme none (gl: its render mesh needs no limit surface).
+void load_cage_job(const Args& args, RenderJob& job, std::string& drawn, bool polygons) {
     const std::string& cage_path = args.single_positional("CAGE");
     job.cage = load_cage(cage_path, args);
+    if (polygons && args.value_or("scheme", "") == "none") {
+        drawn = "scheme: none (the --scheme option: the cage's own polygons)";
+        if (const std::string* path = args.value("colors")) {
+            job.colors = std::make_shared<const MeshColors>(
+                load_mesh_colors(*path, job.cage.topology, args));
+            check_scheme_fits(*path, job.colors->layout().division(), std::nullopt, true);
+        } else if (const std::string* texture = args.value("texture")) {
+            job.texture = std::make_shared<const rt::Texture>(
+                to_texture(io::read_image(*texture), parse_wrap(args)));
+        }
+        if (args.has("displacement"))
+            throw UsageError("render: --backend gl has no --displacement");
+        return;
+    }
     const std::string* mcol =
         args.value("colors") ? args.value("colors") : args.value("displacement");
     const SchemeChoice choice = rt_scheme(args, job.cage, mcol);
@@ -243,6 +262,11 @@ int run_render(const Args& args) {
     if (job.anisotropy > 1 && backend != render_gl_backend)
         throw UsageError("--filter " + filter + ": only --backend gl filters anisotropically");
     job.tessellation = parse_uint32("--tessellation", args.value_or("tessellation", "16"), 1, 256);
+    if (const std::string* v = args.value("cells")) {
+        if (backend != render_gl_backend)
+            throw UsageError("render: --cells needs --backend gl (the render mesh's cells)");
+        job.cells = parse_uint32("--cells", *v, 1, 1u << 16);
+    }
     if (const std::string* v = args.value("id-pass")) job.id_pass_path = *v;
     if (args.has("scale") && !args.has("displacement"))
         throw UsageError("render: --scale needs --displacement");
@@ -259,7 +283,7 @@ int run_render(const Args& args) {
         drawn = "the atlas " + args.required("atlas") +
                 ", scheme: " + job.atlas->description.scheme + " (recorded in the atlas)";
     } else {
-        load_cage_job(args, job, drawn);
+        load_cage_job(args, job, drawn, backend == render_gl_backend);
     }
 
     const RenderOutput out = backend(job);
@@ -316,6 +340,10 @@ Command render_command() {
         wrap_option(),
         {"scale", "S", "world units per displacement unit (default 1)"},
         {"tessellation", "L", "segments per cage edge, 1 to 256 (default 16; made even)"},
+        {"cells", "N",
+         "--backend gl: at most N render-mesh cells along each face side, 1 to 65536 (default: "
+         "2 per lattice cell, fewer where the mesh would exceed 8,388,608 vertices); the "
+         "texels drawn stay the same, the surface's shape gets coarser"},
         {"id-pass", "OUT.exr",
          "also write per-pixel face, sub-face, u, v and hit mask (5 float channels; face -1 "
          "where the ray misses)"},
@@ -329,7 +357,9 @@ Command render_command() {
         "bilinear_*). Else, as render needs a limit surface, the face division of the .mcol\n"
         "given (--colors, else --displacement) picks it: quads: catmark; natural on an\n"
         "all-triangle cage: loop; otherwise loop on triangle cages, catmark on the rest.\n"
-        "The summary line says which scheme was chosen and why. Colors are linear and not "
+        "The summary line says which scheme was chosen and why. --backend gl also draws the\n"
+        "cage's own polygons: --scheme none (colors of the natural division).\n"
+        "Colors are linear and not "
         "premultiplied; the background\n"
         "is transparent. Lighting: a headlight, Lambert, plus ambient.\n\n"
         "Example:\n"

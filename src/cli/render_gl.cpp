@@ -11,6 +11,7 @@
 #include "meshcolors/atlas/atlas.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/memory.hpp"
+#include "meshcolors/core/mipmap.hpp"
 #include "meshcolors/gl/renderer.hpp"
 #include "meshcolors/gl/tessellation.hpp"
 
@@ -34,47 +35,75 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
     options.id_pass = input.id_pass;
     gl::TessellationOptions tessellation;
     tessellation.subdivisions = input.subdivisions;
+    tessellation.max_cells = input.max_cells;
+    if (input.max_cells == 0) tessellation.max_vertices = kRenderVertexBudget;
     tessellation.progress = input.progress;
 
     gl::Renderer renderer;  // first: without EGL nothing else is worth doing
     gl::RenderMesh mesh;
+    uint64_t triangles = 0;
     if (input.colors != nullptr) {
-        // The atlas (float texels, a third more for its levels, and the GPU's copy), the
-        // render mesh and the GPU's copy of it.
-        const MeshColors& colors = *input.colors;
-        const gl::RenderMeshSize size =
-            gl::render_mesh_size(cage, colors.layout(), input.surface, nullptr, tessellation);
-        check_memory("GL render of " + std::to_string(colors.num_colors()) + " colors (" +
-                         std::to_string(size.vertices) + " render vertices)",
-                     colors.num_colors() *
-                             (colors.channels() * sizeof(float) +
-                              (colors.type() == ColorType::u8 ? 4 : 4 * sizeof(float))) *
-                             4 / 3 +
-                         size.bytes() + size.vertices * sizeof(gl::RenderVertex) +
-                         size.indices * sizeof(uint32_t));
         // Packed as `pack` packs (pages only above kCommonMaxTextureSize), so that `render
         // --atlas` of its directory draws the same pixels; where the GPU's texture cannot
         // hold that, pages of the largest size it does (a texture array: a layer per page).
         // The texel format follows the data: 8-bit colors in rgba8, float and half colors
         // in rgba32f (rgba8 would clip them to [0, 1] and quantise them).
-        const gl::TexelFormat format = input.colors->type() == ColorType::u8
-                                           ? gl::TexelFormat::rgba8
-                                           : gl::TexelFormat::rgba32f;
+        const MeshColors& colors = *input.colors;
+        const gl::TexelFormat format =
+            colors.type() == ColorType::u8 ? gl::TexelFormat::rgba8 : gl::TexelFormat::rgba32f;
+        // The placement alone (blocks and level sizes); the texels are filled page by page
+        // straight into the GPU's texture below.
         atlas::AtlasOptions packing;
         packing.max_height = kCommonMaxTextureSize;
-        atlas::MeshColorAtlas atlas = atlas::pack_atlas(*input.colors, packing);
+        atlas::MeshColorAtlas atlas = atlas::place_atlas(colors, packing);
+        uint64_t texture_bytes = 0;
         try {
-            renderer.set_atlas(atlas, format);
+            texture_bytes = renderer.atlas_texture_bytes(atlas, format);
         } catch (const Error& e) {
             if (e.code() != ErrorCode::unsupported) throw;
             const uint32_t page = renderer.max_atlas_page_size();
             packing.max_width = std::min(packing.max_width, page);
             packing.max_height = page;
-            atlas = atlas::MeshColorAtlas();  // the first packing is not needed any more
-            atlas = atlas::pack_atlas(*input.colors, packing);
-            renderer.set_atlas(atlas, format);
+            atlas = atlas::MeshColorAtlas();  // the first placement is not needed any more
+            atlas = atlas::place_atlas(colors, packing);
+            texture_bytes = renderer.atlas_texture_bytes(atlas, format);
         }
-        mesh = gl::tessellate(cage, input.colors->layout(), input.surface, &atlas, tessellation);
+        // What the plan holds beyond the colors: the render mesh (its counting pass, once;
+        // tessellate below takes the cap it resolved) while it is made and uploaded, then
+        // the GPU's copy of the mesh, its textures, one page of float texels and the
+        // coarser levels' mesh colors (a third of the colors) while the pages are filled.
+        const gl::RenderMeshSize size =
+            gl::render_mesh_size(cage, colors.layout(), input.surface, &atlas, tessellation);
+        tessellation.max_cells = size.max_cells;
+        tessellation.max_vertices = 0;
+        const uint64_t gpu_mesh =
+            size.vertices * sizeof(gl::RenderVertex) + size.indices * sizeof(uint32_t);
+        const uint64_t pages =
+            texture_bytes + atlas.page_values(0) * sizeof(float) + colors.colors().size_bytes() / 3;
+        check_memory("GL render of " + std::to_string(colors.num_colors()) + " colors (" +
+                         std::to_string(size.vertices) + " render vertices, " +
+                         format_bytes(texture_bytes) + " of textures in " +
+                         std::to_string(atlas.pages) + " pages)",
+                     gpu_mesh + std::max(size.bytes(), pages));
+        mesh = gl::tessellate(cage, colors.layout(), input.surface, &atlas, tessellation);
+        renderer.set_mesh(mesh);
+        triangles = mesh.num_triangles();
+        mesh = gl::RenderMesh();  // the GPU has its copy
+        // Level by level (each from the level above's mesh colors), page by page.
+        uint64_t total = 0, done = 0;
+        for (const atlas::AtlasLevelStats& s : atlas.stats) total += s.texels;
+        MeshColors coarser;
+        uint32_t coarser_level = 0;
+        renderer.set_atlas(
+            atlas, format, [&](uint32_t level, uint32_t page, std::vector<float>& texels) {
+                if (input.atlas_progress && !input.atlas_progress(done, total))
+                    throw Error(ErrorCode::cancelled, "render cancelled");
+                for (; coarser_level < level; ++coarser_level)
+                    coarser = downsample(coarser_level == 0 ? colors : coarser);
+                atlas::fill_atlas_page(level == 0 ? colors : coarser, atlas, level, page, texels);
+                done += atlas.page_values(level) / atlas.channels;
+            });
+        if (input.atlas_progress) input.atlas_progress(total, total);
         options.texture = gl::TextureKind::mesh_colors;
     } else if (input.atlas != nullptr) {
         // An atlas from disk: drawn as packed, in the texel format of its level files.
@@ -110,12 +139,16 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
             eight_bit ? gl::TexelFormat::rgba8 : gl::TexelFormat::rgba32f, input.texture_wrap);
         options.texture = gl::TextureKind::texture_2d;
     }
-    renderer.set_mesh(mesh);
+    if (input.colors == nullptr) {
+        renderer.set_mesh(mesh);
+        triangles = mesh.num_triangles();
+        mesh = gl::RenderMesh();
+    }
     const auto start = std::chrono::steady_clock::now();
     gl::RenderResult result = renderer.render(options);
     GlRenderOutput out;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    out.triangles = mesh.num_triangles();
+    out.triangles = uint32_t(triangles);
     out.device = renderer.context().description();
     out.image.width = result.color.width;
     out.image.height = result.color.height;

@@ -23,6 +23,13 @@ namespace meshcolors::cli {
 /// an atlas higher than that gets pages.
 constexpr uint32_t kCommonMaxTextureSize = 16384;
 
+/// The render mesh's vertex budget (gl::TessellationOptions::max_vertices) unless
+/// --cells sets the cells per face side: 2^23, about 8 vertices per pixel of a 1024 x 1024
+/// image. A mesh of more draws no more texels (the 4D coordinates are affine on each block)
+/// and only costs memory: the billion colors' 1M-quad torus at 2 cells per lattice cell
+/// would need 4.4 billion vertices (docs/rendering.md, "The render mesh").
+constexpr uint64_t kRenderVertexBudget = uint64_t(1) << 23;
+
 /// What the gl backend draws. Exactly one of `colors`, `atlas` and `texture_pixels` is set.
 struct GlRenderInput {
     const Cage* cage = nullptr;
@@ -44,7 +51,12 @@ struct GlRenderInput {
     bool lit = true;  ///< the rt layer's headlight (else unlit texture colors)
     bool id_pass = false;
     uint32_t subdivisions = 2;  ///< render-mesh cells per lattice cell
+    /// At most this many render-mesh cells along each face side (--cells); 0: the vertex
+    /// budget kRenderVertexBudget picks the cap where the mesh would exceed it.
+    uint32_t max_cells = 0;
     ProgressFunction progress;  ///< the render mesh's tessellation (gl::TessellationOptions)
+    /// Filling and uploading the atlas pages of `colors` (texels done of all levels).
+    ProgressFunction atlas_progress;
 };
 
 struct GlRenderOutput {
@@ -57,9 +69,13 @@ struct GlRenderOutput {
 };
 
 /// Packs the colors (or uploads the texture), tessellates and draws headless through EGL.
-/// Colors are packed as `pack` packs them (pages above kCommonMaxTextureSize), and
+/// Colors are placed as `pack` places them (pages above kCommonMaxTextureSize), and
 /// into pages of gl::Renderer::max_atlas_page_size where the GPU cannot hold that, one
-/// texture array layer each.
+/// texture array layer each; the mesh is made and uploaded first, then every page of
+/// every level is filled and uploaded on its own (gl::Renderer::set_atlas with a page
+/// function), so that the peak beyond the colors is the GPU's mesh and textures, one page
+/// of float texels and the coarser levels' colors. Throws Error(unsupported) before
+/// allocating when that does not fit (core/memory.hpp).
 /// Throws Error(unsupported) when no EGL/OpenGL 4.5 context can be created, Error for bad
 /// input (a cage without UVs for a texture, non-power-of-two resolutions).
 GlRenderOutput render_gl(const GlRenderInput& input);

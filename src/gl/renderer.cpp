@@ -24,6 +24,9 @@ namespace {
 constexpr uint32_t kMaxAtlasLevels = 16;
 /// Most samples of anisotropic filtering (the shader's loop bound).
 constexpr uint32_t kMaxAnisotropy = 16;
+/// Most array textures the atlas pages may be spread over (the shader's u_atlas,
+/// u_atlas1, ..., u_atlas7).
+constexpr uint32_t kMaxAtlasTextures = 8;
 
 GLint get_integer(GLenum name) {
     GLint value = 0;
@@ -65,6 +68,13 @@ std::vector<float> to_rgba(uint32_t width, uint32_t height, uint32_t channels, c
 
 GLenum internal_format(TexelFormat format) {
     return format == TexelFormat::rgba32f ? GL_RGBA32F : GL_RGBA8;
+}
+
+/// The pixel format of `channels` interleaved floats, uploaded as they are (the driver
+/// converts them to the texel format): 1 channel as red (swizzled to gray by the caller),
+/// 2 as red-green, 3 as RGB, 4 as RGBA; missing components read as 0 and alpha as 1.
+GLenum pixel_format(uint32_t channels) {
+    return channels == 1 ? GL_RED : channels == 2 ? GL_RG : channels == 3 ? GL_RGB : GL_RGBA;
 }
 
 /// Where every atlas level sits in the one 2D texture that holds them all.
@@ -137,7 +147,12 @@ struct Renderer::Impl {
     bool has_mesh = false;
     glm::vec3 box_min{0.0f}, box_max{0.0f};
 
-    GLuint atlas = 0;
+    std::vector<GLuint> atlas;  // array textures of layers_per_texture pages each
+    uint32_t layers_per_texture = 0;
+    uint32_t max_layers_per_texture = 0;  // set_max_atlas_layers_per_texture (0: no cap)
+    // The programs for several atlas textures (compiled by set_atlas when needed).
+    uint32_t multi_textures = 0;
+    std::unique_ptr<detail::ShaderProgram> multi_program, multi_anisotropic_program;
     GLuint block_pages = 0;  // SSBO: face_block, then every block's page
     uint32_t atlas_faces = 0, atlas_pages = 0;
     uint32_t atlas_levels = 0;
@@ -154,8 +169,8 @@ struct Renderer::Impl {
     ~Impl() {
         if (!context) return;
         context->make_current();
-        const GLuint textures[] = {atlas, texture};
-        glDeleteTextures(2, textures);
+        glDeleteTextures(GLsizei(atlas.size()), atlas.data());
+        glDeleteTextures(1, &texture);
         const GLuint buffers[] = {vbo, ibo, block_pages};
         glDeleteBuffers(3, buffers);
         glDeleteVertexArrays(1, &vao);
@@ -164,6 +179,8 @@ struct Renderer::Impl {
         glDeleteFramebuffers(1, &fbo);
         mesh_color_program.reset();
         anisotropic_program.reset();
+        multi_program.reset();
+        multi_anisotropic_program.reset();
         texture_program.reset();
     }
 
@@ -202,7 +219,7 @@ struct Renderer::Impl {
         context->make_current();
         if (!has_mesh) throw Error(ErrorCode::invalid_argument, "render: no mesh (set_mesh)");
         const bool mesh_colors = options.texture == TextureKind::mesh_colors;
-        if (mesh_colors && atlas == 0) {
+        if (mesh_colors && atlas.empty()) {
             throw Error(ErrorCode::invalid_argument, "render: no mesh color atlas (set_atlas)");
         }
         if (!mesh_colors && texture == 0) {
@@ -241,10 +258,11 @@ struct Renderer::Impl {
         glClearBufferfv(GL_DEPTH, 0, &depth_one);
 
         const bool anisotropic = options.filter == TextureFilter::trilinear && options.anisotropy > 1;
+        const bool multi = atlas.size() > 1;
         const detail::ShaderProgram& program =
             !mesh_colors  ? *texture_program
-            : anisotropic ? *anisotropic_program
-                          : *mesh_color_program;
+            : anisotropic ? *(multi ? multi_anisotropic_program : anisotropic_program)
+                          : *(multi ? multi_program : mesh_color_program);
         glUseProgram(program.id());
         glUniformMatrix4fv(program.uniform("u_view"), 1, GL_FALSE,
                            glm::value_ptr(camera.view_matrix));
@@ -258,8 +276,15 @@ struct Renderer::Impl {
         glUniform1f(program.uniform("u_ambient"), options.ambient);
         glUniform1f(program.uniform("u_diffuse"), options.diffuse);
         if (mesh_colors) {
-            glBindTextureUnit(0, atlas);
-            glUniform1i(program.uniform("u_atlas"), 0);
+            for (uint32_t t = 0; t < atlas.size(); ++t) {
+                glBindTextureUnit(t, atlas[t]);
+                const std::string name = t == 0 ? "u_atlas" : "u_atlas" + std::to_string(t);
+                glUniform1i(program.uniform(name.c_str()), GLint(t));
+            }
+            // The shader's unused samplers on unit 0 (each sampler needs a valid unit).
+            for (uint32_t t = uint32_t(atlas.size()); t < multi_textures; ++t)
+                glUniform1i(program.uniform(("u_atlas" + std::to_string(t)).c_str()), 0);
+            glUniform1ui(program.uniform("u_layers_per_texture"), layers_per_texture);
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, block_pages);
             glUniform1ui(program.uniform("u_num_faces"), atlas_faces);
             glUniform2fv(program.uniform("u_atlas_size"), 1, atlas_size);
@@ -421,10 +446,53 @@ void Renderer::set_mesh(const RenderMesh& mesh) {
 }
 
 void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format) {
+    for (uint32_t l = 0; l < atlas.levels.size(); ++l) {
+        if (atlas.levels[l].width == 0 || atlas.levels[l].height == 0 ||
+            atlas.levels[l].texels.size() != atlas.page_values(l) * atlas.pages) {
+            throw Error(ErrorCode::invalid_argument,
+                        "set_atlas: level " + std::to_string(l) + " has a bad size");
+        }
+    }
+    upload_atlas(atlas, format, [&](uint32_t level, uint32_t page, std::vector<float>&) {
+        return atlas.page_texels(level, page);
+    });
+}
+
+void Renderer::set_atlas(const atlas::MeshColorAtlas& placement, TexelFormat format,
+                         const AtlasPageFunction& fill) {
+    std::vector<float> texels;
+    upload_atlas(placement, format, [&](uint32_t level, uint32_t page, std::vector<float>& buffer) {
+        fill(level, page, buffer);
+        if (buffer.size() != placement.page_values(level)) {
+            throw Error(ErrorCode::invalid_argument,
+                        "set_atlas: page " + std::to_string(page) + " of level " +
+                            std::to_string(level) + " has " + std::to_string(buffer.size()) +
+                            " values, not " + std::to_string(placement.page_values(level)));
+        }
+        return static_cast<const float*>(buffer.data());
+    });
+}
+
+void Renderer::set_max_atlas_layers_per_texture(uint32_t layers) {
+    impl_->max_layers_per_texture = layers;
+}
+
+uint64_t Renderer::atlas_texture_bytes(const atlas::MeshColorAtlas& atlas,
+                                       TexelFormat format) const {
+    if (atlas.levels.empty()) return 0;
+    const LevelPlacement placement = place_levels(atlas.levels, max_texture_size());
+    return uint64_t(placement.width) * placement.height * atlas.pages *
+           (format == TexelFormat::rgba32f ? 16 : 4);
+}
+
+uint32_t Renderer::atlas_textures() const { return uint32_t(impl_->atlas.size()); }
+
+void Renderer::upload_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format,
+                            const PageSource& page_source) {
     Impl& m = *impl_;
     m.context->make_current();
     const uint32_t levels = static_cast<uint32_t>(atlas.levels.size());
-    if (levels == 0 || atlas.channels == 0) {
+    if (levels == 0 || atlas.channels == 0 || atlas.channels > 4) {
         throw Error(ErrorCode::invalid_argument, "set_atlas: the atlas has no levels");
     }
     if (levels > kMaxAtlasLevels) {
@@ -434,17 +502,16 @@ void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format)
     }
     const uint32_t pages = atlas.pages;
     for (uint32_t l = 0; l < levels; ++l) {
-        const atlas::AtlasLevel& level = atlas.levels[l];
-        if (level.width == 0 || level.height == 0 ||
-            level.texels.size() != atlas.page_values(l) * pages) {
+        if (atlas.levels[l].width == 0 || atlas.levels[l].height == 0) {
             throw Error(ErrorCode::invalid_argument,
                         "set_atlas: level " + std::to_string(l) + " has a bad size");
         }
     }
     const uint32_t max_layers = uint32_t(get_integer(GL_MAX_ARRAY_TEXTURE_LAYERS));
-    if (pages == 0 || pages > max_layers) {
+    if (pages == 0 || pages > max_layers * kMaxAtlasTextures) {
         throw Error(ErrorCode::unsupported,
-                    "set_atlas: " + std::to_string(pages) + " pages, beyond the GPU's " +
+                    "set_atlas: " + std::to_string(pages) + " pages, beyond " +
+                        std::to_string(kMaxAtlasTextures) + " textures of the GPU's " +
                         std::to_string(max_layers) +
                         " texture array layers (GL_MAX_ARRAY_TEXTURE_LAYERS)");
     }
@@ -454,34 +521,106 @@ void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format)
     }
     const LevelPlacement placement =
         place_levels(atlas.levels, uint32_t(get_integer(GL_MAX_TEXTURE_SIZE)));
-    if (m.atlas != 0) glDeleteTextures(1, &m.atlas);
-    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &m.atlas);
-    glTextureStorage3D(m.atlas, 1, internal_format(format), GLsizei(placement.width),
-                       GLsizei(placement.height), GLsizei(pages));
+    glDeleteTextures(GLsizei(m.atlas.size()), m.atlas.data());
+    m.atlas.clear();
+    m.atlas_pages = 0;
+    check_gl("set_atlas (before)");
+
+    // The array textures: all pages in one where the driver allocates it; otherwise half as
+    // many layers per texture until one does (llvmpipe refuses a texture beyond 2 GiB with
+    // GL_OUT_OF_MEMORY; no query names that limit).
+    uint32_t per_texture = std::min(pages, max_layers);
+    if (m.max_layers_per_texture != 0)
+        per_texture = std::min(per_texture, m.max_layers_per_texture);
+    auto create = [&](uint32_t layers) {
+        GLuint texture = 0;
+        glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &texture);
+        glTextureStorage3D(texture, 1, internal_format(format), GLsizei(placement.width),
+                           GLsizei(placement.height), GLsizei(layers));
+        const GLenum error = glGetError();
+        if (error == GL_NO_ERROR) return texture;
+        glDeleteTextures(1, &texture);
+        if (error != GL_OUT_OF_MEMORY) check_gl("set_atlas (texture storage)");
+        return GLuint(0);
+    };
+    const std::string what = std::to_string(pages) + " pages of " +
+                             std::to_string(placement.width) + "x" +
+                             std::to_string(placement.height) + " texels";
+    for (;;) {
+        const uint32_t textures = (pages + per_texture - 1) / per_texture;
+        if (textures <= kMaxAtlasTextures) {
+            const GLuint texture = create(per_texture);
+            if (texture != 0) {
+                m.atlas.push_back(texture);
+                break;
+            }
+        }
+        if (per_texture == 1 || textures > kMaxAtlasTextures) {
+            throw Error(ErrorCode::unsupported,
+                        "set_atlas: the GPU cannot allocate " + what + " in at most " +
+                            std::to_string(kMaxAtlasTextures) + " textures (GL_OUT_OF_MEMORY)");
+        }
+        per_texture = (per_texture + 1) / 2;
+    }
+    const uint32_t textures = (pages + per_texture - 1) / per_texture;
+    while (m.atlas.size() < textures) {
+        const uint32_t layers =
+            std::min(per_texture, pages - uint32_t(m.atlas.size()) * per_texture);
+        const GLuint texture = create(layers);
+        if (texture == 0) {
+            glDeleteTextures(GLsizei(m.atlas.size()), m.atlas.data());
+            m.atlas.clear();
+            throw Error(ErrorCode::unsupported, "set_atlas: the GPU ran out of memory for " + what +
+                                                    " in " + std::to_string(textures) +
+                                                    " textures (GL_OUT_OF_MEMORY)");
+        }
+        m.atlas.push_back(texture);
+    }
     const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-    glClearTexImage(m.atlas, 0, GL_RGBA, GL_FLOAT, zero);
+    for (const GLuint texture : m.atlas) {
+        glClearTexImage(texture, 0, GL_RGBA, GL_FLOAT, zero);
+        glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTextureParameteri(texture, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTextureParameteri(texture, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        if (atlas.channels == 1) {  // gray: red into green and blue too
+            glTextureParameteri(texture, GL_TEXTURE_SWIZZLE_G, GL_RED);
+            glTextureParameteri(texture, GL_TEXTURE_SWIZZLE_B, GL_RED);
+        }
+    }
+    if (textures > 1 && m.multi_textures != kMaxAtlasTextures) {
+        const std::string defines =
+            "#define MESHCOLORS_ATLAS_TEXTURES " + std::to_string(kMaxAtlasTextures) + "\n";
+        m.multi_program = std::make_unique<detail::ShaderProgram>(
+            "render_mesh.vert", "mesh_color_texture.frag", defines);
+        m.multi_anisotropic_program =
+            std::make_unique<detail::ShaderProgram>("render_mesh.vert", "mesh_color_texture.frag",
+                                                    "#define MESHCOLORS_ANISOTROPIC 1\n" + defines);
+        m.multi_textures = kMaxAtlasTextures;
+    }
+
+    // One page of one level at a time, as the source gives it (floats, converted to the
+    // texel format by the driver): only that page is held besides the GPU's copy.
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     std::fill(std::begin(m.level_size), std::end(m.level_size), 1.0f);
     std::fill(std::begin(m.level_origin), std::end(m.level_origin), 0.0f);
+    std::vector<float> buffer;
     for (uint32_t l = 0; l < levels; ++l) {
         const atlas::AtlasLevel& level = atlas.levels[l];
         for (uint32_t p = 0; p < pages; ++p) {
-            // One page at a time: the RGBA copy holds one page of one level.
-            const std::vector<float> rgba =
-                to_rgba(level.width, level.height, atlas.channels, atlas.page_texels(l, p), false);
-            glTextureSubImage3D(m.atlas, 0, GLint(placement.origin[l].x),
-                                GLint(placement.origin[l].y), GLint(p), GLsizei(level.width),
-                                GLsizei(level.height), 1, GL_RGBA, GL_FLOAT, rgba.data());
+            const float* texels = page_source(l, p, buffer);
+            glTextureSubImage3D(m.atlas[p / per_texture], 0, GLint(placement.origin[l].x),
+                                GLint(placement.origin[l].y), GLint(p % per_texture),
+                                GLsizei(level.width), GLsizei(level.height), 1,
+                                pixel_format(atlas.channels), GL_FLOAT, texels);
+            check_gl("set_atlas (page upload)");
         }
         m.level_origin[2 * l] = float(placement.origin[l].x);
         m.level_origin[2 * l + 1] = float(placement.origin[l].y);
         m.level_size[2 * l] = float(level.width);
         m.level_size[2 * l + 1] = float(level.height);
     }
-    glTextureParameteri(m.atlas, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTextureParameteri(m.atlas, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTextureParameteri(m.atlas, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(m.atlas, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    buffer = std::vector<float>();
     // The page of each fragment's block, by (face, sub): face_block, then the pages.
     std::vector<uint32_t> table(atlas.face_block);
     table.reserve(atlas.face_block.size() + atlas.blocks.size());
@@ -490,6 +629,7 @@ void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format)
     glNamedBufferData(m.block_pages, GLsizeiptr(table.size() * sizeof(uint32_t)), table.data(),
                       GL_STATIC_DRAW);
     check_gl("set_atlas");
+    m.layers_per_texture = per_texture;
     m.atlas_faces = uint32_t(atlas.face_block.size());
     m.atlas_pages = pages;
     m.atlas_levels = levels;

@@ -152,6 +152,13 @@ uint64_t grid_vertices(bool triangle, uint64_t n) {
 }
 uint64_t grid_indices(bool triangle, uint64_t n) { return (triangle ? 3 : 6) * n * n; }
 
+/// Cells along each side of the grid of a block of resolution B: B k, at most `cap` (0: no
+/// cap).
+uint64_t grid_cells(uint32_t block_resolution, uint32_t k, uint32_t cap) {
+    const uint64_t n = uint64_t(block_resolution) * k;
+    return cap == 0 ? n : std::min<uint64_t>(n, cap);
+}
+
 uint32_t block_resolution_of(const ColorLayout& layout, const atlas::MeshColorAtlas* atlas,
                              uint32_t f, uint32_t s) {
     if (atlas == nullptr) return layout.lattice_resolution(f);
@@ -170,9 +177,79 @@ bool drawn_as_grid(const Cage& cage, const subdiv::LimitSurface* surface, uint32
     return !(cage.nurbs && cage.nurbs->in_trimmed_patch(f));
 }
 
+/// The vertices and indices of the trimmed patches' render triangulations.
+RenderMeshSize trimmed_patches_size(const Cage& cage) {
+    RenderMeshSize size;
+    if (cage.nurbs == nullptr) return size;
+    for (uint32_t p = 0; p < cage.nurbs->patches.size(); ++p) {
+        if (const NurbsRenderMesh* trimmed = cage.nurbs->render_mesh(p)) {
+            size.vertices += trimmed->points.size();
+            size.indices += trimmed->triangles.size();
+        }
+    }
+    return size;
+}
+
+/// The drawn grids by shape and uncapped cells per side (how many of each), and the
+/// trimmed patches: the mesh size for any cap without visiting the faces again.
+struct GridCensus {
+    std::map<std::pair<bool, uint64_t>, uint64_t> grids;  // (triangle, B k) -> count
+    RenderMeshSize trimmed;
+    uint64_t largest_cells = 0;
+
+    GridCensus(const Cage& cage, const ColorLayout& layout, const subdiv::LimitSurface* surface,
+               const atlas::MeshColorAtlas* atlas, uint32_t k) {
+        const Topology& topology = layout.topology();
+        for (uint32_t f = 0; f < topology.num_faces(); ++f) {
+            if (!drawn_as_grid(cage, surface, f)) continue;
+            const bool triangle = layout.face_shape(f) == FaceShape::triangle;
+            for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
+                const uint64_t n = grid_cells(block_resolution_of(layout, atlas, f, s), k, 0);
+                ++grids[{triangle, n}];
+                largest_cells = std::max(largest_cells, n);
+            }
+        }
+        trimmed = trimmed_patches_size(cage);
+    }
+
+    RenderMeshSize size(uint32_t cap) const {
+        RenderMeshSize size = trimmed;
+        for (const auto& [grid, count] : grids) {
+            const uint64_t n = cap == 0 ? grid.second : std::min<uint64_t>(grid.second, cap);
+            size.vertices += count * grid_vertices(grid.first, n);
+            size.indices += count * grid_indices(grid.first, n);
+        }
+        size.max_cells = cap;
+        return size;
+    }
+
+    /// cells_for_vertex_budget's answer (header).
+    uint32_t budget_cap(uint32_t cap, uint64_t max_vertices) const {
+        if (size(cap).vertices <= max_vertices) return 0;
+        uint64_t lo = 1, hi = cap == 0 ? largest_cells : cap;  // size(hi) exceeds the budget
+        if (size(1).vertices > max_vertices) return 1;
+        while (hi - lo > 1) {  // size(lo) within the budget, size(hi) beyond it
+            const uint64_t mid = lo + (hi - lo) / 2;
+            (size(uint32_t(mid)).vertices <= max_vertices ? lo : hi) = mid;
+        }
+        return uint32_t(lo);
+    }
+};
+
+/// The cap on cells per side that `options` resolve to (RenderMeshSize::max_cells).
+uint32_t resolved_cap(const Cage& cage, const ColorLayout& layout,
+                      const subdiv::LimitSurface* surface, const atlas::MeshColorAtlas* atlas,
+                      const TessellationOptions& options) {
+    if (options.max_vertices == 0) return options.max_cells;
+    const uint32_t k = std::max<uint32_t>(options.subdivisions, 1);
+    const uint32_t budget = GridCensus(cage, layout, surface, atlas, k)
+                                .budget_cap(options.max_cells, options.max_vertices);
+    return budget == 0 ? options.max_cells : budget;
+}
+
 /// Writes face f's grids (vertices, face points and triangles) at their offsets.
 void write_face_grids(const ColorLayout& layout, const atlas::MeshColorAtlas* atlas,
-                      const std::vector<uint8_t>& open_sides, uint32_t k, uint32_t f,
+                      const std::vector<uint8_t>& open_sides, uint32_t k, uint32_t cap, uint32_t f,
                       uint64_t first_vertex, uint64_t first_index, FacePoint* points,
                       RenderVertex* vertices, uint32_t* indices) {
     const bool triangle = layout.face_shape(f) == FaceShape::triangle;
@@ -190,7 +267,7 @@ void write_face_grids(const ColorLayout& layout, const atlas::MeshColorAtlas* at
             open = open_sides[b];
             lone = triangle && atlas->blocks[b].partner == kInvalidIndex;
         }
-        const uint32_t n = block_resolution * k;
+        const uint32_t n = uint32_t(grid_cells(block_resolution, k, cap));
         const float max_level = float(log2_floor(block_resolution));
         const uint32_t first = static_cast<uint32_t>(v);
         // Vertex (i, j) of the grid; triangles keep i + j <= n.
@@ -284,27 +361,22 @@ RenderMeshSize render_mesh_size(const Cage& cage, const ColorLayout& layout,
                                 const subdiv::LimitSurface* surface,
                                 const atlas::MeshColorAtlas* atlas,
                                 const TessellationOptions& options) {
-    RenderMeshSize size;
-    const Topology& topology = layout.topology();
-    const uint64_t k = std::max<uint32_t>(options.subdivisions, 1);
-    for (uint32_t f = 0; f < topology.num_faces(); ++f) {
-        if (!drawn_as_grid(cage, surface, f)) continue;
-        const bool triangle = layout.face_shape(f) == FaceShape::triangle;
-        for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
-            const uint64_t n = uint64_t(block_resolution_of(layout, atlas, f, s)) * k;
-            size.vertices += grid_vertices(triangle, n);
-            size.indices += grid_indices(triangle, n);
-        }
+    const uint32_t k = std::max<uint32_t>(options.subdivisions, 1);
+    const GridCensus census(cage, layout, surface, atlas, k);
+    uint32_t cap = options.max_cells;
+    if (options.max_vertices != 0) {
+        const uint32_t budget = census.budget_cap(cap, options.max_vertices);
+        if (budget != 0) cap = budget;
     }
-    if (cage.nurbs != nullptr) {
-        for (uint32_t p = 0; p < cage.nurbs->patches.size(); ++p) {
-            if (const NurbsRenderMesh* trimmed = cage.nurbs->render_mesh(p)) {
-                size.vertices += trimmed->points.size();
-                size.indices += trimmed->triangles.size();
-            }
-        }
-    }
-    return size;
+    return census.size(cap);
+}
+
+uint32_t cells_for_vertex_budget(const Cage& cage, const ColorLayout& layout,
+                                 const subdiv::LimitSurface* surface,
+                                 const atlas::MeshColorAtlas* atlas,
+                                 const TessellationOptions& options, uint64_t max_vertices) {
+    const uint32_t k = std::max<uint32_t>(options.subdivisions, 1);
+    return GridCensus(cage, layout, surface, atlas, k).budget_cap(options.max_cells, max_vertices);
 }
 
 uint64_t RenderMeshSize::bytes() const {
@@ -348,6 +420,7 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
     // the faces can then be written in parallel, each at its own offsets, giving the same
     // bytes for any number of threads.
     const uint32_t k = options.subdivisions;
+    const uint32_t cap = resolved_cap(cage, layout, surface, atlas, options);
     const uint32_t num_faces = topology.num_faces();
     FaceGrids grids;
     grids.first_vertex.assign(size_t(num_faces) + 1, 0);
@@ -357,7 +430,7 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
         if (drawn_as_grid(cage, surface, f)) {
             const bool triangle = layout.face_shape(f) == FaceShape::triangle;
             for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
-                const uint64_t n = uint64_t(block_resolution_of(layout, atlas, f, s)) * k;
+                const uint64_t n = grid_cells(block_resolution_of(layout, atlas, f, s), k, cap);
                 vertices += grid_vertices(triangle, n);
                 indices += grid_indices(triangle, n);
             }
@@ -367,11 +440,14 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
     }
     const uint64_t grid_vertex_count = grids.first_vertex[num_faces];
     const uint64_t grid_index_count = grids.first_index[num_faces];
-    RenderMeshSize size = render_mesh_size(cage, layout, surface, atlas, options);
+    // The whole mesh: the grids counted above and the trimmed patches.
+    RenderMeshSize size = trimmed_patches_size(cage);
+    size.vertices += grid_vertex_count;
+    size.indices += grid_index_count;
     if (size.vertices >= (uint64_t(1) << 32)) {
         throw Error(ErrorCode::unsupported,
                     "tessellation: " + std::to_string(size.vertices) +
-                        " vertices do not fit 32-bit indices; lower --subdivisions");
+                        " vertices do not fit 32-bit indices; cap the cells per face (--cells)");
     }
     // The mesh itself, and per step the limit points of its vertices and UVs.
     // (A step holds at most kFacesPerStep faces, and all of them when there are fewer.)
@@ -440,7 +516,7 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
             tbb::blocked_range<uint32_t>(f0, f1, 64), [&](const tbb::blocked_range<uint32_t>& r) {
                 for (uint32_t f = r.begin(); f != r.end(); ++f) {
                     if (grids.first_vertex[f + 1] == grids.first_vertex[f]) continue;
-                    write_face_grids(layout, atlas, open_sides, k, f, grids.first_vertex[f],
+                    write_face_grids(layout, atlas, open_sides, k, cap, f, grids.first_vertex[f],
                                      grids.first_index[f], points.data(), mesh.vertices.data(),
                                      mesh.indices.data());
                 }

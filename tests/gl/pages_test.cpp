@@ -1,8 +1,10 @@
 // Atlases of several pages on the GPU (one layer of a 2D array texture per page, the page
 // looked up by (face, sub) in the fragment shader): packed into small pages, a model renders
 // as its single-page atlas does (every pixel within the golden tolerance, nearest, bilinear
-// and trilinear) and matches the CPU evaluation at every interior pixel; the renderer
-// reports the layers it uploaded and the context's limits.
+// and trilinear) and matches the CPU evaluation at every interior pixel; pages spread over
+// several array textures, and pages filled one at a time by a page function, render the
+// same pixels as one texture of the packed atlas; the renderer reports the layers it
+// uploaded and the context's limits.
 
 #include <gtest/gtest.h>
 
@@ -11,6 +13,8 @@
 #include <string>
 
 #include "fixtures.hpp"
+#include "meshcolors/core/error.hpp"
+#include "meshcolors/core/mipmap.hpp"
 #include "test_data.hpp"
 
 namespace meshcolors::gl {
@@ -104,6 +108,71 @@ TEST(Pages, SmallPagesRenderAsOnePage) {
             EXPECT_LE(cmp.worst_atlas, kTolerance) << "worst " << cmp.worst_atlas * 255 << "/255";
         }
     }
+}
+
+TEST(Pages, SeveralTexturesAndPageByPageFillingRenderTheSame) {
+    Scene scene = testing::make_scene(testing::data_path("opensubdiv-shapes/catmark_cube.obj"),
+                                      subdiv::Scheme::catmark, 8, "noise");
+    atlas::AtlasOptions paged;
+    paged.range = atlas::TexelRange::unit;
+    paged.max_width = paged.max_height = 12;
+    testing::repack(scene, paged);
+    ASSERT_GE(scene.atlas.pages, 3u);
+    ASSERT_LE(scene.atlas.pages, 16u);
+    Renderer& renderer = testing::test_renderer();
+    renderer.set_mesh(scene.mesh);
+    // The placement alone, filled level by level, page by page (as render_gl does).
+    const atlas::MeshColorAtlas placement = atlas::place_atlas(scene.colors, paged);
+    const std::vector<MeshColors> chain = build_mip_chain(scene.colors);
+    uint32_t asked = 0;
+    const AtlasPageFunction fill = [&](uint32_t level, uint32_t page, std::vector<float>& t) {
+        ++asked;
+        atlas::fill_atlas_page(chain.at(level), placement, level, page, t, paged.range);
+    };
+    for (TextureFilter filter :
+         {TextureFilter::nearest, TextureFilter::bilinear, TextureFilter::trilinear}) {
+        for (uint32_t anisotropy : {1u, 4u}) {
+            if (anisotropy > 1 && filter != TextureFilter::trilinear) continue;
+            SCOPED_TRACE("filter " + std::to_string(int(filter)) + " anisotropy " +
+                         std::to_string(anisotropy));
+            RenderOptions options;
+            options.width = options.height = 192;
+            options.filter = filter;
+            options.anisotropy = anisotropy;
+            options.id_pass = true;
+            renderer.set_max_atlas_layers_per_texture(0);
+            renderer.set_atlas(scene.atlas, TexelFormat::rgba8);
+            ASSERT_EQ(renderer.atlas_textures(), 1u);
+            const RenderResult one = renderer.render(options);
+            // 1 and 2 pages per texture: as many textures as pages, and half as many.
+            for (uint32_t per_texture : {1u, 2u}) {
+                renderer.set_max_atlas_layers_per_texture(per_texture);
+                renderer.set_atlas(scene.atlas, TexelFormat::rgba8);
+                EXPECT_EQ(renderer.atlas_textures(),
+                          (scene.atlas.pages + per_texture - 1) / per_texture);
+                EXPECT_EQ(renderer.atlas_texture_layers(), scene.atlas.pages);
+                const RenderResult several = renderer.render(options);
+                EXPECT_EQ(several.color.pixels, one.color.pixels) << per_texture << " per texture";
+                EXPECT_EQ(several.id.pixels, one.id.pixels);
+            }
+            renderer.set_max_atlas_layers_per_texture(0);
+            asked = 0;
+            renderer.set_atlas(placement, TexelFormat::rgba8, fill);
+            EXPECT_EQ(asked, scene.atlas.pages * uint32_t(scene.atlas.levels.size()));
+            EXPECT_EQ(renderer.render(options).color.pixels, one.color.pixels) << "page by page";
+        }
+    }
+    // A page function that gives the wrong size is refused.
+    EXPECT_THROW(
+        renderer.set_atlas(placement, TexelFormat::rgba8,
+                           [](uint32_t, uint32_t, std::vector<float>& t) { t.assign(3, 0.0f); }),
+        Error);
+    renderer.set_atlas(scene.atlas, TexelFormat::rgba8);
+    uint64_t texels = 0;
+    const glm::uvec2 size = renderer.atlas_texture_size();
+    texels = uint64_t(size.x) * size.y * scene.atlas.pages;
+    EXPECT_EQ(renderer.atlas_texture_bytes(scene.atlas, TexelFormat::rgba8), 4 * texels);
+    EXPECT_EQ(renderer.atlas_texture_bytes(scene.atlas, TexelFormat::rgba32f), 16 * texels);
 }
 
 TEST(Pages, LimitsOfTheContext) {

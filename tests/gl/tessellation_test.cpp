@@ -2,7 +2,8 @@
 // offsets) gives the same mesh bytes for any thread count: every bundled cage, with and
 // without its limit surface and atlas, and a torus of enough faces for several steps,
 // each with 1, 2 and 4 threads and again; render_mesh_size counts what tessellate makes;
-// progress and cancellation.
+// progress and cancellation; grids capped by max_cells and a vertex budget (the largest
+// cap within it, counted as made, the same bytes for any thread count).
 
 #include "meshcolors/gl/tessellation.hpp"
 
@@ -47,16 +48,17 @@ gl::RenderMesh tessellate_with(size_t threads, const Model& m, const ColorLayout
 
 /// 1 thread against 2, 4, 2 and 4 threads; and render_mesh_size against the mesh.
 void expect_same_for_any_thread_count(const Model& m, const ColorLayout& layout,
-                                      const atlas::MeshColorAtlas* atlas) {
-    const gl::RenderMesh one = tessellate_with(1, m, layout, atlas);
+                                      const atlas::MeshColorAtlas* atlas,
+                                      const gl::TessellationOptions& options = {}) {
+    const gl::RenderMesh one = tessellate_with(1, m, layout, atlas, options);
     ASSERT_GT(one.num_triangles(), 0u);
     const gl::RenderMeshSize size =
-        gl::render_mesh_size(m.cage, layout, m.surface ? &*m.surface : nullptr, atlas);
+        gl::render_mesh_size(m.cage, layout, m.surface ? &*m.surface : nullptr, atlas, options);
     EXPECT_EQ(size.vertices, one.vertices.size());
     EXPECT_EQ(size.indices, one.indices.size());
     for (size_t threads : {2, 4, 2, 4}) {
         SCOPED_TRACE(std::to_string(threads) + " threads");
-        ASSERT_TRUE(same_mesh(tessellate_with(threads, m, layout, atlas), one));
+        ASSERT_TRUE(same_mesh(tessellate_with(threads, m, layout, atlas, options), one));
     }
 }
 
@@ -81,6 +83,62 @@ TEST(Tessellation, MeshesAreTheSameForAnyThreadCount) {
         Model polygons{m.cage, std::make_shared<const Topology>(m.cage.topology()), {}};
         expect_same_for_any_thread_count(polygons, ColorLayout::uniform(polygons.topology, 2),
                                          nullptr);
+        ++tested;
+    }
+    EXPECT_GT(tested, 30u);
+}
+
+TEST(Tessellation, CappedGridsFollowTheVertexBudget) {
+    uint32_t tested = 0;
+    for (const std::string& path : testing::all_cages()) {
+        const std::string name = testing::shape_name(path);
+        SCOPED_TRACE(name);
+        testing::Scene scene;
+        try {
+            scene = testing::make_scene(
+                path, name == "cow" ? subdiv::Scheme::loop : subdiv::scheme_from_file_name(path), 4,
+                "checker");
+        } catch (const Error&) {
+            continue;
+        }
+        Model m{scene.cage, scene.topology, std::move(scene.surface)};
+        const ColorLayout& layout = scene.colors.layout();
+        const subdiv::LimitSurface* surface = m.surface ? &*m.surface : nullptr;
+        const gl::RenderMeshSize lattice =
+            gl::render_mesh_size(m.cage, layout, surface, &scene.atlas);
+        EXPECT_EQ(lattice.max_cells, 0u);
+        // A cap at or above every grid's B k (4 x 2) is the lattice mesh itself.
+        gl::TessellationOptions wide;
+        wide.max_cells = 8;
+        ASSERT_TRUE(same_mesh(tessellate_with(2, m, layout, &scene.atlas, wide),
+                              tessellate_with(2, m, layout, &scene.atlas)));
+        // A budget that the lattice mesh meets needs no cap.
+        EXPECT_EQ(gl::cells_for_vertex_budget(m.cage, layout, surface, &scene.atlas, {},
+                                              lattice.vertices),
+                  0u);
+        // A third of the lattice's vertices: the largest cap within it.
+        const uint64_t budget = lattice.vertices / 3;
+        const uint32_t cap =
+            gl::cells_for_vertex_budget(m.cage, layout, surface, &scene.atlas, {}, budget);
+        ASSERT_GE(cap, 1u);
+        ASSERT_LT(cap, 8u);
+        gl::TessellationOptions capped;
+        capped.max_cells = cap;
+        EXPECT_LE(gl::render_mesh_size(m.cage, layout, surface, &scene.atlas, capped).vertices,
+                  budget);
+        capped.max_cells = cap + 1;
+        EXPECT_GT(gl::render_mesh_size(m.cage, layout, surface, &scene.atlas, capped).vertices,
+                  budget);
+        // The budget as an option resolves to that cap; tessellate makes what is counted,
+        // the same bytes for any thread count, and the same mesh as the cap given directly.
+        gl::TessellationOptions budgeted;
+        budgeted.max_vertices = budget;
+        EXPECT_EQ(gl::render_mesh_size(m.cage, layout, surface, &scene.atlas, budgeted).max_cells,
+                  cap);
+        expect_same_for_any_thread_count(m, layout, &scene.atlas, budgeted);
+        capped.max_cells = cap;
+        ASSERT_TRUE(same_mesh(tessellate_with(2, m, layout, &scene.atlas, budgeted),
+                              tessellate_with(2, m, layout, &scene.atlas, capped)));
         ++tested;
     }
     EXPECT_GT(tested, 30u);

@@ -29,6 +29,7 @@
 /// below 2^24).
 
 #include <cstdint>
+#include <functional>
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 #include <memory>
@@ -90,6 +91,12 @@ struct RenderImage {
     }
 };
 
+/// Fills `texels` with page `page` of level `level` of a placed atlas: page_values(level)
+/// floats, rows bottom-up, as atlas::fill_atlas_page writes them (it may resize `texels`;
+/// the buffer is reused from call to call).
+using AtlasPageFunction =
+    std::function<void(uint32_t level, uint32_t page, std::vector<float>& texels)>;
+
 /// What a render returns: 4-channel images.
 struct RenderResult {
     RenderImage color;  ///< RGBA in [0, 1] (8-bit precision)
@@ -125,11 +132,31 @@ class Renderer {
     /// Uploads the mesh (replacing the previous one).
     void set_mesh(const RenderMesh& mesh);
     /// Uploads every atlas level into its region of one 2D texture, page p into layer p of a
-    /// 2D array texture (one page: one layer). Colors of 1 channel become gray, 3 channels get
-    /// alpha 1. Throws invalid_argument for an empty atlas or more than 16 levels,
-    /// Error(unsupported) when it exceeds the GPU's texture limits (size, or layers: pack
-    /// with pages of at most max_atlas_page_size()).
+    /// 2D array texture (one page: one layer). Where the driver cannot allocate one texture
+    /// of every page (llvmpipe: at most 2 GiB per texture), the pages go into up to 8 array
+    /// textures of equal layer counts, halved until the driver allocates them (the shader
+    /// picks the fragment's texture by its page). Colors of 1 channel become gray, 3
+    /// channels get alpha 1; the floats are uploaded page by page as they are and stored in
+    /// `format` by the driver. Throws invalid_argument for an empty atlas or more than 16
+    /// levels, Error(unsupported) when it exceeds the GPU's texture limits (size, layers, or
+    /// memory: GL_OUT_OF_MEMORY; pack with pages of at most max_atlas_page_size()).
     void set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format = TexelFormat::rgba8);
+    /// The same for a placed atlas (atlas::place_atlas: the levels' texels may be empty):
+    /// `fill` gives one page of one level at a time, level by level and page by page, each
+    /// uploaded before the next is asked for, so that only one page of float texels is held
+    /// besides the GPU's copy. Throws invalid_argument when a page has the wrong size.
+    void set_atlas(const atlas::MeshColorAtlas& placement, TexelFormat format,
+                   const AtlasPageFunction& fill);
+    /// Bytes the GPU's textures of set_atlas(atlas, format) hold: every page a layer of the
+    /// size the levels need (about 1.5 x level 0, see the file comment), 4 bytes per texel
+    /// in rgba8 (llvmpipe stores rgb8 in 4 bytes too), 16 in rgba32f. Throws
+    /// Error(unsupported) as set_atlas does when the levels do not fit in one layer.
+    uint64_t atlas_texture_bytes(const atlas::MeshColorAtlas& atlas, TexelFormat format) const;
+    /// Array textures the last set_atlas spread its pages over (0 before one).
+    uint32_t atlas_textures() const;
+    /// At most this many pages per atlas texture from the next set_atlas on (0, the
+    /// default: as many as the driver allocates): to test several textures on small atlases.
+    void set_max_atlas_layers_per_texture(uint32_t layers);
     /// Uploads a 2D texture of width x height x channels (1 to 4) floats, rows top-down as
     /// io's read_image gives them (v = 0 is the bottom row, as in OBJ files), and builds
     /// its mip-maps. `wrap` is what it reads outside [0, 1]^2 (core wrap.hpp: GL_REPEAT,
@@ -145,6 +172,12 @@ class Renderer {
     void draw(const RenderOptions& options);
 
   private:
+    /// Returns page `page` of level `level` (`buffer`: storage it may fill and point into).
+    using PageSource =
+        std::function<const float*(uint32_t level, uint32_t page, std::vector<float>& buffer)>;
+    void upload_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format,
+                      const PageSource& page_source);
+
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

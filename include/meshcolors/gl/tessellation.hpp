@@ -2,9 +2,19 @@
 /// \file tessellation.hpp
 /// The render mesh (docs/design.md section 1): triangles that follow every face's color
 /// lattice. Each face (each sub-face of a divided face) of block resolution B (its atlas
-/// block's, or its lattice resolution without an atlas) becomes a grid of (B * k) x (B * k)
-/// cells, k >= 1 per lattice cell: a quad grid split into triangles for quads and
-/// sub-faces, a triangular grid for triangles. Vertices are evaluated on the limit surface
+/// block's, or its lattice resolution without an atlas) becomes a grid of n x n cells,
+/// n = B * k with k >= 1 per lattice cell, or fewer where TessellationOptions caps n
+/// (max_cells, max_vertices): a quad grid split into triangles for quads and sub-faces, a
+/// triangular grid for triangles.
+///
+/// A coarser grid than the lattice draws the same texels: the 4D coordinates
+/// (MeshColorAtlas::coordinate) are affine in (u, v) on each block (each triangle of a
+/// triangle pair), so interpolating them across a larger render triangle gives what the
+/// lattice's triangles give, and the shader filters per fragment. What a coarse grid loses
+/// is geometry: its triangles are chords of the limit surface (or of a non-planar cage
+/// quad) between fewer surface points, which moves silhouettes and shading by up to the
+/// surface's deviation from those chords (the gl layer does not displace, so no
+/// displacement detail is lost). Vertices are evaluated on the limit surface
 /// (LimitSurface::evaluate) or, without a surface, on the cage polygons (cage_position),
 /// and carry their face point, their 4D mesh color texture coordinate
 /// (MeshColorAtlas::coordinate) and a face-varying UV for ordinary 2D textures.
@@ -33,6 +43,14 @@ using UvFunction = std::function<glm::vec2(const FacePoint& point)>;
 struct TessellationOptions {
     /// Grid cells per lattice cell along each face direction (>= 1).
     uint32_t subdivisions = 2;
+    /// At most this many grid cells along each side of a face (sub-face): n = min(B *
+    /// subdivisions, max_cells). 0: no cap.
+    uint32_t max_cells = 0;
+    /// At most this many vertices in all (0: no budget): where B * subdivisions cells per
+    /// side would make more, n is capped at the largest cap that keeps within the budget
+    /// (cells_for_vertex_budget; at least 1 cell, even when that still exceeds it), and at
+    /// max_cells if that is lower.
+    uint64_t max_vertices = 0;
     /// Where vertex UVs come from: this function when set; otherwise the limit surface's
     /// face-varying UVs when it has them, the cage's UVs (interpolated like cage_position)
     /// when there is no surface; otherwise (0, 0).
@@ -84,6 +102,11 @@ struct RenderMesh {
 struct RenderMeshSize {
     uint64_t vertices = 0;
     uint64_t indices = 0;
+    /// The cap on cells per face side that the options resolve to (max_cells and
+    /// max_vertices together; 0: none, every grid follows the lattice). Passing it back as
+    /// max_cells, with max_vertices = 0, tessellates the same mesh without resolving the
+    /// budget again.
+    uint32_t max_cells = 0;
     /// The mesh's own bytes: its vertices and indices, and a face point per vertex.
     uint64_t bytes() const;
 };
@@ -91,6 +114,15 @@ RenderMeshSize render_mesh_size(const Cage& cage, const ColorLayout& layout,
                                 const subdiv::LimitSurface* surface,
                                 const atlas::MeshColorAtlas* atlas,
                                 const TessellationOptions& options = {});
+
+/// The largest cap on cells per face side (TessellationOptions::max_cells) for which the
+/// mesh of `options` (its subdivisions and max_cells) has at most `max_vertices` vertices;
+/// 0 when it has that few without a further cap, 1 when even one cell per face exceeds
+/// the budget. O(faces) once, then O(log n) counts over the distinct grid sizes.
+uint32_t cells_for_vertex_budget(const Cage& cage, const ColorLayout& layout,
+                                 const subdiv::LimitSurface* surface,
+                                 const atlas::MeshColorAtlas* atlas,
+                                 const TessellationOptions& options, uint64_t max_vertices);
 
 /// Tessellates `layout`'s faces. `surface` (may be null: the cage polygons) must have the
 /// layout's division; `atlas` (may be null: no 4D coordinates, B = lattice resolution)
@@ -101,7 +133,7 @@ RenderMeshSize render_mesh_size(const Cage& cage, const ColorLayout& layout,
 /// invalid_argument for subdivisions == 0, a mismatched division, or an atlas of another
 /// layout; throws unsupported (before allocating) when the mesh would not fit in the memory
 /// this process may use (core/memory.hpp) or would need indices beyond 32 bits.
-/// O(sum of (B k)^2) vertices, made on TBB face by face at offsets counted beforehand:
+/// O(sum of n^2) vertices, made on TBB face by face at offsets counted beforehand:
 /// the same bytes for any number of threads.
 RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
                       const subdiv::LimitSurface* surface, const atlas::MeshColorAtlas* atlas,
