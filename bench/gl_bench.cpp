@@ -12,7 +12,8 @@
 //
 // BM_Tessellate: the render mesh alone (no EGL), 256 x 256 torus quads at R = 4 with its
 // atlas, on the cage polygons (surface 0) or the Catmull-Clark limit (1), at 1 and 2 TBB
-// threads (wall and process CPU time):
+// threads (wall and process CPU time), on the lattice (cells 0: 8 cells per face side) or
+// capped at 2 or 1 cells per face side (TessellationOptions::max_cells):
 //   build/bench/gl_bench --benchmark_filter=BM_Tessellate --benchmark_min_time=0.5
 
 #include <benchmark/benchmark.h>
@@ -114,17 +115,19 @@ void BM_Tessellate(benchmark::State& state) {
     const TessellationModel& m = tessellation_model();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
     const subdiv::LimitSurface* surface = state.range(1) ? m.surface.get() : nullptr;
+    gl::TessellationOptions options;
+    options.max_cells = uint32_t(state.range(2));
     size_t vertices = 0;
     for (auto _ : state) {
-        const gl::RenderMesh mesh = gl::tessellate(m.cage, *m.layout, surface, &m.atlas);
+        const gl::RenderMesh mesh = gl::tessellate(m.cage, *m.layout, surface, &m.atlas, options);
         vertices = mesh.vertices.size();
         benchmark::DoNotOptimize(mesh.vertices.data());
     }
     state.counters["vertices"] = double(vertices);
 }
 BENCHMARK(BM_Tessellate)
-    ->ArgsProduct({{1, 2}, {0, 1}})
-    ->ArgNames({"threads", "surface"})
+    ->ArgsProduct({{1, 2}, {0, 1}, {0, 2, 1}})
+    ->ArgNames({"threads", "surface", "cells"})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();

@@ -163,6 +163,57 @@ TEST_F(GlCliTest, GlRendersATexture) {
     EXPECT_GT(opaque, 1000u);
 }
 
+// --backend gl --scheme none draws the cage's polygons (colors of the natural division);
+// --cells N caps the render mesh's cells per face side and draws the same texels (on the
+// cow's planar triangles the same pixels, but for rasterisation ties along the other
+// triangle edges); --cells is gl only and at least 1; the memory check refuses a render
+// that does not fit with one line, exit 2, no image.
+TEST_F(GlCliTest, CellsAndSchemeNoneDrawTheCagePolygons) {
+    run_ok({"new", cow(), "--resolution", "4", "--fill", "position", "--out", path("cow.mcol"),
+            "--quiet"});
+    const auto render = [&](const std::vector<std::string>& extra, const std::string& out) {
+        std::vector<std::string> args = {"render",  cow(),    "--colors",    path("cow.mcol"),
+                                         "--scheme", "none",  "--backend",   "gl",
+                                         "--size",   "128x128", "--filter", "trilinear",
+                                         "--out",    path(out), "--quiet"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        return run(args);
+    };
+    ASSERT_EQ(render({}, "lattice.png").status, 0);
+    ASSERT_EQ(render({"--cells", "1"}, "coarse.png").status, 0);
+    const meshcolors::io::Image a = meshcolors::io::read_image(path("lattice.png"));
+    const meshcolors::io::Image b = meshcolors::io::read_image(path("coarse.png"));
+    ASSERT_EQ(a.pixels.size(), b.pixels.size());
+    uint64_t covered = 0, differ = 0;
+    for (uint32_t y = 0; y < a.height; ++y)
+        for (uint32_t x = 0; x < a.width; ++x) {
+            if (a.at(x, y, 3) == 0.0f && b.at(x, y, 3) == 0.0f) continue;
+            ++covered;
+            float worst = 0.0f;
+            for (uint32_t c = 0; c < 4; ++c)
+                worst = std::max(worst, std::fabs(a.at(x, y, c) - b.at(x, y, c)));
+            differ += worst > 2.0f / 255.0f;
+        }
+    EXPECT_GT(covered, 3000u);
+    EXPECT_LE(differ, covered / 100) << differ << " of " << covered << " pixels differ";
+    for (const char* bad : {"0", "65537", "x"}) {
+        const RunResult r = render({"--cells", bad}, "bad.png");
+        EXPECT_EQ(r.status, 2) << bad;
+        EXPECT_NE(r.err.find("--cells"), std::string::npos) << r.err;
+    }
+    const RunResult embree = run({"render", cow(), "--colors", path("cow.mcol"), "--scheme",
+                                  "loop", "--cells", "2", "--out", path("bad.png")});
+    EXPECT_EQ(embree.status, 2);
+    EXPECT_NE(embree.err.find("--cells needs --backend gl"), std::string::npos) << embree.err;
+    ::setenv("MESHCOLORS_MEMORY_LIMIT", "1M", 1);
+    const RunResult small = render({}, "bad.png");
+    ::unsetenv("MESHCOLORS_MEMORY_LIMIT");
+    EXPECT_EQ(small.status, 2);
+    EXPECT_NE(small.err.find("GL render of"), std::string::npos) << small.err;
+    EXPECT_EQ(std::count(small.err.begin(), small.err.end(), '\n'), 1) << small.err;
+    EXPECT_FALSE(fs::exists(path("bad.png")));
+}
+
 // --filter anisotropic[:N]: trilinear with N samples along the footprint, gl only; a bad N
 // or the Embree backend is a usage error (exit 2) that writes nothing.
 TEST_F(GlCliTest, AnisotropicFilterIsGlOnlyWithNFromTwoToSixteen) {
