@@ -172,9 +172,9 @@ TEST_F(GlCliTest, CellsAndSchemeNoneDrawTheCagePolygons) {
     run_ok({"new", cow(), "--resolution", "4", "--fill", "position", "--out", path("cow.mcol"),
             "--quiet"});
     const auto render = [&](const std::vector<std::string>& extra, const std::string& out) {
-        std::vector<std::string> args = {"render",  cow(),    "--colors",    path("cow.mcol"),
-                                         "--scheme", "none",  "--backend",   "gl",
-                                         "--size",   "128x128", "--filter", "trilinear",
+        std::vector<std::string> args = {"render",   cow(),     "--colors",  path("cow.mcol"),
+                                         "--scheme", "none",    "--backend", "gl",
+                                         "--size",   "128x128", "--filter",  "trilinear",
                                          "--out",    path(out), "--quiet"};
         args.insert(args.end(), extra.begin(), extra.end());
         return run(args);
@@ -201,8 +201,8 @@ TEST_F(GlCliTest, CellsAndSchemeNoneDrawTheCagePolygons) {
         EXPECT_EQ(r.status, 2) << bad;
         EXPECT_NE(r.err.find("--cells"), std::string::npos) << r.err;
     }
-    const RunResult embree = run({"render", cow(), "--colors", path("cow.mcol"), "--scheme",
-                                  "loop", "--cells", "2", "--out", path("bad.png")});
+    const RunResult embree = run({"render", cow(), "--colors", path("cow.mcol"), "--scheme", "loop",
+                                  "--cells", "2", "--out", path("bad.png")});
     EXPECT_EQ(embree.status, 2);
     EXPECT_NE(embree.err.find("--cells needs --backend gl"), std::string::npos) << embree.err;
     ::setenv("MESHCOLORS_MEMORY_LIMIT", "1M", 1);
