@@ -16,11 +16,19 @@
 // capped at 2 or 1 cells per face side (TessellationOptions::max_cells):
 //   build/bench/gl_bench --benchmark_filter=BM_Tessellate --benchmark_min_time=0.5
 
+// BM_AtlasTextureMemory: what the driver holds for the atlas texture: a placed atlas of
+// one 8192^2 level in N pages (RGB floats uploaded page by page into rgba8), the process's
+// VmRSS before and after set_atlas per texel, and the array textures it took (llvmpipe
+// allocates at most 2 GiB per texture, so 10 pages of 256 MiB take two):
+//   build/bench/gl_bench --benchmark_filter=BM_AtlasTextureMemory
+
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "bench_torus.hpp"
@@ -131,6 +139,43 @@ BENCHMARK(BM_Tessellate)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
+
+/// VmRSS of this process in bytes (/proc/self/status).
+uint64_t resident_bytes() {
+    std::FILE* file = std::fopen("/proc/self/status", "r");
+    if (file == nullptr) return 0;
+    char line[256];
+    uint64_t kib = 0;
+    while (std::fgets(line, sizeof line, file))
+        if (std::strncmp(line, "VmRSS:", 6) == 0) kib = std::strtoull(line + 6, nullptr, 10);
+    std::fclose(file);
+    return kib * 1024;
+}
+
+void BM_AtlasTextureMemory(benchmark::State& state) {
+    const uint32_t pages = uint32_t(state.range(0)), side = 8192;
+    atlas::MeshColorAtlas placed;  // one level, one block: only the sizes matter here
+    placed.channels = 3;
+    placed.pages = pages;
+    placed.levels.push_back({side, side, {}});
+    placed.blocks.push_back(atlas::AtlasBlock{});
+    placed.face_block.push_back(0);
+    gl::Renderer renderer;
+    for (auto _ : state) {
+        const uint64_t before = resident_bytes();
+        renderer.set_atlas(placed, gl::TexelFormat::rgba8,
+                           [&](uint32_t, uint32_t page, std::vector<float>& texels) {
+                               texels.assign(placed.page_values(0), 0.25f + 0.05f * float(page));
+                           });
+        const uint64_t after = resident_bytes();
+        state.counters["rss_bytes_per_texel"] =
+            double(after - before) / (double(side) * side * pages);
+        state.counters["textures"] = double(renderer.atlas_textures());
+        state.counters["texture_gib"] =
+            double(renderer.atlas_texture_bytes(placed, gl::TexelFormat::rgba8)) / double(1 << 30);
+    }
+}
+BENCHMARK(BM_AtlasTextureMemory)->Arg(1)->Arg(4)->Arg(10)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_MeshColorTexture(benchmark::State& state) {
     draw(gl::TextureKind::mesh_colors);  // warm-up: shader variants, texture residency

@@ -460,7 +460,6 @@ void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format)
 
 void Renderer::set_atlas(const atlas::MeshColorAtlas& placement, TexelFormat format,
                          const AtlasPageFunction& fill) {
-    std::vector<float> texels;
     upload_atlas(placement, format, [&](uint32_t level, uint32_t page, std::vector<float>& buffer) {
         fill(level, page, buffer);
         if (buffer.size() != placement.page_values(level)) {
