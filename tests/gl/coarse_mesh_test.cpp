@@ -21,7 +21,7 @@
 
 #include "../../bench/bench_torus.hpp"
 #include "fixtures.hpp"
-#include "meshcolors/core/fill.hpp"
+#include "meshcolors/io/mesh_file.hpp"
 #include "test_data.hpp"
 
 namespace meshcolors::gl {
@@ -40,15 +40,7 @@ struct ImageTolerance {
 };
 
 RenderResult draw(const RenderMesh& mesh, const atlas::MeshColorAtlas& atlas, const View& view) {
-    Renderer& renderer = testing::test_renderer();
-    renderer.set_mesh(mesh);
-    renderer.set_atlas(atlas, TexelFormat::rgba8);
-    RenderOptions options;
-    options.width = options.height = 256;
-    options.view = view;
-    options.filter = TextureFilter::bilinear;
-    options.id_pass = true;
-    return renderer.render(options);
+    return testing::render_with_atlas(mesh, atlas, TextureFilter::bilinear, view, 256);
 }
 
 struct Model {
@@ -60,22 +52,6 @@ struct Model {
     View view;
     std::optional<ImageTolerance> against_lattice;  ///< with 2 cells per face side
 };
-
-Scene torus_scene() {
-    // 64 x 32 quads under Catmull-Clark, R = 8: each face some 8 pixels across at 256^2.
-    Scene scene;
-    scene.cage = bench::torus_cage(64, 32);
-    subdiv::SurfaceOptions so;
-    so.scheme = subdiv::Scheme::catmark;
-    scene.surface.emplace(subdiv::LimitSurface::build(scene.cage, so));
-    scene.topology = scene.surface->topology();
-    const ColorLayout layout =
-        ColorLayout::uniform(scene.topology, 8, Positioning::quad, scene.surface->division());
-    scene.colors = MeshColors(layout, 3, ColorType::u8);
-    fill(scene.colors, scene.surface->color_positions(layout),
-         builtin_fill("noise", scene.cage, 3));
-    return scene;
-}
 
 TEST(CoarseMesh, DrawsTheTexelsOfTheLatticeMesh) {
     const Model models[] = {
@@ -92,9 +68,10 @@ TEST(CoarseMesh, DrawsTheTexelsOfTheLatticeMesh) {
     };
     for (const Model& m : models) {
         SCOPED_TRACE(m.name);
-        Scene scene =
-            m.file ? testing::make_scene(testing::data_path(m.file), m.scheme, m.resolution, m.fill)
-                   : torus_scene();
+        // No file: 64 x 32 torus quads, each face some 8 pixels across at 256^2.
+        Scene scene = testing::make_scene(
+            m.file ? io::read_cage(testing::data_path(m.file)) : bench::torus_cage(64, 32),
+            m.scheme, m.resolution, m.fill);
         atlas::AtlasOptions unit;
         unit.range = atlas::TexelRange::unit;
         testing::repack(scene, unit);

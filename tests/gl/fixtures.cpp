@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "meshcolors/core/evaluate.hpp"
@@ -15,8 +16,13 @@ namespace meshcolors::testing {
 
 Scene make_scene(const std::string& path, std::optional<subdiv::Scheme> scheme, uint32_t resolution,
                  const std::string& fill_name) {
+    return make_scene(io::read_cage(path), scheme, resolution, fill_name);
+}
+
+Scene make_scene(Cage cage, std::optional<subdiv::Scheme> scheme, uint32_t resolution,
+                 const std::string& fill_name) {
     Scene scene;
-    scene.cage = io::read_cage(path);
+    scene.cage = std::move(cage);
     const FaceDivision division = scheme ? subdiv::face_division(*scheme) : FaceDivision::natural;
     if (scheme) {
         subdiv::SurfaceOptions options;
@@ -45,6 +51,19 @@ void repack(Scene& scene, const atlas::AtlasOptions& options) {
     scene.atlas = atlas::pack_atlas(scene.colors, options);
     scene.mesh = gl::tessellate(scene.cage, scene.colors.layout(),
                                 scene.surface ? &*scene.surface : nullptr, &scene.atlas);
+}
+
+gl::RenderResult render_with_atlas(const gl::RenderMesh& mesh, const atlas::MeshColorAtlas& atlas,
+                                   TextureFilter filter, const View& view, uint32_t size) {
+    gl::Renderer& renderer = test_renderer();
+    renderer.set_mesh(mesh);
+    renderer.set_atlas(atlas, gl::TexelFormat::rgba8);
+    gl::RenderOptions options;
+    options.width = options.height = size;
+    options.view = view;
+    options.filter = filter;
+    options.id_pass = true;
+    return renderer.render(options);
 }
 
 gl::Renderer& test_renderer() {

@@ -29,11 +29,19 @@ struct Scene {
 /// `resolution`, u8 RGB colors from builtin fill `fill_name`.
 Scene make_scene(const std::string& path, std::optional<subdiv::Scheme> scheme, uint32_t resolution,
                  const std::string& fill_name);
+/// The same for a cage made in the test (e.g. bench::torus_cage).
+Scene make_scene(Cage cage, std::optional<subdiv::Scheme> scheme, uint32_t resolution,
+                 const std::string& fill_name);
 /// Rebuilds the atlas and the render mesh after scene.colors changed.
 void repack(Scene& scene, const atlas::AtlasOptions& options = {});
 
 /// The one renderer of a test process (creating it fails the test with EGL's message).
 gl::Renderer& test_renderer();
+
+/// `mesh` with `atlas` (rgba8) through the test renderer: size x size pixels, unlit, with
+/// the ID pass.
+gl::RenderResult render_with_atlas(const gl::RenderMesh& mesh, const atlas::MeshColorAtlas& atlas,
+                                   TextureFilter filter, const View& view, uint32_t size);
 
 /// Pixels whose 3x3 neighbourhood lies on one (face, sub): no silhouette or edge aliasing.
 bool interior_pixel(const gl::RenderImage& id, uint32_t x, uint32_t y);

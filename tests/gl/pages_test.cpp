@@ -25,16 +25,9 @@ using testing::Scene;
 constexpr double kTolerance = 2.0 / 255.0;  // the gpu-vs-cpu tests' golden tolerance
 
 RenderResult draw(const Scene& scene, TextureFilter filter, const View& view, uint32_t size) {
-    Renderer& renderer = testing::test_renderer();
-    renderer.set_mesh(scene.mesh);
-    renderer.set_atlas(scene.atlas, TexelFormat::rgba8);
-    EXPECT_EQ(renderer.atlas_texture_layers(), scene.atlas.pages);
-    RenderOptions options;
-    options.width = options.height = size;
-    options.view = view;
-    options.filter = filter;
-    options.id_pass = true;
-    return renderer.render(options);
+    RenderResult result = testing::render_with_atlas(scene.mesh, scene.atlas, filter, view, size);
+    EXPECT_EQ(testing::test_renderer().atlas_texture_layers(), scene.atlas.pages);
+    return result;
 }
 
 struct Model {

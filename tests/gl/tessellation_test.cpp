@@ -62,12 +62,14 @@ void expect_same_for_any_thread_count(const Model& m, const ColorLayout& layout,
     }
 }
 
-TEST(Tessellation, MeshesAreTheSameForAnyThreadCount) {
+/// Calls test(scene, model) for every bundled cage under the scheme its name implies (the
+/// spot cow: Loop), R = 4, checker colors, with its atlas; returns how many it tested.
+template <typename Test>
+uint32_t for_each_bundled_cage(const Test& test) {
     uint32_t tested = 0;
     for (const std::string& path : testing::all_cages()) {
         const std::string name = testing::shape_name(path);
         SCOPED_TRACE(name);
-        // Under the scheme its name implies (the spot cow: Loop), R = 4, with its atlas.
         testing::Scene scene;
         try {
             scene = testing::make_scene(
@@ -77,31 +79,26 @@ TEST(Tessellation, MeshesAreTheSameForAnyThreadCount) {
             continue;  // a cage the strict topology or OpenSubdiv refuses
         }
         Model m{scene.cage, scene.topology, std::move(scene.surface)};
+        test(scene, m);
+        ++tested;
+    }
+    return tested;
+}
+
+TEST(Tessellation, MeshesAreTheSameForAnyThreadCount) {
+    const uint32_t tested = for_each_bundled_cage([](const testing::Scene& scene, const Model& m) {
         expect_same_for_any_thread_count(m, scene.colors.layout(), &scene.atlas);
         expect_same_for_any_thread_count(m, scene.colors.layout(), nullptr);
         // The cage polygons too (cage positions and UVs).
         Model polygons{m.cage, std::make_shared<const Topology>(m.cage.topology()), {}};
         expect_same_for_any_thread_count(polygons, ColorLayout::uniform(polygons.topology, 2),
                                          nullptr);
-        ++tested;
-    }
+    });
     EXPECT_GT(tested, 30u);
 }
 
 TEST(Tessellation, CappedGridsFollowTheVertexBudget) {
-    uint32_t tested = 0;
-    for (const std::string& path : testing::all_cages()) {
-        const std::string name = testing::shape_name(path);
-        SCOPED_TRACE(name);
-        testing::Scene scene;
-        try {
-            scene = testing::make_scene(
-                path, name == "cow" ? subdiv::Scheme::loop : subdiv::scheme_from_file_name(path), 4,
-                "checker");
-        } catch (const Error&) {
-            continue;
-        }
-        Model m{scene.cage, scene.topology, std::move(scene.surface)};
+    const uint32_t tested = for_each_bundled_cage([](const testing::Scene& scene, const Model& m) {
         const ColorLayout& layout = scene.colors.layout();
         const subdiv::LimitSurface* surface = m.surface ? &*m.surface : nullptr;
         const gl::RenderMeshSize lattice =
@@ -139,23 +136,17 @@ TEST(Tessellation, CappedGridsFollowTheVertexBudget) {
         capped.max_cells = cap;
         ASSERT_TRUE(same_mesh(tessellate_with(2, m, layout, &scene.atlas, budgeted),
                               tessellate_with(2, m, layout, &scene.atlas, capped)));
-        ++tested;
-    }
+    });
     EXPECT_GT(tested, 30u);
 }
 
 TEST(Tessellation, ManyFacesTakeSeveralStepsAndReportProgress) {
     // 192 x 128 quads under Catmull-Clark: two steps of 16,384 faces.
-    Model m;
-    m.cage = bench::torus_cage(192, 128);
-    subdiv::SurfaceOptions so;
-    so.scheme = subdiv::Scheme::catmark;
-    m.surface.emplace(subdiv::LimitSurface::build(m.cage, so));
-    m.topology = m.surface->topology();
-    const ColorLayout layout =
-        ColorLayout::uniform(m.topology, 1, Positioning::quad, m.surface->division());
-    const MeshColors colors(layout, 3, ColorType::u8);
-    const atlas::MeshColorAtlas atlas = atlas::pack_atlas(colors);
+    testing::Scene scene =
+        testing::make_scene(bench::torus_cage(192, 128), subdiv::Scheme::catmark, 1, "checker");
+    const Model m{scene.cage, scene.topology, std::move(scene.surface)};
+    const ColorLayout& layout = scene.colors.layout();
+    const atlas::MeshColorAtlas& atlas = scene.atlas;
     expect_same_for_any_thread_count(m, layout, &atlas);
 
     gl::TessellationOptions options;
