@@ -27,6 +27,8 @@ constexpr uint32_t kMaxAnisotropy = 16;
 /// Most array textures the atlas pages may be spread over (the shader's u_atlas,
 /// u_atlas1, ..., u_atlas7).
 constexpr uint32_t kMaxAtlasTextures = 8;
+/// Rows of a page uploaded per glTextureSubImage3D (upload_atlas).
+constexpr uint32_t kUploadRows = 256;
 
 GLint get_integer(GLenum name) {
     GLint value = 0;
@@ -608,10 +610,17 @@ void Renderer::upload_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat form
         const atlas::AtlasLevel& level = atlas.levels[l];
         for (uint32_t p = 0; p < pages; ++p) {
             const float* texels = page_source(l, p, buffer);
-            glTextureSubImage3D(m.atlas[p / per_texture], 0, GLint(placement.origin[l].x),
-                                GLint(placement.origin[l].y), GLint(p % per_texture),
-                                GLsizei(level.width), GLsizei(level.height), 1,
-                                pixel_format(atlas.channels), GL_FLOAT, texels);
+            // In bands of rows: Mesa converts a float upload through a temporary texture of
+            // the upload's size (16 bytes per texel), so a whole page would need 4/3 of
+            // the page's floats again.
+            for (uint32_t row = 0; row < level.height; row += kUploadRows) {
+                const uint32_t rows = std::min(kUploadRows, level.height - row);
+                glTextureSubImage3D(m.atlas[p / per_texture], 0, GLint(placement.origin[l].x),
+                                    GLint(placement.origin[l].y + row), GLint(p % per_texture),
+                                    GLsizei(level.width), GLsizei(rows), 1,
+                                    pixel_format(atlas.channels), GL_FLOAT,
+                                    texels + size_t(row) * level.width * atlas.channels);
+            }
             check_gl("set_atlas (page upload)");
         }
         m.level_origin[2 * l] = float(placement.origin[l].x);
