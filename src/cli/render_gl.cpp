@@ -70,16 +70,21 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
         }
         // What the plan holds beyond the colors: the render mesh (its counting pass, once;
         // tessellate below takes the cap it resolved) while it is made and uploaded, then
-        // the GPU's copy of the mesh, its textures, one page of float texels and the
-        // coarser levels' mesh colors (a third of the colors) while the pages are filled.
+        // the GPU's copy of the mesh and its textures, and while the pages are filled either
+        // a page of level 0's float texels or the coarser levels' mesh colors (a third of
+        // the colors: level 1, and level 2 while it is made) and a page of level 1.
         const gl::RenderMeshSize size =
             gl::render_mesh_size(cage, colors.layout(), input.surface, &atlas, tessellation);
         tessellation.max_cells = size.max_cells;
         tessellation.max_vertices = 0;
         const uint64_t gpu_mesh =
             size.vertices * sizeof(gl::RenderVertex) + size.indices * sizeof(uint32_t);
+        const uint64_t coarser_pages =
+            atlas.levels.size() > 1
+                ? colors.colors().size_bytes() / 3 + atlas.page_values(1) * sizeof(float)
+                : 0;
         const uint64_t pages =
-            texture_bytes + atlas.page_values(0) * sizeof(float) + colors.colors().size_bytes() / 3;
+            texture_bytes + std::max<uint64_t>(atlas.page_values(0) * sizeof(float), coarser_pages);
         check_memory("GL render of " + std::to_string(colors.num_colors()) + " colors (" +
                          std::to_string(size.vertices) + " render vertices, " +
                          format_bytes(texture_bytes) + " of textures in " +
