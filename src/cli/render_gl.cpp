@@ -103,8 +103,13 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
             atlas, format, [&](uint32_t level, uint32_t page, std::vector<float>& texels) {
                 if (input.atlas_progress && !input.atlas_progress(done, total))
                     throw Error(ErrorCode::cancelled, "render cancelled");
-                for (; coarser_level < level; ++coarser_level)
-                    coarser = downsample(coarser_level == 0 ? colors : coarser);
+                if (coarser_level < level) {
+                    // The pages of the level above are done: their buffer goes before the
+                    // next level's colors are made.
+                    texels = std::vector<float>();
+                    for (; coarser_level < level; ++coarser_level)
+                        coarser = downsample(coarser_level == 0 ? colors : coarser);
+                }
                 atlas::fill_atlas_page(level == 0 ? colors : coarser, atlas, level, page, texels);
                 done += atlas.page_values(level) / atlas.channels;
             });
