@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include "meshcolors/atlas/atlas.hpp"
 #include "meshcolors/core/error.hpp"
@@ -68,49 +69,41 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
             atlas = atlas::place_atlas(colors, packing);
             texture_bytes = renderer.atlas_texture_bytes(atlas, format);
         }
-        // What the plan holds beyond the colors: the render mesh (its counting pass, once;
-        // tessellate below takes the cap it resolved) while it is made and uploaded, then
-        // the GPU's copy of the mesh and its textures, and while the pages are filled either
-        // a page of level 0's float texels or the coarser levels' mesh colors (a third of
-        // the colors: level 1, and level 2 while it is made) and a page of level 1.
+        // What the plan holds beyond the colors: the coarser levels' mesh colors (a third
+        // of the colors; made first, while the downsampling's own working memory has room),
+        // the render mesh (its counting pass, once; tessellate below takes the cap it
+        // resolved) while it is made and uploaded, then the GPU's copy of the mesh and its
+        // textures and one page of level 0's float texels.
         const gl::RenderMeshSize size =
             gl::render_mesh_size(cage, colors.layout(), input.surface, &atlas, tessellation);
         tessellation.max_cells = size.max_cells;
         tessellation.max_vertices = 0;
         const uint64_t gpu_mesh =
             size.vertices * sizeof(gl::RenderVertex) + size.indices * sizeof(uint32_t);
-        const uint64_t coarser_pages =
-            atlas.levels.size() > 1
-                ? colors.colors().size_bytes() / 3 + atlas.page_values(1) * sizeof(float)
-                : 0;
-        const uint64_t pages =
-            texture_bytes + std::max<uint64_t>(atlas.page_values(0) * sizeof(float), coarser_pages);
-        check_memory("GL render of " + std::to_string(colors.num_colors()) + " colors (" +
-                         std::to_string(size.vertices) + " render vertices, " +
-                         format_bytes(texture_bytes) + " of textures in " +
-                         std::to_string(atlas.pages) + " pages)",
-                     gpu_mesh + std::max(size.bytes(), pages));
+        const uint64_t coarser_bytes = colors.colors().size_bytes() / 3;
+        check_memory(
+            "GL render of " + std::to_string(colors.num_colors()) + " colors (" +
+                std::to_string(size.vertices) + " render vertices, " + format_bytes(texture_bytes) +
+                " of textures in " + std::to_string(atlas.pages) + " pages)",
+            coarser_bytes + gpu_mesh +
+                std::max(size.bytes(), texture_bytes + atlas.page_values(0) * sizeof(float)));
+        // The coarser levels, each from the level above.
+        std::vector<MeshColors> coarser;
+        for (size_t l = 1; l < atlas.levels.size(); ++l)
+            coarser.push_back(downsample(l == 1 ? colors : coarser.back()));
         mesh = gl::tessellate(cage, colors.layout(), input.surface, &atlas, tessellation);
         renderer.set_mesh(mesh);
         triangles = mesh.num_triangles();
         mesh = gl::RenderMesh();  // the GPU has its copy
-        // Level by level (each from the level above's mesh colors), page by page.
+        // Level by level, page by page.
         uint64_t total = 0, done = 0;
         for (const atlas::AtlasLevelStats& s : atlas.stats) total += s.texels;
-        MeshColors coarser;
-        uint32_t coarser_level = 0;
         renderer.set_atlas(
             atlas, format, [&](uint32_t level, uint32_t page, std::vector<float>& texels) {
                 if (input.atlas_progress && !input.atlas_progress(done, total))
                     throw Error(ErrorCode::cancelled, "render cancelled");
-                if (coarser_level < level) {
-                    // The pages of the level above are done: their buffer goes before the
-                    // next level's colors are made.
-                    texels = std::vector<float>();
-                    for (; coarser_level < level; ++coarser_level)
-                        coarser = downsample(coarser_level == 0 ? colors : coarser);
-                }
-                atlas::fill_atlas_page(level == 0 ? colors : coarser, atlas, level, page, texels);
+                atlas::fill_atlas_page(level == 0 ? colors : coarser.at(level - 1), atlas, level,
+                                       page, texels);
                 done += atlas.page_values(level) / atlas.channels;
             });
         if (input.atlas_progress) input.atlas_progress(total, total);
