@@ -69,8 +69,8 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
             atlas = atlas::place_atlas(colors, packing);
             texture_bytes = renderer.atlas_texture_bytes(atlas, format);
         }
-        // What the plan holds beyond the colors: the coarser levels' mesh colors (a third
-        // of the colors; made first, while the downsampling's own working memory has room),
+        // What the plan holds beyond the colors: the coarser levels' mesh colors (at most a
+        // third of the colors; level 1 made first),
         // the render mesh (its counting pass, once; tessellate below takes the cap it
         // resolved) while it is made and uploaded, then the GPU's copy of the mesh and its
         // textures and one page of level 0's float texels.
@@ -87,10 +87,15 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
                 " of textures in " + std::to_string(atlas.pages) + " pages)",
             coarser_bytes + gpu_mesh +
                 std::max(size.bytes(), texture_bytes + atlas.page_values(0) * sizeof(float)));
-        // The coarser levels, each from the level above.
-        std::vector<MeshColors> coarser;
-        for (size_t l = 1; l < atlas.levels.size(); ++l)
-            coarser.push_back(downsample(l == 1 ? colors : coarser.back()));
+        // Level 1's colors first, while downsampling the colors has room for its working
+        // memory (beside the textures it would not at a billion colors); the levels below
+        // it, a quarter as large each time, when their pages are due.
+        MeshColors coarser;
+        uint32_t coarser_level = 0;
+        if (atlas.levels.size() > 1) {
+            coarser = downsample(colors);
+            coarser_level = 1;
+        }
         mesh = gl::tessellate(cage, colors.layout(), input.surface, &atlas, tessellation);
         renderer.set_mesh(mesh);
         triangles = mesh.num_triangles();
@@ -102,8 +107,13 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
             atlas, format, [&](uint32_t level, uint32_t page, std::vector<float>& texels) {
                 if (input.atlas_progress && !input.atlas_progress(done, total))
                     throw Error(ErrorCode::cancelled, "render cancelled");
-                atlas::fill_atlas_page(level == 0 ? colors : coarser.at(level - 1), atlas, level,
-                                       page, texels);
+                if (coarser_level < level) {
+                    // The pages of the level above are done: their buffer goes before the
+                    // next level's colors are made.
+                    texels = std::vector<float>();
+                    for (; coarser_level < level; ++coarser_level) coarser = downsample(coarser);
+                }
+                atlas::fill_atlas_page(level == 0 ? colors : coarser, atlas, level, page, texels);
                 done += atlas.page_values(level) / atlas.channels;
             });
         if (input.atlas_progress) input.atlas_progress(total, total);
