@@ -69,8 +69,8 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
             atlas = atlas::place_atlas(colors, packing);
             texture_bytes = renderer.atlas_texture_bytes(atlas, format);
         }
-        // What the plan holds beyond the colors: the coarser levels' mesh colors (at most a
-        // third of the colors; level 1 made first),
+        // What the plan holds beyond the colors: the coarser levels' mesh colors (level 1
+        // made first),
         // the render mesh (its counting pass, once; tessellate below takes the cap it
         // resolved) while it is made and uploaded, then the GPU's copy of the mesh and its
         // textures and one page of level 0's float texels.
@@ -80,13 +80,20 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
         tessellation.max_vertices = 0;
         const uint64_t gpu_mesh =
             size.vertices * sizeof(gl::RenderVertex) + size.indices * sizeof(uint32_t);
-        const uint64_t coarser_bytes = colors.colors().size_bytes() / 3;
-        check_memory(
-            "GL render of " + std::to_string(colors.num_colors()) + " colors (" +
-                std::to_string(size.vertices) + " render vertices, " + format_bytes(texture_bytes) +
-                " of textures in " + std::to_string(atlas.pages) + " pages)",
-            coarser_bytes + gpu_mesh +
-                std::max(size.bytes(), texture_bytes + atlas.page_values(0) * sizeof(float)));
+        // Held beside the textures: level 1's colors (a quarter of the colors) and a page
+        // of level 0, then also level 2's colors (a sixteenth) and a page of level 1.
+        const uint64_t color_bytes = colors.colors().size_bytes();
+        const uint64_t page_bytes = atlas.page_values(0) * sizeof(float);
+        const uint64_t filling =
+            atlas.levels.size() > 1
+                ? std::max(color_bytes / 4 + page_bytes, color_bytes / 4 + color_bytes / 16 +
+                                                             atlas.page_values(1) * sizeof(float))
+                : page_bytes;
+        check_memory("GL render of " + std::to_string(colors.num_colors()) + " colors (" +
+                         std::to_string(size.vertices) + " render vertices, " +
+                         format_bytes(texture_bytes) + " of textures in " +
+                         std::to_string(atlas.pages) + " pages)",
+                     gpu_mesh + std::max(size.bytes() + color_bytes / 4, texture_bytes + filling));
         // Level 1's colors first, while downsampling the colors has room for its working
         // memory (beside the textures it would not at a billion colors); the levels below
         // it, a quarter as large each time, when their pages are due.
