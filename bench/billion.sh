@@ -18,6 +18,8 @@
 #                      bake read new's colors; bake writes its own); also newlimit (not
 #                      in the default list: `new --scheme catmark`, the fill on the limit
 #                      surface, into DIR/newlimit.mcol)
+# The environment variable BILLION_GL_OPTIONS adds options to the gl stage's render (e.g.
+# "--scheme none": the cage's polygons, for colors of the natural division; "--cells N").
 # Needs build/bin/meshcolors (scripts/build.sh; the environment variable MESHCOLORS names
 # another binary, e.g. a copy that a rebuild cannot change under a long run), oiiotool
 # (OpenImageIO's tools) and GNU time. Stages that fail are recorded with their exit status and last message line;
@@ -127,8 +129,9 @@ PY
                 --max-colors 4000000000 --out "$baked" ;;
         pack) run pack "$mc" pack "$colors" --cage "$cage" --out "$out/atlas" ;;
         gl)
+            # shellcheck disable=SC2086 # BILLION_GL_OPTIONS: words of options
             run gl "$mc" render "$cage" --colors "$colors" --backend gl --size 1024x1024 \
-                --filter trilinear --out "$out/gl.png" ;;
+                --filter trilinear ${BILLION_GL_OPTIONS:-} --out "$out/gl.png" ;;
         # Embree's subdivision geometry tessellates every face as it builds the scene, about
         # 1.3 kB per face and 32-48 bytes per grid point: at the default level 16 (289 points
         # a face) 11-16 GB for 1M faces, which does not fit (render refuses it before
