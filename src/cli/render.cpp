@@ -204,7 +204,7 @@ void load_cage_job(const Args& args, RenderJob& job, std::string& drawn, bool po
         if (const std::string* path = args.value("colors")) {
             job.colors = std::make_shared<const MeshColors>(
                 load_mesh_colors(*path, job.cage.topology, args));
-            check_scheme_fits(*path, job.colors->layout().division(), std::nullopt, true);
+            check_scheme_fits(*path, job.colors->layout(), std::nullopt, true);
         } else if (const std::string* texture = args.value("texture")) {
             job.texture = std::make_shared<const rt::Texture>(
                 to_texture(io::read_image(*texture), parse_wrap(args)));

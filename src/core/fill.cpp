@@ -122,7 +122,6 @@ void positions_unchecked(const Cage& cage, const ColorLayout& layout, uint64_t b
         i = face_positions(cage, layout, f, i, end, out + (i - begin));
 }
 
-
 }  // namespace
 
 std::vector<glm::vec3> color_positions(const Cage& cage, const ColorLayout& layout) {

@@ -425,7 +425,7 @@ namespace meshcolors {
 namespace {
 
 constexpr uint64_t kBlocksPerLeaf = 4;
-constexpr uint64_t kBlocksPerChunk = 64;  // blocks per parallel chunk of build()
+constexpr uint64_t kBlocksPerChunk = 64;     // blocks per parallel chunk of build()
 constexpr uint64_t kParallelPoints = 16384;  // a query computes fewer positions serially
 
 /// Spreads the low 21 bits of x to every third bit.

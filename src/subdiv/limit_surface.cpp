@@ -450,16 +450,18 @@ PtexPoint LimitSurface::to_ptex(const FacePoint& p) const {
 void LimitSurface::evaluate(Span<const FacePoint> points, LimitPoint* out) const {
     for (size_t i = 0; i < points.size(); ++i) validate(points[i], i);
     const Impl& m = *impl_;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i) {
-            if (m.is_span(points[i].face)) {
-                out[i] = LimitPoint{};
-                m.evaluate_span(points[i], out[i]);
-            } else {
-                m.evaluate_polygon(to_ptex(points[i]), m.subfaces(points[i].face) > 1, out[i]);
-            }
-        }
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i != r.end(); ++i) {
+                              if (m.is_span(points[i].face)) {
+                                  out[i] = LimitPoint{};
+                                  m.evaluate_span(points[i], out[i]);
+                              } else {
+                                  m.evaluate_polygon(to_ptex(points[i]),
+                                                     m.subfaces(points[i].face) > 1, out[i]);
+                              }
+                          }
+                      });
 }
 
 std::vector<LimitPoint> LimitSurface::evaluate(Span<const FacePoint> points) const {

@@ -16,34 +16,16 @@
 #include "meshcolors/core/fill.hpp"
 #include "meshcolors/io/mesh_file.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
+#include "surface_cases.hpp"
 #include "test_data.hpp"
 
 namespace meshcolors::subdiv {
 namespace {
 
-struct Shape {
-    std::string name;
-    Cage cage;
-    LimitSurface surface;
-};
+using Shape = testing::SurfaceCase;
 
 const std::vector<Shape>& shapes() {
-    static const std::vector<Shape> all = [] {
-        std::vector<Shape> out;
-        for (const std::string& path : testing::opensubdiv_shapes()) {
-            Cage cage = io::read_cage(path);
-            SurfaceOptions o;
-            o.scheme = scheme_from_file_name(path);
-            o.topology.allow_non_manifold_edges = true;
-            o.topology.allow_inconsistent_orientation = true;
-            try {
-                LimitSurface s = LimitSurface::build(cage, o);
-                out.push_back({testing::shape_name(path), std::move(cage), std::move(s)});
-            } catch (const Error&) {
-            }
-        }
-        return out;
-    }();
+    static const std::vector<Shape> all = testing::surface_cases(testing::opensubdiv_shapes());
     return all;
 }
 

@@ -18,34 +18,16 @@
 #include "meshcolors/io/mesh_file.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 #include "meshcolors/subdiv/scheme.hpp"
+#include "surface_cases.hpp"
 #include "test_data.hpp"
 
 namespace meshcolors::subdiv {
 namespace {
 
-struct Case {
-    std::string name;
-    Cage cage;
-    LimitSurface surface;
-};
+using Case = testing::SurfaceCase;
 
 const std::vector<Case>& cases() {
-    static const std::vector<Case> all = [] {
-        std::vector<Case> out;
-        for (const std::string& path : testing::all_cages()) {
-            SurfaceOptions o;
-            o.scheme = path == testing::spot_cow() ? Scheme::catmark : scheme_from_file_name(path);
-            o.topology.allow_non_manifold_edges = true;
-            o.topology.allow_inconsistent_orientation = true;
-            Cage cage = io::read_cage(path);
-            try {
-                LimitSurface s = LimitSurface::build(cage, o);
-                out.push_back({testing::shape_name(path), std::move(cage), std::move(s)});
-            } catch (const Error&) {
-            }
-        }
-        return out;
-    }();
+    static const std::vector<Case> all = testing::surface_cases(testing::all_cages());
     return all;
 }
 

@@ -26,11 +26,10 @@
 /// face (to_ptex throws); they are never holes.
 
 #include <cstdint>
-#include <memory>
-#include <vector>
-
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <memory>
+#include <vector>
 
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/fill.hpp"
@@ -135,7 +134,7 @@ public:
     void fill(MeshColors& colors, const FillFunction& fn,
               const ProgressFunction& progress = {}) const;
 
-private:
+  private:
     struct Impl;
     void positions_unchecked(const ColorLayout& layout, uint64_t begin, uint64_t end,
                              glm::vec3* out) const;
