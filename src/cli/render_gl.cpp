@@ -56,6 +56,9 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
         // straight into the GPU's texture below.
         atlas::AtlasOptions packing;
         packing.max_height = kCommonMaxTextureSize;
+        // Nearest and bilinear filtering read level 0 alone: the coarser levels would only
+        // take memory (a third more texels, and their layout in each layer).
+        if (input.filter != TextureFilter::trilinear) packing.levels = 1;
         atlas::MeshColorAtlas atlas = atlas::place_atlas(colors, packing);
         uint64_t texture_bytes = 0;
         try {
