@@ -483,6 +483,23 @@ void accumulate(const ColorWeights& w, uint32_t channels, Read read, float* out)
     }
 }
 
+// Where border lattice point (i, j) of a quad of lattice resolution L is: corner vertex k
+// (s = 0), or step s (1 .. L-1, in the face's direction) along the face's edge k, which
+// runs from corner k to corner k + 1. The fast path and the uniform-quad kernel name the
+// colors of a quad's border through it.
+struct QuadBorderPoint {
+    uint32_t k, s;
+};
+inline QuadBorderPoint quad_border_point(uint32_t L, uint32_t i, uint32_t j) {
+    if (j == 0)
+        return i == 0 ? QuadBorderPoint{0, 0}
+                      : (i == L ? QuadBorderPoint{1, 0} : QuadBorderPoint{0, i});
+    if (j == L)
+        return i == L ? QuadBorderPoint{2, 0}
+                      : (i == 0 ? QuadBorderPoint{3, 0} : QuadBorderPoint{2, L - i});
+    return i == L ? QuadBorderPoint{1, j} : QuadBorderPoint{3, L - j};
+}
+
 // ---- the fast path --------------------------------------------------------------------------
 //
 // A point of a quad or a triangle (not on its border) whose cell corners are all stored
@@ -630,11 +647,12 @@ class FastPath {
     uint64_t border_index(uint32_t i, uint32_t j) {
         if (!border_loaded_) load_border();
         const uint32_t L = L_;
-        if (j == 0) return i == 0 ? vertex_[0] : (i == L ? vertex_[1] : edge_color(0, i));
-        if (shape_ == FaceShape::triangle)
+        if (shape_ == FaceShape::triangle) {
+            if (j == 0) return i == 0 ? vertex_[0] : (i == L ? vertex_[1] : edge_color(0, i));
             return i + j == L ? (j == L ? vertex_[2] : edge_color(1, j)) : edge_color(2, L - j);
-        if (j == L) return i == L ? vertex_[2] : (i == 0 ? vertex_[3] : edge_color(2, L - i));
-        return i == L ? edge_color(1, j) : edge_color(3, L - j);
+        }
+        const QuadBorderPoint b = quad_border_point(L, i, j);
+        return b.s == 0 ? vertex_[b.k] : edge_color(b.k, b.s);
     }
 
     const ColorLayout& l_;
@@ -786,8 +804,8 @@ class UniformQuads {
         return ci == 0 || cj == 0 || ci + 1 == L || cj + 1 == L;
     }
 
-    // The vertex or edge color at border lattice point (i, j) of face f (FastPath's
-    // border_index for a quad).
+    // The vertex or edge color at border lattice point (i, j) of face f (quad_border_point,
+    // as FastPath's border_index names it).
     uint64_t border_index(uint32_t f, uint32_t i, uint32_t j) const {
         const uint32_t L = L_;
         const uint32_t* vertex = corner_vertices_ + size_t(f) * 4;
@@ -796,9 +814,8 @@ class UniformQuads {
             return edge0_ + uint64_t(corner_edges_[size_t(f) * 4 + k]) * (L - 1) +
                    (reversed ? L - s : s) - 1;
         };
-        if (j == 0) return i == 0 ? vertex[0] : (i == L ? vertex[1] : edge_color(0, i));
-        if (j == L) return i == L ? vertex[2] : (i == 0 ? vertex[3] : edge_color(2, L - i));
-        return i == L ? edge_color(1, j) : edge_color(3, L - j);
+        const QuadBorderPoint b = quad_border_point(L, i, j);
+        return b.s == 0 ? vertex[b.k] : edge_color(b.k, b.s);
     }
 
     const uint32_t L_, num_faces_;
