@@ -139,6 +139,16 @@ def _ints(value) -> np.ndarray:
     return np.asarray(value if value is not None else [], dtype=np.int64).reshape(-1)
 
 
+def mesh_scheme(mesh: UsdGeom.Mesh, where: str, t=Usd.TimeCode.Default()) -> Optional[str]:
+    """The mesh's subdivisionScheme as the library names it ('catmark', 'loop', 'bilinear';
+    None for none); ValueError naming `where` for another token."""
+    scheme_token = str(_get(mesh.GetSubdivisionSchemeAttr(), t, "subdivisionScheme", where, False))
+    if scheme_token not in SCHEME_FROM_USD:
+        raise ValueError(f"{where}: subdivisionScheme '{scheme_token}' is not catmullClark, "
+                         f"loop, bilinear or none")
+    return SCHEME_FROM_USD[scheme_token]
+
+
 def read_mesh_data(path: str, prim_path: Optional[str] = None, time=None) -> MeshData:
     """Reads a UsdGeomMesh into MeshData (see the module's conventions); ValueError naming
     the file, prim and element for what a cage cannot hold, OSError for a missing file."""
@@ -175,13 +185,9 @@ def read_mesh_data(path: str, prim_path: Optional[str] = None, time=None) -> Mes
             corner_order[s + 1:s + n] = corner_order[s + 1:s + n][::-1]
     face_vertices = indices[corner_order]
 
-    scheme_token = str(_get(mesh.GetSubdivisionSchemeAttr(), t, "subdivisionScheme", where, False))
-    if scheme_token not in SCHEME_FROM_USD:
-        raise ValueError(f"{where}: subdivisionScheme '{scheme_token}' is not catmullClark, "
-                         f"loop, bilinear or none")
     data = MeshData(positions=positions, face_sizes=counts.astype(np.uint32),
                     face_vertices=face_vertices.astype(np.uint32), name=where,
-                    scheme=SCHEME_FROM_USD[scheme_token])
+                    scheme=mesh_scheme(mesh, where, t))
     data.tags = _read_tags(mesh, t, where, V, len(counts))
     _read_st(mesh, t, where, data, corner_order)
     return data

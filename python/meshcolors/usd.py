@@ -37,7 +37,13 @@ from . import _usd_stage as _stage
 __all__ = ["list_meshes", "read_mesh", "mesh_scheme", "write_mesh", "write_colors",
            "read_colors", "export", "asset_to_usd", "main"]
 
-DIVISION_OF_SCHEME = {"catmark": "quads", "bilinear": "quads", "loop": "natural", None: "natural"}
+
+def _check_scheme_fits(colors: MeshColors, scheme: Optional[str], where: str) -> None:
+    """ValueError naming `where` unless the colors' face division fits the scheme on their
+    cage: the scheme's own division, or the other one where the two are one lattice (a cage
+    without triangles: 'natural' colors under catmark or bilinear, 'quads' colors on the
+    polygons or under loop). The library's divisions_agree, as `meshcolors export` checks."""
+    _meshcolors._usd_check_scheme_fits(colors, scheme, f"{where}: the layout")
 
 
 def _scheme_arg(scheme) -> Optional[str]:
@@ -79,7 +85,10 @@ def mesh_scheme(path: str | os.PathLike, prim_path: Optional[str] = None,
                 time: float | Usd.TimeCode | None = None) -> Optional[str]:
     """The mesh's subdivisionScheme as the library names it: 'catmark' (catmullClark),
     'loop', 'bilinear', or None (none: the cage's own polygons)."""
-    return _stage.read_mesh_data(os.fspath(path), prim_path, time).scheme
+    path = os.fspath(path)
+    stage = _stage.open_stage(path)  # alive while its prim is read
+    mesh = _stage.find_mesh(stage, path, prim_path)
+    return _stage.mesh_scheme(mesh, f"{path}:{mesh.GetPath()}", _stage.time_code(time))
 
 
 def _mesh_data(cage: Cage, scheme: Optional[str]) -> _stage.MeshData:
@@ -113,14 +122,12 @@ def write_colors(colors: MeshColors, path: str | os.PathLike, prim_path: Optiona
                  *, scheme: Optional[str] = "catmark") -> List[str]:
     """Writes the colors' cage (as write_mesh) with the mesh colors stored on its prim in the
     schema-free layout of docs/usd.md ("Mesh colors in USD"); read_colors gives them back bit
-    for bit. The scheme must divide faces as the colors' layout does (catmark and bilinear:
-    quads; loop and none: natural). Returns [path]."""
+    for bit. The scheme must fit the layout's face division as `meshcolors` checks it
+    (catmark and bilinear: quads; loop and none: natural; on a cage without triangles
+    either). Returns [path]."""
     scheme = _scheme_arg(scheme)
     layout = colors.layout
-    if DIVISION_OF_SCHEME[scheme] != layout.division:
-        raise ValueError(f"scheme '{scheme or 'none'}' divides faces into "
-                         f"{DIVISION_OF_SCHEME[scheme]}, the mesh colors' layout has "
-                         f"{layout.division} division")
+    _check_scheme_fits(colors, scheme, os.fspath(path))
     cage = colors.cage
     prim_path = prim_path or _stage.default_prim_path(cage.name)
     stage = _stage.new_stage(prim_path)
@@ -138,8 +145,9 @@ def read_colors(path: str | os.PathLike, cage: Optional[Cage] = None,
                 prim_path: Optional[str] = None) -> MeshColors:
     """The mesh colors write_colors stored on the mesh at prim_path (default: the only
     mesh), on `cage` (default: the cage read from the same prim, read_mesh). Raises
-    ValueError when the prim holds no mesh colors, their layout is malformed, or they were
-    made for another cage (element counts, topology fingerprint)."""
+    ValueError when the prim holds no mesh colors, their layout is malformed, they were
+    made for another cage (element counts, topology fingerprint), or the mesh's
+    subdivisionScheme does not fit their face division (as write_colors checks)."""
     path = os.fspath(path)
     stage = _stage.open_stage(path)
     mesh = _stage.find_mesh(stage, path, prim_path)
@@ -156,8 +164,10 @@ def read_colors(path: str | os.PathLike, cage: Optional[Cage] = None,
     if fingerprint != data.fingerprint:
         raise ValueError(f"{where}: the mesh colors were made for another cage (fingerprint "
                          f"0x{data.fingerprint:016x} vs 0x{fingerprint:016x})")
-    return _meshcolors._usd_mesh_colors(cage, data.face_resolutions, data.edge_resolutions,
-                                        data.positioning, data.division, data.colors, where)
+    colors = _meshcolors._usd_mesh_colors(cage, data.face_resolutions, data.edge_resolutions,
+                                          data.positioning, data.division, data.colors, where)
+    _check_scheme_fits(colors, _stage.mesh_scheme(mesh, where), where)
+    return colors
 
 
 # --- export: mesh colors for rendering ---------------------------------------------------
@@ -296,6 +306,7 @@ def export(cage: Cage, colors: MeshColors, path: str | os.PathLike, *,
     scheme = _scheme_arg(scheme)
     if _meshcolors._usd_fingerprint(cage) != _meshcolors._usd_fingerprint(colors.cage):
         raise ValueError(f"export: the mesh colors were made for another cage than {cage.name}")
+    _check_scheme_fits(colors, scheme, path)
     directory = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(directory):
         raise FileNotFoundError(2, "no such directory for the USD layer", path)

@@ -1,6 +1,7 @@
 // What meshcolors.usd (python/meshcolors/usd.py, docs/usd.md) needs from the library and the
-// rest of the module does not bind: a cage's topology fingerprint, and mesh colors rebuilt
-// from the arrays a USD layer stores (non-default edge resolutions included). Private names
+// rest of the module does not bind: a cage's topology fingerprint, mesh colors rebuilt from
+// the arrays a USD layer stores (non-default edge resolutions included), and the check that
+// mesh colors fit a scheme (divisions_agree, as the CLI's check_scheme_fits). Private names
 // (_usd_*): the public API is meshcolors.usd.
 
 #include <nanobind/stl/string.h>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "convert.hpp"
+#include "meshcolors/subdiv/scheme.hpp"
 
 namespace meshcolors::python {
 namespace {
@@ -76,6 +78,30 @@ PyMeshColors mesh_colors_from_arrays(const PyCage& cage, nb::handle face_resolut
     return PyMeshColors{cage.data, std::move(result)};
 }
 
+// Raises ValueError when mesh colors of `colors`' layout do not fit `scheme` ('catmark',
+// 'loop', 'bilinear'; None: the cage's own polygons, natural division): their face division
+// is not the scheme's and the two are not one lattice on this cage (divisions_agree: a cage
+// with a triangle). The CLI's rule and wording (src/cli/shared_options.cpp,
+// check_scheme_fits), with the fix in the package's terms.
+void check_scheme_fits(const PyMeshColors& colors, nb::handle scheme_arg,
+                       const std::string& where) {
+    const std::optional<subdiv::Scheme> scheme = scheme_argument(scheme_arg, colors.cage->cage);
+    const ColorLayout& layout = colors.colors.layout();
+    const FaceDivision division = layout.division();
+    const FaceDivision wanted = scheme ? subdiv::face_division(*scheme) : FaceDivision::natural;
+    if (divisions_agree(layout.topology(), division, wanted)) return;
+    const std::string name = scheme ? subdiv::to_string(*scheme) : "none";
+    const std::string fits = division == FaceDivision::natural
+                                 ? "scheme None (the cage's own polygons) or scheme 'loop' "
+                                   "(triangle cages)"
+                                 : "scheme 'catmark' or scheme 'bilinear'";
+    throw nb::value_error((where + " divides faces as '" + to_string(division) + "' but the " +
+                           (scheme ? name + " surface" : std::string("cage's own polygons")) +
+                           " need" + (scheme ? "s" : "") + " '" + to_string(wanted) + "': use " +
+                           fits + ", or make them again with scheme '" + name + "'")
+                              .c_str());
+}
+
 }  // namespace
 
 void bind_usd_support(nb::module_& m) {
@@ -88,6 +114,11 @@ void bind_usd_support(nb::module_& m) {
           "where"_a = "", "channels"_a = 3, "dtype"_a = "f32",
           "MeshColors from a layout's arrays (ColorLayout::build with explicit edge "
           "resolutions) and the colors, copied bit for bit (meshcolors.usd.read_colors).");
+    m.def("_usd_check_scheme_fits", &check_scheme_fits, "colors"_a, "scheme"_a.none(), "where"_a,
+          "Raises ValueError naming `where` when the colors' face division does not fit "
+          "`scheme` (None: the cage's polygons) on their cage, as `meshcolors export` "
+          "refuses them (divisions_agree: natural and quads agree on a cage without "
+          "triangles).");
 }
 
 }  // namespace meshcolors::python

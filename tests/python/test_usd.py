@@ -5,6 +5,7 @@ stages for what the shapes do not have (crease chains, left-handed meshes, time 
 """
 
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +13,7 @@ import pytest
 from pxr import Sdf, Usd, UsdGeom, Vt
 
 import meshcolors
+from conftest import run_cli
 from meshcolors import usd
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -333,8 +335,11 @@ def test_non_default_edge_resolutions_survive(tmp_path):
 def test_mesh_colors_errors(tmp_path):
     cube = meshcolors.Cage.load(SHAPES / "catmark_cube.obj")
     colors = random_colors(cube, "u8", 1, resolution=2, scheme="catmark")
-    with pytest.raises(ValueError, match="scheme 'loop' divides faces into natural"):
-        usd.write_colors(colors, tmp_path / "x.usda", scheme="loop")
+    triangles = meshcolors.Cage.load(SHAPES / "loop_cube.obj")
+    quads = random_colors(triangles, "u8", 1, resolution=2, scheme="catmark")
+    with pytest.raises(ValueError, match="divides faces as 'quads' but the loop surface needs "
+                       "'natural': use scheme 'catmark' or scheme 'bilinear'"):
+        usd.write_colors(quads, tmp_path / "x.usda", scheme="loop")
     usd.write_mesh(cube, tmp_path / "plain.usda")
     with pytest.raises(ValueError, match="no mesh colors"):
         usd.read_colors(tmp_path / "plain.usda")
@@ -355,3 +360,74 @@ def test_mesh_colors_errors(tmp_path):
     stage.Save()
     with pytest.raises(ValueError, match="holds 3 values, customData says 26 colors x 3"):
         usd.read_colors(tmp_path / "c.usda")
+
+
+# --- the face division check: the library's divisions_agree, as the CLI --------------------
+
+DIVISION_PHRASE = r"divides faces as '(\w+)' but the (.+?) needs? '(\w+)'"
+
+
+def cage_or_skip(name):
+    try:
+        return meshcolors.Cage.load(SHAPES / name, warn=lambda text: None)
+    except (ValueError, OSError, RuntimeError) as e:
+        pytest.skip(f"{name} does not load: {e}")
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in SHAPES.glob("*.obj")))
+def test_natural_colors_under_catmark_as_the_cli_decides(tmp_path, name):
+    """'natural' colors under Catmull-Clark: accepted on every cage without a triangle (all
+    quads, or quads and N-gons: natural is quads there, divisions_agree), read back bit for
+    bit; refused on a cage with a triangle, with the CLI's words; `meshcolors sample
+    --scheme catmark` decides the same."""
+    cage = cage_or_skip(name)
+    colors = meshcolors.MeshColors.new(cage, resolution=3, fill="noise", scheme="none")
+    colors.save(tmp_path / "c.mcol")
+    done = run_cli("sample", tmp_path / "c.mcol", "--cage", SHAPES / name, "--scheme", "catmark",
+                   "--at", "-", "--quiet", input="", check=False)
+    if done.returncode != 0 and "divides faces" not in done.stderr:
+        pytest.skip(f"the CLI refuses the cage itself: {done.stderr.strip()}")
+    layer = tmp_path / "c.usda"
+    if np.all(np.asarray(cage.face_sizes) != 3):
+        assert done.returncode == 0, done.stderr
+        usd.write_colors(colors, layer, scheme="catmark")
+        back = usd.read_colors(layer)
+        assert back.layout.division == "natural"
+        assert np.array_equal(bits(back.colors), bits(colors.colors))
+        return
+    assert done.returncode == 2
+    with pytest.raises(ValueError) as refused:
+        usd.write_colors(colors, layer, scheme="catmark")
+    assert not layer.exists()
+    ours = re.search(DIVISION_PHRASE, str(refused.value))
+    theirs = re.search(DIVISION_PHRASE, done.stderr)
+    assert ours and theirs and ours.groups() == theirs.groups() == (
+        "natural", "catmark surface", "quads")
+    assert str(refused.value).startswith(f"{layer}: the layout divides faces")
+
+
+def test_export_and_read_check_the_division(tmp_path):
+    cube = meshcolors.Cage.load(SHAPES / "catmark_cube.obj")
+    natural = meshcolors.MeshColors.new(cube, resolution=4, fill="checker", scheme="none")
+    # All quads: 'natural' colors export under catmark, as `meshcolors export` does.
+    result = usd.export(cube, natural, tmp_path / "cube.usda", scheme="catmark")
+    assert result["faces"] == 6
+    # 'quads' colors on the polygons of an all-quad cage: the same lattice.
+    quads = meshcolors.MeshColors.new(cube, resolution=4, fill="checker", scheme="catmark")
+    usd.write_colors(quads, tmp_path / "q.usda", scheme=None)
+    assert usd.read_colors(tmp_path / "q.usda").layout.division == "quads"
+
+    tri = meshcolors.Cage.load(SHAPES / "loop_cube.obj")
+    colors = meshcolors.MeshColors.new(tri, resolution=2, fill="checker", scheme="loop")
+    with pytest.raises(ValueError, match=r"x\.usda: the layout divides faces as 'natural' but "
+                       r"the catmark surface needs 'quads': use scheme None"):
+        usd.export(tri, colors, tmp_path / "x.usda", scheme="catmark")
+    assert not (tmp_path / "x.usda").exists()
+    # A layer whose mesh says catmullClark over colors that need Loop is refused on reading.
+    usd.write_colors(colors, tmp_path / "t.usda", scheme="loop")
+    stage = Usd.Stage.Open(str(tmp_path / "t.usda"))
+    mesh = UsdGeom.Mesh([p for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)][0])
+    mesh.GetSubdivisionSchemeAttr().Set(UsdGeom.Tokens.catmullClark)
+    stage.Save()
+    with pytest.raises(ValueError, match="divides faces as 'natural' but the catmark surface"):
+        usd.read_colors(tmp_path / "t.usda")
