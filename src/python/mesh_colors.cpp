@@ -44,17 +44,25 @@ nb::ndarray<nb::numpy, float> evaluate(const PyMeshColors& self, nb::handle face
     const uint32_t channels = self.colors.channels();
     auto out = new_array<float>({n, channels}, false);
     {
-        // Chunks small enough to stay in cache: no 16-byte-per-point copy of the whole input.
+        // Batches of up to kBatch points, each one meshcolors::evaluate call with
+        // BatchOrder::automatic (so a large unordered batch is grouped by face, as by the C++
+        // call on the same points: the same bytes whatever the order). kBatch is the chunk
+        // BatchOrder::by_face groups at a time: the packed copy stays 16 MiB at most, the
+        // output array is the only allocation of the call's size.
         nb::gil_scoped_release release;
-        constexpr size_t kChunk = 4096;
-        FacePoint chunk[kChunk];
-        for (size_t begin = 0; begin < n; begin += kChunk) {
-            const size_t count = std::min(kChunk, n - begin);
-            arrays.pack(begin, count, chunk);
-            // Checked here with the point's index in the whole call, for the message.
-            for (size_t i = 0; i < count; ++i) validate_point(layout, chunk[i], begin + i);
-            meshcolors::evaluate(self.colors, Span<const FacePoint>(chunk, count), f,
-                                 out.data() + begin * channels);
+        constexpr size_t kBatch = size_t(1) << 20;
+        std::vector<FacePoint> batch(std::min(n, kBatch));
+        for (size_t begin = 0; begin < n; begin += kBatch) {
+            const size_t count = std::min(kBatch, n - begin);
+            arrays.pack(begin, count, batch.data());
+            try {
+                meshcolors::evaluate(self.colors, Span<const FacePoint>(batch.data(), count), f,
+                                     out.data() + begin * channels);
+            } catch (const Error&) {
+                // The same check again, naming the point by its index in the whole call.
+                for (size_t i = 0; i < count; ++i) validate_point(layout, batch[i], begin + i);
+                throw;
+            }
         }
     }
     return out;
@@ -505,6 +513,32 @@ nb::class_<PyMeshColors> bind_mesh_colors(nb::module_& m) {
             return seconds;
         },
         "colors"_a, "face"_a, "u"_a, "v"_a, "filter"_a = "linear", "repeats"_a = 5);
+    // For the tests: the C++ call on the whole batch at once in a given BatchOrder
+    // ('automatic', 'as-given', 'by-face'), to compare MeshColors.evaluate with bit for bit.
+    timing.def(
+        "evaluate_values",
+        [](const PyMeshColors& self, nb::handle face, nb::handle u, nb::handle v, nb::handle sub,
+           const std::string& filter, const std::string& order_name) {
+            const Filter f = filter_argument(filter);
+            BatchOrder order = BatchOrder::automatic;
+            if (order_name == "as-given") order = BatchOrder::as_given;
+            if (order_name == "by-face") order = BatchOrder::by_face;
+            if (order_name != to_string(order))
+                throw nb::value_error(("order: '" + order_name +
+                                       "' is not 'automatic', "
+                                       "'as-given' or 'by-face'")
+                                          .c_str());
+            const std::vector<FacePoint> points =
+                face_points(self.colors.layout().topology().num_faces(), face, u, v, sub);
+            auto out = new_array<float>({points.size(), size_t(self.colors.channels())}, false);
+            {
+                nb::gil_scoped_release release;
+                meshcolors::evaluate(self.colors, points, f, out.data(), 0, order);
+            }
+            return out;
+        },
+        "colors"_a, "face"_a, "u"_a, "v"_a, "sub"_a = nb::none(), "filter"_a = "linear",
+        "order"_a = "automatic");
     return colors;
 }
 

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import meshcolors as mc
-from conftest import COW, run_cli, shape
+from conftest import CAGES, COW, run_cli, shape
+from meshcolors._meshcolors import _timing
 
 SAMPLE_CAGES = ["catmark_cube.obj", "catmark_car.obj", "catmark_righthanded.obj",
                 "bilinear_nonquads0.obj", "loop_triangle_edgeonly.obj", "catmark_pole8.obj"]
@@ -148,3 +149,48 @@ def test_load_errors(out):
         mc.MeshColors.load(out / "missing.mcol", cube)
     with pytest.raises(OSError):
         mc.MeshColors.new(cube, resolution=2).save(out / "no" / "dir" / "x.mcol")
+
+
+def loadable(name):
+    try:
+        return mc.Cage.load(shape(name), warn=lambda text: None)
+    except (ValueError, OSError, RuntimeError) as e:
+        pytest.skip(f"{name} does not load: {e}")
+
+
+@pytest.mark.parametrize("name", CAGES + ["cow"])
+def test_evaluate_matches_the_cpp_call_on_every_cage(name):
+    """MeshColors.evaluate gives the bytes of meshcolors::evaluate on the same points, in
+    every batch order (automatic, as given, grouped by face): shuffled points with borders
+    and corners, both filters."""
+    cage = mc.Cage.load(str(COW)) if name == "cow" else loadable(name)
+    colors = mc.MeshColors.new(cage, resolution=5, dtype="f32")
+    rng = np.random.default_rng(len(name))
+    colors.colors[:] = rng.random(colors.colors.shape, dtype=np.float32)
+    face, sub, u, v = random_points(cage, colors.layout, 3000, rng)
+    for filter in ("linear", "nearest"):
+        values = colors.evaluate(face, u, v, sub=sub, filter=filter)
+        for order in ("automatic", "as-given", "by-face"):
+            cpp = _timing.evaluate_values(colors, face, u, v, sub, filter=filter, order=order)
+            assert cpp.tobytes() == values.tobytes(), (filter, order)
+
+
+def test_evaluate_of_a_large_batch_is_the_cpp_call():
+    """More than one batch of 2^20 points on colors beyond a core's caches (the automatic
+    order groups them by face): the bytes of the C++ call on the whole array at once, and
+    an invalid point past the first batch named by its index in the whole call."""
+    cow = mc.Cage.load(str(COW))
+    colors = mc.MeshColors.new(cow, resolution=24, fill="noise", dtype="f32")
+    assert colors.colors.nbytes > 4 << 20
+    n = (1 << 20) + 4321
+    rng = np.random.default_rng(5)
+    face = rng.integers(0, cow.num_faces, n)
+    u, v = rng.random(n), rng.random(n)
+    over = u + v > 1
+    u[over], v[over] = 1 - u[over], 1 - v[over]
+    values = colors.evaluate(face, u, v)
+    cpp = _timing.evaluate_values(colors, face, u, v)
+    assert values.shape == (n, 3) and cpp.tobytes() == values.tobytes()
+    u[(1 << 20) + 7] = 1.5
+    with pytest.raises(ValueError, match=f"point {(1 << 20) + 7}"):
+        colors.evaluate(face, u, v)
