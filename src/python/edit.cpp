@@ -20,10 +20,21 @@ namespace {
 
 using namespace nb::literals;
 
-/// The Python `PaintIndex`: a spatial index over the colors' 3D positions.
+/// The Python `PaintIndex`: a spatial index over the colors' 3D positions, one of the two
+/// kinds (core/point_index.hpp): `blocks` (BlockPointIndex, the default: positions computed
+/// for the blocks a brush reaches, from the surface and layout its position function keeps
+/// alive) or `points` (PointIndex: every position held, 36 bytes a color). The same hits.
 struct PyPaintIndex {
-    std::shared_ptr<const PointIndex> index;
+    std::shared_ptr<const BlockPointIndex> blocks;
+    std::shared_ptr<const PointIndex> points;
     uint64_t num_colors = 0;
+
+    size_t memory_bytes() const { return blocks ? blocks->memory_bytes() : points->memory_bytes(); }
+    /// f(index) with the index of whichever kind this one is.
+    template <typename F>
+    decltype(auto) with(F&& f) const {
+        return blocks ? f(*blocks) : f(*points);
+    }
 };
 
 /// The Python `Undo`: the bytes a stamp or stroke overwrote.
@@ -146,7 +157,13 @@ void bind_edit(nb::module_& m, nb::class_<PyMeshColors>& cls) {
     nb::class_<PyPaintIndex>(m, "PaintIndex",
                              "A spatial index (core/point_index.hpp) over the 3D positions of "
                              "every color of some mesh colors: what a brush searches.")
-        .def_prop_ro("num_colors", [](const PyPaintIndex& i) { return i.num_colors; });
+        .def_prop_ro("num_colors", [](const PyPaintIndex& i) { return i.num_colors; })
+        .def_prop_ro(
+            "kind", [](const PyPaintIndex& i) { return i.blocks ? "block" : "points"; },
+            "'block' (BlockPointIndex) or 'points' (PointIndex): MeshColors.paint_index's kind.")
+        .def_prop_ro("memory_bytes", &PyPaintIndex::memory_bytes,
+                     "Bytes the index holds (not the positions a block index computes per "
+                     "query).");
     nb::class_<PyUndo>(m, "Undo",
                        "The stored bytes a stamp or stroke overwrote (core/paint.hpp "
                        "UndoRecord): MeshColors.undo restores them bit for bit.")
@@ -154,23 +171,55 @@ void bind_edit(nb::module_& m, nb::class_<PyMeshColors>& cls) {
 
     cls.def(
            "paint_index",
-           [](const PyMeshColors& self, nb::handle scheme) {
+           [](const PyMeshColors& self, nb::handle scheme, const std::string& kind) {
+               if (kind != "block" && kind != "points")
+                   throw nb::value_error(
+                       ("kind: '" + kind + "' is not 'block' or 'points'").c_str());
                const PyCage cage{self.cage};
                const std::optional<subdiv::Scheme> s = scheme_argument(scheme, cage.cage());
                std::optional<PySurface> surface;
                if (s) surface = surface_for(cage, *s);
+               const ColorLayout& layout = self.colors.layout();
+               PyPaintIndex index;
+               index.num_colors = self.colors.num_colors();
                nb::gil_scoped_release release;
-               const std::vector<glm::vec3> positions =
-                   surface ? surface->surface->color_positions(self.colors.layout())
-                           : color_positions(self.cage->cage, self.colors.layout());
-               return PyPaintIndex{std::make_shared<const PointIndex>(PointIndex::build(positions)),
-                                   self.colors.num_colors()};
+               if (kind == "points") {
+                   const std::vector<glm::vec3> positions =
+                       surface ? surface->surface->color_positions(layout)
+                               : color_positions(self.cage->cage, layout);
+                   index.points = std::make_shared<const PointIndex>(PointIndex::build(positions));
+                   return index;
+               }
+               // As `meshcolors paint` builds it: blocks of 256 colors that never span vertex,
+               // edge and face colors; the positions' function keeps the surface (or cage)
+               // and a copy of the layout alive for the index's lifetime.
+               PositionRange positions;
+               if (surface) {
+                   positions = [surface = *surface, layout](uint64_t b, uint64_t e,
+                                                            glm::vec3* out) {
+                       surface.surface->color_positions(layout, b, e, out);
+                   };
+               } else {
+                   positions = [cage = self.cage, layout](uint64_t b, uint64_t e, glm::vec3* out) {
+                       color_positions(cage->cage, layout, b, e, out);
+                   };
+               }
+               BlockPointIndexOptions options;
+               options.breaks = {layout.num_vertex_colors(),
+                                 layout.num_vertex_colors() + layout.num_edge_colors()};
+               index.blocks = std::make_shared<const BlockPointIndex>(
+                   BlockPointIndex::build(self.colors.num_colors(), std::move(positions), options));
+               return index;
            },
-           "scheme"_a = "auto",
-           nb::sig("def paint_index(self, scheme: str | None = 'auto') -> PaintIndex"),
+           "scheme"_a = "auto", "kind"_a = "block",
+           nb::sig("def paint_index(self, scheme: str | None = 'auto', kind: str = 'block') -> "
+                   "PaintIndex"),
            "The index brushes search: every color at its position on the limit surface under "
            "`scheme`, on the cage's polygons with None / 'none' ('auto': the cage's file name "
-           "prefix, as `meshcolors paint`).")
+           "prefix, as `meshcolors paint`). kind 'block' (default, as `meshcolors paint`): "
+           "boxes over blocks of 256 consecutive colors whose positions are computed when a "
+           "brush reaches them (about 0.2 bytes a color); 'points': every position held in a "
+           "tree (36 bytes a color), faster for many small stamps. Both reach the same colors.")
         .def(
             "stamp",
             [](PyMeshColors& self, const PyPaintIndex& index, nb::handle centre, float radius,
@@ -180,7 +229,8 @@ void bind_edit(nb::module_& m, nb::class_<PyMeshColors>& cls) {
                 const Brush brush = brush_argument(self, radius, value, falloff, opacity, blend);
                 const glm::vec3 c = point_argument(centre, "centre");
                 nb::gil_scoped_release release;
-                PaintChange change = meshcolors::stamp(self.colors, *index.index, c, brush);
+                PaintChange change = index.with(
+                    [&](const auto& i) { return meshcolors::stamp(self.colors, i, c, brush); });
                 nb::gil_scoped_acquire acquire;
                 return paint_result(std::move(change));
             },
@@ -211,8 +261,9 @@ void bind_edit(nb::module_& m, nb::class_<PyMeshColors>& cls) {
                         glm::vec3(p.data()[3 * i], p.data()[3 * i + 1], p.data()[3 * i + 2]);
                 }
                 nb::gil_scoped_release release;
-                PaintChange change =
-                    meshcolors::stroke(self.colors, *index.index, points, spacing, brush);
+                PaintChange change = index.with([&](const auto& i) {
+                    return meshcolors::stroke(self.colors, i, points, spacing, brush);
+                });
                 nb::gil_scoped_acquire acquire;
                 return paint_result(std::move(change));
             },

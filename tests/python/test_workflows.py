@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import meshcolors as mc
-from conftest import COW, DATA, run_cli, shape
+from conftest import CAGES, COW, DATA, run_cli, shape
 
 TEXTURE = DATA / "spot" / "cow_texture.png"
 
@@ -263,3 +263,45 @@ def test_edit_and_paint_errors(call, text):
     with pytest.raises(ValueError) as raised:
         call(colors)
     assert text in str(raised.value)
+
+
+@pytest.mark.parametrize("name", CAGES)
+def test_paint_through_either_index_reaches_the_same_colors(name):
+    """The block index (the default, as `meshcolors paint`) and the point index reach the
+    same colors and leave the same bytes, for stamps and a stroke, on every bundled cage."""
+    try:
+        cage = mc.Cage.load(shape(name), warn=lambda text: None)
+        colors = mc.MeshColors.new(cage, resolution=4, fill="noise", dtype="f32")
+        surface = mc.LimitSurface(cage)
+    except (ValueError, OSError, RuntimeError) as e:
+        pytest.skip(f"{name}: {e}")
+    blocks, points = colors.paint_index(), colors.paint_index(kind="points")
+    assert (blocks.kind, points.kind) == ("block", "points")
+    assert blocks.num_colors == points.num_colors == colors.num_colors
+    assert blocks.memory_bytes < points.memory_bytes
+    positions = np.asarray(surface.color_positions(colors))
+    size = float(np.linalg.norm(positions.max(axis=0) - positions.min(axis=0)))
+    rng = np.random.default_rng(len(name))
+    centres = positions[rng.integers(0, colors.num_colors, 3)]
+    before = colors.colors.copy()
+    results = []
+    for index in (blocks, points):
+        change, undo = colors.stamp(index, centres[0], radius=0.3 * size, value=[1, 0, 0.5],
+                                    blend="add", opacity=0.5)
+        stroke, stroke_undo = colors.stroke(index, centres, radius=0.1 * size, value=[0, 1, 0])
+        results.append((change, stroke, colors.colors.copy()))
+        colors.undo(stroke_undo)
+        colors.undo(undo)
+        assert np.array_equal(colors.colors, before)
+    (change_b, stroke_b, after_b), (change_p, stroke_p, after_p) = results
+    for key in ("colors", "vertices", "edges", "faces", "redraw_faces"):
+        assert np.array_equal(change_b[key], change_p[key]), key
+        assert np.array_equal(stroke_b[key], stroke_p[key]), key
+    assert len(change_b["colors"]) > 0 and stroke_b["stamps"] == stroke_p["stamps"]
+    assert after_b.tobytes() == after_p.tobytes()
+
+
+def test_paint_index_kind_errors():
+    colors = mc.MeshColors.new(mc.Cage.load(shape("catmark_cube.obj")), resolution=2)
+    with pytest.raises(ValueError, match="kind: 'kd' is not 'block' or 'points'"):
+        colors.paint_index(kind="kd")
