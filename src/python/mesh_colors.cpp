@@ -97,25 +97,33 @@ PyMeshColors new_colors(const PyCage& cage, nb::handle resolution, nb::handle fi
     if (fill_with.is_none()) return result;
 
     // Where each color sits in 3D: on the limit surface with a scheme, else on the cage.
-    std::vector<glm::vec3> positions;
-    {
-        nb::gil_scoped_release release;
-        if (scheme) {
-            subdiv::SurfaceOptions options;
-            options.scheme = *scheme;
-            options.topology = cage.data->options;
-            positions = subdiv::LimitSurface::build(cage.cage(), options)
-                            .color_positions(result.colors.layout());
-        } else {
-            positions = color_positions(cage.cage(), result.colors.layout());
-        }
-    }
+    std::optional<subdiv::LimitSurface> surface;
+    auto build_surface = [&] {
+        if (!scheme) return;
+        subdiv::SurfaceOptions options;
+        options.scheme = *scheme;
+        options.topology = cage.data->options;
+        surface.emplace(subdiv::LimitSurface::build(cage.cage(), options));
+    };
     if (nb::isinstance<nb::str>(fill_with)) {
+        // As `meshcolors new`: positions computed and consumed chunk by chunk, in place (no
+        // array of 12 bytes per color), the same bytes as filling from all positions.
         const FillFunction function =
             builtin_fill(nb::cast<std::string>(fill_with), cage.cage(), channels);
         nb::gil_scoped_release release;
-        fill(result.colors, positions, function);
+        build_surface();
+        if (surface)
+            surface->fill(result.colors, function);
+        else
+            fill_on_cage(result.colors, cage.cage(), function);
         return result;
+    }
+    std::vector<glm::vec3> positions;
+    {
+        nb::gil_scoped_release release;
+        build_surface();
+        positions = surface ? surface->color_positions(result.colors.layout())
+                            : color_positions(cage.cage(), result.colors.layout());
     }
     if (!PyCallable_Check(fill_with.ptr())) {
         throw nb::type_error(
