@@ -23,7 +23,8 @@ using namespace nb::literals;
 /// The Python `PaintIndex`: a spatial index over the colors' 3D positions, one of the two
 /// kinds (core/point_index.hpp): `blocks` (BlockPointIndex, the default: positions computed
 /// for the blocks a brush reaches, from the surface and layout its position function keeps
-/// alive) or `points` (PointIndex: every position held, 36 bytes a color). The same hits.
+/// alive) or `points` (PointIndex: every position held, about 21.5 bytes a color). The same
+/// hits.
 struct PyPaintIndex {
     std::shared_ptr<const BlockPointIndex> blocks;
     std::shared_ptr<const PointIndex> points;
@@ -219,7 +220,8 @@ void bind_edit(nb::module_& m, nb::class_<PyMeshColors>& cls) {
            "prefix, as `meshcolors paint`). kind 'block' (default, as `meshcolors paint`): "
            "boxes over blocks of 256 consecutive colors whose positions are computed when a "
            "brush reaches them (about 0.2 bytes a color); 'points': every position held in a "
-           "tree (36 bytes a color), faster for many small stamps. Both reach the same colors.")
+           "tree (about 21.5 bytes a color, and 12 more while it is built). Both reach the "
+           "same colors and leave the same bytes.")
         .def(
             "stamp",
             [](PyMeshColors& self, const PyPaintIndex& index, nb::handle centre, float radius,
