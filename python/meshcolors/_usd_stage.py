@@ -577,5 +577,5 @@ def read_colors_data(mesh: UsdGeom.Mesh, where: str) -> ColorsData:
         face_resolutions=np.asarray(pv.Get(), dtype=np.int64),
         edge_resolutions=np.asarray(edge_attr.Get(), dtype=np.int64),
         positioning=field_("positioning", str), division=field_("division", str),
-        colors=flat.reshape(count, channels).copy(), fingerprint=fingerprint_value,
+        colors=flat.reshape(count, channels), fingerprint=fingerprint_value,
         vertices=field_("vertices", int), edges=field_("edges", int), faces=field_("faces", int))

@@ -67,14 +67,18 @@ PyMeshColors mesh_colors_from_arrays(const PyCage& cage, nb::handle face_resolut
                                   .c_str());
     }
     MeshColors result(std::move(layout), C, type);
-    const auto bytes = nb::cast<nb::bytes>(array.attr("tobytes")());
+    // Copied straight from the array's buffer (contiguous above): no bytes object between.
+    Py_buffer view;
+    if (PyObject_GetBuffer(array.ptr(), &view, PyBUF_C_CONTIGUOUS) != 0) throw nb::python_error();
     ColorBuffer& buffer = result.colors();
-    if (bytes.size() != buffer.size_bytes()) {
-        throw nb::value_error((where + ": the colors hold " + std::to_string(bytes.size()) +
+    const size_t size = size_t(view.len);
+    if (size == buffer.size_bytes()) std::memcpy(buffer.data(), view.buf, size);
+    PyBuffer_Release(&view);
+    if (size != buffer.size_bytes()) {
+        throw nb::value_error((where + ": the colors hold " + std::to_string(size) +
                                " bytes, the layout needs " + std::to_string(buffer.size_bytes()))
                                   .c_str());
     }
-    std::memcpy(buffer.data(), bytes.c_str(), bytes.size());
     return PyMeshColors{cage.data, std::move(result)};
 }
 
