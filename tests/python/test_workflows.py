@@ -305,3 +305,25 @@ def test_paint_index_kind_errors():
     colors = mc.MeshColors.new(mc.Cage.load(shape("catmark_cube.obj")), resolution=2)
     with pytest.raises(ValueError, match="kind: 'kd' is not 'block' or 'points'"):
         colors.paint_index(kind="kd")
+
+
+def test_block_paint_and_filled_new_give_the_same_bits_on_1_and_2_threads(cow):
+    """The block index is built on TBB, MeshColors.new fills in place on TBB: the same
+    bytes with one thread as with two."""
+    polyline = [[0.02063, 0.16416, 0.84438], [0.02313, 0.17630, 0.82420],
+                [0.02097, 0.18885, 0.80043]]
+    results = []
+    for threads in (1, 2):
+        try:
+            mc.set_max_threads(threads)
+            colors = mc.MeshColors.new(cow, resolution=6, fill="noise", scheme="loop")
+            filled = colors.colors.copy()
+            change, _ = colors.stroke(colors.paint_index(scheme="loop"), polyline, radius=0.025,
+                                      value=[1, 0, 0])
+            results.append((filled, colors.colors.copy(), change["colors"]))
+        finally:
+            mc.set_max_threads(0)
+    (fill_1, paint_1, reached_1), (fill_2, paint_2, reached_2) = results
+    assert fill_1.tobytes() == fill_2.tobytes()
+    assert paint_1.tobytes() == paint_2.tobytes() and np.array_equal(reached_1, reached_2)
+    assert len(reached_1) > 0
