@@ -136,7 +136,7 @@ ExportResult export_glb(const std::string& path, const Cage& cage, const MeshCol
     const uint32_t pages = atlas.pages;
     std::vector<std::vector<uint32_t>> page_indices(pages);
     if (pages == 1) {
-        page_indices[0] = mesh.indices;
+        page_indices[0].assign(mesh.indices.begin(), mesh.indices.end());
     } else {
         for (size_t k = 0; k + 2 < mesh.indices.size(); k += 3) {
             const gl::RenderVertex& v = mesh.vertices[mesh.indices[k]];

@@ -4,12 +4,15 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <map>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -80,35 +83,47 @@ std::vector<uint8_t> continuing_sides(const atlas::MeshColorAtlas& atlas,
     auto lone = [](const atlas::AtlasBlock& b) {
         return b.shape == FaceShape::triangle && b.partner == kInvalidIndex;
     };
-    std::map<Key, uint32_t> at;
+    // The blocks by origin (sorted (key, block) pairs: where two share an origin, the
+    // first block), looked up on TBB.
+    std::vector<std::pair<Key, uint32_t>> at;
+    at.reserve(atlas.blocks.size());
     for (uint32_t i = 0; i < atlas.blocks.size(); ++i) {
         const atlas::AtlasBlock& b = atlas.blocks[i];
-        if (!lone(b)) at.emplace(Key{b.origin_s.x, b.origin_s.y, b.origin_d.x, b.origin_d.y}, i);
+        if (!lone(b))
+            at.push_back({Key{b.origin_s.x, b.origin_s.y, b.origin_d.x, b.origin_d.y}, i});
     }
+    tbb::parallel_sort(at.begin(), at.end());
     std::vector<uint8_t> open(atlas.blocks.size(), 0);
-    for (uint32_t i = 0; i < atlas.blocks.size(); ++i) {
-        const atlas::AtlasBlock& b = atlas.blocks[i];
-        if (lone(b)) continue;
-        const uint32_t B = b.resolution;
-        const int64_t x = b.origin_s.x, y = b.origin_s.y;
-        const int64_t steps[4][2] = {{-int64_t(B), 0}, {B, 0}, {0, -int64_t(B)}, {0, B}};
-        for (uint32_t side = 0; side < 4; ++side) {
-            const int64_t nx = x + steps[side][0], ny = y + steps[side][1];
-            if (nx < 0 || ny < 0) continue;
-            const auto it = at.find(Key{uint32_t(nx), uint32_t(ny), b.origin_d.x, b.origin_d.y});
-            if (it == at.end()) continue;
-            const atlas::AtlasBlock& n = atlas.blocks[it->second];
-            if (n.resolution == B && neighbours(topology, b.face, n.face))
-                open[i] |= uint8_t(1u << side);
-        }
-    }
+    tbb::parallel_for(
+        tbb::blocked_range<uint32_t>(0, uint32_t(atlas.blocks.size()), 1024),
+        [&](const tbb::blocked_range<uint32_t>& r) {
+            for (uint32_t i = r.begin(); i != r.end(); ++i) {
+                const atlas::AtlasBlock& b = atlas.blocks[i];
+                if (lone(b)) continue;
+                const uint32_t B = b.resolution;
+                const int64_t x = b.origin_s.x, y = b.origin_s.y;
+                const int64_t steps[4][2] = {{-int64_t(B), 0}, {B, 0}, {0, -int64_t(B)}, {0, B}};
+                for (uint32_t side = 0; side < 4; ++side) {
+                    const int64_t nx = x + steps[side][0], ny = y + steps[side][1];
+                    if (nx < 0 || ny < 0) continue;
+                    const Key key{uint32_t(nx), uint32_t(ny), b.origin_d.x, b.origin_d.y};
+                    const auto it = std::lower_bound(at.begin(), at.end(), key,
+                                                     [](const std::pair<Key, uint32_t>& e,
+                                                        const Key& k) { return e.first < k; });
+                    if (it == at.end() || it->first != key) continue;
+                    const atlas::AtlasBlock& n = atlas.blocks[it->second];
+                    if (n.resolution == B && neighbours(topology, b.face, n.face))
+                        open[i] |= uint8_t(1u << side);
+                }
+            }
+        });
     return open;
 }
 
 /// Appends the render triangulations of the trimmed patches: each vertex a face point of a
-/// span face (evaluated with the others on the exact surface afterwards), with its span
-/// face's block attributes; triangles as the reader made them (counter-clockwise around
-/// the patch normal).
+/// span face (appended to `points`, evaluated on the exact surface afterwards), with its
+/// span face's block attributes; triangles as the reader made them (counter-clockwise
+/// around the patch normal).
 void append_trimmed_patches(const Cage& cage, const ColorLayout& layout,
                             const atlas::MeshColorAtlas* atlas,
                             const std::vector<uint8_t>& open_sides, std::vector<FacePoint>& points,
@@ -118,7 +133,7 @@ void append_trimmed_patches(const Cage& cage, const ColorLayout& layout,
     for (uint32_t p = 0; p < model.patches.size(); ++p) {
         const NurbsRenderMesh* trimmed = model.render_mesh(p);
         if (trimmed == nullptr) continue;
-        const uint32_t first = static_cast<uint32_t>(points.size());
+        const uint32_t first = static_cast<uint32_t>(mesh.vertices.size());
         for (const FacePoint& point : trimmed->points) {
             RenderVertex vertex;
             uint32_t block_resolution = layout.lattice_resolution(point.face);
@@ -247,11 +262,12 @@ uint32_t resolved_cap(const Cage& cage, const ColorLayout& layout,
     return budget == 0 ? options.max_cells : budget;
 }
 
-/// Writes face f's grids (vertices, face points and triangles) at their offsets.
+/// Writes face f's grids (vertices, face points and triangles) at their offsets; the face
+/// point of vertex v goes to points[v - points_base].
 void write_face_grids(const ColorLayout& layout, const atlas::MeshColorAtlas* atlas,
                       const std::vector<uint8_t>& open_sides, uint32_t k, uint32_t cap, uint32_t f,
                       uint64_t first_vertex, uint64_t first_index, FacePoint* points,
-                      RenderVertex* vertices, uint32_t* indices) {
+                      uint64_t points_base, RenderVertex* vertices, uint32_t* indices) {
     const bool triangle = layout.face_shape(f) == FaceShape::triangle;
     const bool half = layout.face_shape(f) == FaceShape::divided;
     uint64_t v = first_vertex;
@@ -284,7 +300,7 @@ void write_face_grids(const ColorLayout& layout, const atlas::MeshColorAtlas* at
                 const float scale = half ? 2.0f : 1.0f;
                 p.u = scale * canonical_edge_parameter(i, steps);
                 p.v = scale * canonical_edge_parameter(j, steps);
-                points[v] = p;
+                points[v - points_base] = p;
                 RenderVertex vertex;
                 vertex.face_uv = {p.u, p.v};
                 vertex.face = f;
@@ -331,9 +347,16 @@ void write_face_grids(const ColorLayout& layout, const atlas::MeshColorAtlas* at
 /// Where the surface has no normal (degenerate derivatives) or there is no surface: the
 /// area-weighted normals of the triangles [first_index, end_index), which use only the
 /// vertices [first_vertex, end_vertex) (a face's own grids, or the trimmed patches).
+/// `accumulated`: the caller's scratch. Nothing to do where every vertex has its normal.
 void fill_missing_normals(RenderMesh& mesh, uint64_t first_vertex, uint64_t end_vertex,
-                          uint64_t first_index, uint64_t end_index) {
-    std::vector<glm::vec3> accumulated(end_vertex - first_vertex, glm::vec3(0.0f));
+                          uint64_t first_index, uint64_t end_index,
+                          std::vector<glm::vec3>& accumulated) {
+    auto missing = [](const glm::vec3& normal) { return !(glm::dot(normal, normal) > 0.0f); };
+    uint64_t first_missing = first_vertex;
+    while (first_missing < end_vertex && !missing(mesh.vertices[first_missing].normal))
+        ++first_missing;
+    if (first_missing == end_vertex) return;
+    accumulated.assign(end_vertex - first_vertex, glm::vec3(0.0f));
     for (uint64_t t = first_index; t + 2 < end_index; t += 3) {
         const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
         const glm::vec3 n = glm::cross(mesh.vertices[b].position - mesh.vertices[a].position,
@@ -342,9 +365,9 @@ void fill_missing_normals(RenderMesh& mesh, uint64_t first_vertex, uint64_t end_
         accumulated[b - first_vertex] += n;
         accumulated[c - first_vertex] += n;
     }
-    for (uint64_t i = first_vertex; i < end_vertex; ++i) {
+    for (uint64_t i = first_missing; i < end_vertex; ++i) {
         glm::vec3& normal = mesh.vertices[i].normal;
-        if (!(glm::dot(normal, normal) > 0.0f)) {
+        if (missing(normal)) {
             const float length = glm::length(accumulated[i - first_vertex]);
             normal = length > 0.0f ? accumulated[i - first_vertex] / length
                                    : glm::vec3(0.0f, 0.0f, 1.0f);
@@ -352,8 +375,64 @@ void fill_missing_normals(RenderMesh& mesh, uint64_t first_vertex, uint64_t end_
     }
 }
 
+/// One worker's scratch for a run of vertices: their face points, and the limit points
+/// and UVs evaluated at them.
+struct VertexScratch {
+    std::vector<FacePoint> points;
+    std::vector<subdiv::LimitPoint> limit;
+    std::vector<glm::dvec2> uvs;
+};
+
+/// Positions, normals, 4D coordinates and UVs of the vertices [begin, end), whose face
+/// points are scratch.points[0, end - begin).
+struct VertexFinish {
+    const Cage& cage;
+    const ColorLayout& layout;
+    const subdiv::LimitSurface* surface;
+    const atlas::MeshColorAtlas* atlas;
+    const TessellationOptions& options;
+    bool cage_uvs, surface_uvs;
+
+    void operator()(uint64_t begin, uint64_t end, VertexScratch& scratch, RenderMesh& mesh) const {
+        const uint64_t n = end - begin;
+        if (n == 0) return;
+        const Span<const FacePoint> points(scratch.points.data(), n);
+        RenderVertex* vertices = mesh.vertices.data() + begin;
+        if (surface != nullptr) {
+            scratch.limit.resize(n);
+            surface->evaluate(points, scratch.limit.data());
+            for (uint64_t i = 0; i < n; ++i) {
+                vertices[i].position = glm::vec3(scratch.limit[i].position);
+                vertices[i].normal = glm::vec3(scratch.limit[i].normal);
+            }
+            if (surface_uvs) {
+                scratch.uvs.resize(n);
+                surface->evaluate_uv(points, scratch.uvs.data());
+                for (uint64_t i = 0; i < n; ++i) vertices[i].uv = glm::vec2(scratch.uvs[i]);
+            }
+        } else {
+            for (uint64_t i = 0; i < n; ++i)
+                vertices[i].position = cage_position(cage, layout, points[i]);
+        }
+        for (uint64_t i = 0; i < n; ++i) {
+            RenderVertex& vertex = vertices[i];
+            if (atlas != nullptr) {
+                const atlas::TexCoord4 t = atlas->coordinate(points[i]);
+                vertex.ts = t.ts;
+                vertex.td = t.td;
+            }
+            if (options.uvs)
+                vertex.uv = options.uvs(points[i]);
+            else if (cage_uvs)
+                vertex.uv = cage_uv(cage, layout, points[i]);
+        }
+    }
+};
+
 /// Faces per step of the tessellation: each step runs on TBB, progress between steps.
 constexpr uint32_t kFacesPerStep = 1u << 14;
+/// Faces a worker takes through every step at once (its scratch: their vertices).
+constexpr uint32_t kFacesPerRun = 64;
 
 }  // namespace
 
@@ -425,19 +504,27 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
     FaceGrids grids;
     grids.first_vertex.assign(size_t(num_faces) + 1, 0);
     grids.first_index.assign(size_t(num_faces) + 1, 0);
-    for (uint32_t f = 0; f < num_faces; ++f) {
-        uint64_t vertices = 0, indices = 0;
-        if (drawn_as_grid(cage, surface, f)) {
-            const bool triangle = layout.face_shape(f) == FaceShape::triangle;
-            for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
-                const uint64_t n = grid_cells(block_resolution_of(layout, atlas, f, s), k, cap);
-                vertices += grid_vertices(triangle, n);
-                indices += grid_indices(triangle, n);
-            }
-        }
-        grids.first_vertex[f + 1] = grids.first_vertex[f] + vertices;
-        grids.first_index[f + 1] = grids.first_index[f] + indices;
-    }
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, num_faces, 1024),
+                      [&](const tbb::blocked_range<uint32_t>& r) {
+                          for (uint32_t f = r.begin(); f != r.end(); ++f) {
+                              uint64_t vertices = 0, indices = 0;
+                              if (drawn_as_grid(cage, surface, f)) {
+                                  const bool triangle = layout.face_shape(f) == FaceShape::triangle;
+                                  for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
+                                      const uint64_t n = grid_cells(
+                                          block_resolution_of(layout, atlas, f, s), k, cap);
+                                      vertices += grid_vertices(triangle, n);
+                                      indices += grid_indices(triangle, n);
+                                  }
+                              }
+                              grids.first_vertex[f + 1] = vertices;
+                              grids.first_index[f + 1] = indices;
+                          }
+                      });
+    // The counts to offsets (a few ms for a million faces).
+    std::partial_sum(grids.first_vertex.begin(), grids.first_vertex.end(),
+                     grids.first_vertex.begin());
+    std::partial_sum(grids.first_index.begin(), grids.first_index.end(), grids.first_index.begin());
     const uint64_t grid_vertex_count = grids.first_vertex[num_faces];
     const uint64_t grid_index_count = grids.first_index[num_faces];
     // The whole mesh: the grids counted above and the trimmed patches.
@@ -449,92 +536,75 @@ RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
                     "tessellation: " + std::to_string(size.vertices) +
                         " vertices do not fit 32-bit indices; cap the cells per face (--cells)");
     }
-    // The mesh itself, and per step the limit points of its vertices and UVs.
-    // (A step holds at most kFacesPerStep faces, and all of them when there are fewer.)
-    const uint64_t step_faces = std::min<uint64_t>(num_faces, kFacesPerStep);
-    const uint64_t step_vertices =
-        num_faces == 0 ? 0 : (uint64_t(grid_vertex_count) * step_faces + num_faces - 1) / num_faces;
+    // The mesh itself (allocated here, first written by the workers), and per worker the
+    // scratch of one run of faces: their face points, limit points and UVs.
+    uint64_t run_vertices = 0;  // the most vertices a run of kFacesPerRun faces has
+    for (uint64_t f = 0; f < num_faces; f += kFacesPerRun) {
+        const uint64_t end = std::min<uint64_t>(num_faces, f + kFacesPerRun);
+        run_vertices = std::max(run_vertices, grids.first_vertex[end] - grids.first_vertex[f]);
+    }
+    const uint64_t scratch_bytes =
+        run_vertices * (sizeof(FacePoint) + sizeof(subdiv::LimitPoint) + sizeof(glm::dvec2)) *
+        uint64_t(tbb::this_task_arena::max_concurrency());
     check_memory("GL tessellation (" + std::to_string(size.vertices) + " vertices, " +
                      std::to_string(size.indices / 3) + " triangles)",
-                 size.bytes() + step_vertices * (sizeof(subdiv::LimitPoint) + sizeof(glm::dvec2)));
+                 size.bytes() + scratch_bytes);
 
     const std::vector<uint8_t> open_sides =
         atlas != nullptr ? continuing_sides(*atlas, topology) : std::vector<uint8_t>();
-    std::vector<FacePoint> points(grid_vertex_count);
     mesh.vertices.resize(grid_vertex_count);
     mesh.indices.resize(grid_index_count);
-    append_trimmed_patches(cage, layout, atlas, open_sides, points, mesh);
+    std::vector<FacePoint> trimmed_points;  // of vertices grid_vertex_count onwards
+    append_trimmed_patches(cage, layout, atlas, open_sides, trimmed_points, mesh);
     const uint64_t total_vertices = mesh.vertices.size();
 
-    // Face by face in steps of kFacesPerStep (progress between steps): the grids, their
-    // positions and normals, 4D coordinates and UVs, each face independent.
     const bool cage_uvs = !options.uvs && surface == nullptr && cage.has_uvs();
     const bool surface_uvs = !options.uvs && surface != nullptr && surface->has_uvs();
-    auto finish_vertices = [&](uint64_t begin, uint64_t end) {
-        const Span<const FacePoint> range(points.data() + begin, end - begin);
-        if (surface != nullptr) {
-            std::vector<subdiv::LimitPoint> limit(end - begin);
-            surface->evaluate(range, limit.data());
-            for (uint64_t i = begin; i < end; ++i) {
-                mesh.vertices[i].position = glm::vec3(limit[i - begin].position);
-                mesh.vertices[i].normal = glm::vec3(limit[i - begin].normal);
-            }
-        } else {
-            tbb::parallel_for(tbb::blocked_range<uint64_t>(begin, end, 4096),
-                              [&](const tbb::blocked_range<uint64_t>& r) {
-                                  for (uint64_t i = r.begin(); i != r.end(); ++i)
-                                      mesh.vertices[i].position =
-                                          cage_position(cage, layout, points[i]);
-                              });
-        }
-        if (surface_uvs) {
-            std::vector<glm::dvec2> uvs(end - begin);
-            surface->evaluate_uv(range, uvs.data());
-            for (uint64_t i = begin; i < end; ++i) mesh.vertices[i].uv = glm::vec2(uvs[i - begin]);
-        }
-        tbb::parallel_for(tbb::blocked_range<uint64_t>(begin, end, 4096),
-                          [&](const tbb::blocked_range<uint64_t>& r) {
-                              for (uint64_t i = r.begin(); i != r.end(); ++i) {
-                                  RenderVertex& vertex = mesh.vertices[i];
-                                  if (atlas != nullptr) {
-                                      const atlas::TexCoord4 t = atlas->coordinate(points[i]);
-                                      vertex.ts = t.ts;
-                                      vertex.td = t.td;
-                                  }
-                                  if (options.uvs)
-                                      vertex.uv = options.uvs(points[i]);
-                                  else if (cage_uvs)
-                                      vertex.uv = cage_uv(cage, layout, points[i]);
-                              }
-                          });
-    };
+    const VertexFinish finish{cage, layout, surface, atlas, options, cage_uvs, surface_uvs};
+
+    // Face by face in steps of kFacesPerStep (progress between steps), each worker taking
+    // runs of kFacesPerRun faces through every step: their grids, positions and normals,
+    // 4D coordinates and UVs, and the normals the surface left out. Each face is
+    // independent of the others and written at its own offsets.
     const uint64_t steps = (uint64_t(num_faces) + kFacesPerStep - 1) / kFacesPerStep;
     for (uint64_t step = 0; step < steps; ++step) {
         const uint32_t f0 = uint32_t(step * kFacesPerStep);
         const uint32_t f1 = uint32_t(std::min<uint64_t>(num_faces, f0 + uint64_t(kFacesPerStep)));
         tbb::parallel_for(
-            tbb::blocked_range<uint32_t>(f0, f1, 64), [&](const tbb::blocked_range<uint32_t>& r) {
-                for (uint32_t f = r.begin(); f != r.end(); ++f) {
-                    if (grids.first_vertex[f + 1] == grids.first_vertex[f]) continue;
-                    write_face_grids(layout, atlas, open_sides, k, cap, f, grids.first_vertex[f],
-                                     grids.first_index[f], points.data(), mesh.vertices.data(),
-                                     mesh.indices.data());
+            tbb::blocked_range<uint32_t>(f0, f1, kFacesPerRun),
+            [&](const tbb::blocked_range<uint32_t>& r) {
+                VertexScratch scratch;  // on this task's stack: nested TBB loops may steal
+                std::vector<glm::vec3> accumulated;
+                for (uint32_t a = r.begin(); a < r.end(); a += kFacesPerRun) {
+                    const uint32_t b = std::min<uint32_t>(r.end(), a + kFacesPerRun);
+                    const uint64_t v0 = grids.first_vertex[a], v1 = grids.first_vertex[b];
+                    scratch.points.resize(v1 - v0);
+                    for (uint32_t f = a; f != b; ++f) {
+                        if (grids.first_vertex[f + 1] == grids.first_vertex[f]) continue;
+                        write_face_grids(layout, atlas, open_sides, k, cap, f,
+                                         grids.first_vertex[f], grids.first_index[f],
+                                         scratch.points.data(), v0, mesh.vertices.data(),
+                                         mesh.indices.data());
+                    }
+                    finish(v0, v1, scratch, mesh);
+                    for (uint32_t f = a; f != b; ++f)
+                        fill_missing_normals(mesh, grids.first_vertex[f], grids.first_vertex[f + 1],
+                                             grids.first_index[f], grids.first_index[f + 1],
+                                             accumulated);
                 }
-            });
-        finish_vertices(grids.first_vertex[f0], grids.first_vertex[f1]);
-        tbb::parallel_for(
-            tbb::blocked_range<uint32_t>(f0, f1, 64), [&](const tbb::blocked_range<uint32_t>& r) {
-                for (uint32_t f = r.begin(); f != r.end(); ++f)
-                    fill_missing_normals(mesh, grids.first_vertex[f], grids.first_vertex[f + 1],
-                                         grids.first_index[f], grids.first_index[f + 1]);
             });
         if (options.progress && !options.progress(f1, uint64_t(num_faces) + 1))
             throw Error(ErrorCode::cancelled, "tessellation cancelled");
     }
     // The trimmed patches' vertices, after the grids.
-    finish_vertices(grid_vertex_count, total_vertices);
-    fill_missing_normals(mesh, grid_vertex_count, total_vertices, grid_index_count,
-                         mesh.indices.size());
+    {
+        VertexScratch scratch;
+        scratch.points = std::move(trimmed_points);
+        std::vector<glm::vec3> accumulated;
+        finish(grid_vertex_count, total_vertices, scratch, mesh);
+        fill_missing_normals(mesh, grid_vertex_count, total_vertices, grid_index_count,
+                             mesh.indices.size(), accumulated);
+    }
     if (options.progress && !options.progress(uint64_t(num_faces) + 1, uint64_t(num_faces) + 1))
         throw Error(ErrorCode::cancelled, "tessellation cancelled");
     mesh.has_uvs = options.uvs || surface_uvs || cage_uvs;

@@ -204,47 +204,45 @@ EdgeCrackReport check_edges(const Cage& cage, const subdiv::LimitSurface& surfac
 
     std::vector<EdgeCrack> cracks;  // every edge with a non-zero gap or mismatch
     const size_t chunk = std::max<size_t>(1, (size_t(1) << 20) / (steps + 1));
-    std::vector<FacePoint> points;
-    std::vector<uint64_t> first;  // per chunk edge: offset of its points
-    std::vector<subdiv::LimitPoint> limit;
-    std::vector<float> d;
+    // Edges a worker takes through every step at once: their points, limit points and
+    // displacements are its own scratch (no array of the whole chunk's points to allocate
+    // and zero on the calling thread).
+    const size_t run = std::max<size_t>(1, (size_t(1) << 13) / (steps + 1));
     std::vector<EdgeCrack> measured;  // per chunk edge, in edge order
     for (size_t begin = 0; begin < edges.size(); begin += chunk) {
         report_progress(options.progress, begin, edges.size());
         const size_t end = std::min(edges.size(), begin + chunk);
-        // Each edge's points take a fixed place (the prefix of its faces' point counts), so
-        // the points, the per-edge measures and the report are the same for any thread
-        // count; the report is summed in edge order afterwards.
-        first.resize(end - begin + 1);
-        first[0] = 0;
-        for (size_t i = begin; i < end; ++i)
-            first[i - begin + 1] = first[i - begin] + t.edge_face_count(edges[i]) * (steps + 1);
-        points.resize(first.back());
-        tbb::parallel_for(tbb::blocked_range<size_t>(begin, end, 1024),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                              for (size_t i = r.begin(); i != r.end(); ++i) {
-                                  FacePoint* out = points.data() + first[i - begin];
-                                  for (const FaceCorner& fc : t.edge_faces(edges[i]))
-                                      for (uint32_t k = 0; k <= steps; ++k)
-                                          *out++ = layout.edge_point(fc.face, fc.corner, k, steps);
-                              }
-                          });
-        limit.resize(points.size());
-        surface.evaluate(points, limit.data());
-        d.resize(points.size());
-        tbb::parallel_for(
-            tbb::blocked_range<size_t>(0, points.size(), 4096),
-            [&](const tbb::blocked_range<size_t>& r) {
-                displacement.evaluate({points.data() + r.begin(), r.size()}, d.data() + r.begin());
-            });
+        // Each edge's points are its faces' points in face order, and each edge is measured
+        // from its own points alone, so the measures and the report are the same for any
+        // thread count; the report is summed in edge order afterwards.
         measured.resize(end - begin);
-        tbb::parallel_for(tbb::blocked_range<size_t>(begin, end, 1024),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                              for (size_t i = r.begin(); i != r.end(); ++i)
-                                  measured[i - begin] =
-                                      measure_edge(cage, t, edges[i], first[i - begin], steps,
-                                                   scale, limit, d, options.sharp_angle_degrees);
-                          });
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(begin, end, run), [&](const tbb::blocked_range<size_t>& r) {
+                // On this task's stack: the nested TBB loops of evaluate() may steal.
+                std::vector<FacePoint> points;
+                std::vector<uint64_t> first;  // per run edge: offset of its points
+                std::vector<subdiv::LimitPoint> limit;
+                std::vector<float> d;
+                for (size_t a = r.begin(); a < r.end(); a += run) {
+                    const size_t b = std::min(r.end(), a + run);
+                    first.assign(1, 0);
+                    points.clear();
+                    for (size_t i = a; i < b; ++i) {
+                        for (const FaceCorner& fc : t.edge_faces(edges[i]))
+                            for (uint32_t k = 0; k <= steps; ++k)
+                                points.push_back(layout.edge_point(fc.face, fc.corner, k, steps));
+                        first.push_back(points.size());
+                    }
+                    limit.resize(points.size());
+                    surface.evaluate(points, limit.data());
+                    d.resize(points.size());
+                    displacement.evaluate(points, d.data());
+                    for (size_t i = a; i < b; ++i)
+                        measured[i - begin] =
+                            measure_edge(cage, t, edges[i], first[i - a], steps, scale, limit, d,
+                                         options.sharp_angle_degrees);
+                }
+            });
         for (const EdgeCrack& c : measured) {
             if (c.sharp) {
                 ++report.sharp_edges;

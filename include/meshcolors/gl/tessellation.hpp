@@ -33,6 +33,7 @@
 #include "meshcolors/core/cage.hpp"
 #include "meshcolors/core/layout.hpp"
 #include "meshcolors/core/progress.hpp"
+#include "meshcolors/core/uninitialized.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
 namespace meshcolors::gl {
@@ -89,8 +90,9 @@ struct RenderVertex {
 };
 
 struct RenderMesh {
-    std::vector<RenderVertex> vertices;
-    std::vector<uint32_t> indices;  ///< triangles, counter-clockwise seen from outside
+    /// Allocated without being written and filled by the TBB workers (core/uninitialized.hpp).
+    UninitializedVector<RenderVertex> vertices;
+    UninitializedVector<uint32_t> indices;  ///< triangles, counter-clockwise seen from outside
     /// Bounding box of the cage positions (what every camera frames; see camera.hpp).
     glm::vec3 box_min{0.0f}, box_max{0.0f};
     bool has_uvs = false;  ///< vertices carry real UVs (not the (0, 0) fallback)
@@ -107,7 +109,7 @@ struct RenderMeshSize {
     /// max_cells, with max_vertices = 0, tessellates the same mesh without resolving the
     /// budget again.
     uint32_t max_cells = 0;
-    /// The mesh's own bytes: its vertices and indices, and a face point per vertex.
+    /// The mesh's own bytes: its vertices and indices.
     uint64_t bytes() const;
 };
 RenderMeshSize render_mesh_size(const Cage& cage, const ColorLayout& layout,
@@ -134,7 +136,9 @@ uint32_t cells_for_vertex_budget(const Cage& cage, const ColorLayout& layout,
 /// layout; throws unsupported (before allocating) when the mesh would not fit in the memory
 /// this process may use (core/memory.hpp) or would need indices beyond 32 bits.
 /// O(sum of n^2) vertices, made on TBB face by face at offsets counted beforehand:
-/// the same bytes for any number of threads.
+/// the same bytes for any number of threads. Each worker takes a run of faces through
+/// every step (grids, surface points, 4D coordinates, UVs, missing normals) with its own
+/// scratch, and is the first to touch its part of the mesh's arrays.
 RenderMesh tessellate(const Cage& cage, const ColorLayout& layout,
                       const subdiv::LimitSurface* surface, const atlas::MeshColorAtlas* atlas,
                       const TessellationOptions& options = {});
