@@ -15,7 +15,6 @@
 // make_texture), which OIIO reads tile by tile as a pipeline's .tx textures.
 
 #include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/texture.h>
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -34,6 +33,7 @@
 #include "meshcolors/bake/bake.hpp"
 #include "meshcolors/bake/unbake.hpp"
 #include "meshcolors/bake/uv_map.hpp"
+#include "meshcolors/io/detail/image_backend.hpp"
 #include "meshcolors/io/image.hpp"
 #include "meshcolors/io/mesh_file.hpp"
 
@@ -175,105 +175,98 @@ const SideBySide& side_by_side() {
     return model;
 }
 
-/// Every lookup bake_texture makes on the side-by-side model, in its order (bake.hpp's
-/// seam rule: every face around a vertex or edge color; a footprint of one lattice step):
-/// s, t and the four derivatives per point, gathered here once.
+/// Colors per TBB task of bake_texture (bake.cpp's kChunkColors): the lookups below come in
+/// the same chunks, so that they fill OpenImageIO's batches as the bake's do.
+constexpr uint64_t kBakeChunkColors = 1024;
+
+/// Every lookup bake_texture makes on the side-by-side model, in its order and its chunks
+/// (bake.hpp's seam rule: every face around a vertex or edge color; a footprint of one
+/// lattice step): per chunk of kBakeChunkColors colors, s, t and the four derivatives of
+/// each of its points, interleaved as io::detail::Texture::look_up takes them; gathered
+/// here once.
 struct Lookups {
-    std::vector<float> s, t, dsdx, dtdx, dsdy, dtdy;
+    std::vector<std::vector<float>> chunks;  // per chunk: points x 6
+    size_t count = 0;                        // points in all
 };
 const Lookups& side_by_side_lookups() {
     static const Lookups lookups = [] {
         const SideBySide& m = side_by_side();
         const Topology& t = m.layout.topology();
-        std::vector<FacePoint> points;
-        for (uint64_t i = 0; i < m.layout.num_colors(); ++i) {
-            const ColorSite site = m.layout.locate(i);
-            if (site.kind == SiteKind::face) {
-                points.push_back(m.layout.site_point(site));
-            } else if (site.kind == SiteKind::vertex) {
-                for (const FaceCorner& fc : t.vertex_faces(site.element))
-                    points.push_back(m.layout.corner_point(fc.face, fc.corner));
-            } else {
-                for (const FaceCorner& fc : t.edge_faces(site.element))
-                    points.push_back(m.layout.edge_point(fc.face, fc.corner, site.i,
-                                                         m.layout.edge_resolution(site.element)));
-            }
-        }
-        const std::vector<bake::UvSample> samples = m.uvs.sample(points);
         Lookups l;
-        for (size_t p = 0; p < points.size(); ++p) {
-            const bake::UvSample& u = samples[p];
-            const float h = 1.0f / float(m.layout.lattice_resolution(points[p].face));
-            l.s.push_back(float(u.uv.x));
-            l.t.push_back(float(1.0 - u.uv.y));
-            l.dsdx.push_back(float(u.duv_du.x) * h);
-            l.dtdx.push_back(float(-u.duv_du.y) * h);
-            l.dsdy.push_back(float(u.duv_dv.x) * h);
-            l.dtdy.push_back(float(-u.duv_dv.y) * h);
+        for (uint64_t begin = 0; begin < m.layout.num_colors(); begin += kBakeChunkColors) {
+            std::vector<FacePoint> points;
+            const uint64_t end = std::min(m.layout.num_colors(), begin + kBakeChunkColors);
+            for (uint64_t i = begin; i < end; ++i) {
+                const ColorSite site = m.layout.locate(i);
+                if (site.kind == SiteKind::face) {
+                    points.push_back(m.layout.site_point(site));
+                } else if (site.kind == SiteKind::vertex) {
+                    for (const FaceCorner& fc : t.vertex_faces(site.element))
+                        points.push_back(m.layout.corner_point(fc.face, fc.corner));
+                } else {
+                    for (const FaceCorner& fc : t.edge_faces(site.element))
+                        points.push_back(m.layout.edge_point(
+                            fc.face, fc.corner, site.i, m.layout.edge_resolution(site.element)));
+                }
+            }
+            const std::vector<bake::UvSample> samples = m.uvs.sample(points);
+            std::vector<float> st;
+            for (size_t p = 0; p < points.size(); ++p) {
+                const bake::UvSample& u = samples[p];
+                const float h = 1.0f / float(m.layout.lattice_resolution(points[p].face));
+                st.insert(st.end(),
+                          {float(u.uv.x), float(1.0 - u.uv.y), float(u.duv_du.x) * h,
+                           float(-u.duv_du.y) * h, float(u.duv_dv.x) * h, float(-u.duv_dv.y) * h});
+            }
+            l.count += points.size();
+            l.chunks.push_back(std::move(st));
         }
         return l;
     }();
     return lookups;
 }
 
-// OpenImageIO alone: a fresh TextureSystem set up as bake_texture sets it (so the texture
-// is read and mip-mapped again, as in every bake), then the bake's lookups in batches of
-// Tex::BatchWidth on TBB, chunks of 1024 points, one Perthread per worker. range(1) = 0:
+// OpenImageIO alone, through the very calls bake_texture makes: the image backend's
+// open_texture (a fresh private TextureSystem set up as for every bake, so the texture is
+// read, and for the PNG mip-mapped, again) and its look_up (Tex::BatchWidth lanes per
+// texture() call, one Perthread per worker), chunk by chunk on TBB as the bake's chunks
+// (simple partitioner, one chunk per task). What the bake adds beyond this: gathering the
+// points, sampling the UVs, averaging into colors and its rounds (progress). range(1) = 0:
 // one lookup only (what reading and mip-mapping the texture costs, to subtract). range(2) =
 // 1: the tiled, mip-mapped copy of the texture (texture_4096_tx).
 void BM_LookupsOnly(benchmark::State& state) {
     const Lookups& all = side_by_side_lookups();
     Lookups first;
-    if (state.range(1) == 0)
-        first = {{all.s[0]},    {all.t[0]},    {all.dsdx[0]},
-                 {all.dtdx[0]}, {all.dsdy[0]}, {all.dtdy[0]}};
+    if (state.range(1) == 0) {
+        first.chunks.push_back({all.chunks[0].begin(), all.chunks[0].begin() + 6});
+        first.count = 1;
+    }
     const Lookups& l = state.range(1) == 0 ? first : all;
     const std::string& texture = state.range(2) ? texture_4096_tx() : texture_4096();
-    constexpr int W = OIIO::Tex::BatchWidth;
-    std::vector<float> results(l.s.size() * 3);
+    constexpr int channels = 3;
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
+    tbb::enumerable_thread_specific<std::vector<float>> values;
     for (auto _ : state) {
-        OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
-        ts->attribute("automip", 1);
-        ts->attribute("autotile", 0);
-        ts->attribute("max_memory_MB", 2048.0f);
-        OIIO::TextureSystem::TextureHandle* handle = ts->get_texture_handle(OIIO::ustring(texture));
-        tbb::enumerable_thread_specific<OIIO::TextureSystem::Perthread*> infos(nullptr);
-        OIIO::TextureOptBatch options;
-        options.swrap = options.twrap = OIIO::Tex::Wrap::Periodic;
-        for (int k = 0; k < W; ++k) {
-            options.sblur[k] = options.tblur[k] = options.rblur[k] = 0.0f;
-            options.swidth[k] = options.twidth[k] = options.rwidth[k] = 1.0f;
-        }
-        const size_t n = l.s.size(), chunk = 1024;
+        std::unique_ptr<io::detail::Texture> lookups;
+        io::detail::check(
+            io::detail::image_backend().open_texture(texture, WrapMode::repeat, lookups));
         tbb::parallel_for(
-            tbb::blocked_range<size_t>(0, (n + chunk - 1) / chunk, 1),
+            tbb::blocked_range<size_t>(0, l.chunks.size(), 1),
             [&](const tbb::blocked_range<size_t>& r) {
-                OIIO::TextureSystem::Perthread*& info = infos.local();
-                if (!info) info = ts->create_thread_info();
-                OIIO::TextureOptBatch opt = options;
-                alignas(OIIO::Tex::BatchAlign) float out[3 * W];
+                std::vector<float>& out = values.local();
                 for (size_t c = r.begin(); c != r.end(); ++c) {
-                    for (size_t b = c * chunk; b < std::min(n, (c + 1) * chunk); b += W) {
-                        const int lanes = int(std::min<size_t>(W, n - b));
-                        const OIIO::Tex::RunMask mask = (OIIO::Tex::RunMask(1) << lanes) - 1;
-                        ts->texture(handle, info, opt, mask, &l.s[b], &l.t[b], &l.dsdx[b],
-                                    &l.dtdx[b], &l.dsdy[b], &l.dtdy[b], 3, out);
-                        for (int k = 0; k < lanes; ++k)
-                            for (int ch = 0; ch < 3; ++ch)
-                                results[(b + size_t(k)) * 3 + size_t(ch)] = out[ch * W + k];
-                    }
+                    const size_t n = l.chunks[c].size() / 6;
+                    out.resize(n * channels);
+                    if (!lookups->look_up(n, l.chunks[c].data(), channels, out.data()))
+                        throw std::runtime_error("bake_bench: " + lookups->error());
+                    benchmark::DoNotOptimize(out.data());
                 }
             },
             tbb::simple_partitioner());
-        for (OIIO::TextureSystem::Perthread* info : infos)
-            if (info) ts->destroy_thread_info(info);
-        OIIO::TextureSystem::destroy(ts, true);
-        benchmark::DoNotOptimize(results.data());
     }
-    state.counters["lookups"] = double(l.s.size());
+    state.counters["lookups"] = double(l.count);
     state.counters["lookups_per_s"] =
-        benchmark::Counter(double(l.s.size()), benchmark::Counter::kIsIterationInvariantRate);
+        benchmark::Counter(double(l.count), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_LookupsOnly)
     ->ArgsProduct({{1, 2}, {0, 1}, {0, 1}})
