@@ -11,6 +11,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cmath>
@@ -31,7 +32,8 @@ constexpr uint32_t kMaxSegments = 256;   // tessellation of one patch, per side
 constexpr uint32_t kCoarseSegments = 4;  // first pass, to measure each patch's footprint
 constexpr uint32_t kTile = 32;           // texels per tile side
 constexpr uint32_t kStripCells = 8;      // cells of one tessellation row per strip
-constexpr int64_t kSubpixel = 256;       // fixed-point steps per texel
+constexpr int64_t kSubpixelBits = 8;
+constexpr int64_t kSubpixel = int64_t(1) << kSubpixelBits;  // fixed-point steps per texel
 // Vertices further out than this (in fixed point) are dropped: the edge functions below
 // must not overflow int64.
 constexpr int64_t kMaxCoordinate = int64_t(1) << 40;
@@ -103,12 +105,26 @@ glm::dvec2 to_texels(const glm::dvec2& uv, uint32_t width, uint32_t height) {
     return {uv.x * double(width), (1.0 - uv.y) * double(height)};
 }
 
+/// std::round(x) (halves away from zero) as an integer, without the call into libm:
+/// the truncation, stepped by one where the fraction it dropped is a half or more (that
+/// fraction is exact below 2^41). kInvalid where the rounded value would not lie within
+/// kMaxCoordinate (or x is not finite).
+int64_t round_to_fixed(double x) {
+    if (!(std::abs(x) < double(2 * kMaxCoordinate))) return kInvalid;
+    int64_t r = int64_t(x);
+    const double dropped = x - double(r);
+    if (dropped >= 0.5)
+        ++r;
+    else if (dropped <= -0.5)
+        --r;
+    return r > -kMaxCoordinate && r < kMaxCoordinate ? r : kInvalid;
+}
+
 FixedPoint to_fixed(const glm::dvec2& texel) {
-    const double x = std::round(texel.x * double(kSubpixel));
-    const double y = std::round(texel.y * double(kSubpixel));
-    if (!(std::abs(x) < double(kMaxCoordinate)) || !(std::abs(y) < double(kMaxCoordinate)))
-        return {kInvalid, kInvalid};
-    return {int64_t(x), int64_t(y)};
+    const int64_t x = round_to_fixed(texel.x * double(kSubpixel));
+    const int64_t y = round_to_fixed(texel.y * double(kSubpixel));
+    if (x == kInvalid || y == kInvalid) return {kInvalid, kInvalid};
+    return {x, y};
 }
 
 /// Edge function: twice the signed area of (a, b, p), exact.
@@ -116,16 +132,11 @@ int64_t edge(const FixedPoint& a, const FixedPoint& b, int64_t px, int64_t py) {
     return (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
 }
 
-/// The first texel whose centre (x + 1/2) * kSubpixel is >= lo (fixed point).
-int64_t first_centre(int64_t lo) {
-    const int64_t t = lo - kSubpixel / 2;
-    return t <= 0 ? -((-t) / kSubpixel) : (t + kSubpixel - 1) / kSubpixel;
-}
-/// The last texel whose centre is <= hi (fixed point).
-int64_t last_centre(int64_t hi) {
-    const int64_t t = hi - kSubpixel / 2;
-    return t >= 0 ? t / kSubpixel : -((-t + kSubpixel - 1) / kSubpixel);
-}
+/// The first texel whose centre (x + 1/2) * kSubpixel is >= lo (fixed point, valid):
+/// ceil((lo - kSubpixel / 2) / kSubpixel), the arithmetic shift rounding down.
+int64_t first_centre(int64_t lo) { return -((kSubpixel / 2 - lo) >> kSubpixelBits); }
+/// The last texel whose centre is <= hi (fixed point, valid).
+int64_t last_centre(int64_t hi) { return (hi - kSubpixel / 2) >> kSubpixelBits; }
 
 /// Top-left rule: a texel centre exactly on an edge belongs to one of its two triangles.
 /// Both traverse the edge in opposite directions, and exactly one direction is accepted.
@@ -138,6 +149,19 @@ bool owns_edge(const FixedPoint& from, const FixedPoint& to) {
 /// known only at run time becomes a call to memmove per texel).
 void copy_channels(const float* from, uint32_t channels, float* to) {
     for (uint32_t c = 0; c < channels; ++c) to[c] = from[c];
+}
+
+/// True when the 8 state bytes (or flags) from `p` are all filled (1).
+bool all_filled(const uint8_t* p) {
+    uint64_t word;
+    std::memcpy(&word, p, 8);
+    return word == 0x0101010101010101ull;
+}
+/// True when the 8 state bytes (or flags) from `p` are all empty.
+bool all_empty(const uint8_t* p) {
+    uint64_t word;
+    std::memcpy(&word, p, 8);
+    return word == 0;
 }
 
 /// Box of fixed-point points, grown by `q` (invalid points ignored).
@@ -170,7 +194,7 @@ struct FixedBox {
 struct TilePoints {
     int64_t x0 = 0, y0 = 0;
     FacePoint point[kTile * kTile];
-    bool set[kTile * kTile];
+    uint8_t set[kTile * kTile];  // 0 or 1
 };
 
 /// What one tile needs to draw.
@@ -206,18 +230,30 @@ struct Raster {
             std::swap(ub, uc);
             area = -area;
         }
-        const bool own_a = owns_edge(b, c), own_b = owns_edge(c, a), own_c = owns_edge(a, b);
         const double inv = 1.0 / double(area);
-        // The edge functions step exactly (integers) from texel to texel along a row.
+        // The edge functions step exactly (integers) from texel to texel: along a row and
+        // from row to row. The top-left rule is a bias of -1 on the edges the triangle does
+        // not own (a centre on such an edge, at 0, is then outside), so a texel is covered
+        // exactly where the three biased functions are all >= 0: their OR's sign bit is 0.
+        const int64_t bias_a = owns_edge(b, c) ? 0 : 1, bias_b = owns_edge(c, a) ? 0 : 1,
+                      bias_c = owns_edge(a, b) ? 0 : 1;
         const int64_t step_a = (c.y - b.y) * kSubpixel, step_b = (a.y - c.y) * kSubpixel,
                       step_c = (b.y - a.y) * kSubpixel;
-        for (int64_t y = by0; y <= by1; ++y) {
-            const int64_t py = y * kSubpixel + kSubpixel / 2;
-            const int64_t px0 = bx0 * kSubpixel + kSubpixel / 2;
-            int64_t wa = edge(b, c, px0, py), wb = edge(c, a, px0, py), wc = edge(a, b, px0, py);
-            for (int64_t x = bx0; x <= bx1; ++x, wa -= step_a, wb -= step_b, wc -= step_c) {
-                if (wa < 0 || wb < 0 || wc < 0) continue;
-                if ((wa == 0 && !own_a) || (wb == 0 && !own_b) || (wc == 0 && !own_c)) continue;
+        const int64_t down_a = (c.x - b.x) * kSubpixel, down_b = (a.x - c.x) * kSubpixel,
+                      down_c = (b.x - a.x) * kSubpixel;
+        const int64_t px0 = bx0 * kSubpixel + kSubpixel / 2, py0 = by0 * kSubpixel + kSubpixel / 2;
+        int64_t row_a = edge(b, c, px0, py0) - bias_a, row_b = edge(c, a, px0, py0) - bias_b,
+                row_c = edge(a, b, px0, py0) - bias_c;
+        for (int64_t y = by0; y <= by1; ++y, row_a += down_a, row_b += down_b, row_c += down_c) {
+            int64_t ea = row_a, eb = row_b, ec = row_c;
+            bool inside = false;  // the triangle is convex: one run of texels per row
+            for (int64_t x = bx0; x <= bx1; ++x, ea -= step_a, eb -= step_b, ec -= step_c) {
+                if ((ea | eb | ec) < 0) {
+                    if (inside) break;
+                    continue;
+                }
+                inside = true;
+                const int64_t wa = ea + bias_a, wb = eb + bias_b, wc = ec + bias_c;
                 const glm::dvec2 uv =
                     ua * (double(wa) * inv) + ub * (double(wb) * inv) + uc * (double(wc) * inv);
                 FacePoint q{p.face, p.sub, float(std::clamp(uv.x, 0.0, 1.0)),
@@ -229,7 +265,7 @@ struct Raster {
                 }
                 const size_t at = size_t(y - tile.y0) * kTile + size_t(x - tile.x0);
                 tile.point[at] = q;
-                tile.set[at] = true;
+                tile.set[at] = 1;
             }
         }
     }
@@ -282,12 +318,16 @@ struct Raster {
         tile.y0 = int64_t(tile_index / tiles_x) * kTile;
         const int64_t x1 = std::min<int64_t>(width, tile.x0 + kTile);
         const int64_t y1 = std::min<int64_t>(height, tile.y0 + kTile);
-        std::fill(tile.set, tile.set + kTile * kTile, false);
+        std::fill(tile.set, tile.set + kTile * kTile, uint8_t(0));
         for (uint64_t k = 0; k < count; ++k)
             draw_strip(strips[tile_strips[k]], tile.x0, tile.y0, x1, y1, tile);
         points.clear();
         texels.clear();
         for (uint32_t at = 0; at < kTile * kTile; ++at) {
+            if (at % 8 == 0 && all_empty(&tile.set[at])) {  // 8 texels no patch covers
+                at += 7;
+                continue;
+            }
             if (!tile.set[at]) continue;
             points.push_back(tile.point[at]);
             texels.push_back(at);
@@ -336,19 +376,6 @@ void for_each_patch_grid(const std::vector<Patch>& patches, const UvMap& uvs,
                       });
 }
 
-/// True when the 8 state bytes from `p` are all filled (1).
-bool all_filled(const uint8_t* p) {
-    uint64_t word;
-    std::memcpy(&word, p, 8);
-    return word == 0x0101010101010101ull;
-}
-/// True when the 8 state bytes from `p` are all empty.
-bool all_empty(const uint8_t* p) {
-    uint64_t word;
-    std::memcpy(&word, p, 8);
-    return word == 0;
-}
-
 /// One pass of gutter dilation: every empty texel with a non-empty 8-neighbour takes the
 /// mean of those neighbours. `state`: 0 empty, 1 filled. Rows are read in parallel (each
 /// row's new texels kept apart: x and values, no allocation per texel) and written
@@ -356,17 +383,23 @@ bool all_empty(const uint8_t* p) {
 /// of 8 texels that are all filled, or empty with no filled texel around them (most of
 /// the image: the charts' insides and the empty space between them), are skipped a word
 /// at a time: the pass costs what the charts' borders hold.
-void dilate(io::Image& image, std::vector<uint8_t>& state) {
+/// The new texels of one row in a pass of dilate (kept from pass to pass: cleared, not
+/// freed).
+struct DilatedRow {
+    std::vector<uint32_t> x;
+    std::vector<float> value;  // x.size() x channels
+};
+
+/// `rows`: one per image row, any contents (scratch shared by the passes).
+void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRow>& rows) {
     const uint32_t W = image.width, H = image.height, C = image.channels;
-    struct Row {
-        std::vector<uint32_t> x;
-        std::vector<float> value;  // x.size() x C
-    };
-    std::vector<Row> rows(H);
+    rows.resize(H);
     tbb::parallel_for(
         tbb::blocked_range<uint32_t>(0, H, 16), [&](const tbb::blocked_range<uint32_t>& r) {
             float sum[kMaxChannels];
             for (uint32_t y = r.begin(); y != r.end(); ++y) {
+                rows[y].x.clear();
+                rows[y].value.clear();
                 const uint8_t* here = &state[size_t(y) * W];
                 const uint8_t* above = y > 0 ? here - W : nullptr;
                 const uint8_t* below = y + 1 < H ? here + W : nullptr;
@@ -410,7 +443,7 @@ void dilate(io::Image& image, std::vector<uint8_t>& state) {
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, H, 64),
                       [&](const tbb::blocked_range<uint32_t>& r) {
                           for (uint32_t y = r.begin(); y != r.end(); ++y) {
-                              const Row& row = rows[y];
+                              const DilatedRow& row = rows[y];
                               for (size_t k = 0; k < row.x.size(); ++k) {
                                   state[size_t(y) * W + row.x[k]] = 1;
                                   copy_channels(&row.value[k * C], C, &image.at(row.x[k], y, 0));
@@ -418,6 +451,19 @@ void dilate(io::Image& image, std::vector<uint8_t>& state) {
                           }
                       });
 }
+
+/// Waits for a task group on every way out of a scope: an exception thrown before the
+/// group is waited for must not leave its task running on the stack's objects (its own
+/// exception, if any, has been or will be thrown by the explicit wait()).
+struct WaitOnExit {
+    tbb::task_group& group;
+    ~WaitOnExit() {
+        try {
+            group.wait();
+        } catch (...) {
+        }
+    }
+};
 
 }  // namespace
 
@@ -431,6 +477,20 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                                                      " is outside 1x1 .. 65536x65536");
     const uint32_t min_segments = std::clamp<uint32_t>(options.min_segments, 1, kMaxSegments);
     const Topology& t = layout.topology();
+
+    // The image and the coverage, zeroed (first touch of 4 + channels * 4 bytes per texel:
+    // the page faults are most of it) in a task of their own while the patches' grids and
+    // the tile lists are made, instead of between those and the tiles on one thread.
+    UnbakeResult result;
+    result.image.width = W;
+    result.image.height = H;
+    result.image.channels = colors.channels();
+    tbb::task_group allocation;
+    allocation.run([&] {
+        result.image.pixels.assign(size_t(W) * H * colors.channels(), 0.0f);
+        result.covered.assign(size_t(W) * H, 0);
+    });
+    const WaitOnExit wait_on_exit{allocation};
 
     // Patches, and their tessellation from the footprint of a coarse one.
     std::vector<Patch> patches;
@@ -513,12 +573,7 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     }
     std::vector<TileBox>().swap(boxes);
 
-    UnbakeResult result;
-    result.image.width = W;
-    result.image.height = H;
-    result.image.channels = colors.channels();
-    result.image.pixels.assign(size_t(W) * H * colors.channels(), 0.0f);
-    result.covered.assign(size_t(W) * H, 0);
+    allocation.wait();
     const Raster raster{colors,       options.filter, W, H, patches, vertices, strips,
                         result.image, result.covered};
 
@@ -549,8 +604,9 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     for (uint32_t c : tile_covered) result.covered_texels += c;
 
     std::vector<uint8_t> state = result.covered;
+    std::vector<DilatedRow> dilated_rows;
     for (uint32_t pass = 0; pass < options.gutter; ++pass) {
-        dilate(result.image, state);
+        dilate(result.image, state, dilated_rows);
         if (options.progress && !options.progress(num_tiles + pass + 1, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
     }
