@@ -207,6 +207,7 @@ struct Raster {
     const std::vector<Strip>& strips;
     io::Image& image;
     std::vector<uint8_t>& covered;
+    std::vector<uint8_t>& state;  ///< the gutter's copy of `covered` (empty: none)
 
     /// Draws the triangle of grid vertices (ia, ja), (ib, jb), (ic, jc) at a, b, c into
     /// the texels [x0, x1) x [y0, y1) of `tile`. Coverage is exact (integer edge functions
@@ -341,6 +342,7 @@ struct Raster {
             const uint32_t y = uint32_t(tile.y0) + texels[n] / kTile;
             copy_channels(&values[n * channels], channels, &image.at(x, y, 0));
             covered[size_t(y) * width + x] = 1;
+            if (!state.empty()) state[size_t(y) * width + x] = 1;
         }
         return uint32_t(texels.size());
     }
@@ -478,17 +480,20 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     const uint32_t min_segments = std::clamp<uint32_t>(options.min_segments, 1, kMaxSegments);
     const Topology& t = layout.topology();
 
-    // The image and the coverage, zeroed (first touch of 4 + channels * 4 bytes per texel:
-    // the page faults are most of it) in a task of their own while the patches' grids and
-    // the tile lists are made, instead of between those and the tiles on one thread.
+    // The image, the coverage and the gutter's copy of it, zeroed (first touch of 4 *
+    // channels + 2 bytes per texel: the page faults are most of it) in a task of their own
+    // while the patches' grids and the tile lists are made, instead of between those and
+    // the tiles on one thread; the tiles draw both coverage masks (no copy afterwards).
     UnbakeResult result;
     result.image.width = W;
     result.image.height = H;
     result.image.channels = colors.channels();
+    std::vector<uint8_t> gutter_state;  // the gutter's coverage, drawn with `covered`
     tbb::task_group allocation;
     allocation.run([&] {
         result.image.pixels.assign(size_t(W) * H * colors.channels(), 0.0f);
         result.covered.assign(size_t(W) * H, 0);
+        if (options.gutter > 0) gutter_state.assign(size_t(W) * H, 0);
     });
     const WaitOnExit wait_on_exit{allocation};
 
@@ -574,8 +579,8 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     std::vector<TileBox>().swap(boxes);
 
     allocation.wait();
-    const Raster raster{colors,       options.filter, W, H, patches, vertices, strips,
-                        result.image, result.covered};
+    const Raster raster{colors,       options.filter, W,           H, patches, vertices, strips,
+                        result.image, result.covered, gutter_state};
 
     struct Scratch {  // per worker
         TilePoints tile;
@@ -603,10 +608,9 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     }
     for (uint32_t c : tile_covered) result.covered_texels += c;
 
-    std::vector<uint8_t> state = result.covered;
     std::vector<DilatedRow> dilated_rows;
     for (uint32_t pass = 0; pass < options.gutter; ++pass) {
-        dilate(result.image, state, dilated_rows);
+        dilate(result.image, gutter_state, dilated_rows);
         if (options.progress && !options.progress(num_tiles + pass + 1, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
     }
