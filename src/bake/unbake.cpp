@@ -209,12 +209,12 @@ struct Raster {
     std::vector<uint8_t>& covered;
     std::vector<uint8_t>& state;  ///< the gutter's copy of `covered` (empty: none)
 
-    /// Draws the triangle of grid vertices (ia, ja), (ib, jb), (ic, jc) at a, b, c into
+    /// Draws the triangle of the grid points ua, ub, uc ((i, j) / segments) at a, b, c into
     /// the texels [x0, x1) x [y0, y1) of `tile`. Coverage is exact (integer edge functions
     /// with the top-left rule); the face point is the barycentric blend of the grid points.
-    void draw_triangle(const Patch& p, uint32_t ia, uint32_t ja, uint32_t ib, uint32_t jb,
-                       uint32_t ic, uint32_t jc, FixedPoint a, FixedPoint b, FixedPoint c,
-                       int64_t x0, int64_t y0, int64_t x1, int64_t y1, TilePoints& tile) const {
+    void draw_triangle(const Patch& p, glm::dvec2 ua, glm::dvec2 ub, glm::dvec2 uc, FixedPoint a,
+                       FixedPoint b, FixedPoint c, int64_t x0, int64_t y0, int64_t x1, int64_t y1,
+                       TilePoints& tile) const {
         if (a.x == kInvalid || b.x == kInvalid || c.x == kInvalid) return;
         // Texel centres (x + 1/2, y + 1/2) inside the triangle's box and the tile.
         const int64_t bx0 = std::max(x0, first_centre(std::min({a.x, b.x, c.x})));
@@ -222,8 +222,6 @@ struct Raster {
         const int64_t by0 = std::max(y0, first_centre(std::min({a.y, b.y, c.y})));
         const int64_t by1 = std::min(y1 - 1, last_centre(std::max({a.y, b.y, c.y})));
         if (bx0 > bx1 || by0 > by1) return;
-        const double S = double(p.segments);
-        glm::dvec2 ua(ia / S, ja / S), ub(ib / S, jb / S), uc(ic / S, jc / S);
         int64_t area = edge(a, b, c.x, c.y);
         if (area == 0) return;
         if (area < 0) {
@@ -285,7 +283,15 @@ struct Raster {
                       cx1 = (x1 - 1) * kSubpixel + kSubpixel / 2;
         const int64_t cy0 = y0 * kSubpixel + kSubpixel / 2,
                       cy1 = (y1 - 1) * kSubpixel + kSubpixel / 2;
+        // The grid points' coordinates i / S and j / S, divided once per strip (they were
+        // six divisions per triangle).
+        const double S = double(p.segments);
+        double grid_u[kStripCells + 1];
+        for (uint32_t i = s.first; i <= end; ++i)
+            grid_u[i - s.first] = i / S;
+        const double v0 = j / S, v1 = (j + 1) / S;
         for (uint32_t i = s.first; i < end; ++i) {
+            const double* u = &grid_u[i - s.first];
             // Invalid corners (kInvalid, the lowest int64) lower the minima, which keeps the
             // test on the safe side; their triangles are dropped in draw_triangle.
             const FixedPoint& d = p.triangle && i + 1 == row ? r1[i] : r1[i + 1];
@@ -294,17 +300,15 @@ struct Raster {
             const int64_t ly = std::min({r0[i].y, r0[i + 1].y, r1[i].y, d.y});
             const int64_t hy = std::max({r0[i].y, r0[i + 1].y, r1[i].y, d.y});
             if (hx < cx0 || lx > cx1 || hy < cy0 || ly > cy1) continue;
+            const glm::dvec2 g00(u[0], v0), g10(u[1], v0), g01(u[0], v1), g11(u[1], v1);
             if (p.triangle) {
-                draw_triangle(p, i, j, i + 1, j, i, j + 1, r0[i], r0[i + 1], r1[i], x0, y0, x1, y1,
-                              tile);
+                draw_triangle(p, g00, g10, g01, r0[i], r0[i + 1], r1[i], x0, y0, x1, y1, tile);
                 if (i + 1 < row)
-                    draw_triangle(p, i + 1, j, i + 1, j + 1, i, j + 1, r0[i + 1], r1[i + 1], r1[i],
-                                  x0, y0, x1, y1, tile);
+                    draw_triangle(p, g10, g11, g01, r0[i + 1], r1[i + 1], r1[i], x0, y0, x1, y1,
+                                  tile);
             } else {
-                draw_triangle(p, i, j, i + 1, j, i + 1, j + 1, r0[i], r0[i + 1], r1[i + 1], x0, y0,
-                              x1, y1, tile);
-                draw_triangle(p, i, j, i + 1, j + 1, i, j + 1, r0[i], r1[i + 1], r1[i], x0, y0, x1,
-                              y1, tile);
+                draw_triangle(p, g00, g10, g11, r0[i], r0[i + 1], r1[i + 1], x0, y0, x1, y1, tile);
+                draw_triangle(p, g00, g11, g01, r0[i], r1[i + 1], r1[i], x0, y0, x1, y1, tile);
             }
         }
     }
