@@ -18,6 +18,7 @@
 #include <cstring>
 #include <glm/common.hpp>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -203,8 +204,8 @@ struct Raster {
     Filter filter;
     uint32_t width, height;
     const std::vector<Patch>& patches;
-    const std::vector<FixedPoint>& vertices;
-    const std::vector<Strip>& strips;
+    const FixedPoint* vertices;
+    const Strip* strips;
     io::Image& image;
     std::vector<uint8_t>& covered;
     std::vector<uint8_t>& state;  ///< the gutter's copy of `covered` (empty: none)
@@ -535,10 +536,12 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                     "unbake: " + std::to_string(num_strips) +
                         " tessellation strips exceed 2^32 (the image is too large for the cage)");
 
-    // Every grid vertex in fixed-point texel coordinates, the strips, and their tile boxes.
-    std::vector<FixedPoint> vertices(num_vertices);
-    std::vector<Strip> strips(num_strips);
-    std::vector<TileBox> boxes(num_strips);
+    // Every grid vertex in fixed-point texel coordinates, the strips, and their tile boxes:
+    // left uninitialised (every entry is written below, and first touched there, on TBB,
+    // rather than zeroed on this thread first: 16 + 24 bytes per vertex and strip).
+    const std::unique_ptr<FixedPoint[]> vertices(new FixedPoint[num_vertices]);
+    const std::unique_ptr<Strip[]> strips(new Strip[num_strips]);
+    std::unique_ptr<TileBox[]> boxes(new TileBox[num_strips]);
     for_each_patch_grid(
         patches, uvs, [](const Patch& p) { return p.segments; },
         [&](size_t i, const UvSample* samples) {
@@ -567,24 +570,27 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     const uint32_t tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
     const size_t num_tiles = size_t(tiles_x) * tiles_y;
     std::vector<uint64_t> tile_first(num_tiles + 1, 0);
-    for (const TileBox& b : boxes)
+    for (uint64_t i = 0; i < num_strips; ++i) {
+        const TileBox& b = boxes[i];
         for (int64_t ty = b.y0; ty <= b.y1; ++ty)
             for (int64_t tx = b.x0; tx <= b.x1; ++tx)
                 ++tile_first[size_t(ty) * tiles_x + size_t(tx) + 1];
+    }
     for (size_t i = 0; i < num_tiles; ++i) tile_first[i + 1] += tile_first[i];
     std::vector<uint32_t> tile_strips(tile_first.back());
     {
         std::vector<uint64_t> fill(tile_first.begin(), tile_first.end() - 1);
-        for (size_t i = 0; i < boxes.size(); ++i)
+        for (uint64_t i = 0; i < num_strips; ++i)
             for (int64_t ty = boxes[i].y0; ty <= boxes[i].y1; ++ty)
                 for (int64_t tx = boxes[i].x0; tx <= boxes[i].x1; ++tx)
                     tile_strips[fill[size_t(ty) * tiles_x + size_t(tx)]++] = uint32_t(i);
     }
-    std::vector<TileBox>().swap(boxes);
+    boxes.reset();
 
     allocation.wait();
-    const Raster raster{colors,       options.filter, W,           H, patches, vertices, strips,
-                        result.image, result.covered, gutter_state};
+    const Raster raster{
+        colors,       options.filter, W,           H, patches, vertices.get(), strips.get(),
+        result.image, result.covered, gutter_state};
 
     struct Scratch {  // per worker
         TilePoints tile;
