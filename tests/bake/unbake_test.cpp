@@ -82,40 +82,67 @@ TEST(Unbake, RegularAtlasCoversEveryTexelOnce) {
     }
 }
 
+/// `cage` with its faces in the opposite order (face k becomes face n - 1 - k).
+Cage reverse_faces(const Cage& cage) {
+    Cage out = cage;
+    out.face_sizes.assign(cage.face_sizes.rbegin(), cage.face_sizes.rend());
+    out.face_vertices.clear();
+    out.uv_indices.clear();
+    size_t end = cage.face_vertices.size();
+    for (size_t f = cage.face_sizes.size(); f-- > 0;) {
+        const size_t begin = end - cage.face_sizes[f];
+        out.face_vertices.insert(out.face_vertices.end(), cage.face_vertices.begin() + begin,
+                                 cage.face_vertices.begin() + end);
+        out.uv_indices.insert(out.uv_indices.end(), cage.uv_indices.begin() + begin,
+                              cage.uv_indices.begin() + end);
+        end = begin;
+    }
+    return out;
+}
+
 TEST(Unbake, TexelCentresOnSharedEdgesGoToOneFace) {
     // 3 x 3 faces over 24 x 24 texels, shifted by half a texel: face borders run through
     // texel centres. Every texel is covered, and the top-left rule gives each to one face
-    // deterministically (the same answer at 1 thread and at all threads).
-    Cage cage = quad_atlas(3, 1.0f);
-    for (auto& uv : cage.uvs) uv += glm::vec2(0.5f / 24.0f);
-    const MeshColors colors = face_constants(cage);
-    const UvMap uvs = UvMap::from_cage(cage, FaceDivision::natural);
-    UnbakeOptions options;
-    options.width = options.height = 24;
-    options.gutter = 0;
-    const UnbakeResult all = unbake(colors, uvs, options);
-    UnbakeResult one;
-    {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-        one = unbake(colors, uvs, options);
-    }
-    EXPECT_EQ(all.image.pixels, one.image.pixels);
-    EXPECT_EQ(all.covered, one.covered);
-    // The atlas now misses the left column and bottom row's half texels: columns x = 0 and
-    // rows y = 23 have their centres exactly on the atlas' border edges; the fill rule keeps
-    // one of each pair of opposite borders.
-    uint64_t covered = all.covered_texels;
-    EXPECT_GE(covered, 23u * 23u);
-    EXPECT_LE(covered, 24u * 24u);
-    for (uint32_t y = 0; y < 24; ++y)
-        for (uint32_t x = 0; x < 24; ++x)
-            if (all.covered[size_t(y) * 24 + x]) {
-                const float value = all.image.at(x, y, 0);
+    // deterministically (the same answer at 1 thread and at all threads), whatever order
+    // the faces are drawn in (a later face does not take a centre on an edge it does not
+    // own: the faces also run in the opposite order).
+    for (const bool reversed : {false, true}) {
+        Cage cage = quad_atlas(3, 1.0f);
+        for (auto& uv : cage.uvs) uv += glm::vec2(0.5f / 24.0f);
+        if (reversed) cage = reverse_faces(cage);
+        const MeshColors colors = face_constants(cage);
+        const UvMap uvs = UvMap::from_cage(cage, FaceDivision::natural);
+        UnbakeOptions options;
+        options.width = options.height = 24;
+        options.gutter = 0;
+        const UnbakeResult all = unbake(colors, uvs, options);
+        UnbakeResult one;
+        {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+            one = unbake(colors, uvs, options);
+        }
+        EXPECT_EQ(all.image.pixels, one.image.pixels);
+        EXPECT_EQ(all.covered, one.covered);
+        // The atlas now misses the left column and bottom row's half texels: columns x = 0
+        // and rows y = 23 have their centres exactly on the atlas' border edges; the fill
+        // rule keeps one of each pair of opposite borders. Exactly: a centre on an edge
+        // belongs to the face whose left or top edge (in the image, y down) it is on. So
+        // column x = 0 (the atlas' left edge) is covered and row y = 23 (its bottom edge)
+        // is not; a centre on a shared vertical border (x = 8, 16) goes to the face on its
+        // right, one on a shared horizontal border (y = 15, 7) to the face below it. Face
+        // row j (v up) then owns texel rows 15 - 8j .. 22 - 8j.
+        EXPECT_EQ(all.covered_texels, 24u * 23u);
+        for (uint32_t y = 0; y < 24; ++y)
+            for (uint32_t x = 0; x < 24; ++x) {
+                ASSERT_EQ(all.covered[size_t(y) * 24 + x], y < 23 ? 1 : 0) << x << ", " << y;
+                if (y == 23) continue;
+                const uint32_t atlas_face = (22 - y) / 8 * 3 + x / 8;
+                const uint32_t face = reversed ? 8 - atlas_face : atlas_face;
                 // Four equal vertex colors: exact up to float rounding of the weights.
-                ASSERT_NEAR(value, std::round(value), 1e-5) << "a blend at " << x << ", " << y;
-                ASSERT_GE(value, 1.0f - 1e-5f);
-                ASSERT_LE(value, 9.0f + 1e-5f);
+                ASSERT_NEAR(all.image.at(x, y, 0), float(face + 1), 1e-5)
+                    << x << ", " << y << (reversed ? ", faces reversed" : "");
             }
+    }
 }
 
 TEST(Unbake, CowIsTheSameImageForAnyThreadCount) {
