@@ -59,15 +59,19 @@ MeshColors face_constants(const Cage& cage) {
     return colors;
 }
 
-TEST(Unbake, RegularAtlasCoversEveryTexelOnce) {
-    // 8 x 8 faces over a 64 x 64 image: each face owns exactly its 8 x 8 texels.
-    const Cage cage = quad_atlas(8, 1.0f);
+/// unbake of face_constants(cage) through the cage's UVs into size x size texels, no gutter.
+UnbakeResult unbake_face_constants(const Cage& cage, uint32_t size) {
     const MeshColors colors = face_constants(cage);
     const UvMap uvs = UvMap::from_cage(cage, FaceDivision::natural);
     UnbakeOptions options;
-    options.width = options.height = 64;
+    options.width = options.height = size;
     options.gutter = 0;
-    const UnbakeResult r = unbake(colors, uvs, options);
+    return unbake(colors, uvs, options);
+}
+
+TEST(Unbake, RegularAtlasCoversEveryTexelOnce) {
+    // 8 x 8 faces over a 64 x 64 image: each face owns exactly its 8 x 8 texels.
+    const UnbakeResult r = unbake_face_constants(quad_atlas(8, 1.0f), 64);
     ASSERT_EQ(r.image.width, 64u);
     ASSERT_EQ(r.image.height, 64u);
     ASSERT_EQ(r.image.channels, 1u);
@@ -110,16 +114,11 @@ TEST(Unbake, TexelCentresOnSharedEdgesGoToOneFace) {
         Cage cage = quad_atlas(3, 1.0f);
         for (auto& uv : cage.uvs) uv += glm::vec2(0.5f / 24.0f);
         if (reversed) cage = reverse_faces(cage);
-        const MeshColors colors = face_constants(cage);
-        const UvMap uvs = UvMap::from_cage(cage, FaceDivision::natural);
-        UnbakeOptions options;
-        options.width = options.height = 24;
-        options.gutter = 0;
-        const UnbakeResult all = unbake(colors, uvs, options);
+        const UnbakeResult all = unbake_face_constants(cage, 24);
         UnbakeResult one;
         {
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-            one = unbake(colors, uvs, options);
+            one = unbake_face_constants(cage, 24);
         }
         EXPECT_EQ(all.image.pixels, one.image.pixels);
         EXPECT_EQ(all.covered, one.covered);
