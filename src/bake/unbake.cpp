@@ -383,13 +383,6 @@ void for_each_patch_grid(const std::vector<Patch>& patches, const UvMap& uvs,
                       });
 }
 
-/// One pass of gutter dilation: every empty texel with a non-empty 8-neighbour takes the
-/// mean of those neighbours. `state`: 0 empty, 1 filled. Rows are read in parallel (each
-/// row's new texels kept apart: x and values, no allocation per texel) and written
-/// afterwards, so the pass reads only the previous state whatever the thread count. Runs
-/// of 8 texels that are all filled, or empty with no filled texel around them (most of
-/// the image: the charts' insides and the empty space between them), are skipped a word
-/// at a time: the pass costs what the charts' borders hold.
 /// The new texels of one row in a pass of dilate (kept from pass to pass: cleared, not
 /// freed).
 struct DilatedRow {
@@ -397,16 +390,35 @@ struct DilatedRow {
     std::vector<float> value;  // x.size() x channels
 };
 
-/// `rows`: one per image row, any contents (scratch shared by the passes).
-void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRow>& rows) {
+/// One pass of gutter dilation: every empty texel with a non-empty 8-neighbour takes the
+/// mean of those neighbours. `state`: 0 empty, 1 filled. Rows are read in parallel (each
+/// row's new texels kept apart: x and values, no allocation per texel) and written
+/// afterwards, so the pass reads only the previous state whatever the thread count. Runs
+/// of 8 texels that are all filled, or empty with no filled texel around them (most of
+/// the image: the charts' insides and the empty space between them), are skipped a word
+/// at a time: the pass costs what the charts' borders hold.
+///
+/// After the first pass, only rows next to the previous pass's new texels are read: an
+/// empty texel with a filled neighbour would have been filled by the previous pass unless
+/// that neighbour is new, so no other row has anything to do. `rows`: one per image row,
+/// any contents (scratch shared by the passes). `changed`: one flag per row, whether the
+/// previous pass filled texels there (empty on the first pass: every row is read); this
+/// pass's flags on return.
+void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRow>& rows,
+            std::vector<uint8_t>& changed) {
     const uint32_t W = image.width, H = image.height, C = image.channels;
     rows.resize(H);
+    const bool every_row = changed.empty();
+    changed.resize(H);
     tbb::parallel_for(
         tbb::blocked_range<uint32_t>(0, H, 16), [&](const tbb::blocked_range<uint32_t>& r) {
             float sum[kMaxChannels];
             for (uint32_t y = r.begin(); y != r.end(); ++y) {
                 rows[y].x.clear();
                 rows[y].value.clear();
+                if (!every_row && !changed[y] && (y == 0 || !changed[y - 1]) &&
+                    (y + 1 == H || !changed[y + 1]))
+                    continue;
                 const uint8_t* here = &state[size_t(y) * W];
                 const uint8_t* above = y > 0 ? here - W : nullptr;
                 const uint8_t* below = y + 1 < H ? here + W : nullptr;
@@ -451,6 +463,7 @@ void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRo
                       [&](const tbb::blocked_range<uint32_t>& r) {
                           for (uint32_t y = r.begin(); y != r.end(); ++y) {
                               const DilatedRow& row = rows[y];
+                              changed[y] = !row.x.empty();
                               for (size_t k = 0; k < row.x.size(); ++k) {
                                   state[size_t(y) * W + row.x[k]] = 1;
                                   copy_channels(&row.value[k * C], C, &image.at(row.x[k], y, 0));
@@ -619,8 +632,9 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     for (uint32_t c : tile_covered) result.covered_texels += c;
 
     std::vector<DilatedRow> dilated_rows;
+    std::vector<uint8_t> changed_rows;
     for (uint32_t pass = 0; pass < options.gutter; ++pass) {
-        dilate(result.image, gutter_state, dilated_rows);
+        dilate(result.image, gutter_state, dilated_rows, changed_rows);
         if (options.progress && !options.progress(num_tiles + pass + 1, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
     }
