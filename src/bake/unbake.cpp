@@ -11,12 +11,14 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <glm/common.hpp>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,7 +33,8 @@ constexpr uint32_t kMaxSegments = 256;   // tessellation of one patch, per side
 constexpr uint32_t kCoarseSegments = 4;  // first pass, to measure each patch's footprint
 constexpr uint32_t kTile = 32;           // texels per tile side
 constexpr uint32_t kStripCells = 8;      // cells of one tessellation row per strip
-constexpr int64_t kSubpixel = 256;       // fixed-point steps per texel
+constexpr int64_t kSubpixelBits = 8;
+constexpr int64_t kSubpixel = int64_t(1) << kSubpixelBits;  // fixed-point steps per texel
 // Vertices further out than this (in fixed point) are dropped: the edge functions below
 // must not overflow int64.
 constexpr int64_t kMaxCoordinate = int64_t(1) << 40;
@@ -103,12 +106,26 @@ glm::dvec2 to_texels(const glm::dvec2& uv, uint32_t width, uint32_t height) {
     return {uv.x * double(width), (1.0 - uv.y) * double(height)};
 }
 
+/// std::round(x) (halves away from zero) as an integer, without the call into libm:
+/// the truncation, stepped by one where the fraction it dropped is a half or more (that
+/// fraction is exact below 2^41). kInvalid where the rounded value would not lie within
+/// kMaxCoordinate (or x is not finite).
+int64_t round_to_fixed(double x) {
+    if (!(std::abs(x) < double(2 * kMaxCoordinate))) return kInvalid;
+    int64_t r = int64_t(x);
+    const double dropped = x - double(r);
+    if (dropped >= 0.5)
+        ++r;
+    else if (dropped <= -0.5)
+        --r;
+    return r > -kMaxCoordinate && r < kMaxCoordinate ? r : kInvalid;
+}
+
 FixedPoint to_fixed(const glm::dvec2& texel) {
-    const double x = std::round(texel.x * double(kSubpixel));
-    const double y = std::round(texel.y * double(kSubpixel));
-    if (!(std::abs(x) < double(kMaxCoordinate)) || !(std::abs(y) < double(kMaxCoordinate)))
-        return {kInvalid, kInvalid};
-    return {int64_t(x), int64_t(y)};
+    const int64_t x = round_to_fixed(texel.x * double(kSubpixel));
+    const int64_t y = round_to_fixed(texel.y * double(kSubpixel));
+    if (x == kInvalid || y == kInvalid) return {kInvalid, kInvalid};
+    return {x, y};
 }
 
 /// Edge function: twice the signed area of (a, b, p), exact.
@@ -116,16 +133,11 @@ int64_t edge(const FixedPoint& a, const FixedPoint& b, int64_t px, int64_t py) {
     return (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
 }
 
-/// The first texel whose centre (x + 1/2) * kSubpixel is >= lo (fixed point).
-int64_t first_centre(int64_t lo) {
-    const int64_t t = lo - kSubpixel / 2;
-    return t <= 0 ? -((-t) / kSubpixel) : (t + kSubpixel - 1) / kSubpixel;
-}
-/// The last texel whose centre is <= hi (fixed point).
-int64_t last_centre(int64_t hi) {
-    const int64_t t = hi - kSubpixel / 2;
-    return t >= 0 ? t / kSubpixel : -((-t + kSubpixel - 1) / kSubpixel);
-}
+/// The first texel whose centre (x + 1/2) * kSubpixel is >= lo (fixed point, valid):
+/// ceil((lo - kSubpixel / 2) / kSubpixel), the arithmetic shift rounding down.
+int64_t first_centre(int64_t lo) { return -((kSubpixel / 2 - lo) >> kSubpixelBits); }
+/// The last texel whose centre is <= hi (fixed point, valid).
+int64_t last_centre(int64_t hi) { return (hi - kSubpixel / 2) >> kSubpixelBits; }
 
 /// Top-left rule: a texel centre exactly on an edge belongs to one of its two triangles.
 /// Both traverse the edge in opposite directions, and exactly one direction is accepted.
@@ -138,6 +150,19 @@ bool owns_edge(const FixedPoint& from, const FixedPoint& to) {
 /// known only at run time becomes a call to memmove per texel).
 void copy_channels(const float* from, uint32_t channels, float* to) {
     for (uint32_t c = 0; c < channels; ++c) to[c] = from[c];
+}
+
+/// True when the 8 state bytes (or flags) from `p` are all filled (1).
+bool all_filled(const uint8_t* p) {
+    uint64_t word;
+    std::memcpy(&word, p, 8);
+    return word == 0x0101010101010101ull;
+}
+/// True when the 8 state bytes (or flags) from `p` are all empty.
+bool all_empty(const uint8_t* p) {
+    uint64_t word;
+    std::memcpy(&word, p, 8);
+    return word == 0;
 }
 
 /// Box of fixed-point points, grown by `q` (invalid points ignored).
@@ -170,7 +195,7 @@ struct FixedBox {
 struct TilePoints {
     int64_t x0 = 0, y0 = 0;
     FacePoint point[kTile * kTile];
-    bool set[kTile * kTile];
+    uint8_t set[kTile * kTile];  // 0 or 1
 };
 
 /// What one tile needs to draw.
@@ -179,17 +204,18 @@ struct Raster {
     Filter filter;
     uint32_t width, height;
     const std::vector<Patch>& patches;
-    const std::vector<FixedPoint>& vertices;
-    const std::vector<Strip>& strips;
+    const FixedPoint* vertices;
+    const Strip* strips;
     io::Image& image;
     std::vector<uint8_t>& covered;
+    std::vector<uint8_t>& state;  ///< the gutter's copy of `covered` (empty: none)
 
-    /// Draws the triangle of grid vertices (ia, ja), (ib, jb), (ic, jc) at a, b, c into
+    /// Draws the triangle of the grid points ua, ub, uc ((i, j) / segments) at a, b, c into
     /// the texels [x0, x1) x [y0, y1) of `tile`. Coverage is exact (integer edge functions
     /// with the top-left rule); the face point is the barycentric blend of the grid points.
-    void draw_triangle(const Patch& p, uint32_t ia, uint32_t ja, uint32_t ib, uint32_t jb,
-                       uint32_t ic, uint32_t jc, FixedPoint a, FixedPoint b, FixedPoint c,
-                       int64_t x0, int64_t y0, int64_t x1, int64_t y1, TilePoints& tile) const {
+    void draw_triangle(const Patch& p, glm::dvec2 ua, glm::dvec2 ub, glm::dvec2 uc, FixedPoint a,
+                       FixedPoint b, FixedPoint c, int64_t x0, int64_t y0, int64_t x1, int64_t y1,
+                       TilePoints& tile) const {
         if (a.x == kInvalid || b.x == kInvalid || c.x == kInvalid) return;
         // Texel centres (x + 1/2, y + 1/2) inside the triangle's box and the tile.
         const int64_t bx0 = std::max(x0, first_centre(std::min({a.x, b.x, c.x})));
@@ -197,8 +223,6 @@ struct Raster {
         const int64_t by0 = std::max(y0, first_centre(std::min({a.y, b.y, c.y})));
         const int64_t by1 = std::min(y1 - 1, last_centre(std::max({a.y, b.y, c.y})));
         if (bx0 > bx1 || by0 > by1) return;
-        const double S = double(p.segments);
-        glm::dvec2 ua(ia / S, ja / S), ub(ib / S, jb / S), uc(ic / S, jc / S);
         int64_t area = edge(a, b, c.x, c.y);
         if (area == 0) return;
         if (area < 0) {
@@ -206,18 +230,30 @@ struct Raster {
             std::swap(ub, uc);
             area = -area;
         }
-        const bool own_a = owns_edge(b, c), own_b = owns_edge(c, a), own_c = owns_edge(a, b);
         const double inv = 1.0 / double(area);
-        // The edge functions step exactly (integers) from texel to texel along a row.
+        // The edge functions step exactly (integers) from texel to texel: along a row and
+        // from row to row. The top-left rule is a bias of -1 on the edges the triangle does
+        // not own (a centre on such an edge, at 0, is then outside), so a texel is covered
+        // exactly where the three biased functions are all >= 0: their OR's sign bit is 0.
+        const int64_t bias_a = owns_edge(b, c) ? 0 : 1, bias_b = owns_edge(c, a) ? 0 : 1,
+                      bias_c = owns_edge(a, b) ? 0 : 1;
         const int64_t step_a = (c.y - b.y) * kSubpixel, step_b = (a.y - c.y) * kSubpixel,
                       step_c = (b.y - a.y) * kSubpixel;
-        for (int64_t y = by0; y <= by1; ++y) {
-            const int64_t py = y * kSubpixel + kSubpixel / 2;
-            const int64_t px0 = bx0 * kSubpixel + kSubpixel / 2;
-            int64_t wa = edge(b, c, px0, py), wb = edge(c, a, px0, py), wc = edge(a, b, px0, py);
-            for (int64_t x = bx0; x <= bx1; ++x, wa -= step_a, wb -= step_b, wc -= step_c) {
-                if (wa < 0 || wb < 0 || wc < 0) continue;
-                if ((wa == 0 && !own_a) || (wb == 0 && !own_b) || (wc == 0 && !own_c)) continue;
+        const int64_t down_a = (c.x - b.x) * kSubpixel, down_b = (a.x - c.x) * kSubpixel,
+                      down_c = (b.x - a.x) * kSubpixel;
+        const int64_t px0 = bx0 * kSubpixel + kSubpixel / 2, py0 = by0 * kSubpixel + kSubpixel / 2;
+        int64_t row_a = edge(b, c, px0, py0) - bias_a, row_b = edge(c, a, px0, py0) - bias_b,
+                row_c = edge(a, b, px0, py0) - bias_c;
+        for (int64_t y = by0; y <= by1; ++y, row_a += down_a, row_b += down_b, row_c += down_c) {
+            int64_t ea = row_a, eb = row_b, ec = row_c;
+            bool inside = false;  // the triangle is convex: one run of texels per row
+            for (int64_t x = bx0; x <= bx1; ++x, ea -= step_a, eb -= step_b, ec -= step_c) {
+                if ((ea | eb | ec) < 0) {
+                    if (inside) break;
+                    continue;
+                }
+                inside = true;
+                const int64_t wa = ea + bias_a, wb = eb + bias_b, wc = ec + bias_c;
                 const glm::dvec2 uv =
                     ua * (double(wa) * inv) + ub * (double(wb) * inv) + uc * (double(wc) * inv);
                 FacePoint q{p.face, p.sub, float(std::clamp(uv.x, 0.0, 1.0)),
@@ -229,7 +265,7 @@ struct Raster {
                 }
                 const size_t at = size_t(y - tile.y0) * kTile + size_t(x - tile.x0);
                 tile.point[at] = q;
-                tile.set[at] = true;
+                tile.set[at] = 1;
             }
         }
     }
@@ -248,7 +284,15 @@ struct Raster {
                       cx1 = (x1 - 1) * kSubpixel + kSubpixel / 2;
         const int64_t cy0 = y0 * kSubpixel + kSubpixel / 2,
                       cy1 = (y1 - 1) * kSubpixel + kSubpixel / 2;
+        // The grid points' coordinates i / S and j / S, divided once per strip (they were
+        // six divisions per triangle).
+        const double S = double(p.segments);
+        double grid_u[kStripCells + 1];
+        for (uint32_t i = s.first; i <= end; ++i)
+            grid_u[i - s.first] = i / S;
+        const double v0 = j / S, v1 = (j + 1) / S;
         for (uint32_t i = s.first; i < end; ++i) {
+            const double* u = &grid_u[i - s.first];
             // Invalid corners (kInvalid, the lowest int64) lower the minima, which keeps the
             // test on the safe side; their triangles are dropped in draw_triangle.
             const FixedPoint& d = p.triangle && i + 1 == row ? r1[i] : r1[i + 1];
@@ -257,17 +301,15 @@ struct Raster {
             const int64_t ly = std::min({r0[i].y, r0[i + 1].y, r1[i].y, d.y});
             const int64_t hy = std::max({r0[i].y, r0[i + 1].y, r1[i].y, d.y});
             if (hx < cx0 || lx > cx1 || hy < cy0 || ly > cy1) continue;
+            const glm::dvec2 g00(u[0], v0), g10(u[1], v0), g01(u[0], v1), g11(u[1], v1);
             if (p.triangle) {
-                draw_triangle(p, i, j, i + 1, j, i, j + 1, r0[i], r0[i + 1], r1[i], x0, y0, x1, y1,
-                              tile);
+                draw_triangle(p, g00, g10, g01, r0[i], r0[i + 1], r1[i], x0, y0, x1, y1, tile);
                 if (i + 1 < row)
-                    draw_triangle(p, i + 1, j, i + 1, j + 1, i, j + 1, r0[i + 1], r1[i + 1], r1[i],
-                                  x0, y0, x1, y1, tile);
+                    draw_triangle(p, g10, g11, g01, r0[i + 1], r1[i + 1], r1[i], x0, y0, x1, y1,
+                                  tile);
             } else {
-                draw_triangle(p, i, j, i + 1, j, i + 1, j + 1, r0[i], r0[i + 1], r1[i + 1], x0, y0,
-                              x1, y1, tile);
-                draw_triangle(p, i, j, i + 1, j + 1, i, j + 1, r0[i], r1[i + 1], r1[i], x0, y0, x1,
-                              y1, tile);
+                draw_triangle(p, g00, g10, g11, r0[i], r0[i + 1], r1[i + 1], x0, y0, x1, y1, tile);
+                draw_triangle(p, g00, g11, g01, r0[i], r1[i + 1], r1[i], x0, y0, x1, y1, tile);
             }
         }
     }
@@ -282,12 +324,16 @@ struct Raster {
         tile.y0 = int64_t(tile_index / tiles_x) * kTile;
         const int64_t x1 = std::min<int64_t>(width, tile.x0 + kTile);
         const int64_t y1 = std::min<int64_t>(height, tile.y0 + kTile);
-        std::fill(tile.set, tile.set + kTile * kTile, false);
+        std::fill(tile.set, tile.set + kTile * kTile, uint8_t(0));
         for (uint64_t k = 0; k < count; ++k)
             draw_strip(strips[tile_strips[k]], tile.x0, tile.y0, x1, y1, tile);
         points.clear();
         texels.clear();
         for (uint32_t at = 0; at < kTile * kTile; ++at) {
+            if (at % 8 == 0 && all_empty(&tile.set[at])) {  // 8 texels no patch covers
+                at += 7;
+                continue;
+            }
             if (!tile.set[at]) continue;
             points.push_back(tile.point[at]);
             texels.push_back(at);
@@ -301,6 +347,7 @@ struct Raster {
             const uint32_t y = uint32_t(tile.y0) + texels[n] / kTile;
             copy_channels(&values[n * channels], channels, &image.at(x, y, 0));
             covered[size_t(y) * width + x] = 1;
+            if (!state.empty()) state[size_t(y) * width + x] = 1;
         }
         return uint32_t(texels.size());
     }
@@ -336,18 +383,12 @@ void for_each_patch_grid(const std::vector<Patch>& patches, const UvMap& uvs,
                       });
 }
 
-/// True when the 8 state bytes from `p` are all filled (1).
-bool all_filled(const uint8_t* p) {
-    uint64_t word;
-    std::memcpy(&word, p, 8);
-    return word == 0x0101010101010101ull;
-}
-/// True when the 8 state bytes from `p` are all empty.
-bool all_empty(const uint8_t* p) {
-    uint64_t word;
-    std::memcpy(&word, p, 8);
-    return word == 0;
-}
+/// The new texels of one row in a pass of dilate (kept from pass to pass: cleared, not
+/// freed).
+struct DilatedRow {
+    std::vector<uint32_t> x;
+    std::vector<float> value;  // x.size() x channels
+};
 
 /// One pass of gutter dilation: every empty texel with a non-empty 8-neighbour takes the
 /// mean of those neighbours. `state`: 0 empty, 1 filled. Rows are read in parallel (each
@@ -356,17 +397,28 @@ bool all_empty(const uint8_t* p) {
 /// of 8 texels that are all filled, or empty with no filled texel around them (most of
 /// the image: the charts' insides and the empty space between them), are skipped a word
 /// at a time: the pass costs what the charts' borders hold.
-void dilate(io::Image& image, std::vector<uint8_t>& state) {
+///
+/// After the first pass, only rows next to the previous pass's new texels are read: an
+/// empty texel with a filled neighbour would have been filled by the previous pass unless
+/// that neighbour is new, so no other row has anything to do. `rows`: one per image row,
+/// any contents (scratch shared by the passes). `changed`: one flag per row, whether the
+/// previous pass filled texels there (empty on the first pass: every row is read); this
+/// pass's flags on return.
+void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRow>& rows,
+            std::vector<uint8_t>& changed) {
     const uint32_t W = image.width, H = image.height, C = image.channels;
-    struct Row {
-        std::vector<uint32_t> x;
-        std::vector<float> value;  // x.size() x C
-    };
-    std::vector<Row> rows(H);
+    rows.resize(H);
+    const bool every_row = changed.empty();
+    changed.resize(H);
     tbb::parallel_for(
         tbb::blocked_range<uint32_t>(0, H, 16), [&](const tbb::blocked_range<uint32_t>& r) {
             float sum[kMaxChannels];
             for (uint32_t y = r.begin(); y != r.end(); ++y) {
+                rows[y].x.clear();
+                rows[y].value.clear();
+                if (!every_row && !changed[y] && (y == 0 || !changed[y - 1]) &&
+                    (y + 1 == H || !changed[y + 1]))
+                    continue;
                 const uint8_t* here = &state[size_t(y) * W];
                 const uint8_t* above = y > 0 ? here - W : nullptr;
                 const uint8_t* below = y + 1 < H ? here + W : nullptr;
@@ -410,7 +462,8 @@ void dilate(io::Image& image, std::vector<uint8_t>& state) {
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, H, 64),
                       [&](const tbb::blocked_range<uint32_t>& r) {
                           for (uint32_t y = r.begin(); y != r.end(); ++y) {
-                              const Row& row = rows[y];
+                              const DilatedRow& row = rows[y];
+                              changed[y] = !row.x.empty();
                               for (size_t k = 0; k < row.x.size(); ++k) {
                                   state[size_t(y) * W + row.x[k]] = 1;
                                   copy_channels(&row.value[k * C], C, &image.at(row.x[k], y, 0));
@@ -418,6 +471,19 @@ void dilate(io::Image& image, std::vector<uint8_t>& state) {
                           }
                       });
 }
+
+/// Waits for a task group on every way out of a scope: an exception thrown before the
+/// group is waited for must not leave its task running on the stack's objects (its own
+/// exception, if any, has been or will be thrown by the explicit wait()).
+struct WaitOnExit {
+    tbb::task_group& group;
+    ~WaitOnExit() {
+        try {
+            group.wait();
+        } catch (...) {
+        }
+    }
+};
 
 }  // namespace
 
@@ -431,6 +497,23 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                                                      " is outside 1x1 .. 65536x65536");
     const uint32_t min_segments = std::clamp<uint32_t>(options.min_segments, 1, kMaxSegments);
     const Topology& t = layout.topology();
+
+    // The image, the coverage and the gutter's copy of it, zeroed (first touch of 4 *
+    // channels + 2 bytes per texel: the page faults are most of it) in a task of their own
+    // while the patches' grids and the tile lists are made, instead of between those and
+    // the tiles on one thread; the tiles draw both coverage masks (no copy afterwards).
+    UnbakeResult result;
+    result.image.width = W;
+    result.image.height = H;
+    result.image.channels = colors.channels();
+    std::vector<uint8_t> gutter_state;  // the gutter's coverage, drawn with `covered`
+    tbb::task_group allocation;
+    allocation.run([&] {
+        result.image.pixels.assign(size_t(W) * H * colors.channels(), 0.0f);
+        result.covered.assign(size_t(W) * H, 0);
+        if (options.gutter > 0) gutter_state.assign(size_t(W) * H, 0);
+    });
+    const WaitOnExit wait_on_exit{allocation};
 
     // Patches, and their tessellation from the footprint of a coarse one.
     std::vector<Patch> patches;
@@ -466,10 +549,12 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                     "unbake: " + std::to_string(num_strips) +
                         " tessellation strips exceed 2^32 (the image is too large for the cage)");
 
-    // Every grid vertex in fixed-point texel coordinates, the strips, and their tile boxes.
-    std::vector<FixedPoint> vertices(num_vertices);
-    std::vector<Strip> strips(num_strips);
-    std::vector<TileBox> boxes(num_strips);
+    // Every grid vertex in fixed-point texel coordinates, the strips, and their tile boxes:
+    // left uninitialised (every entry is written below, and first touched there, on TBB,
+    // rather than zeroed on this thread first: 16 + 24 bytes per vertex and strip).
+    const std::unique_ptr<FixedPoint[]> vertices(new FixedPoint[num_vertices]);
+    const std::unique_ptr<Strip[]> strips(new Strip[num_strips]);
+    std::unique_ptr<TileBox[]> boxes(new TileBox[num_strips]);
     for_each_patch_grid(
         patches, uvs, [](const Patch& p) { return p.segments; },
         [&](size_t i, const UvSample* samples) {
@@ -498,29 +583,27 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     const uint32_t tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
     const size_t num_tiles = size_t(tiles_x) * tiles_y;
     std::vector<uint64_t> tile_first(num_tiles + 1, 0);
-    for (const TileBox& b : boxes)
+    for (uint64_t i = 0; i < num_strips; ++i) {
+        const TileBox& b = boxes[i];
         for (int64_t ty = b.y0; ty <= b.y1; ++ty)
             for (int64_t tx = b.x0; tx <= b.x1; ++tx)
                 ++tile_first[size_t(ty) * tiles_x + size_t(tx) + 1];
+    }
     for (size_t i = 0; i < num_tiles; ++i) tile_first[i + 1] += tile_first[i];
     std::vector<uint32_t> tile_strips(tile_first.back());
     {
         std::vector<uint64_t> fill(tile_first.begin(), tile_first.end() - 1);
-        for (size_t i = 0; i < boxes.size(); ++i)
+        for (uint64_t i = 0; i < num_strips; ++i)
             for (int64_t ty = boxes[i].y0; ty <= boxes[i].y1; ++ty)
                 for (int64_t tx = boxes[i].x0; tx <= boxes[i].x1; ++tx)
                     tile_strips[fill[size_t(ty) * tiles_x + size_t(tx)]++] = uint32_t(i);
     }
-    std::vector<TileBox>().swap(boxes);
+    boxes.reset();
 
-    UnbakeResult result;
-    result.image.width = W;
-    result.image.height = H;
-    result.image.channels = colors.channels();
-    result.image.pixels.assign(size_t(W) * H * colors.channels(), 0.0f);
-    result.covered.assign(size_t(W) * H, 0);
-    const Raster raster{colors,       options.filter, W, H, patches, vertices, strips,
-                        result.image, result.covered};
+    allocation.wait();
+    const Raster raster{
+        colors,       options.filter, W,           H, patches, vertices.get(), strips.get(),
+        result.image, result.covered, gutter_state};
 
     struct Scratch {  // per worker
         TilePoints tile;
@@ -548,9 +631,10 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     }
     for (uint32_t c : tile_covered) result.covered_texels += c;
 
-    std::vector<uint8_t> state = result.covered;
+    std::vector<DilatedRow> dilated_rows;
+    std::vector<uint8_t> changed_rows;
     for (uint32_t pass = 0; pass < options.gutter; ++pass) {
-        dilate(result.image, state);
+        dilate(result.image, gutter_state, dilated_rows, changed_rows);
         if (options.progress && !options.progress(num_tiles + pass + 1, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
     }
