@@ -63,9 +63,8 @@ RenderOutput render_embree(const RenderJob& job) {
     const rt::Scene scene = rt::Scene::build(job.cage.cage, *job.surface, so);
     building.reset();
     const rt::ColorSource source =
-        job.colors
-            ? rt::ColorSource::from_mesh_colors(job.colors, job.filter == TextureFilter::trilinear)
-            : rt::ColorSource::from_texture(job.texture, *job.surface);
+        job.colors ? rt::ColorSource::from_mesh_colors(job.colors, reads_mip_levels(job.filter))
+                   : rt::ColorSource::from_texture(job.texture, *job.surface);
     rt::RenderOptions ro;
     ro.width = job.width;
     ro.height = job.height;

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/evaluate.hpp"
+#include "meshcolors/core/memory.hpp"
 #include "parallel.hpp"
 #include "transfer.hpp"
 
@@ -186,19 +188,49 @@ MeshColors downsample(const MeshColors& fine) {
     return coarse;
 }
 
+namespace {
+
+bool is_coarsest(const ColorLayout& l) {
+    const std::vector<uint32_t> face_res = l.face_resolutions(), edge_res = l.edge_resolutions();
+    return std::all_of(face_res.begin(), face_res.end(), [](uint32_t r) { return r == 1; }) &&
+           std::all_of(edge_res.begin(), edge_res.end(), [](uint32_t r) { return r == 1; });
+}
+
+// The levels below `base`, appended to `levels` (the one loop of both chains).
+void append_coarser_levels(const MeshColors& base, std::vector<MeshColors>& levels) {
+    for (const MeshColors* last = &base; !is_coarsest(last->layout()); last = &levels.back())
+        levels.push_back(downsample(*last));
+}
+
+}  // namespace
+
 std::vector<MeshColors> build_mip_chain(const MeshColors& base) {
     std::vector<MeshColors> chain;
     chain.push_back(base);
-    for (;;) {
-        const ColorLayout& l = chain.back().layout();
-        const std::vector<uint32_t> face_res = l.face_resolutions(), edge_res = l.edge_resolutions();
-        const bool done =
-            std::all_of(face_res.begin(), face_res.end(), [](uint32_t r) { return r == 1; }) &&
-            std::all_of(edge_res.begin(), edge_res.end(), [](uint32_t r) { return r == 1; });
-        if (done) break;
-        chain.push_back(downsample(chain.back()));
-    }
+    append_coarser_levels(chain.front(), chain);
     return chain;
+}
+
+uint64_t downsample_working_bytes(const MeshColors& fine) {
+    const ColorLayout& l = fine.layout();
+    return uint64_t(8) * (fine.channels() + 1) * (l.num_vertex_colors() + l.num_edge_colors() / 2);
+}
+
+uint64_t mip_chain_bytes(const MeshColors& base) {
+    return base.colors().size_bytes() / 3 + downsample_working_bytes(base);
+}
+
+MipChain::MipChain(std::shared_ptr<const MeshColors> base) : base_(std::move(base)) {
+    if (!base_) throw Error(ErrorCode::invalid_argument, "mip chain: no mesh colors");
+    check_memory("the mip chain of " + std::to_string(base_->num_colors()) + " colors",
+                 mip_chain_bytes(*base_));
+    append_coarser_levels(*base_, coarser_);
+}
+
+uint64_t MipChain::coarser_bytes() const {
+    uint64_t bytes = 0;
+    for (const MeshColors& l : coarser_) bytes += l.colors().size_bytes();
+    return bytes;
 }
 
 }  // namespace meshcolors

@@ -23,4 +23,15 @@ std::optional<TextureFilter> parse_texture_filter(const std::string& name) noexc
     return std::nullopt;
 }
 
+bool reads_mip_levels(TextureFilter filter) noexcept {
+    switch (filter) {
+        case TextureFilter::nearest:
+        case TextureFilter::bilinear:
+            return false;
+        case TextureFilter::trilinear:
+            return true;
+    }
+    return false;
+}
+
 }  // namespace meshcolors

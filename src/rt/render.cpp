@@ -42,7 +42,7 @@ glm::dvec2 param_differential(const subdiv::LimitPoint& lp, const glm::dvec3& no
 
 RenderResult render(const Scene& scene, const ColorSource& colors, const RenderOptions& o) {
     const Camera camera = make_camera(scene.box_min(), scene.box_max(), o.view, o.width, o.height);
-    if (o.filter == TextureFilter::trilinear && colors.is_mesh_colors() && !colors.has_mip_chain())
+    if (reads_mip_levels(o.filter) && colors.is_mesh_colors() && !colors.has_mip_chain())
         throw Error(ErrorCode::invalid_argument,
                     "trilinear filtering needs mesh colors whose resolutions are all powers of "
                     "two (for their mip-maps)");
@@ -70,7 +70,7 @@ RenderResult render(const Scene& scene, const ColorSource& colors, const RenderO
     const uint32_t tile = std::max(4u, o.tile_size);
     const subdiv::LimitSurface& surface = scene.surface();
     const bool displaced = scene.is_displaced();
-    const bool need_limit = !displaced || o.filter == TextureFilter::trilinear;
+    const bool need_limit = !displaced || reads_mip_levels(o.filter);
     std::atomic<uint64_t> hits{0}, tiles_done{0};
     std::atomic<bool> cancelled{false};
     std::mutex progress_mutex;
@@ -131,7 +131,7 @@ RenderResult render(const Scene& scene, const ColorSource& colors, const RenderO
                 surface.evaluate(points, limit.data());
             }
             std::vector<glm::dvec2> ddx, ddy;
-            if (o.filter == TextureFilter::trilinear) {
+            if (reads_mip_levels(o.filter)) {
                 ddx.resize(n);
                 ddy.resize(n);
                 for (size_t k = 0; k < n; ++k) {

@@ -8,8 +8,6 @@
 
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/evaluate.hpp"
-#include "meshcolors/core/memory.hpp"
-#include "meshcolors/core/mipmap.hpp"
 #include "meshcolors/subdiv/limit_surface.hpp"
 
 namespace meshcolors::rt {
@@ -39,16 +37,8 @@ ColorSource ColorSource::from_mesh_colors(std::shared_ptr<const MeshColors> colo
                                           bool mip_chain) {
     if (!colors) throw Error(ErrorCode::invalid_argument, "shading: no mesh colors");
     ColorSource s;
-    s.chain_.push_back(colors);
-    if (mip_chain && colors->layout().is_power_of_two()) {
-        // build_mip_chain copies level 0 beside the coarser levels (a third of it).
-        const uint64_t bytes = colors->colors().size_bytes();
-        check_memory("the mip chain of " + std::to_string(colors->num_colors()) + " colors",
-                     bytes + bytes / 3);
-        std::vector<MeshColors> chain = build_mip_chain(*colors);
-        for (size_t l = 1; l < chain.size(); ++l)
-            s.chain_.push_back(std::make_shared<const MeshColors>(std::move(chain[l])));
-    }
+    if (mip_chain && colors->layout().is_power_of_two()) s.chain_ = MipChain(colors);
+    s.colors_ = std::move(colors);
     return s;
 }
 
@@ -70,7 +60,7 @@ ColorSource ColorSource::constant(const glm::vec3& rgb) {
 }
 
 uint32_t ColorSource::num_levels() const {
-    if (is_mesh_colors()) return uint32_t(chain_.size());
+    if (is_mesh_colors()) return uint32_t(std::max<size_t>(chain_.size(), 1));
     if (texture_) return texture_->num_levels();
     return 1;
 }
@@ -78,27 +68,27 @@ uint32_t ColorSource::num_levels() const {
 void ColorSource::albedo(const FacePoint* points, const glm::dvec2* duv_dx,
                          const glm::dvec2* duv_dy, size_t count, TextureFilter filter,
                          glm::vec3* out) const {
-    const bool want_lod = filter == TextureFilter::trilinear && duv_dx && duv_dy;
+    const bool want_lod = reads_mip_levels(filter) && duv_dx && duv_dy;
     if (is_mesh_colors()) {
         const Filter f = filter == TextureFilter::nearest ? Filter::nearest : Filter::linear;
         const bool tri = want_lod && chain_.size() > 1;
         const double top = double(chain_.size() - 1);
         for (size_t i = 0; i < count; ++i) {
             if (!tri) {
-                out[i] = color_of(*chain_[0], points[i], f);
+                out[i] = color_of(*colors_, points[i], f);
                 continue;
             }
             // Footprint in level-0 lattice intervals: R per unit of (u, v).
-            const double r = double(chain_[0]->layout().lattice_resolution(points[i].face));
+            const double r = double(colors_->layout().lattice_resolution(points[i].face));
             const double rho = r * std::max(glm::length(duv_dx[i]), glm::length(duv_dy[i]));
             const double lod = rho > 0.0 ? std::log2(rho) : 0.0;
             const double level = std::clamp(std::isfinite(lod) ? lod : 0.0, 0.0, top);
             const size_t l0 = size_t(std::floor(level));
             const size_t l1 = std::min(l0 + 1, chain_.size() - 1);
             const float a = float(level - double(l0));
-            const glm::vec3 c0 = color_of(*chain_[l0], points[i], f);
+            const glm::vec3 c0 = color_of(chain_[l0], points[i], f);
             out[i] =
-                (a > 0.0f && l1 != l0) ? c0 + (color_of(*chain_[l1], points[i], f) - c0) * a : c0;
+                (a > 0.0f && l1 != l0) ? c0 + (color_of(chain_[l1], points[i], f) - c0) * a : c0;
         }
         return;
     }

@@ -91,7 +91,7 @@ void Texture::sample_level(uint32_t l, const glm::dvec2& uv, bool nearest, float
 }
 
 void Texture::sample(const glm::dvec2& uv, TextureFilter filter, double lod, float* out) const {
-    if (filter != TextureFilter::trilinear) {
+    if (!reads_mip_levels(filter)) {
         sample_level(0, uv, filter == TextureFilter::nearest, out);
         return;
     }

@@ -135,5 +135,43 @@ TEST(Mipmap, NonPowerOfTwoIsAClearError) {
     EXPECT_EQ(build_mip_chain(ones).size(), 1u);
 }
 
+// MipChain is build_mip_chain without the copy of level 0: level 0 is the very colors it
+// was given (the same object: no copy), and every coarser level is the same bytes as
+// build_mip_chain's, on every bundled cage, for u8 and f32 colors and random layouts.
+TEST(Mipmap, MipChainSharesLevelZeroAndHasTheSameLevels) {
+    std::mt19937 rng(31);
+    size_t cages = 0;
+    for (const auto& c : loaded_cages()) {
+        SCOPED_TRACE(c.name);
+        const auto layout =
+            testing::random_layout(c.topology, rng, 8, true, false, Positioning::quad,
+                                   rng() % 2 ? FaceDivision::quads : FaceDivision::natural);
+        const ColorType type = rng() % 2 ? ColorType::u8 : ColorType::f32;
+        const auto base =
+            std::make_shared<const MeshColors>(testing::random_colors(layout, 3, type, rng));
+        const MipChain chain(base);
+        const std::vector<MeshColors> copied = build_mip_chain(*base);
+        ASSERT_EQ(chain.size(), copied.size());
+        EXPECT_EQ(&chain[0], base.get());
+        EXPECT_EQ(chain.base(), base);
+        uint64_t coarser = 0;
+        for (size_t l = 0; l < chain.size(); ++l) {
+            const ColorBuffer& a = chain[l].colors();
+            const ColorBuffer& b = copied[l].colors();
+            EXPECT_EQ(chain[l].layout().face_resolutions(), copied[l].layout().face_resolutions());
+            ASSERT_EQ(a.size_bytes(), b.size_bytes()) << "level " << l;
+            EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size_bytes()), 0) << "level " << l;
+            if (l > 0) coarser += b.size_bytes();
+        }
+        EXPECT_EQ(chain.coarser_bytes(), coarser);
+        // What MipChain's memory check counts covers the coarser levels it keeps.
+        EXPECT_GE(mip_chain_bytes(*base), coarser);
+        ++cages;
+    }
+    EXPECT_GT(cages, 50u);
+    EXPECT_EQ(MipChain().size(), 0u);
+    EXPECT_THROW(MipChain(nullptr), Error);
+}
+
 }  // namespace
 }  // namespace meshcolors

@@ -19,5 +19,15 @@ TEST(TextureFilterTest, NamesRoundTrip) {
     EXPECT_FALSE(parse_texture_filter("").has_value());
 }
 
+// Trilinear (and the gl backend's anisotropic, which is trilinear with more samples) reads
+// the coarser levels; nearest and bilinear read level 0 alone. The renderers' behaviour
+// behind it is tested where they are (rt RenderTest.WithoutTheMipChain..., the gl and CLI
+// render tests with level 0 placed alone).
+TEST(TextureFilterTest, OnlyTrilinearReadsMipLevels) {
+    EXPECT_FALSE(reads_mip_levels(TextureFilter::nearest));
+    EXPECT_FALSE(reads_mip_levels(TextureFilter::bilinear));
+    EXPECT_TRUE(reads_mip_levels(TextureFilter::trilinear));
+}
+
 }  // namespace
 }  // namespace meshcolors

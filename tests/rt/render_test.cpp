@@ -145,9 +145,9 @@ TEST(RenderTest, DisplacedRendersAndErrors) {
     }
 }
 
-// Nearest and bilinear read level 0 only: a source without the mip chain (what `render`
-// asks for unless the filter is trilinear, so a billion colors need no second copy)
-// renders the same bytes, and trilinear refuses it.
+// Nearest and bilinear read level 0 only (reads_mip_levels): a source without the mip
+// chain (what `render` asks for unless the filter reads levels, so a billion colors need
+// no coarser levels) renders the same bytes, and a filter that reads levels refuses it.
 TEST(RenderTest, WithoutTheMipChainNearestAndBilinearAreTheSame) {
     const auto s = shape("catmark_torus");
     const auto colors = testing::noise_colors(*s, 8);
@@ -157,19 +157,21 @@ TEST(RenderTest, WithoutTheMipChainNearestAndBilinearAreTheSame) {
     EXPECT_TRUE(with.has_mip_chain());
     EXPECT_FALSE(without.has_mip_chain());
     EXPECT_EQ(without.num_levels(), 1u);
-    for (TextureFilter filter : {TextureFilter::nearest, TextureFilter::bilinear}) {
+    EXPECT_EQ(&with.mip_chain()[0], colors.get());  // level 0 shared, not copied
+    for (TextureFilter filter :
+         {TextureFilter::nearest, TextureFilter::bilinear, TextureFilter::trilinear}) {
         rt::RenderOptions o;
         o.width = 48;
         o.height = 32;
         o.filter = filter;
+        if (reads_mip_levels(filter)) {
+            EXPECT_THROW(rt::render(scene, without, o), Error) << int(filter);
+            continue;
+        }
         const rt::RenderResult a = rt::render(scene, with, o), b = rt::render(scene, without, o);
         EXPECT_GT(a.hits, 100u);
         EXPECT_EQ(a.rgba, b.rgba) << int(filter);
     }
-    rt::RenderOptions o;
-    o.width = o.height = 16;
-    o.filter = TextureFilter::trilinear;
-    EXPECT_THROW(rt::render(scene, without, o), Error);
 }
 
 // Supersampling (samples_per_axis S): every pixel is the mean of its S x S sub-pixel rays,

@@ -26,4 +26,9 @@ const char* to_string(TextureFilter filter) noexcept;
 /// The filter of one of those names; nullopt for anything else.
 std::optional<TextureFilter> parse_texture_filter(const std::string& name) noexcept;
 
+/// Whether `filter` reads the coarser mip levels (trilinear; the gl backend's anisotropic
+/// filtering is trilinear with more samples, so it does too). Nearest and bilinear read
+/// level 0 alone: a renderer need not build, place or hold the other levels for them.
+bool reads_mip_levels(TextureFilter filter) noexcept;
+
 }  // namespace meshcolors

@@ -12,7 +12,7 @@
 ///     sub-face counts ceil(R/2)) or texels, from ray differentials: the neighbouring
 ///     pixels' rays are intersected with the hit's tangent plane and the larger of the two
 ///     screen-axis derivatives is taken (as GPUs do). Mesh color levels come from the
-///     core's build_mip_chain (powers of two only).
+///     core's MipChain (powers of two only; level 0 is the colors themselves).
 ///
 /// Lighting: a headlight (a directional light along the view ray), Lambert, two-sided:
 ///   color = albedo * (ambient + diffuse * |dot(n, -ray)|).
@@ -25,6 +25,7 @@
 
 #include "meshcolors/core/layout.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/core/mipmap.hpp"
 #include "meshcolors/core/texture_filter.hpp"
 #include "meshcolors/rt/texture.hpp"
 
@@ -45,9 +46,11 @@ class ColorSource {
   public:
     /// Mesh colors (1 channel: grey; 2: grey from channel 0; 3 or more: RGB from the first
     /// three). The mip chain for trilinear filtering is built here when `mip_chain` is set
-    /// and every resolution is a power of two (has_mip_chain()); it costs a copy of the
-    /// colors on the way and a third of them kept (checked first: core/memory.hpp). Without
-    /// it the source holds `colors` alone, which is all nearest and bilinear read.
+    /// and every resolution is a power of two (has_mip_chain()): core's MipChain, whose
+    /// level 0 is `colors` itself (shared, not copied), so it costs the coarser levels (a
+    /// third of the colors) and the sums of the first downsample (checked first:
+    /// core/memory.hpp). Without it the source holds `colors` alone, which is all that
+    /// nearest and bilinear read (reads_mip_levels).
     static ColorSource from_mesh_colors(std::shared_ptr<const MeshColors> colors,
                                         bool mip_chain = true);
     /// A texture through the limit UVs of `surface` (must have UVs, outlive the source and
@@ -57,10 +60,12 @@ class ColorSource {
     /// One color everywhere.
     static ColorSource constant(const glm::vec3& rgb);
 
-    bool is_mesh_colors() const { return !chain_.empty(); }
+    bool is_mesh_colors() const { return colors_ != nullptr; }
     bool is_texture() const { return texture_ != nullptr; }
     /// Trilinear filtering is possible (always for textures and constants).
     bool has_mip_chain() const { return chain_.size() > 1 || !is_mesh_colors(); }
+    /// The mip chain (empty without one; its level 0 is the source's colors).
+    const MipChain& mip_chain() const { return chain_; }
     uint32_t num_levels() const;
 
     /// Albedo of `count` hit points. For trilinear filtering `duv_dx` and `duv_dy` hold the
@@ -70,7 +75,8 @@ class ColorSource {
                 size_t count, TextureFilter filter, glm::vec3* out) const;
 
   private:
-    std::vector<std::shared_ptr<const MeshColors>> chain_;  // level 0 first
+    std::shared_ptr<const MeshColors> colors_;  // level 0
+    MipChain chain_;                            // level 0 (colors_) and the coarser, or empty
     std::shared_ptr<const Texture> texture_;
     const subdiv::LimitSurface* surface_ = nullptr;
     glm::vec3 constant_{0.8f};
