@@ -149,10 +149,11 @@ uint32_t pack_shelves(const std::vector<Node>& nodes, const std::vector<Strip>& 
                       std::vector<Placement>& placement, std::vector<glm::uvec2>& level_size,
                       uint32_t& pages);
 
-/// Fills page `page` of level `level` (width x height x C floats, rows bottom-up) from that
-/// level's mesh colors: the blocks on that page.
+/// Fills rows [first_row, first_row + rows) of page `page` of level `level` (width x rows
+/// x C floats, rows bottom-up) from that level's mesh colors: the blocks on that page that
+/// reach those rows. The texels are those of the whole page's fill, row for row.
 void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks, uint32_t level,
-                uint32_t page, bool unit_range, uint32_t width, uint32_t height,
+                uint32_t page, bool unit_range, uint32_t width, uint32_t first_row, uint32_t rows,
                 std::vector<float>& texels);
 
 }  // namespace meshcolors::atlas::detail

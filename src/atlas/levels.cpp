@@ -3,7 +3,9 @@
 // diagonal are interpolated, c3 = c1 + c2 - c0, and kept in [0, 1] for 8-bit textures by
 // shifting c0 (docs/atlas.md, "Interpolated texels").
 //
-// One page at a time: only the blocks on that page write its texels.
+// One page at a time, or a band of its rows: only the blocks on that page that reach those
+// rows write its texels (a block that crosses the band's edge is computed whole, and only
+// its rows in the band are copied).
 //
 // Parallel and deterministic: blocks are taken in chunks; within a chunk every block is
 // computed on TBB into its own (B+1)^2 texels, then the chunk is copied into the level in
@@ -91,14 +93,19 @@ void fill_block(const MeshColors& colors, const AtlasBlock& b, uint32_t level, b
 }  // namespace
 
 void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks, uint32_t level,
-                uint32_t page, bool unit_range, uint32_t width, uint32_t height,
+                uint32_t page, bool unit_range, uint32_t width, uint32_t first_row, uint32_t rows,
                 std::vector<float>& texels) {
     const uint32_t C = colors.channels();
     const uint32_t W = width;
-    texels.assign(size_t(width) * height * C, 0.0f);
-    std::vector<uint32_t> on_page;  // the page's blocks, in block order
-    for (uint32_t n = 0; n < blocks.size(); ++n)
-        if (blocks[n].page == page) on_page.push_back(n);
+    const uint64_t end_row = uint64_t(first_row) + rows;
+    texels.assign(size_t(width) * rows * C, 0.0f);
+    std::vector<uint32_t> on_page;  // the band's blocks, in block order
+    for (uint32_t n = 0; n < blocks.size(); ++n) {
+        const AtlasBlock& b = blocks[n];
+        if (b.page != page) continue;
+        const uint64_t oy = (b.origin_s.y >> level) + b.origin_d.y;
+        if (oy < end_row && oy + (b.resolution >> level) >= first_row) on_page.push_back(n);
+    }
     std::vector<size_t> offset;  // first texel of each block of the chunk in the scratch
     std::vector<float> values;
     for (size_t first = 0; first < on_page.size();) {
@@ -132,8 +139,9 @@ void fill_level(const MeshColors& colors, const std::vector<AtlasBlock>& blocks,
                     if (!writes_texel(b, B, i, j)) continue;
                     const uint32_t a = (t & kTranspose) ? j : i, c = (t & kTranspose) ? i : j;
                     const uint32_t x = (t & kMirrorX) ? B - a : a, y = (t & kMirrorY) ? B - c : c;
+                    if (oy + y < first_row || oy + y >= end_row) continue;
                     const float* from = values.data() + (at + size_t(j) * (B + 1) + i) * C;
-                    float* to = texels.data() + (size_t(oy + y) * W + ox + x) * C;
+                    float* to = texels.data() + (size_t(oy + y - first_row) * W + ox + x) * C;
                     for (uint32_t k = 0; k < C; ++k) to[k] = from[k];
                 }
             }

@@ -182,13 +182,19 @@ MeshColorAtlas place_atlas(const MeshColors& colors, const AtlasOptions& options
     return atlas;
 }
 
-void fill_atlas_page(const MeshColors& level_colors, const MeshColorAtlas& atlas, uint32_t level,
-                     uint32_t page, std::vector<float>& texels, TexelRange range) {
+void fill_atlas_rows(const MeshColors& level_colors, const MeshColorAtlas& atlas, uint32_t level,
+                     uint32_t page, uint32_t first_row, uint32_t rows, std::vector<float>& texels,
+                     TexelRange range) {
     using namespace detail;
     if (level >= atlas.levels.size() || page >= atlas.pages)
         fail("fill_atlas_page: level " + std::to_string(level) + " page " + std::to_string(page) +
              " of an atlas of " + std::to_string(atlas.levels.size()) + " levels and " +
              std::to_string(atlas.pages) + " pages");
+    const AtlasLevel& L = atlas.levels[level];
+    if (uint64_t(first_row) + rows > L.height)
+        fail("fill_atlas_page: rows " + std::to_string(first_row) + " to " +
+             std::to_string(uint64_t(first_row) + rows) + " of level " + std::to_string(level) +
+             ", whose pages have " + std::to_string(L.height));
     // The level's own block resolutions must be B / 2^l (they are, for power-of-two
     // resolutions with B / 2^l >= 1); checked because the coordinates rely on it.
     const ColorLayout& layout = level_colors.layout();
@@ -202,9 +208,14 @@ void fill_atlas_page(const MeshColors& level_colors, const MeshColorAtlas& atlas
                             std::to_string(block_resolution(layout, b.face, b.sub)) +
                             " at mip level " + std::to_string(level) + ", not " +
                             std::to_string(b.resolution >> level));
-    const AtlasLevel& L = atlas.levels[level];
     fill_level(level_colors, atlas.blocks, level, page, unit_range(range, level_colors.type()),
-               L.width, L.height, texels);
+               L.width, first_row, rows, texels);
+}
+
+void fill_atlas_page(const MeshColors& level_colors, const MeshColorAtlas& atlas, uint32_t level,
+                     uint32_t page, std::vector<float>& texels, TexelRange range) {
+    const uint32_t rows = level < atlas.levels.size() ? atlas.levels[level].height : 0;
+    fill_atlas_rows(level_colors, atlas, level, page, 0, rows, texels, range);
 }
 
 MeshColorAtlas pack_atlas(const MeshColors& colors, const AtlasOptions& options) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -58,7 +59,7 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
         packing.max_height = kCommonMaxTextureSize;
         // Nearest and bilinear filtering read level 0 alone: the coarser levels would only
         // take memory (a third more texels, and their layout in each layer).
-        if (input.filter != TextureFilter::trilinear) packing.levels = 1;
+        if (!reads_mip_levels(input.filter)) packing.levels = 1;
         atlas::MeshColorAtlas atlas = atlas::place_atlas(colors, packing);
         uint64_t texture_bytes = 0;
         try {
@@ -72,60 +73,51 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
             atlas = atlas::place_atlas(colors, packing);
             texture_bytes = renderer.atlas_texture_bytes(atlas, format);
         }
-        // What the plan holds beyond the colors: the coarser levels' mesh colors (level 1
-        // made first),
-        // the render mesh (its counting pass, once; tessellate below takes the cap it
-        // resolved) while it is made and uploaded, then the GPU's copy of the mesh and its
-        // textures and one page of level 0's float texels.
+        // What the plan holds beyond the colors: the coarser levels' mesh colors (core's
+        // MipChain: level 0 is `colors` itself, not a copy; a third of the colors more)
+        // with the sums of the first downsample, and the render mesh (its counting pass,
+        // once; tessellate below takes the cap it resolved) while they are made and
+        // uploaded; then the GPU's copy of the mesh, its textures, the coarser levels and
+        // one band of float texels (gl::kAtlasFillRows rows of a page). Every level is
+        // made before the textures exist: downsampling beside them would need its sums
+        // there too.
         const gl::RenderMeshSize size =
             gl::render_mesh_size(cage, colors.layout(), input.surface, &atlas, tessellation);
         tessellation.max_cells = size.max_cells;
         tessellation.max_vertices = 0;
         const uint64_t gpu_mesh =
             size.vertices * sizeof(gl::RenderVertex) + size.indices * sizeof(uint32_t);
-        // Held beside the textures: level 1's colors (a quarter of the colors) and a page
-        // of level 0, then also level 2's colors (a sixteenth) and a page of level 1.
-        const uint64_t color_bytes = colors.colors().size_bytes();
-        const uint64_t page_bytes = atlas.page_values(0) * sizeof(float);
-        const uint64_t filling =
-            atlas.levels.size() > 1
-                ? std::max(color_bytes / 4 + page_bytes, color_bytes / 4 + color_bytes / 16 +
-                                                             atlas.page_values(1) * sizeof(float))
-                : page_bytes;
+        const bool levels = atlas.levels.size() > 1;
+        const uint64_t band_bytes = uint64_t(atlas.width(0)) *
+                                    std::min(atlas.height(0), gl::kAtlasFillRows) * atlas.channels *
+                                    sizeof(float);
+        const uint64_t coarser_bytes = levels ? colors.colors().size_bytes() / 3 : 0;
         check_memory("GL render of " + std::to_string(colors.num_colors()) + " colors (" +
                          std::to_string(size.vertices) + " render vertices, " +
                          format_bytes(texture_bytes) + " of textures in " +
                          std::to_string(atlas.pages) + " pages)",
-                     gpu_mesh + std::max(size.bytes() + color_bytes / 4, texture_bytes + filling));
-        // Level 1's colors first, while downsampling the colors has room for its working
-        // memory (beside the textures it would not at a billion colors); the levels below
-        // it, a quarter as large each time, when their pages are due.
-        MeshColors coarser;
-        uint32_t coarser_level = 0;
-        if (atlas.levels.size() > 1) {
-            coarser = downsample(colors);
-            coarser_level = 1;
-        }
+                     gpu_mesh + std::max(size.bytes() + (levels ? mip_chain_bytes(colors) : 0),
+                                         texture_bytes + coarser_bytes + band_bytes));
+        // The chain shares `colors` (owned by the caller, alive throughout) as its level 0.
+        const MipChain chain = levels ? MipChain(std::shared_ptr<const MeshColors>(
+                                            std::shared_ptr<const MeshColors>(), &colors))
+                                      : MipChain();
         mesh = gl::tessellate(cage, colors.layout(), input.surface, &atlas, tessellation);
         renderer.set_mesh(mesh);
         triangles = mesh.num_triangles();
         mesh = gl::RenderMesh();  // the GPU has its copy
-        // Level by level, page by page.
+        // Level by level, page by page, band by band.
         uint64_t total = 0, done = 0;
         for (const atlas::AtlasLevelStats& s : atlas.stats) total += s.texels;
-        renderer.set_atlas(
-            atlas, format, [&](uint32_t level, uint32_t page, std::vector<float>& texels) {
-                if (input.atlas_progress && !input.atlas_progress(done, total))
-                    throw Error(ErrorCode::cancelled, "render cancelled");
-                if (coarser_level < level) {
-                    // The pages of the level above are done: their buffer goes before the
-                    // next level's colors are made.
-                    texels = std::vector<float>();
-                    for (; coarser_level < level; ++coarser_level) coarser = downsample(coarser);
-                }
-                atlas::fill_atlas_page(level == 0 ? colors : coarser, atlas, level, page, texels);
-                done += atlas.page_values(level) / atlas.channels;
-            });
+        renderer.set_atlas(atlas, format,
+                           [&](uint32_t level, uint32_t page, uint32_t first_row, uint32_t rows,
+                               std::vector<float>& texels) {
+                               if (input.atlas_progress && !input.atlas_progress(done, total))
+                                   throw Error(ErrorCode::cancelled, "render cancelled");
+                               atlas::fill_atlas_rows(level == 0 ? colors : chain[level], atlas,
+                                                      level, page, first_row, rows, texels);
+                               done += uint64_t(atlas.width(level)) * rows;
+                           });
         if (input.atlas_progress) input.atlas_progress(total, total);
         options.texture = gl::TextureKind::mesh_colors;
     } else if (input.atlas != nullptr) {

@@ -164,6 +164,7 @@ struct Renderer::Impl {
 
     GLuint texture = 0;
     float max_anisotropy = 1.0f;  // GL_MAX_TEXTURE_MAX_ANISOTROPY (1: not supported)
+    uint32_t fill_rows = 0;       // set_atlas_fill_rows (0: kAtlasFillRows)
 
     GLuint fbo = 0, color_rb = 0, depth_rb = 0, id_rb = 0;
     uint32_t fbo_width = 0, fbo_height = 0;
@@ -259,7 +260,7 @@ struct Renderer::Impl {
         const float depth_one = 1.0f;
         glClearBufferfv(GL_DEPTH, 0, &depth_one);
 
-        const bool anisotropic = options.filter == TextureFilter::trilinear && options.anisotropy > 1;
+        const bool anisotropic = reads_mip_levels(options.filter) && options.anisotropy > 1;
         const bool multi = atlas.size() > 1;
         const detail::ShaderProgram& program =
             !mesh_colors  ? *texture_program
@@ -306,7 +307,7 @@ struct Renderer::Impl {
             glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, min_filter);
             glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, mag_filter);
             if (max_anisotropy > 1.0f) {
-                const float anisotropy = options.filter == TextureFilter::trilinear
+                const float anisotropy = reads_mip_levels(options.filter)
                                              ? std::min(float(options.anisotropy), max_anisotropy)
                                              : 1.0f;
                 glTextureParameterf(texture, GL_TEXTURE_MAX_ANISOTROPY, anisotropy);
@@ -455,28 +456,39 @@ void Renderer::set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format)
                         "set_atlas: level " + std::to_string(l) + " has a bad size");
         }
     }
-    upload_atlas(atlas, format, [&](uint32_t level, uint32_t page, std::vector<float>&) {
-        return atlas.page_texels(level, page);
-    });
+    upload_atlas(
+        atlas, format,
+        [&](uint32_t level, uint32_t page, uint32_t first_row, uint32_t, std::vector<float>&) {
+            return atlas.page_texels(level, page) +
+                   size_t(first_row) * atlas.levels[level].width * atlas.channels;
+        });
 }
 
 void Renderer::set_atlas(const atlas::MeshColorAtlas& placement, TexelFormat format,
                          const AtlasPageFunction& fill) {
-    upload_atlas(placement, format, [&](uint32_t level, uint32_t page, std::vector<float>& buffer) {
-        fill(level, page, buffer);
-        if (buffer.size() != placement.page_values(level)) {
-            throw Error(ErrorCode::invalid_argument,
-                        "set_atlas: page " + std::to_string(page) + " of level " +
-                            std::to_string(level) + " has " + std::to_string(buffer.size()) +
-                            " values, not " + std::to_string(placement.page_values(level)));
-        }
-        return static_cast<const float*>(buffer.data());
-    });
+    upload_atlas(
+        placement, format,
+        [&](uint32_t level, uint32_t page, uint32_t first_row, uint32_t rows,
+            std::vector<float>& buffer) {
+            fill(level, page, first_row, rows, buffer);
+            const size_t values = size_t(placement.levels[level].width) * rows * placement.channels;
+            if (buffer.size() != values) {
+                throw Error(ErrorCode::invalid_argument,
+                            "set_atlas: rows " + std::to_string(first_row) + " to " +
+                                std::to_string(first_row + rows) + " of page " +
+                                std::to_string(page) + " of level " + std::to_string(level) +
+                                " have " + std::to_string(buffer.size()) + " values, not " +
+                                std::to_string(values));
+            }
+            return static_cast<const float*>(buffer.data());
+        });
 }
 
 void Renderer::set_max_atlas_layers_per_texture(uint32_t layers) {
     impl_->max_layers_per_texture = layers;
 }
+
+void Renderer::set_atlas_fill_rows(uint32_t rows) { impl_->fill_rows = rows; }
 
 uint64_t Renderer::atlas_texture_bytes(const atlas::MeshColorAtlas& atlas,
                                        TexelFormat format) const {
@@ -600,8 +612,10 @@ void Renderer::upload_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat form
         m.multi_textures = kMaxAtlasTextures;
     }
 
-    // One page of one level at a time, as the source gives it (floats, converted to the
-    // texel format by the driver): only that page is held besides the GPU's copy.
+    // One band of rows of one page of one level at a time, as the source gives it (floats,
+    // converted to the texel format by the driver): only that band is held besides the
+    // GPU's copy.
+    const uint32_t fill_rows = m.fill_rows != 0 ? m.fill_rows : kAtlasFillRows;
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     std::fill(std::begin(m.level_size), std::end(m.level_size), 1.0f);
     std::fill(std::begin(m.level_origin), std::end(m.level_origin), 0.0f);
@@ -609,17 +623,20 @@ void Renderer::upload_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat form
     for (uint32_t l = 0; l < levels; ++l) {
         const atlas::AtlasLevel& level = atlas.levels[l];
         for (uint32_t p = 0; p < pages; ++p) {
-            const float* texels = page_source(l, p, buffer);
-            // In bands of rows: Mesa converts a float upload through a temporary texture of
-            // the upload's size (16 bytes per texel), so a whole page would need 4/3 of
-            // the page's floats again.
-            for (uint32_t row = 0; row < level.height; row += kUploadRows) {
-                const uint32_t rows = std::min(kUploadRows, level.height - row);
-                glTextureSubImage3D(m.atlas[p / per_texture], 0, GLint(placement.origin[l].x),
-                                    GLint(placement.origin[l].y + row), GLint(p % per_texture),
-                                    GLsizei(level.width), GLsizei(rows), 1,
-                                    pixel_format(atlas.channels), GL_FLOAT,
-                                    texels + size_t(row) * level.width * atlas.channels);
+            for (uint32_t band = 0; band < level.height; band += fill_rows) {
+                const uint32_t band_rows = std::min(fill_rows, level.height - band);
+                const float* texels = page_source(l, p, band, band_rows, buffer);
+                // In smaller bands again: Mesa converts a float upload through a temporary
+                // texture of the upload's size (16 bytes per texel), so a whole band would
+                // need 4/3 of its floats again.
+                for (uint32_t row = 0; row < band_rows; row += kUploadRows) {
+                    const uint32_t rows = std::min(kUploadRows, band_rows - row);
+                    glTextureSubImage3D(m.atlas[p / per_texture], 0, GLint(placement.origin[l].x),
+                                        GLint(placement.origin[l].y + band + row),
+                                        GLint(p % per_texture), GLsizei(level.width), GLsizei(rows),
+                                        1, pixel_format(atlas.channels), GL_FLOAT,
+                                        texels + size_t(row) * level.width * atlas.channels);
+                }
             }
             check_gl("set_atlas (page upload)");
         }

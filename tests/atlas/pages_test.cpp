@@ -184,6 +184,42 @@ TEST(AtlasPages, PlaceThenFillPageByPageIsPackAtlas) {
     }
 }
 
+// fill_atlas_rows is fill_atlas_page's rows, row for row, for bands of any height (1 row,
+// fewer rows than a block, more, the whole page) on every level and page of every bundled
+// cage; rows beyond the page are an error.
+TEST(AtlasPages, BandsOfRowsAreThePagesRows) {
+    std::mt19937 rng(26);
+    size_t cages = 0;
+    for (const AtlasCage& cage : atlas_cages()) {
+        SCOPED_TRACE(cage.name);
+        const MeshColors colors = colors_on(cage, 4, rng);
+        const atlas::MeshColorAtlas placed = atlas::place_atlas(colors, small_pages(48));
+        MeshColors level = colors;
+        std::vector<float> page, band;
+        for (uint32_t l = 0; l < placed.levels.size(); ++l) {
+            if (l > 0) level = downsample(level);
+            const size_t row_values = size_t(placed.width(l)) * placed.channels;
+            for (uint32_t p = 0; p < placed.pages; ++p) {
+                atlas::fill_atlas_page(level, placed, l, p, page);
+                for (uint32_t rows : {1u, 3u, 7u, placed.height(l)}) {
+                    for (uint32_t first = 0; first < placed.height(l); first += rows) {
+                        const uint32_t n = std::min(rows, placed.height(l) - first);
+                        atlas::fill_atlas_rows(level, placed, l, p, first, n, band);
+                        ASSERT_EQ(band.size(), row_values * n);
+                        ASSERT_TRUE(std::equal(band.begin(), band.end(),
+                                               page.begin() + ptrdiff_t(row_values * first)))
+                            << "level " << l << " page " << p << " rows " << first << "+" << n;
+                    }
+                }
+            }
+            EXPECT_THROW(atlas::fill_atlas_rows(level, placed, l, 0, placed.height(l), 1, band),
+                         Error);
+        }
+        ++cages;
+    }
+    EXPECT_GT(cages, 50u);
+}
+
 TEST(AtlasPages, BitIdenticalOnOneAndTwoThreads) {
     std::mt19937 rng(25);
     const MeshColors colors = colors_on(atlas_cage("cow"), 8, rng);

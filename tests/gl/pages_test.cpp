@@ -118,9 +118,18 @@ TEST(Pages, SeveralTexturesAndPageByPageFillingRenderTheSame) {
     const atlas::MeshColorAtlas placement = atlas::place_atlas(scene.colors, paged);
     const std::vector<MeshColors> chain = build_mip_chain(scene.colors);
     uint32_t asked = 0;
-    const AtlasPageFunction fill = [&](uint32_t level, uint32_t page, std::vector<float>& t) {
+    const AtlasPageFunction fill = [&](uint32_t level, uint32_t page, uint32_t first_row,
+                                       uint32_t rows, std::vector<float>& t) {
         ++asked;
-        atlas::fill_atlas_page(chain.at(level), placement, level, page, t, paged.range);
+        atlas::fill_atlas_rows(chain.at(level), placement, level, page, first_row, rows, t,
+                               paged.range);
+    };
+    // Bands of `rows` rows each: what set_atlas asks for, page by page.
+    auto bands = [&](uint32_t rows) {
+        uint32_t n = 0;
+        for (uint32_t l = 0; l < placement.levels.size(); ++l)
+            n += (placement.height(l) + rows - 1) / rows * placement.pages;
+        return n;
     };
     for (TextureFilter filter :
          {TextureFilter::nearest, TextureFilter::bilinear, TextureFilter::trilinear}) {
@@ -153,13 +162,23 @@ TEST(Pages, SeveralTexturesAndPageByPageFillingRenderTheSame) {
             renderer.set_atlas(placement, TexelFormat::rgba8, fill);
             EXPECT_EQ(asked, scene.atlas.pages * uint32_t(scene.atlas.levels.size()));
             EXPECT_EQ(renderer.render(options).color.pixels, one.color.pixels) << "page by page";
+            // In bands of a few rows (fewer than a block is tall: blocks cross their edges).
+            for (uint32_t rows : {1u, 5u}) {
+                renderer.set_atlas_fill_rows(rows);
+                asked = 0;
+                renderer.set_atlas(placement, TexelFormat::rgba8, fill);
+                EXPECT_EQ(asked, bands(rows));
+                EXPECT_EQ(renderer.render(options).color.pixels, one.color.pixels)
+                    << "bands of " << rows << " rows";
+            }
+            renderer.set_atlas_fill_rows(0);
         }
     }
     // A page function that gives the wrong size is refused.
-    EXPECT_THROW(
-        renderer.set_atlas(placement, TexelFormat::rgba8,
-                           [](uint32_t, uint32_t, std::vector<float>& t) { t.assign(3, 0.0f); }),
-        Error);
+    EXPECT_THROW(renderer.set_atlas(placement, TexelFormat::rgba8,
+                                    [](uint32_t, uint32_t, uint32_t, uint32_t,
+                                       std::vector<float>& t) { t.assign(3, 0.0f); }),
+                 Error);
     renderer.set_atlas(scene.atlas, TexelFormat::rgba8);
     uint64_t texels = 0;
     const glm::uvec2 size = renderer.atlas_texture_size();

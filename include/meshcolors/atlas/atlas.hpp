@@ -200,6 +200,16 @@ void fill_atlas_page(const MeshColors& level_colors, const MeshColorAtlas& atlas
                      uint32_t page, std::vector<float>& texels,
                      TexelRange range = TexelRange::automatic);
 
+/// Rows [first_row, first_row + rows) of that page alone (texels resized to
+/// width(level) * rows * channels floats, rows bottom-up): the same values, row for row, as
+/// fill_atlas_page's, in a buffer the band's size (e.g. to upload a page band by band
+/// without holding its floats). Blocks that cross the band's edges are evaluated whole,
+/// so bands of fewer rows than the blocks are tall cost more. Errors as fill_atlas_page's,
+/// and for rows beyond the page.
+void fill_atlas_rows(const MeshColors& level_colors, const MeshColorAtlas& atlas, uint32_t level,
+                     uint32_t page, uint32_t first_row, uint32_t rows, std::vector<float>& texels,
+                     TexelRange range = TexelRange::automatic);
+
 /// What a GPU's bilinear filter returns at level `level` for face point p, emulated in
 /// software (normalised coordinate t_l / size_l, texel centres at +0.5, clamp to the
 /// level's edges, full-precision weights): for tests and the reference renderer. Writes

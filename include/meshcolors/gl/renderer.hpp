@@ -91,11 +91,17 @@ struct RenderImage {
     }
 };
 
-/// Fills `texels` with page `page` of level `level` of a placed atlas: page_values(level)
-/// floats, rows bottom-up, as atlas::fill_atlas_page writes them (it may resize `texels`;
-/// the buffer is reused from call to call).
-using AtlasPageFunction =
-    std::function<void(uint32_t level, uint32_t page, std::vector<float>& texels)>;
+/// Fills `texels` with rows [first_row, first_row + rows) of page `page` of level `level`
+/// of a placed atlas: width(level) * rows * channels floats, rows bottom-up, as
+/// atlas::fill_atlas_rows writes them (it may resize `texels`; the buffer is reused from
+/// call to call).
+using AtlasPageFunction = std::function<void(uint32_t level, uint32_t page, uint32_t first_row,
+                                             uint32_t rows, std::vector<float>& texels)>;
+
+/// Rows of a page that Renderer::set_atlas asks an AtlasPageFunction for at once (the last
+/// band of a page may have fewer), unless set_atlas_fill_rows says otherwise: 2048 rows of
+/// a 16384-texel-wide RGB page are 384 MiB of floats, a page 1.5 GiB.
+constexpr uint32_t kAtlasFillRows = 2048;
 
 /// What a render returns: 4-channel images.
 struct RenderResult {
@@ -142,9 +148,10 @@ class Renderer {
     /// memory: GL_OUT_OF_MEMORY; pack with pages of at most max_atlas_page_size()).
     void set_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format = TexelFormat::rgba8);
     /// The same for a placed atlas (atlas::place_atlas: the levels' texels may be empty):
-    /// `fill` gives one page of one level at a time, level by level and page by page, each
-    /// uploaded before the next is asked for, so that only one page of float texels is held
-    /// besides the GPU's copy. Throws invalid_argument when a page has the wrong size.
+    /// `fill` gives a band of rows (kAtlasFillRows, or set_atlas_fill_rows) of one page of
+    /// one level at a time, level by level, page by page, band by band, each uploaded
+    /// before the next is asked for, so that only one band of float texels is held besides
+    /// the GPU's copy. Throws invalid_argument when a band has the wrong size.
     void set_atlas(const atlas::MeshColorAtlas& placement, TexelFormat format,
                    const AtlasPageFunction& fill);
     /// Bytes the GPU's textures of set_atlas(atlas, format) hold: every page a layer of the
@@ -157,6 +164,9 @@ class Renderer {
     /// At most this many pages per atlas texture from the next set_atlas on (0, the
     /// default: as many as the driver allocates): to test several textures on small atlases.
     void set_max_atlas_layers_per_texture(uint32_t layers);
+    /// Rows per band that set_atlas(placement, format, fill) asks for from the next one on
+    /// (0, the default: kAtlasFillRows): to test bands on small atlases.
+    void set_atlas_fill_rows(uint32_t rows);
     /// Uploads a 2D texture of width x height x channels (1 to 4) floats, rows top-down as
     /// io's read_image gives them (v = 0 is the bottom row, as in OBJ files), and builds
     /// its mip-maps. `wrap` is what it reads outside [0, 1]^2 (core wrap.hpp: GL_REPEAT,
@@ -172,9 +182,10 @@ class Renderer {
     void draw(const RenderOptions& options);
 
   private:
-    /// Returns page `page` of level `level` (`buffer`: storage it may fill and point into).
-    using PageSource =
-        std::function<const float*(uint32_t level, uint32_t page, std::vector<float>& buffer)>;
+    /// Returns rows [first_row, first_row + rows) of page `page` of level `level` (`buffer`:
+    /// storage it may fill and point into).
+    using PageSource = std::function<const float*(uint32_t level, uint32_t page, uint32_t first_row,
+                                                  uint32_t rows, std::vector<float>& buffer)>;
     void upload_atlas(const atlas::MeshColorAtlas& atlas, TexelFormat format,
                       const PageSource& page_source);
 
