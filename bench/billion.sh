@@ -19,7 +19,8 @@
 #                      in the default list: `new --scheme catmark`, the fill on the limit
 #                      surface, into DIR/newlimit.mcol)
 # The environment variable BILLION_GL_OPTIONS adds options to the gl stage's render (e.g.
-# "--scheme none": the cage's polygons, for colors of the natural division; "--cells N").
+# "--scheme none": the cage's polygons, for colors of the natural division; "--cells N"),
+# BILLION_EMBREE_OPTIONS to the embree stage's (e.g. "--filter trilinear": the mip chain).
 # Needs build/bin/meshcolors (scripts/build.sh; the environment variable MESHCOLORS names
 # another binary, e.g. a copy that a rebuild cannot change under a long run), oiiotool
 # (OpenImageIO's tools) and GNU time. Stages that fail are recorded with their exit status and last message line;
@@ -138,8 +139,9 @@ PY
         # building). Level 2 (9 points, 1.8 GB) is finer than the image: 1M faces on 1024^2
         # pixels.
         embree)
+            # shellcheck disable=SC2086 # BILLION_EMBREE_OPTIONS: words of options
             run embree "$mc" render "$cage" --scheme catmark --colors "$colors" --size 1024x1024 \
-                --tessellation 2 --out "$out/embree.png" ;;
+                --tessellation 2 ${BILLION_EMBREE_OPTIONS:-} --out "$out/embree.png" ;;
         # The displacement: the colors' first channel, the geometric test of the 2M edges
         # and 4 views at 256² of a scene tessellated at level 2 per cage edge.
         crackcheck)
