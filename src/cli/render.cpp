@@ -62,9 +62,12 @@ RenderOutput render_embree(const RenderJob& job) {
     so.progress = building->callback();
     const rt::Scene scene = rt::Scene::build(job.cage.cage, *job.surface, so);
     building.reset();
+    std::optional<ProgressLine> levels(std::in_place, "render: mip levels", job.quiet);
     const rt::ColorSource source =
-        job.colors ? rt::ColorSource::from_mesh_colors(job.colors, reads_mip_levels(job.filter))
+        job.colors ? rt::ColorSource::from_mesh_colors(job.colors, reads_mip_levels(job.filter),
+                                                       levels->callback())
                    : rt::ColorSource::from_texture(job.texture, *job.surface);
+    levels.reset();
     rt::RenderOptions ro;
     ro.width = job.width;
     ro.height = job.height;
@@ -134,6 +137,8 @@ RenderOutput render_gl_backend(const RenderJob& job) {
     in.progress = progress.callback();
     ProgressLine atlas_progress("render: atlas pages", job.quiet);
     in.atlas_progress = atlas_progress.callback();
+    ProgressLine levels_progress("render: mip levels", job.quiet);
+    in.levels_progress = levels_progress.callback();
     GlRenderOutput gl = render_gl(in);
     RenderOutput out;
     out.image = std::move(gl.image);

@@ -100,7 +100,8 @@ GlRenderOutput render_gl(const GlRenderInput& input) {
                                          texture_bytes + coarser_bytes + band_bytes));
         // The chain shares `colors` (owned by the caller, alive throughout) as its level 0.
         const MipChain chain = levels ? MipChain(std::shared_ptr<const MeshColors>(
-                                            std::shared_ptr<const MeshColors>(), &colors))
+                                                     std::shared_ptr<const MeshColors>(), &colors),
+                                                 input.levels_progress)
                                       : MipChain();
         mesh = gl::tessellate(cage, colors.layout(), input.surface, &atlas, tessellation);
         renderer.set_mesh(mesh);

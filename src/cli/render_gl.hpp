@@ -57,6 +57,8 @@ struct GlRenderInput {
     ProgressFunction progress;  ///< the render mesh's tessellation (gl::TessellationOptions)
     /// Filling and uploading the atlas pages of `colors` (texels done of all levels).
     ProgressFunction atlas_progress;
+    /// Making the coarser mip levels of `colors` (MipChain's; trilinear filtering only).
+    ProgressFunction levels_progress;
 };
 
 struct GlRenderOutput {

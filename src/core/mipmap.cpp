@@ -196,10 +196,27 @@ bool is_coarsest(const ColorLayout& l) {
            std::all_of(edge_res.begin(), edge_res.end(), [](uint32_t r) { return r == 1; });
 }
 
-// The levels below `base`, appended to `levels` (the one loop of both chains).
-void append_coarser_levels(const MeshColors& base, std::vector<MeshColors>& levels) {
-    for (const MeshColors* last = &base; !is_coarsest(last->layout()); last = &levels.back())
+// The levels below `base`, appended to `levels` (the one loop of both chains); `progress`
+// in colors of the finer levels downsampled.
+void append_coarser_levels(const MeshColors& base, std::vector<MeshColors>& levels,
+                           const ProgressFunction& progress = {}) {
+    uint64_t total = 0, done = 0;
+    if (progress) {
+        // The layouts alone (no colors) to count what the levels will downsample.
+        ColorLayout l = base.layout();
+        while (!is_coarsest(l)) {
+            total += l.num_colors();
+            l = downsample_layout(l);
+        }
+        if (!progress(0, total)) throw Error(ErrorCode::cancelled, "mip chain cancelled");
+    }
+    for (const MeshColors* last = &base; !is_coarsest(last->layout()); last = &levels.back()) {
+        const uint64_t fine = last->num_colors();
         levels.push_back(downsample(*last));
+        done += fine;
+        if (progress && !progress(done, total))
+            throw Error(ErrorCode::cancelled, "mip chain cancelled");
+    }
 }
 
 }  // namespace
@@ -220,11 +237,12 @@ uint64_t mip_chain_bytes(const MeshColors& base) {
     return base.colors().size_bytes() / 3 + downsample_working_bytes(base);
 }
 
-MipChain::MipChain(std::shared_ptr<const MeshColors> base) : base_(std::move(base)) {
+MipChain::MipChain(std::shared_ptr<const MeshColors> base, const ProgressFunction& progress)
+    : base_(std::move(base)) {
     if (!base_) throw Error(ErrorCode::invalid_argument, "mip chain: no mesh colors");
     check_memory("the mip chain of " + std::to_string(base_->num_colors()) + " colors",
                  mip_chain_bytes(*base_));
-    append_coarser_levels(*base_, coarser_);
+    append_coarser_levels(*base_, coarser_, progress);
 }
 
 uint64_t MipChain::coarser_bytes() const {

@@ -33,11 +33,11 @@ glm::vec3 rgb_of(const float* values, uint32_t channels) {
 
 }  // namespace
 
-ColorSource ColorSource::from_mesh_colors(std::shared_ptr<const MeshColors> colors,
-                                          bool mip_chain) {
+ColorSource ColorSource::from_mesh_colors(std::shared_ptr<const MeshColors> colors, bool mip_chain,
+                                          const ProgressFunction& progress) {
     if (!colors) throw Error(ErrorCode::invalid_argument, "shading: no mesh colors");
     ColorSource s;
-    if (mip_chain && colors->layout().is_power_of_two()) s.chain_ = MipChain(colors);
+    if (mip_chain && colors->layout().is_power_of_two()) s.chain_ = MipChain(colors, progress);
     s.colors_ = std::move(colors);
     return s;
 }

@@ -173,5 +173,30 @@ TEST(Mipmap, MipChainSharesLevelZeroAndHasTheSameLevels) {
     EXPECT_THROW(MipChain(nullptr), Error);
 }
 
+// MipChain's progress counts the finer levels' colors, rising to its total after the last
+// level; a false return stops it with Error(cancelled).
+TEST(Mipmap, MipChainReportsProgressAndCancels) {
+    const auto& c = loaded_cages().front();
+    const auto base =
+        std::make_shared<const MeshColors>(ColorLayout::uniform(c.topology, 8), 1, ColorType::f32);
+    std::vector<std::pair<uint64_t, uint64_t>> calls;
+    const MipChain chain(base, [&](uint64_t done, uint64_t total) {
+        calls.emplace_back(done, total);
+        return true;
+    });
+    ASSERT_EQ(chain.size(), 4u);
+    ASSERT_EQ(calls.size(), 4u);  // before the first level, then after each
+    const uint64_t total = base->num_colors() + chain[1].num_colors() + chain[2].num_colors();
+    EXPECT_EQ(calls.front(), std::make_pair(uint64_t(0), total));
+    EXPECT_EQ(calls.back(), std::make_pair(total, total));
+    for (size_t i = 1; i < calls.size(); ++i) EXPECT_GT(calls[i].first, calls[i - 1].first);
+    try {
+        MipChain(base, [](uint64_t done, uint64_t) { return done == 0; });
+        ADD_FAILURE() << "not cancelled";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::cancelled);
+    }
+}
+
 }  // namespace
 }  // namespace meshcolors

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/core/progress.hpp"
 
 namespace meshcolors {
 
@@ -50,9 +51,12 @@ class MipChain {
     MipChain() = default;
     /// Every coarser level of `base` (down to resolution 1 everywhere; none if every
     /// resolution is 1 already). Checks its memory first (core/memory.hpp:
-    /// mip_chain_bytes). Throws as downsample does: invalid_argument for a null `base` or
-    /// a resolution that is not a power of two.
-    explicit MipChain(std::shared_ptr<const MeshColors> base);
+    /// mip_chain_bytes). `progress` counts the colors of the finer levels downsampled (of
+    /// all that will be), after each level. Throws as downsample does: invalid_argument for
+    /// a null `base` or a resolution that is not a power of two; Error(cancelled) when
+    /// `progress` returns false.
+    explicit MipChain(std::shared_ptr<const MeshColors> base,
+                      const ProgressFunction& progress = {});
 
     /// Levels, level 0 included (0 for a default-constructed chain).
     size_t size() const { return base_ ? 1 + coarser_.size() : 0; }

@@ -50,9 +50,10 @@ class ColorSource {
     /// level 0 is `colors` itself (shared, not copied), so it costs the coarser levels (a
     /// third of the colors) and the sums of the first downsample (checked first:
     /// core/memory.hpp). Without it the source holds `colors` alone, which is all that
-    /// nearest and bilinear read (reads_mip_levels).
+    /// nearest and bilinear read (reads_mip_levels). `progress`: MipChain's.
     static ColorSource from_mesh_colors(std::shared_ptr<const MeshColors> colors,
-                                        bool mip_chain = true);
+                                        bool mip_chain = true,
+                                        const ProgressFunction& progress = {});
     /// A texture through the limit UVs of `surface` (must have UVs, outlive the source and
     /// stay where it is).
     static ColorSource from_texture(std::shared_ptr<const Texture> texture,
