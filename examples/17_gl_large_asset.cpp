@@ -11,9 +11,10 @@
 // --backend gl` does with 8,388,608 vertices unless --cells says otherwise).
 //
 // The atlas does not need to exist in memory either: atlas::place_atlas decides where
-// every block goes, and Renderer::set_atlas with a page function asks for one page of one
-// level at a time (atlas::fill_atlas_page from that level's mesh colors), uploads it into
-// its layer of the GPU's array texture and reuses the buffer.
+// every block goes, and Renderer::set_atlas with a page function asks for one band of rows
+// of one page of one level at a time (atlas::fill_atlas_rows from that level's mesh
+// colors), uploads it into its layer of the GPU's array texture and reuses the buffer. The
+// levels' colors come from a MipChain, whose level 0 is the colors themselves (no copy).
 //
 // The example does both on the Catmull-Clark torus at R = 32 in pages of 256 x 256 texels,
 // renders it with the lattice mesh and with the budgeted mesh, and returns non-zero unless
@@ -72,17 +73,17 @@ int main() {
             (unsigned long long)colors.num_colors(), placed.pages, lattice.vertices.size(),
             coarse.vertices.size(), size.max_cells);
 
-        // 4. The atlas, page by page, from each level's mesh colors (level l + 1 is
-        //    downsample() of level l); only one page of float texels at a time.
+        // 4. The atlas, band by band, from each level's mesh colors (a MipChain: level 0 is
+        //    `colors`, shared, and level l + 1 is downsample() of level l); only one band
+        //    of float texels at a time.
+        const auto shared = std::make_shared<const mc::MeshColors>(std::move(colors));
+        const mc::MipChain chain(shared);
         mc::gl::Renderer renderer;
-        mc::MeshColors coarser;
-        uint32_t coarser_level = 0;
         renderer.set_atlas(placed, mc::gl::TexelFormat::rgba8,
-                           [&](uint32_t level, uint32_t page, std::vector<float>& texels) {
-                               for (; coarser_level < level; ++coarser_level)
-                                   coarser = mc::downsample(coarser_level == 0 ? colors : coarser);
-                               mc::atlas::fill_atlas_page(level == 0 ? colors : coarser, placed,
-                                                          level, page, texels);
+                           [&](uint32_t level, uint32_t page, uint32_t first_row, uint32_t rows,
+                               std::vector<float>& texels) {
+                               mc::atlas::fill_atlas_rows(chain[level], placed, level, page,
+                                                          first_row, rows, texels);
                            });
 
         // 5. Both meshes drawn with the same texture; compare where both show one face.
