@@ -164,8 +164,10 @@ void BM_AtlasTextureMemory(benchmark::State& state) {
     for (auto _ : state) {
         const uint64_t before = resident_bytes();
         renderer.set_atlas(placed, gl::TexelFormat::rgba8,
-                           [&](uint32_t, uint32_t page, std::vector<float>& texels) {
-                               texels.assign(placed.page_values(0), 0.25f + 0.05f * float(page));
+                           [&](uint32_t, uint32_t page, uint32_t, uint32_t rows,
+                               std::vector<float>& texels) {
+                               texels.assign(size_t(side) * rows * placed.channels,
+                                             0.25f + 0.05f * float(page));
                            });
         const uint64_t after = resident_bytes();
         state.counters["rss_bytes_per_texel"] =
