@@ -163,12 +163,11 @@ void BM_AtlasTextureMemory(benchmark::State& state) {
     gl::Renderer renderer;
     for (auto _ : state) {
         const uint64_t before = resident_bytes();
-        renderer.set_atlas(placed, gl::TexelFormat::rgba8,
-                           [&](uint32_t, uint32_t page, uint32_t, uint32_t rows,
-                               std::vector<float>& texels) {
-                               texels.assign(size_t(side) * rows * placed.channels,
-                                             0.25f + 0.05f * float(page));
-                           });
+        renderer.set_atlas(
+            placed, gl::TexelFormat::rgba8,
+            [&](uint32_t, uint32_t page, uint32_t, uint32_t rows, std::vector<float>& texels) {
+                texels.assign(size_t(side) * rows * placed.channels, 0.25f + 0.05f * float(page));
+            });
         const uint64_t after = resident_bytes();
         state.counters["rss_bytes_per_texel"] =
             double(after - before) / (double(side) * side * pages);
