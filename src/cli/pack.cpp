@@ -119,16 +119,11 @@ int run_pack(const Args& args) {
                  uint64_t(faces) * 3072);
     const atlas::LevelFormat format = as_float ? atlas::LevelFormat::f32 : atlas::LevelFormat::u8;
     const atlas::MeshColorAtlas atlas = atlas::place_atlas(colors, options);
-    // The coarser levels (a third of the colors at most) and, while a level is filtered,
-    // the sums of its vertex and edge colors (C + 1 doubles each: about half the finer
-    // level's edge colors; docs/design.md, "Ordered reductions").
-    const ColorLayout& layout = colors.layout();
-    const uint64_t shared_sums = uint64_t(8) * (colors.channels() + 1) *
-                                 (layout.num_vertex_colors() + layout.num_edge_colors() / 2);
-    check_memory(
-        "pack: a page of " + std::to_string(atlas.page_values(0) / atlas.channels) +
-            " texels and the coarser levels",
-        atlas.page_values(0) * sizeof(float) + colors.colors().size_bytes() / 3 + shared_sums);
+    // The coarser levels and, while a level is filtered, its working sums: what a mip
+    // chain of the colors holds beside them (core/mipmap.hpp).
+    check_memory("pack: a page of " + std::to_string(atlas.page_values(0) / atlas.channels) +
+                     " texels and the coarser levels",
+                 atlas.page_values(0) * sizeof(float) + mip_chain_bytes(colors));
 
     // Every file of the set goes to a temporary name and is renamed only once all were
     // written; a directory this command created is removed again on failure.
