@@ -500,6 +500,46 @@ inline QuadBorderPoint quad_border_point(uint32_t L, uint32_t i, uint32_t j) {
     return i == L ? QuadBorderPoint{1, j} : QuadBorderPoint{3, L - j};
 }
 
+// The border colors of one face of a uniform layout (n corners, lattice resolution L), for a
+// run of points on that face: its corner vertices (the vertex colors) and, per edge k, the
+// color at face-direction step s (1 .. L-1) as base[k] + step[k] * s (Topology::
+// face_edge_reversed decides the sign, read from the corners). Loaded once per run of points
+// on one face where a cell reaches the border, so a border cell costs a few table loads
+// more than an interior one. FastPath and UniformQuads name border colors through it.
+struct FaceBorder {
+    uint32_t face = kInvalidIndex;
+    uint64_t vertex[4] = {};
+    int64_t base[4] = {}, step[4] = {};
+
+    // corners: the face's corner vertices, edges: its corner edges (n of each); edge0: the
+    // first edge color (the vertex count). Out of line: once per run, and the kernels that
+    // call it stay small enough to inline their corner lookups.
+    __attribute__((noinline)) void load(uint32_t f, const uint32_t* corners, const uint32_t* edges,
+                                        uint32_t n, uint64_t edge0, uint32_t L) {
+        face = f;
+        for (uint32_t k = 0; k < n; ++k) {
+            const bool reversed = corners[k] > corners[k + 1 == n ? 0 : k + 1];
+            vertex[k] = corners[k];
+            const int64_t first = int64_t(edge0 + uint64_t(edges[k]) * (L - 1)) - 1;
+            base[k] = reversed ? first + int64_t(L) : first;
+            step[k] = reversed ? -1 : 1;
+        }
+    }
+    uint64_t edge_color(uint32_t k, uint32_t s) const {
+        return uint64_t(base[k] + step[k] * int64_t(s));
+    }
+    // The color at border lattice point (i, j) of a quad.
+    uint64_t quad(uint32_t L, uint32_t i, uint32_t j) const {
+        const QuadBorderPoint b = quad_border_point(L, i, j);
+        return b.s == 0 ? vertex[b.k] : edge_color(b.k, b.s);
+    }
+    // The color at border lattice point (i, j) of a triangle (i + j <= L).
+    uint64_t triangle(uint32_t L, uint32_t i, uint32_t j) const {
+        if (j == 0) return i == 0 ? vertex[0] : (i == L ? vertex[1] : edge_color(0, i));
+        return i + j == L ? (j == L ? vertex[2] : edge_color(1, j)) : edge_color(2, L - j);
+    }
+};
+
 // ---- the fast path --------------------------------------------------------------------------
 //
 // A point of a quad or a triangle (not on its border) whose cell corners are all stored
@@ -593,7 +633,6 @@ class FastPath {
   private:
     void load_face(uint32_t f) {
         face_ = f;
-        border_loaded_ = false;
         if (uniform_ != 0) {
             shape_ = uniform_shape_;
             L_ = uniform_;
@@ -604,24 +643,6 @@ class FastPath {
         if (shape_ == FaceShape::divided) return;
         L_ = l_.face_resolution(f);
         base_ = l_.face_color_offset(f);
-    }
-
-    // Corner vertices and where the face's edges keep their colors (uniform layouts).
-    void load_border() {
-        const uint32_t n = shape_ == FaceShape::quad ? 4 : 3;
-        const uint64_t V = t_.num_vertices();
-        for (uint32_t k = 0; k < n; ++k) {
-            vertex_[k] = t_.face_vertex(face_, k);
-            edge_base_[k] = V + uint64_t(t_.face_edge(face_, k)) * (L_ - 1);
-        }
-        // Topology::face_edge_reversed, from the corners just read.
-        for (uint32_t k = 0; k < n; ++k) reversed_[k] = vertex_[k] > vertex_[(k + 1) % n];
-        border_loaded_ = true;
-    }
-
-    // Color at face-direction step s (1 .. L-1) of the face's edge k.
-    uint64_t edge_color(uint32_t k, uint32_t s) const {
-        return edge_base_[k] + (reversed_[k] ? L_ - s : s) - 1;
     }
 
     // Adds the color at lattice point (i, j) (i + j <= L on a triangle) as lattice_value
@@ -643,16 +664,17 @@ class FastPath {
         return true;
     }
 
-    // The vertex or edge color at border lattice point (i, j) of a uniform layout's face.
+    // The vertex or edge color at border lattice point (i, j) of a uniform layout's face
+    // (whose faces all have n corners: corner offsets f * n).
     uint64_t border_index(uint32_t i, uint32_t j) {
-        if (!border_loaded_) load_border();
-        const uint32_t L = L_;
-        if (shape_ == FaceShape::triangle) {
-            if (j == 0) return i == 0 ? vertex_[0] : (i == L ? vertex_[1] : edge_color(0, i));
-            return i + j == L ? (j == L ? vertex_[2] : edge_color(1, j)) : edge_color(2, L - j);
+        const bool quad = shape_ == FaceShape::quad;
+        if (border_.face != face_) {
+            const size_t n = quad ? 4 : 3;
+            border_.load(face_, t_.corner_vertices().data() + size_t(face_) * n,
+                         t_.corner_edges().data() + size_t(face_) * n, uint32_t(n),
+                         t_.num_vertices(), L_);
         }
-        const QuadBorderPoint b = quad_border_point(L, i, j);
-        return b.s == 0 ? vertex_[b.k] : edge_color(b.k, b.s);
+        return quad ? border_.quad(L_, i, j) : border_.triangle(L_, i, j);
     }
 
     const ColorLayout& l_;
@@ -668,10 +690,7 @@ class FastPath {
     FaceShape shape_ = FaceShape::divided;
     uint32_t L_ = 0;
     uint64_t base_ = 0;
-    bool border_loaded_ = false;
-    uint32_t vertex_[4] = {};
-    uint64_t edge_base_[4] = {};
-    bool reversed_[4] = {};
+    FaceBorder border_;  // of face_, where loaded
 };
 
 // ---- uniform layouts of quads ---------------------------------------------------------------
@@ -711,8 +730,11 @@ class UniformQuads {
     // face's border (the general path's). kU8: the colors are u8, so every term of the sum
     // is +0 or more and a zero weight's term (+0) changes no bit: it is added instead of
     // skipped (Acc skips it), which leaves the bilinear sum without branches.
+    // run: the border table of the run of points on p's face (loaded here where p's cell
+    // reaches the border and the run's face differs).
     template <uint32_t kFixed, bool kU8, typename Read>
-    bool eval(const FacePoint& p, uint32_t channels, Read read, float* out) const {
+    __attribute__((always_inline)) bool eval(const FacePoint& p, uint32_t channels, Read read,
+                                             float* out, FaceBorder& run) const {
         const float u = p.u, v = p.v;
         if (v == 0.0f || u == 0.0f || u == 1.0f || v == 1.0f) return false;
         const uint32_t ch = kFixed != 0 ? kFixed : channels;
@@ -726,8 +748,9 @@ class UniformQuads {
         const QuadCell c = quad_cell(u, v, L);
         const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
         auto index = [&](uint32_t i, uint32_t j) {
-            return i > 0 && j > 0 && i < L && j < L ? base + uint64_t(j - 1) * (L - 1) + (i - 1)
-                                                    : border_index(p.face, i, j);
+            if (i > 0 && j > 0 && i < L && j < L) return base + uint64_t(j - 1) * (L - 1) + (i - 1);
+            if (run.face != p.face) load_border(p.face, run);
+            return run.quad(L, i, j);
         };
         if (nearest_) {
             uint32_t i, j;
@@ -766,9 +789,19 @@ class UniformQuads {
     // face's corner vertices and edges, where its cell reaches the border), colors(p) later
     // (the two lattice rows of its cell in the face's colors, and the vertex and edge colors
     // of its border corners, named from the topology fetched before).
+    // Nearest reads one color: the topology only where that color is a vertex's (its corner
+    // vertices) or an edge's (corner vertices and edges), and then that one color's line.
     void prefetch_topology(const FacePoint& p) const {
+        if (!(p.face < num_faces_)) return;  // (not validated yet)
         uint32_t ci, cj;
-        if (!(p.face < num_faces_) || !border_cell(p, ci, cj)) return;  // (not validated yet)
+        if (nearest_) {
+            if (!border_nearest(p, ci, cj)) return;
+            __builtin_prefetch(corner_vertices_ + size_t(p.face) * 4);
+            if (quad_border_point(L_, ci, cj).s != 0)
+                __builtin_prefetch(corner_edges_ + size_t(p.face) * 4);
+            return;
+        }
+        if (!border_cell(p, ci, cj)) return;
         __builtin_prefetch(corner_vertices_ + size_t(p.face) * 4);
         __builtin_prefetch(corner_edges_ + size_t(p.face) * 4);
     }
@@ -776,7 +809,20 @@ class UniformQuads {
         const uint32_t L = L_;
         if (L < 2 || !(p.face < num_faces_)) return;  // (not validated yet)
         uint32_t ci, cj;
-        const bool border = border_cell(p, ci, cj);
+        FaceBorder border;
+        if (nearest_) {
+            uint64_t index;
+            if (border_nearest(p, ci, cj)) {
+                load_border(p.face, border);
+                index = border.quad(L, ci, cj);
+            } else {
+                index =
+                    face0_ + uint64_t(p.face) * face_count_ + uint64_t(cj - 1) * (L - 1) + ci - 1;
+            }
+            __builtin_prefetch(colors_ + index * bytes_per_color_);
+            return;
+        }
+        const bool on_border = border_cell(p, ci, cj);
         const uint8_t* face =
             colors_ + (face0_ + uint64_t(p.face) * face_count_) * bytes_per_color_;
         const uint64_t i = std::max<uint32_t>(ci, 1) - 1;
@@ -784,12 +830,13 @@ class UniformQuads {
         const uint64_t j1 = std::min<uint32_t>(cj + 1, L - 1) - 1;
         __builtin_prefetch(face + (j0 * (L - 1) + i) * bytes_per_color_);
         __builtin_prefetch(face + (j1 * (L - 1) + i) * bytes_per_color_);
-        if (!border) return;
+        if (!on_border) return;
+        load_border(p.face, border);
         for (uint32_t dj = 0; dj < 2; ++dj)
             for (uint32_t di = 0; di < 2; ++di) {
                 const uint32_t a = ci + di, b = cj + dj;
                 if (a == 0 || b == 0 || a == L || b == L)
-                    __builtin_prefetch(colors_ + border_index(p.face, a, b) * bytes_per_color_);
+                    __builtin_prefetch(colors_ + border.quad(L, a, b) * bytes_per_color_);
             }
     }
 
@@ -804,18 +851,19 @@ class UniformQuads {
         return ci == 0 || cj == 0 || ci + 1 == L || cj + 1 == L;
     }
 
-    // The vertex or edge color at border lattice point (i, j) of face f (quad_border_point,
-    // as FastPath's border_index names it).
-    uint64_t border_index(uint32_t f, uint32_t i, uint32_t j) const {
+    // The lattice point nearest to p, rounded (quad_nearest's for quad positioning, and
+    // nearly always for triangle_pair: a prefetch may guess), clamped as border_cell; true
+    // where it is on the face's border.
+    bool border_nearest(const FacePoint& p, uint32_t& i, uint32_t& j) const {
         const uint32_t L = L_;
-        const uint32_t* vertex = corner_vertices_ + size_t(f) * 4;
-        auto edge_color = [&](uint32_t k, uint32_t s) {
-            const bool reversed = vertex[k] > vertex[(k + 1) % 4];  // face_edge_reversed
-            return edge0_ + uint64_t(corner_edges_[size_t(f) * 4 + k]) * (L - 1) +
-                   (reversed ? L - s : s) - 1;
-        };
-        const QuadBorderPoint b = quad_border_point(L, i, j);
-        return b.s == 0 ? vertex[b.k] : edge_color(b.k, b.s);
+        const float x = p.u * float(L) + 0.5f, y = p.v * float(L) + 0.5f;
+        i = x > 0.0f ? std::min<uint32_t>(uint32_t(std::min(x, float(L))), L) : 0;
+        j = y > 0.0f ? std::min<uint32_t>(uint32_t(std::min(y, float(L))), L) : 0;
+        return i == 0 || j == 0 || i == L || j == L;
+    }
+
+    void load_border(uint32_t f, FaceBorder& b) const {
+        b.load(f, corner_vertices_ + size_t(f) * 4, corner_edges_ + size_t(f) * 4, 4, edge0_, L_);
     }
 
     const uint32_t L_, num_faces_;
@@ -940,6 +988,7 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         // cached already, and a prefetch per point measured 15-25% slower there).
         auto visit = [&](auto quads_tag, size_t m, auto at, auto out_at, bool checked) {
             auto new_face = [&](size_t k) { return at(k).face != at(k - 1).face; };
+            FaceBorder run;  // of the run of points on one face (uniform quads)
             for (size_t k = 0; k < m; ++k) {
                 const FacePoint& p = at(k);
                 float* o = out_at(k);
@@ -948,7 +997,7 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
                         quads.prefetch_topology(at(k + 2 * D));
                     if (k + D < m && new_face(k + D)) quads.prefetch_colors(at(k + D));
                     if (!checked && !quads.valid(p)) validate_point(layout, p, k);
-                    if (quads.template eval<kFixed, kU8>(p, ch, read, o)) continue;
+                    if (quads.template eval<kFixed, kU8>(p, ch, read, o, run)) continue;
                     color_weights(layout, p, filter, w);
                 } else {
                     if (k + D < m && new_face(k + D)) fast.prefetch(at(k + D));

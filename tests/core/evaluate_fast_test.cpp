@@ -121,6 +121,14 @@ TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
                 if (l.face_shape(0) == FaceShape::quad) ++uniform_quads;  // one-pass kernel
             }
             const std::vector<FacePoint> pts = test_points(l, rng);
+            // The same points in face order (runs of points on one face, as dense batches
+            // of a renderer or an unbake come): per-run state must not leak between faces.
+            std::vector<size_t> perm(pts.size());
+            for (size_t i = 0; i < perm.size(); ++i) perm[i] = i;
+            std::stable_sort(perm.begin(), perm.end(),
+                             [&](size_t a, size_t b) { return pts[a].face < pts[b].face; });
+            std::vector<FacePoint> sorted(pts.size());
+            for (size_t i = 0; i < perm.size(); ++i) sorted[i] = pts[perm[i]];
             for (ColorType type : {ColorType::u8, ColorType::f16, ColorType::f32}) {
                 const uint32_t channels = rng() % 4 == 0 ? 1 : 3;
                 const MeshColors mc = wide_colors(l, channels, type, rng);
@@ -133,6 +141,16 @@ TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
                          {BatchOrder::automatic, BatchOrder::as_given, BatchOrder::by_face}) {
                         expect_same_bytes(want, evaluate(mc, pts, filter, order), pts, channels,
                                           to_string(order));
+                        if (HasFatalFailure()) return;
+                    }
+                    std::vector<float> want_sorted(want.size());
+                    for (size_t i = 0; i < perm.size(); ++i)
+                        std::memcpy(&want_sorted[i * channels], &want[perm[i] * channels],
+                                    channels * sizeof(float));
+                    for (BatchOrder order : {BatchOrder::automatic, BatchOrder::as_given}) {
+                        expect_same_bytes(want_sorted, evaluate(mc, sorted, filter, order), sorted,
+                                          channels,
+                                          (std::string("face order, ") + to_string(order)).c_str());
                         if (HasFatalFailure()) return;
                     }
                     points += pts.size();
