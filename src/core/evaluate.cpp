@@ -146,9 +146,9 @@ struct CellCorners {
 // Nearest lattice point of a quad cell: the rounded coordinates (quad positioning), or the
 // vertex of the containing half-cell with the largest weight (triangle_pair).
 inline void quad_nearest(const QuadCell& c, uint32_t L, bool tri, uint32_t& i, uint32_t& j) {
-    if (!tri) {
-        i = std::min<uint32_t>(uint32_t(std::floor(c.x + 0.5f)), L);
-        j = std::min<uint32_t>(uint32_t(std::floor(c.y + 0.5f)), L);
+    if (!tri) {  // (x, y >= 0: the conversion's truncation is the floor)
+        i = std::min<uint32_t>(uint32_t(c.x + 0.5f), L);
+        j = std::min<uint32_t>(uint32_t(c.y + 0.5f), L);
         return;
     }
     const bool lower = c.lower;
@@ -755,7 +755,13 @@ class UniformQuads {
         if (nearest_) {
             uint32_t i, j;
             quad_nearest(c, L, tri_pair_, i, j);
-            add(index(i, j), 1.0f);
+            const uint64_t at = index(i, j);
+            // 0 + 1 * x is x for every u8 color (no -0 among them): stored as read.
+            if (kU8) {
+                for (uint32_t k = 0; k < ch; ++k) out[k] = read(at, k);
+                return true;
+            }
+            add(at, 1.0f);
         } else if (!tri_pair_) {  // corners (0, 0), (1, 0), (0, 1), (1, 1) of the cell
             const CellCorners k = quad_corners(c, false);
             uint64_t i00, i10, i01, i11;
