@@ -815,12 +815,10 @@ class UniformQuads {
         const uint32_t L = L_;
         if (L < 2 || !(p.face < num_faces_)) return;  // (not validated yet)
         uint32_t ci, cj;
-        FaceBorder border;
         if (nearest_) {
             uint64_t index;
             if (border_nearest(p, ci, cj)) {
-                load_border(p.face, border);
-                index = border.quad(L, ci, cj);
+                index = border_index(p.face, ci, cj);
             } else {
                 index =
                     face0_ + uint64_t(p.face) * face_count_ + uint64_t(cj - 1) * (L - 1) + ci - 1;
@@ -837,12 +835,11 @@ class UniformQuads {
         __builtin_prefetch(face + (j0 * (L - 1) + i) * bytes_per_color_);
         __builtin_prefetch(face + (j1 * (L - 1) + i) * bytes_per_color_);
         if (!on_border) return;
-        load_border(p.face, border);
         for (uint32_t dj = 0; dj < 2; ++dj)
             for (uint32_t di = 0; di < 2; ++di) {
                 const uint32_t a = ci + di, b = cj + dj;
                 if (a == 0 || b == 0 || a == L || b == L)
-                    __builtin_prefetch(colors_ + border.quad(L, a, b) * bytes_per_color_);
+                    __builtin_prefetch(colors_ + border_index(p.face, a, b) * bytes_per_color_);
             }
     }
 
@@ -866,6 +863,19 @@ class UniformQuads {
         i = x > 0.0f ? std::min<uint32_t>(uint32_t(std::min(x, float(L))), L) : 0;
         j = y > 0.0f ? std::min<uint32_t>(uint32_t(std::min(y, float(L))), L) : 0;
         return i == 0 || j == 0 || i == L || j == L;
+    }
+
+    // The vertex or edge color at border lattice point (i, j) of face f, read straight from
+    // the topology: for a prefetch, one point of a face, where a FaceBorder's full load costs
+    // more than the two or three corners it needs (measured on random batches).
+    uint64_t border_index(uint32_t f, uint32_t i, uint32_t j) const {
+        const uint32_t L = L_;
+        const uint32_t* vertex = corner_vertices_ + size_t(f) * 4;
+        const QuadBorderPoint b = quad_border_point(L, i, j);
+        if (b.s == 0) return vertex[b.k];
+        const bool reversed = vertex[b.k] > vertex[(b.k + 1) % 4];  // face_edge_reversed
+        return edge0_ + uint64_t(corner_edges_[size_t(f) * 4 + b.k]) * (L - 1) +
+               (reversed ? L - b.s : b.s) - 1;
     }
 
     void load_border(uint32_t f, FaceBorder& b) const {
