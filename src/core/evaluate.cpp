@@ -505,7 +505,8 @@ inline QuadBorderPoint quad_border_point(uint32_t L, uint32_t i, uint32_t j) {
 // color at face-direction step s (1 .. L-1) as base[k] + step[k] * s (Topology::
 // face_edge_reversed decides the sign, read from the corners). Loaded once per run of points
 // on one face where a cell reaches the border, so a border cell costs a few table loads
-// more than an interior one. FastPath and UniformQuads name border colors through it.
+// more than an interior one. FastPath names border colors through it; UniformQuads reads
+// the two or three corners it needs from the topology instead (cheaper on runs of one point).
 struct FaceBorder {
     uint32_t face = kInvalidIndex;
     uint64_t vertex[4] = {};
@@ -730,11 +731,11 @@ class UniformQuads {
     // face's border (the general path's). kU8: the colors are u8, so every term of the sum
     // is +0 or more and a zero weight's term (+0) changes no bit: it is added instead of
     // skipped (Acc skips it), which leaves the bilinear sum without branches.
-    // run: the border table of the run of points on p's face (loaded here where p's cell
-    // reaches the border and the run's face differs).
+    // Border colors are named straight from the topology (border_index): a FaceBorder per
+    // run of points on one face measured 10-30% slower on random and sorted batches, where
+    // a run is one point (docs/performance.md, "Nearest and dense batches").
     template <uint32_t kFixed, bool kU8, typename Read>
-    __attribute__((always_inline)) bool eval(const FacePoint& p, uint32_t channels, Read read,
-                                             float* out, FaceBorder& run) const {
+    bool eval(const FacePoint& p, uint32_t channels, Read read, float* out) const {
         const float u = p.u, v = p.v;
         if (v == 0.0f || u == 0.0f || u == 1.0f || v == 1.0f) return false;
         const uint32_t ch = kFixed != 0 ? kFixed : channels;
@@ -749,8 +750,7 @@ class UniformQuads {
         const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
         auto index = [&](uint32_t i, uint32_t j) {
             if (i > 0 && j > 0 && i < L && j < L) return base + uint64_t(j - 1) * (L - 1) + (i - 1);
-            if (run.face != p.face) load_border(p.face, run);
-            return run.quad(L, i, j);
+            return border_index(p.face, i, j);
         };
         if (nearest_) {
             uint32_t i, j;
@@ -866,8 +866,8 @@ class UniformQuads {
     }
 
     // The vertex or edge color at border lattice point (i, j) of face f, read straight from
-    // the topology: for a prefetch, one point of a face, where a FaceBorder's full load costs
-    // more than the two or three corners it needs (measured on random batches).
+    // the topology: the two or three corners it needs, where a FaceBorder's full load of the
+    // face costs more on batches of one point a face (measured on random and sorted batches).
     uint64_t border_index(uint32_t f, uint32_t i, uint32_t j) const {
         const uint32_t L = L_;
         const uint32_t* vertex = corner_vertices_ + size_t(f) * 4;
@@ -876,10 +876,6 @@ class UniformQuads {
         const bool reversed = vertex[b.k] > vertex[(b.k + 1) % 4];  // face_edge_reversed
         return edge0_ + uint64_t(corner_edges_[size_t(f) * 4 + b.k]) * (L - 1) +
                (reversed ? L - b.s : b.s) - 1;
-    }
-
-    void load_border(uint32_t f, FaceBorder& b) const {
-        b.load(f, corner_vertices_ + size_t(f) * 4, corner_edges_ + size_t(f) * 4, 4, edge0_, L_);
     }
 
     const uint32_t L_, num_faces_;
@@ -1004,7 +1000,6 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         // cached already, and a prefetch per point measured 15-25% slower there).
         auto visit = [&](auto quads_tag, size_t m, auto at, auto out_at, bool checked) {
             auto new_face = [&](size_t k) { return at(k).face != at(k - 1).face; };
-            FaceBorder run;  // of the run of points on one face (uniform quads)
             for (size_t k = 0; k < m; ++k) {
                 const FacePoint& p = at(k);
                 float* o = out_at(k);
@@ -1013,7 +1008,7 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
                         quads.prefetch_topology(at(k + 2 * D));
                     if (k + D < m && new_face(k + D)) quads.prefetch_colors(at(k + D));
                     if (!checked && !quads.valid(p)) validate_point(layout, p, k);
-                    if (quads.template eval<kFixed, kU8>(p, ch, read, o, run)) continue;
+                    if (quads.template eval<kFixed, kU8>(p, ch, read, o)) continue;
                     color_weights(layout, p, filter, w);
                 } else {
                     if (k + D < m && new_face(k + D)) fast.prefetch(at(k + D));
