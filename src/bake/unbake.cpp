@@ -288,8 +288,7 @@ struct Raster {
         // six divisions per triangle).
         const double S = double(p.segments);
         double grid_u[kStripCells + 1];
-        for (uint32_t i = s.first; i <= end; ++i)
-            grid_u[i - s.first] = i / S;
+        for (uint32_t i = s.first; i <= end; ++i) grid_u[i - s.first] = i / S;
         const double v0 = j / S, v1 = (j + 1) / S;
         for (uint32_t i = s.first; i < end; ++i) {
             const double* u = &grid_u[i - s.first];
