@@ -2,6 +2,7 @@
 // decides which colors are copied and which are resampled, carries UVs and tags.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <glm/geometric.hpp>
@@ -13,6 +14,7 @@
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/evaluate.hpp"
 #include "meshcolors/core/fill.hpp"
+#include "parallel.hpp"
 
 namespace meshcolors {
 
@@ -408,53 +410,63 @@ EditResult apply_plan(const Cage& cage, const MeshColors& colors, EditPlan plan)
         ColorLayout::build(nt, face_res, edge_res, ol.positioning(), ol.division());
     r.colors = MeshColors(nl, colors.channels(), colors.type());
     ColorBuffer& out = r.colors.colors();
-    OldSurface old(colors);
-    uint64_t copied = 0, total = 0;
-    auto count = [&](bool was_copied) {
-        copied += was_copied;
-        ++total;
-    };
+    // Every new color is copied or evaluated on its own, into its own bytes, so the three
+    // loops run on TBB (detail::parallel_chunks: chunks independent of the thread count,
+    // each with its own OldSurface scratch) and give the same bytes for any thread count.
+    // Only the counts are shared (integer sums: the same in any order).
+    std::atomic<uint64_t> copied{0}, total{0};
     auto mapped = [&](const FacePoint& p) { return plan.faces[p.face].map(p); };
+    auto chunked = [&](uint64_t count, uint64_t grain, auto&& body) {
+        detail::parallel_chunks(count, grain, 0, [&](uint64_t b, uint64_t e) {
+            OldSurface old(colors);
+            uint64_t n_copied = 0, n_total = 0;
+            auto tally = [&](bool was_copied, uint64_t n = 1) {
+                n_copied += was_copied ? n : 0;
+                n_total += n;
+            };
+            for (uint64_t i = b; i < e; ++i) body(old, uint32_t(i), tally);
+            copied += n_copied;
+            total += n_total;
+        });
+    };
 
-    for (uint32_t v = 0; v < nt->num_vertices(); ++v) {
+    chunked(nt->num_vertices(), 4096, [&](OldSurface& old, uint32_t v, auto& tally) {
         const PlanVertex& pv = plan.vertices[v];
         if (pv.kind == PlanVertex::Kind::old_vertex) {
             old.copy(pv.old, out, v);
-            count(true);
+            tally(true);
         } else if (pv.kind == PlanVertex::Kind::old_edge) {
-            count(old.edge(pv.old, pv.t, out, v));
+            tally(old.edge(pv.old, pv.t, out, v));
         } else {
-            count(old.point(pv.point, out, v));
+            tally(old.point(pv.point, out, v));
         }
-    }
-    for (uint32_t e = 0; e < nt->num_edges(); ++e) {
+    });
+    chunked(nt->num_edges(), 1024, [&](OldSurface& old, uint32_t e, auto& tally) {
         const uint32_t R = nl.edge_resolution(e);
         const EdgeSource& s = src[e];
         for (uint32_t k = 1; k < R; ++k) {
             const uint64_t to = nl.edge_color_index(e, k - 1);
             if (s.state == EdgeSource::State::sourced) {
                 const double t = s.t_lo + (double(s.t_hi) - double(s.t_lo)) * k / R;
-                count(old.edge(s.edge, t, out, to));
+                tally(old.edge(s.edge, t, out, to));
             } else {
-                count(old.point(mapped(nl.site_point({SiteKind::edge, e, 0, k, 0})), out, to));
+                tally(old.point(mapped(nl.site_point({SiteKind::edge, e, 0, k, 0})), out, to));
             }
         }
-    }
-    for (uint32_t f = 0; f < nt->num_faces(); ++f) {
+    });
+    chunked(nt->num_faces(), 256, [&](OldSurface& old, uint32_t f, auto& tally) {
         const PlanFace& pf = plan.faces[f];
         const uint64_t begin = nl.face_color_offset(f), n = nl.face_color_count(f);
         if (pf.keep) {
-            const uint64_t from = ol.face_color_offset(pf.old_faces[0]);
-            old.copy_block(from, n, out, begin);
-            copied += n;
-            total += n;
-            continue;
+            old.copy_block(ol.face_color_offset(pf.old_faces[0]), n, out, begin);
+            tally(true, n);
+            return;
         }
         for (uint64_t q = 0; q < n; ++q)
-            count(old.point(mapped(nl.site_point(nl.locate(begin + q))), out, begin + q));
-    }
-    r.colors_copied = copied;
-    r.colors_resampled = total - copied;
+            tally(old.point(mapped(nl.site_point(nl.locate(begin + q))), out, begin + q));
+    });
+    r.colors_copied = copied.load();
+    r.colors_resampled = total.load() - copied.load();
 
     // UVs: old corners keep their UV index, new corners interpolate the old face's UVs.
     if (cage.has_uvs()) {

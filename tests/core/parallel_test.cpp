@@ -9,15 +9,18 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <glm/common.hpp>
 #include <initializer_list>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../../bench/bench_torus.hpp"
 #include "fixtures.hpp"
 #include "meshcolors/core/atomic_file.hpp"
+#include "meshcolors/core/edit.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/file_format.hpp"
 #include "meshcolors/core/fill.hpp"
@@ -234,6 +237,46 @@ void expect_same_mip_chains(const MeshColors& base, std::initializer_list<size_t
         for (size_t l = 0; l < one.size(); ++l)
             ASSERT_TRUE(one[l].colors() == other[l].colors()) << "level " << l;
     }
+}
+
+// Edits copy or resample every new color on TBB (detail::apply_plan): the same colors
+// and counts for any thread count, with random resolutions (so colors are resampled, not
+// only copied) on every bundled cage and the torus (many chunks of every loop).
+TEST(Parallel, EditsAreTheSameForAnyThreadCount) {
+    std::mt19937 rng(11);
+    uint64_t resampled = 0;
+    for (const Model& m : models()) {
+        const ColorLayout l =
+            testing::random_layout(m.topology, rng, 8, false, true, Positioning::quad);
+        const MeshColors mc = testing::random_colors(l, 3, ColorType::f32, rng);
+        std::vector<uint32_t> faces;
+        for (uint32_t f = 0; f < m.topology->num_faces(); f += 2) faces.push_back(f);
+        const std::pair<std::string, std::function<EditResult()>> edits[] = {
+            {"subdivide_faces", [&] { return subdivide_faces(m.cage, mc, faces); }},
+            {"split_face quads", [&] { return split_face(m.cage, mc, faces, FaceSplit::quads); }},
+            {"split_edge", [&] { return split_edge(m.cage, mc, 0, 0.3f); }},
+        };
+        for (const auto& [name, edit] : edits) {
+            const std::string what = m.name + ": " + name;
+            EditResult one;
+            try {
+                one = with_threads(1, edit);
+            } catch (const Error&) {
+                continue;  // refused on this cage (non-manifold or degenerate result)
+            }
+            resampled += one.colors_resampled;
+            for (size_t threads : {2, 4}) {
+                const EditResult r = with_threads(threads, edit);
+                ASSERT_EQ(r.colors.num_colors(), one.colors.num_colors()) << what;
+                EXPECT_EQ(r.colors_copied, one.colors_copied) << what << ", " << threads;
+                EXPECT_EQ(r.colors_resampled, one.colors_resampled) << what << ", " << threads;
+                EXPECT_EQ(0, std::memcmp(r.colors.colors().data(), one.colors.colors().data(),
+                                         one.colors.colors().size_bytes()))
+                    << what << ", " << threads << " threads";
+            }
+        }
+    }
+    EXPECT_GT(resampled, 0u);  // the loops that evaluate ran, not only the copies
 }
 
 TEST(Parallel, MipChainsAreTheSameForAnyThreadCount) {
