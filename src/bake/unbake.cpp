@@ -1,5 +1,7 @@
-// unbake: mesh colors rasterized into a UV texture through a fine tessellation of every
-// face (or sub-face) in UV space, then gutter dilation; and the PSNR of two images.
+// unbake: mesh colors rasterized into a UV texture, every face (or sub-face) drawn as the
+// triangles of a tessellation in UV space (one triangle, or two on a quad, where its UV map
+// is affine: then they are the map, and the face points exact), then gutter dilation; and
+// the PSNR of two images.
 //
 // Determinism: the image is cut into tiles, each tile lists the patches (faces or
 // sub-faces) whose UV footprint touches it in increasing order, and one thread draws a
@@ -530,6 +532,11 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                 const glm::dvec2 texel = to_texels(samples[v].uv, W, H);
                 lo = glm::min(lo, texel);
                 hi = glm::max(hi, texel);
+            }
+            // An affine patch is its corners' triangle (two on a quad) exactly.
+            if (uvs.is_affine(patches[i].face, patches[i].sub)) {
+                patches[i].segments = 1;
+                return;
             }
             const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
             const double wanted = std::isfinite(extent) ? std::ceil(extent / 2.0) : 0.0;

@@ -127,6 +127,28 @@ struct UvMap::Impl {
         if (p.u < 0.0f || p.u > 1.0f || p.v < 0.0f || p.v > 1.0f) fail("u and v must be in [0, 1]");
     }
 
+    /// The corners of the bilinear patch cage_sample interpolates on face f's sub-face `sub`
+    /// (a (0, 0), b (1, 0), c (1, 1), d (0, 1)); false for a triangle.
+    bool bilinear_corners(uint32_t f, uint32_t sub, glm::dvec2& a, glm::dvec2& b, glm::dvec2& c,
+                          glm::dvec2& d) const {
+        const uint32_t n = size(f);
+        const glm::dvec2* corner = corner_uv.data() + offsets[f];
+        switch (shape_of(n, division)) {
+            case FaceShape::triangle:
+                return false;
+            case FaceShape::quad:
+                a = corner[0], b = corner[1], c = corner[2], d = corner[3];
+                return true;
+            case FaceShape::divided:
+                break;
+        }
+        a = corner[sub];
+        b = 0.5 * (corner[sub] + corner[(sub + 1) % n]);
+        c = centroid[f];
+        d = 0.5 * (corner[(sub + n - 1) % n] + corner[sub]);
+        return true;
+    }
+
     /// The cage polygon's UVs at a validated point.
     UvSample cage_sample(const FacePoint& p) const {
         const uint32_t n = size(p.face);
@@ -145,11 +167,9 @@ struct UvMap::Impl {
             case FaceShape::divided:
                 break;
         }
-        const uint32_t k = p.sub;
-        const glm::dvec2 corner = c[k];
-        const glm::dvec2 next = 0.5 * (c[k] + c[(k + 1) % n]);
-        const glm::dvec2 prev = 0.5 * (c[(k + n - 1) % n] + c[k]);
-        return bilinear(corner, next, centroid[p.face], prev, u, v);
+        glm::dvec2 a, b, m, d;
+        bilinear_corners(p.face, p.sub, a, b, m, d);
+        return bilinear(a, b, m, d, u, v);
     }
 };
 
@@ -203,6 +223,15 @@ FaceDivision UvMap::division() const { return impl_->division; }
 uint32_t UvMap::num_faces() const { return impl_->num_faces(); }
 uint32_t UvMap::face_size(uint32_t f) const { return impl_->size(f); }
 bool UvMap::has_face(uint32_t f) const { return f < impl_->num_faces() && !impl_->hole[f]; }
+
+bool UvMap::is_affine(uint32_t f, uint32_t sub) const {
+    const Impl& m = *impl_;
+    if (m.surface && !m.hole[f]) return false;
+    glm::dvec2 a, b, c, d;
+    if (!m.bilinear_corners(f, sub, a, b, c, d)) return true;
+    // The bilinear term's coefficient, a - b + c - d, is zero exactly.
+    return a + c == b + d;
+}
 
 void UvMap::sample(Span<const FacePoint> points, UvSample* out) const {
     const Impl& m = *impl_;

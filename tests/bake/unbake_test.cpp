@@ -9,9 +9,13 @@
 
 #include <cmath>
 #include <cstring>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "fixtures.hpp"
 #include "meshcolors/core/error.hpp"
@@ -189,17 +193,22 @@ MeshColors numbered_colors(const std::shared_ptr<const Topology>& topology, Face
     return colors;
 }
 
-// Fingerprints of the images the rasterizer of d3169cb (a box test per tessellation
-// triangle) drew, before issue 14's strips: the rewrite draws the same texels from the same
-// face points, in the same order, so every float and coverage byte is the same. 200 x 150
-// texels (no multiple of the 32-texel tiles), 3 gutter passes, linear filter; the cow also
-// nearest at 700 x 600 and through Loop limit UVs (sub-faces).
+// Fingerprints of the images the rasterizer draws: any change to a texel's float, its
+// face point or its coverage shows. They were first those of d3169cb's rasterizer (a box
+// test per tessellation triangle); issue 14's strips drew the same bits. Since issue 14's
+// fourth round a face whose UV map is affine is drawn as one triangle of its corners (two
+// on a parallelogram quad) instead of a tessellation: the 53 cages with such faces got new
+// fingerprints (their face points differ in the last bits, and texel centres within the
+// corners' rounding of a chart's border may change face; AffineFacesShowTheCagePointAt-
+// EveryTexelCentre checks those images against the exact inverse). 200 x 150 texels (no
+// multiple of the 32-texel tiles), 3 gutter passes, linear filter; the cow also nearest at
+// 700 x 600, by quads and through Loop limit UVs (sub-faces).
 TEST(Unbake, SameImagesAsTheBoxRasterizerOnEveryCageWithUvs) {
     const std::map<std::string, uint64_t> expected = {
         {"bilinear_cube", 0x9d60964e87f2768dull},
         {"bilinear_nonplanar", 0xbf4dd58399c94ab1ull},
         {"bilinear_nonquads0", 0x2dbe14a41f2291b4ull},
-        {"bilinear_nonquads1", 0x9d258a150cb20a51ull},
+        {"bilinear_nonquads1", 0xb0d7eee8f358929eull},
         {"catmark_bishop", 0xc1d83fbdaae83419ull},
         {"catmark_car", 0xcb590176a8582e93ull},
         {"catmark_cube", 0x9d60964e87f2768dull},
@@ -211,89 +220,89 @@ TEST(Unbake, SameImagesAsTheBoxRasterizerOnEveryCageWithUvs) {
         {"catmark_cube_creases0", 0x9d60964e87f2768dull},
         {"catmark_cube_creases1", 0x9d60964e87f2768dull},
         {"catmark_cube_creases2", 0x9d60964e87f2768dull},
-        {"catmark_cubes_infsharp", 0x96d84afff0f1664aull},
-        {"catmark_cubes_semisharp", 0x96d84afff0f1664aull},
+        {"catmark_cubes_infsharp", 0x9e5b8adf9a32ea32ull},
+        {"catmark_cubes_semisharp", 0x9e5b8adf9a32ea32ull},
         {"catmark_dart_edgecorner", 0xb9dd61af5dda634eull},
         {"catmark_dart_edgeonly", 0xb9dd61af5dda634eull},
-        {"catmark_edgecorner", 0xd2aacab0bd463ca9ull},
-        {"catmark_edgenone", 0x694d5025e24ac9adull},
-        {"catmark_edgeonly", 0x9225a0f69754e345ull},
-        {"catmark_fan", 0x998a99517c6db6eeull},
+        {"catmark_edgecorner", 0x86cff3414538a6bbull},
+        {"catmark_edgenone", 0xdba11529366362ebull},
+        {"catmark_edgeonly", 0xc10bac8cf35f244dull},
+        {"catmark_fan", 0x5c887a8ac31c1eecull},
         {"catmark_flap", 0x2d264c3ecd060175ull},
         {"catmark_flap2", 0x0f9bad4cee8ff436ull},
-        {"catmark_fvar_bound0", 0xf2bce7bf70936a12ull},
-        {"catmark_fvar_bound1", 0xf5d8ce6cdcb23081ull},
+        {"catmark_fvar_bound0", 0x595702313e42d71bull},
+        {"catmark_fvar_bound1", 0xd98dc808844081c2ull},
         {"catmark_fvar_bound2", 0xea82d87e22290717ull},
         {"catmark_fvar_bound3", 0x1ea74a0d3d829987ull},
         {"catmark_fvar_bound4", 0x7528ddc90fd8958full},
-        {"catmark_fvar_project0", 0x625527f1c5a5812bull},
+        {"catmark_fvar_project0", 0x66fb5a3884544327ull},
         {"catmark_gregory_test0", 0x22c2af67a3940fedull},
         {"catmark_gregory_test1", 0xc5b81b96ff027b44ull},
-        {"catmark_gregory_test2", 0xff5e591080903ba9ull},
+        {"catmark_gregory_test2", 0x3d5bd10f12bf9f2eull},
         {"catmark_gregory_test3", 0xcbf43275576f9a88ull},
         {"catmark_gregory_test4", 0x9cde2a10450960d2ull},
-        {"catmark_gregory_test6", 0xa345cc70c76bac18ull},
-        {"catmark_gregory_test7", 0xa345cc70c76bac18ull},
+        {"catmark_gregory_test6", 0x2c70203504df121cull},
+        {"catmark_gregory_test7", 0x2c70203504df121cull},
         {"catmark_gregory_test8", 0x9a4fa7bbbe6e51a5ull},
         {"catmark_helmet", 0x053d3d70f0a93428ull},
         {"catmark_hole_test1", 0x9d60964e87f2768dull},
         {"catmark_hole_test2", 0xe024ee670e1dfbcaull},
-        {"catmark_hole_test3", 0xd70a6ed760deea9dull},
-        {"catmark_inf_crease0", 0xf5d8ce6cdcb23081ull},
-        {"catmark_nonman_bareverts", 0x32fcfbcfbcf22b93ull},
-        {"catmark_nonman_verts", 0x215c683855006136ull},
-        {"catmark_nonquads", 0x485aa92f820562bfull},
+        {"catmark_hole_test3", 0x1fc83474ece0aa31ull},
+        {"catmark_inf_crease0", 0xd98dc808844081c2ull},
+        {"catmark_nonman_bareverts", 0x6a060720e86194e5ull},
+        {"catmark_nonman_verts", 0xf19659f6bf5389fdull},
+        {"catmark_nonquads", 0x6a460572d18ecb29ull},
         {"catmark_pawn", 0xde8c0b6cc76834faull},
         {"catmark_pyramid", 0xd28b369ef12016f1ull},
         {"catmark_pyramid_creases0", 0x0f4038883d226dd8ull},
         {"catmark_pyramid_creases1", 0x0f4038883d226dd8ull},
-        {"catmark_quadstrips", 0x20a4c216992719c3ull},
+        {"catmark_quadstrips", 0x95a39a0eaa49ac4dull},
         {"catmark_rook", 0xe1c1109ff7a5c726ull},
-        {"catmark_single_crease", 0x3ae03aa429755123ull},
-        {"catmark_smoothtris0", 0xf0950f2985920f14ull},
-        {"catmark_smoothtris1", 0xf0950f2985920f14ull},
-        {"catmark_square_hedit0", 0x053036e27a9d7bc2ull},
-        {"catmark_square_hedit1", 0x053036e27a9d7bc2ull},
-        {"catmark_square_hedit2", 0x053036e27a9d7bc2ull},
-        {"catmark_square_hedit3", 0x053036e27a9d7bc2ull},
-        {"catmark_square_hedit4", 0x053036e27a9d7bc2ull},
-        {"catmark_tent", 0xb4a5b921bbd04d5full},
-        {"catmark_tent_creases0", 0xb4a5b921bbd04d5full},
-        {"catmark_tent_creases1", 0xb4a5b921bbd04d5full},
+        {"catmark_single_crease", 0x85e9dd86a2251301ull},
+        {"catmark_smoothtris0", 0x9a1ae67664a0e3e0ull},
+        {"catmark_smoothtris1", 0x9a1ae67664a0e3e0ull},
+        {"catmark_square_hedit0", 0xb82fbba99c704ffaull},
+        {"catmark_square_hedit1", 0xb82fbba99c704ffaull},
+        {"catmark_square_hedit2", 0xb82fbba99c704ffaull},
+        {"catmark_square_hedit3", 0xb82fbba99c704ffaull},
+        {"catmark_square_hedit4", 0xb82fbba99c704ffaull},
+        {"catmark_tent", 0x7372682f7062f082ull},
+        {"catmark_tent_creases0", 0x7372682f7062f082ull},
+        {"catmark_tent_creases1", 0x7372682f7062f082ull},
         {"catmark_toroidal_tet", 0xe4367ceb46f35e84ull},
-        {"catmark_torus", 0x247004ffa0b88056ull},
+        {"catmark_torus", 0x7c835d29e6f93d8dull},
         {"catmark_torus_creases0", 0x49324b2df5fa915eull},
         {"catmark_val2_back2back", 0x8289ddbf7248eaa2ull},
-        {"catmark_val2_foldover", 0xc91b825aff42b5fcull},
+        {"catmark_val2_foldover", 0xd53461b8fa2ae8faull},
         {"catmark_val2_nonman", 0x659cee090b97c38dull},
         {"catmark_xord_boundary", 0x59faa0d9be4d077bull},
         {"catmark_xord_interior", 0xc7b7068fe5eb7347ull},
-        {"loop_cube", 0x0b93a34a66733641ull},
+        {"loop_cube", 0xebd09c43d784994eull},
         {"loop_cube_asymmetric", 0x6bd97f7cbf37fe09ull},
         {"loop_cube_creases0", 0x6bd97f7cbf37fe09ull},
         {"loop_cube_creases1", 0x6bd97f7cbf37fe09ull},
-        {"loop_cubes_infsharp", 0x538f534d6a2fff22ull},
-        {"loop_cubes_semisharp", 0x538f534d6a2fff22ull},
-        {"loop_fvar_bound0", 0x77aeb88325eb65b2ull},
-        {"loop_fvar_bound1", 0xb47cb91f6b6aa658ull},
-        {"loop_fvar_bound2", 0xc37ced930e40db33ull},
-        {"loop_fvar_bound3", 0x1421da44c1ade2f8ull},
-        {"loop_icos_infsharp", 0xa2a47130344c782eull},
-        {"loop_icos_semisharp", 0xa2a47130344c782eull},
-        {"loop_icosahedron", 0xc1f2a4105a991295ull},
-        {"loop_nonman_verts", 0x8d16454c1ff93378ull},
+        {"loop_cubes_infsharp", 0x7b3e716242c3a3cdull},
+        {"loop_cubes_semisharp", 0x7b3e716242c3a3cdull},
+        {"loop_fvar_bound0", 0x828778c38f86e071ull},
+        {"loop_fvar_bound1", 0x1c805adad1218d04ull},
+        {"loop_fvar_bound2", 0x7bbeb0cbd664c3ddull},
+        {"loop_fvar_bound3", 0x61518d4f411e0f8dull},
+        {"loop_icos_infsharp", 0xddc75387794d5f43ull},
+        {"loop_icos_semisharp", 0xddc75387794d5f43ull},
+        {"loop_icosahedron", 0x8c5d76c5eeca6f7dull},
+        {"loop_nonman_verts", 0x27480906bdebd2adull},
         {"loop_saddle_edgecorner", 0x76d0a77ccbf28cc3ull},
         {"loop_saddle_edgeonly", 0x76d0a77ccbf28cc3ull},
-        {"loop_tetrahedron", 0x30f82fc4c87ff6a8ull},
-        {"loop_toroidal_tet", 0x7b1c184c94f580caull},
-        {"loop_triangle_edgecorner", 0xd8a871ed535331d7ull},
-        {"loop_triangle_edgenone", 0x639d9da13f32228eull},
-        {"loop_triangle_edgeonly", 0xf5f76ef98c16c7e1ull},
-        {"loop_val2_interior", 0x59ab3cf8356e7237ull},
-        {"loop_xord_boundary", 0xed80c03d4cfc317aull},
-        {"loop_xord_interior", 0x6e962a9df55f51ebull},
-        {"cow", 0x52ca1de9fa2235a8ull},
-        {"cow nearest", 0x21dbaa6c211eb07bull},
+        {"loop_tetrahedron", 0x0f0cf3f6f1e7070eull},
+        {"loop_toroidal_tet", 0x79d206510f3901f1ull},
+        {"loop_triangle_edgecorner", 0x787a60c6b8968a0eull},
+        {"loop_triangle_edgenone", 0xda6692c6c5dd434dull},
+        {"loop_triangle_edgeonly", 0x31af8daed66cc1c0ull},
+        {"loop_val2_interior", 0x6e3d52b9bbab70e9ull},
+        {"loop_xord_boundary", 0xba99addf84601f79ull},
+        {"loop_xord_interior", 0x77c388d7ebae56eaull},
+        {"cow", 0x200ab3628e1d77f1ull},
+        {"cow nearest", 0xeb6237c9b2e1b221ull},
         {"cow quads", 0x6fa920f0e68fcf42ull},
         {"cow loop", 0xd77d063bc2915ff4ull},
     };
@@ -357,6 +366,142 @@ TEST(Unbake, SameImagesAsTheBoxRasterizerOnEveryCageWithUvs) {
             EXPECT_EQ(it->second, by_threads[0]) << c.name << " draws another image";
     }
     EXPECT_TRUE(missing.empty()) << "no fingerprint for:\n" << missing;
+}
+
+/// Mesh colors at R = 1 (vertex colors only), f32: each vertex's color is its position, so a
+/// texel shows the cage point (barycentric on a triangle, bilinear on a quad) of its face point.
+MeshColors positions_as_colors(const Cage& cage, const std::shared_ptr<const Topology>& topology) {
+    MeshColors colors(ColorLayout::uniform(topology, 1, Positioning::quad), 3, ColorType::f32);
+    for (uint32_t v = 0; v < uint32_t(cage.positions.size()); ++v)
+        for (uint32_t c = 0; c < 3; ++c) colors.colors().set(v, c, cage.positions[v][c]);
+    return colors;
+}
+
+// Faces whose UV map is affine (UvMap::is_affine: the triangles, and the quads whose UVs are
+// parallelograms) are drawn as their exact UV triangles: every texel centre inside one is
+// covered, and every covered texel shows the cage point whose UV is the texel centre. The
+// expected point comes from the inverse of the corners' affine map in double, per face
+// (independent of the rasterizer); the tolerance is what 0.01 texel moves the point on that
+// face (the rasterizer rounds the corners to 1/256 texel) plus float rounding. Texel
+// centres within 0.01 texel of a face's edge are not asked about, nor texels a non-affine
+// face may reach. Every bundled cage with UVs and the cow, 200 x 150 texels, no gutter.
+TEST(Unbake, AffineFacesShowTheCagePointAtEveryTexelCentre) {
+    constexpr uint32_t W = 200, H = 150;
+    constexpr double kMargin = 0.01;  // texels
+    uint64_t checked_texels = 0, strict_texels = 0, cages_with_affine = 0;
+    std::vector<std::pair<std::string, testing::BakeCage>> cages;
+    for (const std::string& path : testing::all_cages()) {
+        try {
+            testing::BakeCage c = testing::load_bake_cage(path);
+            if (c.cage.has_uvs()) cages.emplace_back(testing::shape_name(path), std::move(c));
+        } catch (const Error&) {
+        }
+    }
+    cages.emplace_back("cow", cow());
+    for (const auto& [name, c] : cages) {
+        std::optional<UvMap> uvs;
+        try {
+            uvs.emplace(UvMap::from_cage(c.cage, FaceDivision::natural));
+        } catch (const Error&) {
+            continue;  // UV polygons of zero area
+        }
+        const MeshColors colors = positions_as_colors(c.cage, c.topology);
+        UnbakeOptions options;
+        options.width = W;
+        options.height = H;
+        options.gutter = 0;
+        const UnbakeResult r = unbake(colors, *uvs, options);
+        std::vector<uint8_t> strict(W * H, 0), near_other(W * H, 0), matched(W * H, 0);
+        bool any_affine = false;
+        uint32_t corner = 0;
+        for (uint32_t f = 0; f < c.cage.num_faces(); corner += c.cage.face_sizes[f], ++f) {
+            const uint32_t n = c.cage.face_sizes[f];
+            std::vector<glm::dvec2> t(n);  // corners in texels (y down)
+            std::vector<glm::dvec3> P(n);
+            glm::dvec2 lo(INFINITY), hi(-INFINITY);
+            for (uint32_t k = 0; k < n; ++k) {
+                const glm::dvec2 uv(c.cage.uvs[c.cage.uv_indices[corner + k]]);
+                t[k] = {uv.x * W, (1.0 - uv.y) * H};
+                P[k] = glm::dvec3(c.cage.positions[c.cage.face_vertices[corner + k]]);
+                lo = glm::min(lo, t[k]);
+                hi = glm::max(hi, t[k]);
+            }
+            const int x0 = std::max(0, int(std::floor(lo.x)) - 1);
+            const int x1 = std::min(int(W) - 1, int(std::ceil(hi.x)) + 1);
+            const int y0 = std::max(0, int(std::floor(lo.y)) - 1);
+            const int y1 = std::min(int(H) - 1, int(std::ceil(hi.y)) + 1);
+            const bool affine = (n == 3 || n == 4) && uvs->is_affine(f, 0);
+            if (!affine) {
+                for (int y = y0; y <= y1; ++y)
+                    for (int x = x0; x <= x1; ++x) near_other[size_t(y) * W + x] = 1;
+                continue;
+            }
+            any_affine = true;
+            // The affine map's inverse: texel = t0 + e1 u + e2 v (e2 from corner n - 1).
+            const glm::dvec2 e1 = t[1] - t[0], e2 = t[n - 1] - t[0];
+            const double det = e1.x * e2.y - e1.y * e2.x;
+            double area = 0.0;  // twice the signed area: orientation of the polygon
+            for (uint32_t k = 0; k < n; ++k) {
+                const glm::dvec2 a = t[k], b = t[(k + 1) % n];
+                area += a.x * b.y - b.x * a.y;
+            }
+            // The point moves by |J| per texel, J = dP / d(texel).
+            const glm::dvec3 dPu = P[1] - P[0], dPv = P[n - 1] - P[0];
+            const glm::dvec3 dx = (dPu * e2.y - dPv * e1.y) / det;
+            const glm::dvec3 dy = (dPv * e1.x - dPu * e2.x) / det;
+            double scale = 0.0;
+            for (const auto& p : P) scale = std::max(scale, glm::length(p));
+            const double tolerance =
+                (glm::length(dx) + glm::length(dy)) * kMargin + 1e-5 * (scale + 1.0);
+            for (int y = y0; y <= y1; ++y) {
+                for (int x = x0; x <= x1; ++x) {
+                    const glm::dvec2 q(x + 0.5, y + 0.5);
+                    double inside = INFINITY;  // distance inside the polygon's nearest edge
+                    for (uint32_t k = 0; k < n; ++k) {
+                        const glm::dvec2 a = t[k], b = t[(k + 1) % n];
+                        const double cross = (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
+                        inside = std::min(inside, (area > 0 ? cross : -cross) / glm::length(b - a));
+                    }
+                    const size_t at = size_t(y) * W + x;
+                    if (inside > kMargin) strict[at] = 1;
+                    if (inside < -kMargin || !r.covered[at]) continue;
+                    const glm::dvec2 d = q - t[0];
+                    const double u = (d.x * e2.y - d.y * e2.x) / det;
+                    const double v = (e1.x * d.y - e1.y * d.x) / det;
+                    const glm::dvec3 expected =
+                        n == 3 ? P[0] * (1.0 - u - v) + P[1] * u + P[2] * v
+                               : P[0] * ((1.0 - u) * (1.0 - v)) + P[1] * (u * (1.0 - v)) +
+                                     P[2] * (u * v) + P[3] * ((1.0 - u) * v);
+                    double error = 0.0;
+                    for (uint32_t ch = 0; ch < 3; ++ch)
+                        error =
+                            std::max(error, std::abs(double(r.image.at(x, y, ch)) - expected[ch]));
+                    if (error <= tolerance) matched[at] = 1;
+                }
+            }
+        }
+        if (!any_affine) continue;
+        ++cages_with_affine;
+        for (uint32_t y = 0; y < H; ++y) {
+            for (uint32_t x = 0; x < W; ++x) {
+                const size_t at = size_t(y) * W + x;
+                if (strict[at]) {
+                    ++strict_texels;
+                    ASSERT_TRUE(r.covered[at]) << name << ": texel " << x << ", " << y
+                                               << " lies inside a face but is not covered";
+                }
+                if (!r.covered[at] || near_other[at]) continue;
+                ++checked_texels;
+                ASSERT_TRUE(matched[at])
+                    << name << ": texel " << x << ", " << y << " shows (" << r.image.at(x, y, 0)
+                    << ", " << r.image.at(x, y, 1) << ", " << r.image.at(x, y, 2)
+                    << "), not the point of a face whose UVs hold its centre";
+            }
+        }
+    }
+    EXPECT_GT(cages_with_affine, 40u);
+    EXPECT_GT(checked_texels, 300000u);
+    EXPECT_GT(strict_texels, 300000u);
 }
 
 TEST(Unbake, GutterFillsTheGivenNumberOfTexels) {

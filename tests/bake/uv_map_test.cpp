@@ -222,6 +222,68 @@ TEST(UvMap, SurfaceAgreesWithEvaluateUvAndHasDerivatives) {
     }
 }
 
+// is_affine on every face and sub-face of every bundled cage, both divisions, against the
+// samples: where it says affine, the map at inner points is the affine extension of three
+// corners (within rounding); where not, the corners' bilinear twist a - b + c - d is not
+// zero. Triangles are always affine; faces of a surface map never are, its holes as cage
+// faces.
+TEST(UvMap, IsAffineExactlyWhereTheMapIs) {
+    uint64_t affine = 0, bilinear = 0;
+    for (const MappedCage& m : cages_with_uvs()) {
+        for (FaceDivision division : {FaceDivision::natural, FaceDivision::quads}) {
+            std::optional<UvMap> built;
+            try {
+                built.emplace(UvMap::from_cage(m.cage.cage, division));
+            } catch (const Error&) {
+                continue;
+            }
+            const UvMap& map = *built;
+            const ColorLayout layout = ColorLayout::uniform(m.cage.topology, 1, Positioning::quad,
+                                                            division);
+            for (uint32_t f = 0; f < m.cage.cage.num_faces(); ++f) {
+                for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
+                    const bool triangle = layout.face_shape(f) == FaceShape::triangle;
+                    const auto at = [&](float u, float v) {
+                        return map.sample(std::vector<FacePoint>{{f, s, u, v}})[0].uv;
+                    };
+                    const glm::dvec2 a = at(0, 0), b = at(1, 0), d = at(0, 1);
+                    const glm::dvec2 c = triangle ? b + d - a : at(1, 1);
+                    const double size = std::max(glm::length(b - a), glm::length(d - a));
+                    if (map.is_affine(f, s)) {
+                        ++affine;
+                        for (const auto& [u, v] : {std::pair{0.25f, 0.5f}, {0.5f, 0.125f}}) {
+                            const glm::dvec2 expected = a + (b - a) * double(u) + (d - a) * double(v);
+                            ASSERT_LE(glm::length(at(u, v) - expected), 1e-12 * size)
+                                << m.name << " face " << f << " sub-face " << s;
+                        }
+                    } else {
+                        ++bilinear;
+                        ASSERT_FALSE(triangle) << m.name << " face " << f;
+                        ASSERT_NE(a - b + c - d, glm::dvec2(0.0))
+                            << m.name << " face " << f << " sub-face " << s;
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(affine, 1000u);
+    EXPECT_GT(bilinear, 1000u);
+    // A surface map: no face with limit UVs is affine; holes map as cage faces.
+    const BakeCage c =
+        load_bake_cage(testing::data_path("opensubdiv-shapes/catmark_hole_test1.obj"));
+    subdiv::SurfaceOptions options;
+    options.scheme = subdiv::Scheme::catmark;
+    const subdiv::LimitSurface surface = subdiv::LimitSurface::build(c.cage, options);
+    const UvMap map = UvMap::from_surface(c.cage, surface);
+    const UvMap cage_map = UvMap::from_cage(c.cage, surface.division());
+    uint32_t holes = 0;
+    for (uint32_t f = 0; f < c.cage.num_faces(); ++f) {
+        holes += surface.is_hole(f) ? 1 : 0;
+        EXPECT_EQ(map.is_affine(f, 0), surface.is_hole(f) && cage_map.is_affine(f, 0)) << f;
+    }
+    EXPECT_GT(holes, 0u);
+}
+
 TEST(UvMap, RealAssetsWithDegenerateUvFacesAreRefused) {
     // catmark_righthanded's extruded sides have UVs collapsed onto lines (184 of its 434
     // faces): from_cage refuses it, naming the first such face.

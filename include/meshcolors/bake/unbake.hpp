@@ -1,9 +1,11 @@
 #pragma once
 /// \file unbake.hpp
 /// Mesh colors to a 2D texture: every face's UV polygon is rasterized into an image and
-/// each covered texel takes the mesh colors at the face point that maps to it (the
-/// inverse of the UV map inside the face, through a fine tessellation of the face in UV
-/// space). Uncovered texels next to covered ones are filled by gutter dilation.
+/// each covered texel takes the mesh colors at the face point that maps to it: the
+/// inverse of the UV map inside the face, exact where the map is affine (a triangle, or a
+/// quad whose UVs are a parallelogram: UvMap::is_affine; drawn as that one triangle, or
+/// two), elsewhere through a fine tessellation of the face in UV space. Uncovered texels
+/// next to covered ones are filled by gutter dilation.
 
 #include <cstdint>
 #include <vector>
@@ -22,8 +24,9 @@ struct UnbakeOptions {
     /// Texels of gutter dilation around every chart (0 = none).
     uint32_t gutter = 4;
     Filter filter = Filter::linear;
-    /// Tessellation of each face (or sub-face) in UV space: this many segments per side
-    /// at least; more where the face covers many texels.
+    /// Tessellation of each face (or sub-face) whose UV map is not affine, in UV space:
+    /// this many segments per side at least; more where the face covers many texels.
+    /// (Affine faces need none: their corners' triangles are the map.)
     uint32_t min_segments = 4;
     ProgressFunction progress;  ///< optional
 };

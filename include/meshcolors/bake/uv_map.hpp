@@ -50,6 +50,12 @@ class UvMap {
     uint32_t face_size(uint32_t f) const;
     /// False for the faces of a surface map that have no limit UVs (holes); true otherwise.
     bool has_face(uint32_t f) const;
+    /// True where the map is exactly affine in (u, v) on face f's sub-face `sub` (valid
+    /// indices): a cage map's triangles, and its quads and sub-faces whose UV corners form
+    /// a parallelogram (bilinear interpolation of a parallelogram is affine); never on a
+    /// surface map's faces with limit UVs. There one triangle of the UV corners (two on a
+    /// quad) is the map exactly, and its inverse is barycentric.
+    bool is_affine(uint32_t f, uint32_t sub) const;
     /// Samples `points` (valid for a layout of division()). Throws invalid_argument naming
     /// the first point whose face or sub-face is out of range or whose (u, v) is not
     /// finite or outside [0, 1]. Thread-safe.
