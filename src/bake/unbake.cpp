@@ -13,9 +13,11 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <glm/common.hpp>
@@ -200,6 +202,13 @@ struct TilePoints {
     uint8_t set[kTile * kTile];  // 0 or 1
 };
 
+/// A tile drawn before the image was ready: its covered texels and their values.
+struct StashedTile {
+    int64_t x0, y0;
+    std::vector<uint32_t> texels;
+    std::vector<float> values;
+};
+
 /// What one tile needs to draw.
 struct Raster {
     const MeshColors& colors;
@@ -211,6 +220,9 @@ struct Raster {
     io::Image& image;
     std::vector<uint8_t>& covered;
     std::vector<uint8_t>& state;  ///< the gutter's copy of `covered` (empty: none)
+    /// Set once the image and the masks above are allocated and zeroed; until then a tile
+    /// keeps its texels' values in `stash` (written out after the tiles).
+    const std::atomic<bool>& ready;
 
     /// Draws the triangle of the grid points ua, ub, uc ((i, j) / segments) at a, b, c into
     /// the texels [x0, x1) x [y0, y1) of `tile`. Coverage is exact (integer edge functions
@@ -320,7 +332,8 @@ struct Raster {
     /// Returns the texels covered.
     uint32_t draw_tile(size_t tile_index, uint32_t tiles_x, const uint32_t* tile_strips,
                        uint64_t count, TilePoints& tile, std::vector<FacePoint>& points,
-                       std::vector<uint32_t>& texels, std::vector<float>& values) const {
+                       std::vector<uint32_t>& texels, std::vector<float>& values,
+                       std::vector<StashedTile>& stash) const {
         tile.x0 = int64_t(tile_index % tiles_x) * kTile;
         tile.y0 = int64_t(tile_index / tiles_x) * kTile;
         const int64_t x1 = std::min<int64_t>(width, tile.x0 + kTile);
@@ -343,14 +356,25 @@ struct Raster {
         const uint32_t channels = colors.channels();
         values.resize(points.size() * channels);
         evaluate(colors, points, filter, values.data());
+        if (ready.load(std::memory_order_acquire))
+            write(tile.x0, tile.y0, texels, values);
+        else
+            stash.push_back({tile.x0, tile.y0, texels, values});
+        return uint32_t(texels.size());
+    }
+
+    /// The values of a tile's covered texels (numbered within the tile) into the image, and
+    /// the texels into both masks.
+    void write(int64_t x0, int64_t y0, const std::vector<uint32_t>& texels,
+               const std::vector<float>& values) const {
+        const uint32_t channels = colors.channels();
         for (size_t n = 0; n < texels.size(); ++n) {
-            const uint32_t x = uint32_t(tile.x0) + texels[n] % kTile;
-            const uint32_t y = uint32_t(tile.y0) + texels[n] / kTile;
+            const uint32_t x = uint32_t(x0) + texels[n] % kTile;
+            const uint32_t y = uint32_t(y0) + texels[n] / kTile;
             copy_channels(&values[n * channels], channels, &image.at(x, y, 0));
             covered[size_t(y) * width + x] = 1;
             if (!state.empty()) state[size_t(y) * width + x] = 1;
         }
-        return uint32_t(texels.size());
     }
 };
 
@@ -509,10 +533,12 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     result.image.channels = colors.channels();
     std::vector<uint8_t> gutter_state;  // the gutter's coverage, drawn with `covered`
     tbb::task_group allocation;
+    std::atomic<bool> ready{false};
     allocation.run([&] {
         result.image.pixels.assign(size_t(W) * H * colors.channels(), 0.0f);
         result.covered.assign(size_t(W) * H, 0);
         if (options.gutter > 0) gutter_state.assign(size_t(W) * H, 0);
+        ready.store(true, std::memory_order_release);
     });
     const WaitOnExit wait_on_exit{allocation};
 
@@ -606,16 +632,28 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     }
     boxes.reset();
 
-    allocation.wait();
-    const Raster raster{
-        colors,       options.filter, W,           H, patches, vertices.get(), strips.get(),
-        result.image, result.covered, gutter_state};
+    // With one thread, the zeroing runs first (a tile drawn before it would be stashed and
+    // copied for nothing). With more, the tiles start at once beside it: those drawn before
+    // the image is ready keep their values, written out after the last tile.
+    if (tbb::this_task_arena::max_concurrency() == 1) allocation.wait();
+    const Raster raster{colors,
+                        options.filter,
+                        W,
+                        H,
+                        patches,
+                        vertices.get(),
+                        strips.get(),
+                        result.image,
+                        result.covered,
+                        gutter_state,
+                        ready};
 
     struct Scratch {  // per worker
         TilePoints tile;
         std::vector<FacePoint> points;
         std::vector<uint32_t> texels;
         std::vector<float> values;
+        std::vector<StashedTile> stash;
     };
     tbb::enumerable_thread_specific<Scratch> scratch;
     std::vector<uint32_t> tile_covered(num_tiles, 0);
@@ -630,12 +668,22 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                                   tile_covered[tile] = raster.draw_tile(
                                       tile, tiles_x, &tile_strips[tile_first[tile]],
                                       tile_first[tile + 1] - tile_first[tile], own.tile, own.points,
-                                      own.texels, own.values);
+                                      own.texels, own.values, own.stash);
                           });
         if (options.progress && !options.progress(end, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
     }
     for (uint32_t c : tile_covered) result.covered_texels += c;
+    allocation.wait();
+    std::vector<const StashedTile*> stashed;
+    for (const Scratch& own : scratch)
+        for (const StashedTile& t : own.stash) stashed.push_back(&t);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, stashed.size(), 4),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i != r.end(); ++i)
+                              raster.write(stashed[i]->x0, stashed[i]->y0, stashed[i]->texels,
+                                           stashed[i]->values);
+                      });
 
     std::vector<DilatedRow> dilated_rows;
     std::vector<uint8_t> changed_rows;

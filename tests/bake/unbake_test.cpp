@@ -157,18 +157,22 @@ TEST(Unbake, CowIsTheSameImageForAnyThreadCount) {
     for (uint64_t i = 0; i < colors.num_colors(); ++i)
         for (uint32_t c = 0; c < 3; ++c)
             colors.colors().set(i, c, float((i * 7 + c * 13) % 256) / 255.0f);
-    UnbakeOptions options;
-    options.width = 384;
-    options.height = 320;
-    options.gutter = 3;
-    UnbakeResult by_thread[2];
-    for (int threads : {1, 2}) {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-        by_thread[threads - 1] = unbake(colors, uvs, options);
+    // At 2048^2 the image's zeroing (50 MB) takes long enough that, with 2 threads, the
+    // first tiles are drawn before it ends and their values are stashed and written later.
+    for (const uint32_t size : {320u, 2048u}) {
+        UnbakeOptions options;
+        options.width = size + 64;
+        options.height = size;
+        options.gutter = 3;
+        UnbakeResult by_thread[2];
+        for (int threads : {1, 2}) {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+            by_thread[threads - 1] = unbake(colors, uvs, options);
+        }
+        EXPECT_GT(by_thread[0].covered_texels, uint64_t(size) * size / 4);
+        EXPECT_EQ(by_thread[0].covered, by_thread[1].covered) << size;
+        EXPECT_TRUE(by_thread[0].image.pixels == by_thread[1].image.pixels) << size;
     }
-    EXPECT_GT(by_thread[0].covered_texels, 384u * 320u / 4);
-    EXPECT_EQ(by_thread[0].covered, by_thread[1].covered);
-    EXPECT_TRUE(by_thread[0].image.pixels == by_thread[1].image.pixels);
 }
 
 /// FNV-1a over the image's floats and the coverage bytes.
