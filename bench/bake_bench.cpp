@@ -297,13 +297,15 @@ BENCHMARK(BM_BakeSideBySide)
     ->UseRealTime();
 
 // Unbake of the cow at R = 16 into its atlas at range(0)^2 texels, 1 and 2 threads
-// (range(1)): covered texels per second.
+// (range(1)), range(2) gutter passes (4, the default, and 0: the gutter's share): covered
+// texels per second.
 void BM_UnbakeCow(benchmark::State& state) {
     static const bake::UvMap uvs = bake::UvMap::from_cage(cow().cage, FaceDivision::natural);
     static const MeshColors colors =
         bake::bake_texture(ColorLayout::uniform(cow().topology, 16), uvs, texture_4096());
     bake::UnbakeOptions options;
     options.width = options.height = uint32_t(state.range(0));
+    options.gutter = uint32_t(state.range(2));
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(state.range(1)));
     uint64_t covered = 0;
     for (auto _ : state) {
@@ -316,8 +318,8 @@ void BM_UnbakeCow(benchmark::State& state) {
         benchmark::Counter(double(covered), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_UnbakeCow)
-    ->ArgsProduct({{1024, 2048}, {1, 2}})
-    ->ArgNames({"size", "threads"})
+    ->ArgsProduct({{1024, 2048}, {1, 2}, {4, 0}})
+    ->ArgNames({"size", "threads", "gutter"})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();

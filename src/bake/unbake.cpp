@@ -418,38 +418,98 @@ struct DilatedRow {
 /// One pass of gutter dilation: every empty texel with a non-empty 8-neighbour takes the
 /// mean of those neighbours. `state`: 0 empty, 1 filled. Rows are read in parallel (each
 /// row's new texels kept apart: x and values, no allocation per texel) and written
-/// afterwards, so the pass reads only the previous state whatever the thread count. Runs
-/// of 8 texels that are all filled, or empty with no filled texel around them (most of
-/// the image: the charts' insides and the empty space between them), are skipped a word
-/// at a time: the pass costs what the charts' borders hold.
+/// afterwards, so the pass reads only the previous state whatever the thread count.
 ///
-/// After the first pass, only rows next to the previous pass's new texels are read: an
-/// empty texel with a filled neighbour would have been filled by the previous pass unless
-/// that neighbour is new, so no other row has anything to do. `rows`: one per image row,
-/// any contents (scratch shared by the passes). `changed`: one flag per row, whether the
-/// previous pass filled texels there (empty on the first pass: every row is read); this
-/// pass's flags on return.
+/// The first pass (`previous` empty) reads every row. Runs of 8 texels that are all filled,
+/// or empty with no filled texel around them (most of the image: the charts' insides and the
+/// empty space between them), are skipped a word at a time: the pass costs what the charts'
+/// borders hold. A later pass reads only the neighbours of the previous pass's new texels
+/// (`previous`, one list per row): an empty texel with a filled neighbour would have been
+/// filled by the previous pass unless that neighbour is new. `rows`: this pass's new texels
+/// on return (any contents before; scratch kept from pass to pass).
 void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRow>& rows,
-            std::vector<uint8_t>& changed) {
+            const std::vector<DilatedRow>& previous) {
     const uint32_t W = image.width, H = image.height, C = image.channels;
     rows.resize(H);
-    const bool every_row = changed.empty();
-    changed.resize(H);
+    const bool every_row = previous.empty();
     tbb::parallel_for(
         tbb::blocked_range<uint32_t>(0, H, 16), [&](const tbb::blocked_range<uint32_t>& r) {
             float sum[kMaxChannels];
             for (uint32_t y = r.begin(); y != r.end(); ++y) {
-                rows[y].x.clear();
-                rows[y].value.clear();
-                if (!every_row && !changed[y] && (y == 0 || !changed[y - 1]) &&
-                    (y + 1 == H || !changed[y + 1]))
-                    continue;
+                DilatedRow& out = rows[y];
+                out.x.clear();
+                out.value.clear();
                 const uint8_t* here = &state[size_t(y) * W];
                 const uint8_t* above = y > 0 ? here - W : nullptr;
                 const uint8_t* below = y + 1 < H ? here + W : nullptr;
                 auto filled_at = [&](uint32_t x) {
                     return here[x] || (above && above[x]) || (below && below[x]);
                 };
+                // Texel (x, y), empty, with a filled neighbour: the mean of its filled
+                // neighbours, in a fixed order.
+                auto fill = [&](uint32_t x) {
+                    std::fill(sum, sum + C, 0.0f);
+                    uint32_t n = 0;
+                    if (above && below && x > 0 && x + 1 < W) {  // no neighbour off the image
+                        const uint8_t* rows3[3] = {above, here, below};
+                        const float* pixel = &image.at(x, y, 0);
+                        const ptrdiff_t stride = ptrdiff_t(W) * C;
+                        for (int dy = -1; dy <= 1; ++dy) {
+                            const uint8_t* row = rows3[dy + 1];
+                            for (int dx = -1; dx <= 1; ++dx) {
+                                if (!row[int64_t(x) + dx] || (dx == 0 && dy == 0)) continue;
+                                const float* q = pixel + dy * stride + dx * ptrdiff_t(C);
+                                for (uint32_t c = 0; c < C; ++c) sum[c] += q[c];
+                                ++n;
+                            }
+                        }
+                        for (uint32_t c = 0; c < C; ++c) sum[c] /= float(n);
+                        out.x.push_back(x);
+                        out.value.insert(out.value.end(), sum, sum + C);
+                        return;
+                    }
+                    for (int dy = -1; dy <= 1; ++dy) {
+                        for (int dx = -1; dx <= 1; ++dx) {
+                            const int64_t nx = int64_t(x) + dx, ny = int64_t(y) + dy;
+                            if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= W || ny >= H)
+                                continue;
+                            if (!state[size_t(ny) * W + size_t(nx)]) continue;
+                            for (uint32_t c = 0; c < C; ++c)
+                                sum[c] += image.at(uint32_t(nx), uint32_t(ny), c);
+                            ++n;
+                        }
+                    }
+                    for (uint32_t c = 0; c < C; ++c) sum[c] /= float(n);
+                    out.x.push_back(x);
+                    out.value.insert(out.value.end(), sum, sum + C);
+                };
+                if (!every_row) {
+                    // The texels next to the previous pass's new ones, in increasing x: the
+                    // three rows' lists (each increasing) merged, each x giving x - 1, x and
+                    // x + 1, those not given already (they increase) visited once.
+                    static const std::vector<uint32_t> none;
+                    const std::vector<uint32_t>& a = y > 0 ? previous[y - 1].x : none;
+                    const std::vector<uint32_t>& b = previous[y].x;
+                    const std::vector<uint32_t>& c = y + 1 < H ? previous[y + 1].x : none;
+                    size_t ia = 0, ib = 0, ic = 0;
+                    int64_t last = -1;  // the last texel visited
+                    constexpr uint32_t kEnd = std::numeric_limits<uint32_t>::max();
+                    while (true) {
+                        const uint32_t xa = ia < a.size() ? a[ia] : kEnd;
+                        const uint32_t xb = ib < b.size() ? b[ib] : kEnd;
+                        const uint32_t xc = ic < c.size() ? c[ic] : kEnd;
+                        const uint32_t x = std::min({xa, xb, xc});
+                        if (x == kEnd) break;
+                        ia += xa == x;
+                        ib += xb == x;
+                        ic += xc == x;
+                        const int64_t to = std::min<int64_t>(int64_t(x) + 1, int64_t(W) - 1);
+                        for (int64_t v = std::max<int64_t>(last + 1, int64_t(x) - 1); v <= to; ++v)
+                            if (!here[v]) fill(uint32_t(v));  // a new neighbour is filled
+                        last = std::max<int64_t>(last, to);
+                    }
+                    continue;
+                }
                 for (uint32_t x = 0; x < W; ++x) {
                     if (x % 8 == 0 && x + 8 <= W) {
                         if (all_filled(here + x) ||
@@ -464,23 +524,7 @@ void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRo
                     const uint32_t xa = x > 0 ? x - 1 : x, xb = x + 1 < W ? x + 1 : x;
                     bool any = false;
                     for (uint32_t nx = xa; nx <= xb && !any; ++nx) any = filled_at(nx);
-                    if (!any) continue;
-                    std::fill(sum, sum + C, 0.0f);
-                    uint32_t n = 0;
-                    for (int dy = -1; dy <= 1; ++dy) {
-                        for (int dx = -1; dx <= 1; ++dx) {
-                            const int64_t nx = int64_t(x) + dx, ny = int64_t(y) + dy;
-                            if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= W || ny >= H)
-                                continue;
-                            if (!state[size_t(ny) * W + size_t(nx)]) continue;
-                            for (uint32_t c = 0; c < C; ++c)
-                                sum[c] += image.at(uint32_t(nx), uint32_t(ny), c);
-                            ++n;
-                        }
-                    }
-                    for (uint32_t c = 0; c < C; ++c) sum[c] /= float(n);
-                    rows[y].x.push_back(x);
-                    rows[y].value.insert(rows[y].value.end(), sum, sum + C);
+                    if (any) fill(x);
                 }
             }
         });
@@ -488,7 +532,6 @@ void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRo
                       [&](const tbb::blocked_range<uint32_t>& r) {
                           for (uint32_t y = r.begin(); y != r.end(); ++y) {
                               const DilatedRow& row = rows[y];
-                              changed[y] = !row.x.empty();
                               for (size_t k = 0; k < row.x.size(); ++k) {
                                   state[size_t(y) * W + row.x[k]] = 1;
                                   copy_channels(&row.value[k * C], C, &image.at(row.x[k], y, 0));
@@ -677,7 +720,7 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     allocation.wait();
     std::vector<const StashedTile*> stashed;
     for (const Scratch& own : scratch)
-        for (const StashedTile& t : own.stash) stashed.push_back(&t);
+        for (const StashedTile& stashed_tile : own.stash) stashed.push_back(&stashed_tile);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, stashed.size(), 4),
                       [&](const tbb::blocked_range<size_t>& r) {
                           for (size_t i = r.begin(); i != r.end(); ++i)
@@ -685,10 +728,10 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                                            stashed[i]->values);
                       });
 
-    std::vector<DilatedRow> dilated_rows;
-    std::vector<uint8_t> changed_rows;
+    std::vector<DilatedRow> dilated_rows, previous_rows;
     for (uint32_t pass = 0; pass < options.gutter; ++pass) {
-        dilate(result.image, gutter_state, dilated_rows, changed_rows);
+        dilate(result.image, gutter_state, dilated_rows, previous_rows);
+        std::swap(dilated_rows, previous_rows);
         if (options.progress && !options.progress(num_tiles + pass + 1, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
     }
