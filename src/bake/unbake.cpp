@@ -26,6 +26,10 @@
 #include <string>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 #include "cage_uvs.hpp"
 #include "meshcolors/core/error.hpp"
 
@@ -540,6 +544,22 @@ void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRo
                       });
 }
 
+/// `v` resized to n zeros. Where the system can, the memory is first asked for in huge
+/// pages (2 MB on x86-64) before it is written: zeroing a new allocation is mostly the
+/// kernel's page faults (one per 4 KB page otherwise, 12,800 for a 2048^2 RGB float image).
+template <typename T>
+void zeroed(std::vector<T>& v, size_t n) {
+    v.clear();
+    v.reserve(n);
+#ifdef MADV_HUGEPAGE
+    const uintptr_t huge = uintptr_t(2) << 20;
+    const uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + huge - 1) & ~(huge - 1);
+    const uintptr_t end = (reinterpret_cast<uintptr_t>(v.data() + n)) & ~(huge - 1);
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+    v.assign(n, T(0));
+}
+
 /// Waits for a task group on every way out of a scope: an exception thrown before the
 /// group is waited for must not leave its task running on the stack's objects (its own
 /// exception, if any, has been or will be thrown by the explicit wait()).
@@ -578,9 +598,9 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     tbb::task_group allocation;
     std::atomic<bool> ready{false};
     allocation.run([&] {
-        result.image.pixels.assign(size_t(W) * H * colors.channels(), 0.0f);
-        result.covered.assign(size_t(W) * H, 0);
-        if (options.gutter > 0) gutter_state.assign(size_t(W) * H, 0);
+        zeroed(result.image.pixels, size_t(W) * H * colors.channels());
+        zeroed(result.covered, size_t(W) * H);
+        if (options.gutter > 0) zeroed(gutter_state, size_t(W) * H);
         ready.store(true, std::memory_order_release);
     });
     const WaitOnExit wait_on_exit{allocation};
