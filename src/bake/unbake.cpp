@@ -345,39 +345,48 @@ struct Raster {
         std::fill(tile.set, tile.set + kTile * kTile, uint8_t(0));
         for (uint64_t k = 0; k < count; ++k)
             draw_strip(strips[tile_strips[k]], tile.x0, tile.y0, x1, y1, tile);
-        points.clear();
-        texels.clear();
+        // The covered texels' face points and positions, listed in texel order (buffers of a
+        // whole tile, sized once per worker: no growth or zero-filling per tile).
+        const uint32_t channels = colors.channels();
+        points.resize(kTile * kTile);
+        texels.resize(kTile * kTile);
+        values.resize(size_t(kTile) * kTile * channels);
+        FacePoint* listed = points.data();
+        uint32_t* position = texels.data();
+        uint32_t n = 0;
         for (uint32_t at = 0; at < kTile * kTile; ++at) {
             if (at % 8 == 0 && all_empty(&tile.set[at])) {  // 8 texels no patch covers
                 at += 7;
                 continue;
             }
             if (!tile.set[at]) continue;
-            points.push_back(tile.point[at]);
-            texels.push_back(at);
+            listed[n] = tile.point[at];
+            position[n] = at;
+            ++n;
         }
-        if (points.empty()) return 0;
-        const uint32_t channels = colors.channels();
-        values.resize(points.size() * channels);
-        evaluate(colors, points, filter, values.data());
-        if (ready.load(std::memory_order_acquire))
-            write(tile.x0, tile.y0, texels, values);
-        else
-            stash.push_back({tile.x0, tile.y0, texels, values});
-        return uint32_t(texels.size());
+        if (n == 0) return 0;
+        evaluate(colors, Span<const FacePoint>(listed, n), filter, values.data());
+        if (ready.load(std::memory_order_acquire)) {
+            write(tile.x0, tile.y0, position, values.data(), n);
+        } else {
+            stash.push_back({tile.x0, tile.y0, std::vector<uint32_t>(position, position + n),
+                             std::vector<float>(values.data(), values.data() + n * channels)});
+        }
+        return n;
     }
 
-    /// The values of a tile's covered texels (numbered within the tile) into the image, and
-    /// the texels into both masks.
-    void write(int64_t x0, int64_t y0, const std::vector<uint32_t>& texels,
-               const std::vector<float>& values) const {
+    /// The values of n covered texels of a tile (numbered within the tile) into the image,
+    /// and the texels into both masks.
+    void write(int64_t x0, int64_t y0, const uint32_t* texels, const float* values,
+               size_t n) const {
         const uint32_t channels = colors.channels();
-        for (size_t n = 0; n < texels.size(); ++n) {
-            const uint32_t x = uint32_t(x0) + texels[n] % kTile;
-            const uint32_t y = uint32_t(y0) + texels[n] / kTile;
-            copy_channels(&values[n * channels], channels, &image.at(x, y, 0));
+        const bool gutter = !state.empty();
+        for (size_t k = 0; k < n; ++k) {
+            const uint32_t x = uint32_t(x0) + texels[k] % kTile;
+            const uint32_t y = uint32_t(y0) + texels[k] / kTile;
+            copy_channels(&values[k * channels], channels, &image.at(x, y, 0));
             covered[size_t(y) * width + x] = 1;
-            if (!state.empty()) state[size_t(y) * width + x] = 1;
+            if (gutter) state[size_t(y) * width + x] = 1;
         }
     }
 };
@@ -744,8 +753,9 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     tbb::parallel_for(tbb::blocked_range<size_t>(0, stashed.size(), 4),
                       [&](const tbb::blocked_range<size_t>& r) {
                           for (size_t i = r.begin(); i != r.end(); ++i)
-                              raster.write(stashed[i]->x0, stashed[i]->y0, stashed[i]->texels,
-                                           stashed[i]->values);
+                              raster.write(stashed[i]->x0, stashed[i]->y0,
+                                           stashed[i]->texels.data(), stashed[i]->values.data(),
+                                           stashed[i]->texels.size());
                       });
 
     std::vector<DilatedRow> dilated_rows, previous_rows;
