@@ -15,6 +15,16 @@
 // docs/performance.md compares builds with medians of repetitions, the binaries alternating
 // (--benchmark_repetitions=5 --benchmark_report_aggregates_only=true), and dense sets on
 // methods 0 and 3 only (the general path takes seconds per dense batch).
+//
+// BM_EvalCow: a uniform triangle layout, the spot cow (data/spot/cow.obj, 5,856 triangles)
+// at R = 16, u8 RGB (766,944 colors, 2.3 MB), "general" against evaluate's default
+// ("automatic": the one-pass UniformTriangles kernel). Point sets: the unbake's batches
+// (a 12-step grid in every face, 78 points a face, three neighbouring faces drawn row by
+// row as texels of a tile in scanline order are, so runs of 1 to 12 points on one face;
+// evaluated 936 points, twelve faces, a call), and 2^18 random points over all faces in one
+// call, random order:
+//
+//   taskset -c 1 build/bench/eval_bench --benchmark_filter=BM_EvalCow --benchmark_min_time=0.3
 
 #include <benchmark/benchmark.h>
 
@@ -27,6 +37,7 @@
 #include "bench_torus.hpp"
 #include "meshcolors/core/evaluate.hpp"
 #include "meshcolors/core/mesh_colors.hpp"
+#include "meshcolors/io/mesh_file.hpp"
 
 using namespace meshcolors;
 
@@ -128,8 +139,7 @@ enum Method { kTexture2D = 0, kGeneral = 1, kAsGiven = 2, kAutomatic = 3 };
 
 // Evaluation as it was before the fast paths (8307474): every point validated, then
 // color_weights for every point and the weighted sum (u8 through the same table).
-void general_path(const MeshColors& mc, const std::vector<FacePoint>& pts, Filter filter,
-                  float* out) {
+void general_path(const MeshColors& mc, Span<const FacePoint> pts, Filter filter, float* out) {
     for (size_t i = 0; i < pts.size(); ++i) validate_point(mc.layout(), pts[i], i);
     const uint8_t* bytes = mc.colors().data();
     ColorWeights w;
@@ -185,5 +195,78 @@ void EvalArgs(benchmark::internal::Benchmark* b) {
     b->ArgNames({"method", "linear", "points"})->Unit(benchmark::kMillisecond);
 }
 BENCHMARK(BM_Eval)->Apply(EvalArgs);
+
+// ---- a uniform triangle layout: the cow at R = 16 ----
+
+const MeshColors& cow_colors() {
+    static const MeshColors mc = [] {
+        const Cage cage = io::read_cage(std::string(MESHCOLORS_DATA_DIR) + "/spot/cow.obj");
+        const auto t = std::make_shared<const Topology>(cage.topology());
+        MeshColors m(ColorLayout::uniform(t, 16), 3, ColorType::u8);
+        std::mt19937_64 rng(9);
+        uint8_t* bytes = m.colors().data();
+        for (size_t i = 0; i < m.colors().size_bytes(); ++i) bytes[i] = uint8_t(rng());
+        return m;
+    }();
+    return mc;
+}
+
+enum CowSet { kTiles = 0, kCowRandom = 1 };
+constexpr uint32_t kGrid = 12;        // grid steps per face side: 78 points a face
+constexpr uint32_t kFacesAcross = 3;  // faces drawn side by side, row by row
+constexpr uint32_t kBatchFaces = 12;  // faces per evaluate call (936 points)
+
+const std::vector<FacePoint>& cow_points(int set) {
+    static std::vector<FacePoint> sets[2];
+    std::vector<FacePoint>& pts = sets[set];
+    if (!pts.empty()) return pts;
+    const uint32_t F = cow_colors().layout().topology().num_faces();
+    if (set == kTiles) {
+        for (uint32_t f0 = 0; f0 < F; f0 += kFacesAcross)
+            for (uint32_t j = 0; j < kGrid; ++j)
+                for (uint32_t f = f0; f < std::min(F, f0 + kFacesAcross); ++f)
+                    for (uint32_t i = 0; i + j < kGrid; ++i)
+                        pts.push_back({f, 0, (float(i) + 1.0f / 3.0f) / float(kGrid),
+                                       (float(j) + 1.0f / 3.0f) / float(kGrid)});
+        return pts;
+    }
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> d(0.0f, 1.0f);
+    pts.resize(1 << 18);
+    for (auto& p : pts) {
+        p = {uint32_t(rng() % F), 0, d(rng), d(rng)};
+        if (p.u + p.v > 1.0f) p = {p.face, 0, 1.0f - p.u, 1.0f - p.v};
+    }
+    return pts;
+}
+
+// range(0): method (kGeneral or kAutomatic), range(1): 1 linear / 0 nearest, range(2): set.
+void BM_EvalCow(benchmark::State& state) {
+    const int method = int(state.range(0));
+    const Filter filter = state.range(1) ? Filter::linear : Filter::nearest;
+    const int set = int(state.range(2));
+    const std::vector<FacePoint>& pts = cow_points(set);
+    const MeshColors& mc = cow_colors();
+    const size_t batch = set == kTiles ? size_t(kBatchFaces) * kGrid * (kGrid + 1) / 2 : pts.size();
+    std::vector<float> out(pts.size() * 3);
+    for (auto _ : state) {
+        for (size_t begin = 0; begin < pts.size(); begin += batch) {
+            const Span<const FacePoint> b(pts.data() + begin, std::min(batch, pts.size() - begin));
+            if (method == kGeneral)
+                general_path(mc, b, filter, &out[begin * 3]);
+            else
+                evaluate(mc, b, filter, &out[begin * 3]);
+        }
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["ns/point"] = benchmark::Counter(
+        double(pts.size()) * 1e-9,
+        benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_EvalCow)
+    ->ArgsProduct({{kGeneral, kAutomatic}, {1, 0}, {kTiles, kCowRandom}})
+    ->ArgNames({"method", "linear", "points"})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

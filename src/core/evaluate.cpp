@@ -485,19 +485,40 @@ void accumulate(const ColorWeights& w, uint32_t channels, Read read, float* out)
 
 // Where border lattice point (i, j) of a quad of lattice resolution L is: corner vertex k
 // (s = 0), or step s (1 .. L-1, in the face's direction) along the face's edge k, which
-// runs from corner k to corner k + 1. The fast path and the uniform-quad kernel name the
-// colors of a quad's border through it.
-struct QuadBorderPoint {
+// runs from corner k to corner k + 1. The fast path and the uniform kernels name the
+// colors of a face's border through it (tri_border_point for triangles).
+struct BorderPoint {
     uint32_t k, s;
 };
-inline QuadBorderPoint quad_border_point(uint32_t L, uint32_t i, uint32_t j) {
+inline BorderPoint quad_border_point(uint32_t L, uint32_t i, uint32_t j) {
     if (j == 0)
-        return i == 0 ? QuadBorderPoint{0, 0}
-                      : (i == L ? QuadBorderPoint{1, 0} : QuadBorderPoint{0, i});
+        return i == 0 ? BorderPoint{0, 0} : (i == L ? BorderPoint{1, 0} : BorderPoint{0, i});
     if (j == L)
-        return i == L ? QuadBorderPoint{2, 0}
-                      : (i == 0 ? QuadBorderPoint{3, 0} : QuadBorderPoint{2, L - i});
-    return i == L ? QuadBorderPoint{1, j} : QuadBorderPoint{3, L - j};
+        return i == L ? BorderPoint{2, 0} : (i == 0 ? BorderPoint{3, 0} : BorderPoint{2, L - i});
+    return i == L ? BorderPoint{1, j} : BorderPoint{3, L - j};
+}
+
+// The same for border lattice point (i, j) (i + j <= L) of a triangle of resolution L: edge
+// 0 runs from corner 0 along v = 0, edge 1 from corner 1 along u + v = 1, edge 2 from corner
+// 2 along u = 0.
+inline BorderPoint tri_border_point(uint32_t L, uint32_t i, uint32_t j) {
+    if (j == 0)
+        return i == 0 ? BorderPoint{0, 0} : (i == L ? BorderPoint{1, 0} : BorderPoint{0, i});
+    if (i + j == L) return j == L ? BorderPoint{2, 0} : BorderPoint{1, j};
+    return BorderPoint{2, L - j};
+}
+
+// The vertex or edge color at border point b of a face of a uniform layout (lattice
+// resolution L, edge colors from edge0 on), named straight from the face's n corner
+// vertices and edges: b.s == 0 reads one corner vertex, else two (whose order is
+// Topology::face_edge_reversed) and one corner edge. The uniform kernels name border
+// colors through it, where a FaceBorder's full load of the face costs more on batches of
+// one point a face (measured on random and sorted batches).
+inline uint64_t corner_border_index(const uint32_t* vertex, const uint32_t* edge, uint32_t n,
+                                    uint64_t edge0, uint32_t L, BorderPoint b) {
+    if (b.s == 0) return vertex[b.k];
+    const bool reversed = vertex[b.k] > vertex[b.k + 1 == n ? 0 : b.k + 1];
+    return edge0 + uint64_t(edge[b.k]) * (L - 1) + (reversed ? L - b.s : b.s) - 1;
 }
 
 // The border colors of one face of a uniform layout (n corners, lattice resolution L), for a
@@ -531,13 +552,13 @@ struct FaceBorder {
     }
     // The color at border lattice point (i, j) of a quad.
     uint64_t quad(uint32_t L, uint32_t i, uint32_t j) const {
-        const QuadBorderPoint b = quad_border_point(L, i, j);
+        const BorderPoint b = quad_border_point(L, i, j);
         return b.s == 0 ? vertex[b.k] : edge_color(b.k, b.s);
     }
     // The color at border lattice point (i, j) of a triangle (i + j <= L).
     uint64_t triangle(uint32_t L, uint32_t i, uint32_t j) const {
-        if (j == 0) return i == 0 ? vertex[0] : (i == L ? vertex[1] : edge_color(0, i));
-        return i + j == L ? (j == L ? vertex[2] : edge_color(1, j)) : edge_color(2, L - j);
+        const BorderPoint b = tri_border_point(L, i, j);
+        return b.s == 0 ? vertex[b.k] : edge_color(b.k, b.s);
     }
 };
 
@@ -865,21 +886,185 @@ class UniformQuads {
         return i == 0 || j == 0 || i == L || j == L;
     }
 
-    // The vertex or edge color at border lattice point (i, j) of face f, read straight from
-    // the topology: the two or three corners it needs, where a FaceBorder's full load of the
-    // face costs more on batches of one point a face (measured on random and sorted batches).
+    // The vertex or edge color at border lattice point (i, j) of face f, from the topology.
     uint64_t border_index(uint32_t f, uint32_t i, uint32_t j) const {
-        const uint32_t L = L_;
-        const uint32_t* vertex = corner_vertices_ + size_t(f) * 4;
-        const QuadBorderPoint b = quad_border_point(L, i, j);
-        if (b.s == 0) return vertex[b.k];
-        const bool reversed = vertex[b.k] > vertex[(b.k + 1) % 4];  // face_edge_reversed
-        return edge0_ + uint64_t(corner_edges_[size_t(f) * 4 + b.k]) * (L - 1) +
-               (reversed ? L - b.s : b.s) - 1;
+        return corner_border_index(corner_vertices_ + size_t(f) * 4, corner_edges_ + size_t(f) * 4,
+                                   4, edge0_, L_, quad_border_point(L_, i, j));
     }
 
     const uint32_t L_, num_faces_;
     const bool nearest_, tri_pair_;
+    const uint64_t face0_, face_count_, edge0_;
+    const uint32_t* corner_vertices_;
+    const uint32_t* corner_edges_;
+    const uint8_t* colors_;
+    const size_t bytes_per_color_;
+};
+
+// ---- uniform layouts of triangles -----------------------------------------------------------
+//
+// UniformQuads' counterpart for a triangle cage at one resolution R (ColorLayout::
+// uniform_lattice_resolution() with triangle faces, as the cow is): one pass, each point
+// checked as validate_point would, its cell found with tri_cell, its corners and weights
+// listed with tri_corners / tri_nearest and summed in that order in registers. Interior
+// corners are named from the face's color offset and the triangular row numbering of
+// ColorLayout::face_color_index (row j holds R - 1 - j colors); border corners (vertex and
+// edge colors) from the face's three corner vertices and edges, as FaceBorder::triangle
+// names them. A uniform layout has no edge correction and no degenerate edge (so a cell's
+// corners are three distinct colors and Acc merges none): the same weights in the same
+// order as the general path, so its bytes. Points exactly on the border (u = 0, v = 0,
+// u + v >= 1) take the general path.
+class UniformTriangles {
+  public:
+    UniformTriangles(const ColorLayout& layout, Filter filter, const uint8_t* colors,
+                     size_t bytes_per_color)
+        : R_(layout.uniform_lattice_resolution()),
+          num_faces_(layout.topology().num_faces()),
+          nearest_(filter == Filter::nearest),
+          face0_(layout.face_color_offset(0)),
+          face_count_(layout.face_color_count(0)),
+          edge0_(layout.topology().num_vertices()),
+          corner_vertices_(layout.topology().corner_vertices().data()),
+          corner_edges_(layout.topology().corner_edges().data()),
+          colors_(colors),
+          bytes_per_color_(bytes_per_color) {}
+
+    // validate_point's test for a face of this layout (NaN fails every comparison).
+    bool valid(const FacePoint& p) const {
+        return p.face < num_faces_ && p.sub == 0 && p.u >= 0.0f && p.u <= 1.0f && p.v >= 0.0f &&
+               p.v <= 1.0f && p.u + p.v <= 1.0f + 1e-6f;
+    }
+
+    // The color at p (a valid point) into out[0 .. channels); false for a point on the
+    // face's border. kU8: zero weights are added, not skipped, as in UniformQuads (every
+    // term is then +0 or a finite value and +0 changes no bit of a sum that started at +0);
+    // f16 and f32 colors may be -0 or infinite, so there a zero weight is skipped as Acc
+    // skips it.
+    template <uint32_t kFixed, bool kU8, typename Read>
+    bool eval(const FacePoint& p, uint32_t channels, Read read, float* out) const {
+        const float u = p.u, v = p.v;
+        if (v == 0.0f || u == 0.0f || u + v >= 1.0f) return false;
+        const uint32_t ch = kFixed != 0 ? kFixed : channels;
+        float sum[kFixed != 0 ? kFixed : kMaxChannels];
+        for (uint32_t c = 0; c < ch; ++c) sum[c] = 0.0f;
+        auto add = [&](uint64_t index, float weight) {
+            if (!kU8 && weight == 0.0f) return;  // as Acc::add
+            for (uint32_t c = 0; c < ch; ++c) sum[c] += weight * read(index, c);
+        };
+        const uint32_t R = R_;
+        const TriCell c = tri_cell(u, v, R);
+        const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
+        auto index = [&](uint32_t i, uint32_t j) {
+            if (i > 0 && j > 0 && i + j < R) return base + row_offset(j) + (i - 1);
+            return border_index(p.face, i, j);
+        };
+        if (nearest_) {
+            uint32_t i, j;
+            tri_nearest(c, i, j);
+            const uint64_t at = index(i, j);
+            if (kU8) {  // 0 + 1 * x is x for every u8 color
+                for (uint32_t k = 0; k < ch; ++k) out[k] = read(at, k);
+                return true;
+            }
+            add(at, 1.0f);
+        } else {
+            const CellCorners k = tri_corners(c);
+            uint64_t a, b, d;  // the corners in k's order
+            const bool interior = c.ci > 0 && c.cj > 0 && c.ci + c.cj + (c.upright ? 1 : 2) < R;
+            if (interior) {
+                const uint64_t row = base + row_offset(c.cj) + (c.ci - 1);  // (ci, cj)
+                const uint64_t next = row + (R - 1 - c.cj);                 // (ci, cj + 1)
+                a = c.upright ? row : next + 1;
+                b = row + 1;
+                d = next;
+            } else {
+                a = index(c.ci + k.di[0], c.cj + k.dj[0]);
+                b = index(c.ci + k.di[1], c.cj + k.dj[1]);
+                d = index(c.ci + k.di[2], c.cj + k.dj[2]);
+            }
+            add(a, k.w[0]);
+            add(b, k.w[1]);
+            add(d, k.w[2]);
+        }
+        for (uint32_t k = 0; k < ch; ++k) out[k] = sum[k];
+        return true;
+    }
+
+    // Software prefetch in two stages, as UniformQuads: the face's corner vertices and edges
+    // where p's cell (or nearest lattice point) reaches the border, then its colors: the two
+    // interior rows around its cell, and the border corners named from the topology.
+    void prefetch_topology(const FacePoint& p) const {
+        if (!(p.face < num_faces_)) return;  // (not validated yet)
+        uint32_t ci, cj;
+        const bool border = nearest_ ? near_point(p, ci, cj) : near_cell(p, ci, cj);
+        if (!border) return;
+        __builtin_prefetch(corner_vertices_ + size_t(p.face) * 3);
+        __builtin_prefetch(corner_edges_ + size_t(p.face) * 3);
+    }
+    void prefetch_colors(const FacePoint& p) const {
+        const uint32_t R = R_;
+        if (!(p.face < num_faces_)) return;  // (not validated yet)
+        const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
+        uint32_t i, j;
+        if (nearest_) {
+            const uint64_t index =
+                near_point(p, i, j) ? border_index(p.face, i, j) : base + row_offset(j) + (i - 1);
+            __builtin_prefetch(colors_ + index * bytes_per_color_);
+            return;
+        }
+        const bool border = near_cell(p, i, j);
+        if (R >= 3) {
+            const uint32_t j0 = std::min<uint32_t>(std::max<uint32_t>(j, 1), R - 2);
+            const uint64_t row = base + row_offset(j0) + (std::max<uint32_t>(i, 1) - 1);
+            __builtin_prefetch(colors_ + row * bytes_per_color_);
+            __builtin_prefetch(colors_ + (row + (R - 1 - j0)) * bytes_per_color_);
+        }
+        if (!border) return;
+        const uint32_t di[3] = {0, 1, 0}, dj[3] = {0, 0, 1};
+        for (uint32_t k = 0; k < 3; ++k) {
+            const uint32_t a = i + di[k], b = j + dj[k];
+            if (a == 0 || b == 0 || a + b >= R)
+                __builtin_prefetch(colors_ +
+                                   border_index(p.face, a, std::min(b, R - a)) * bytes_per_color_);
+        }
+    }
+
+  private:
+    // Colors of a face before interior row j (1 .. R-2), rows j' < j holding R - 1 - j'
+    // (ColorLayout::face_color_index's numbering; below 2^32 for R <= kMaxResolution).
+    uint32_t row_offset(uint32_t j) const {
+        const uint32_t r = j - 1;
+        return r * (R_ - 1) - r * (r + 1) / 2;
+    }
+
+    // The upright cell of p as tri_cell finds it, clamped (p may not be validated yet); true
+    // where that cell reaches the border (a guess for the inverted cells: a prefetch).
+    bool near_cell(const FacePoint& p, uint32_t& ci, uint32_t& cj) const {
+        const uint32_t R = R_;
+        const float x = p.u * float(R), y = p.v * float(R);
+        ci = x > 0.0f ? std::min<uint32_t>(uint32_t(std::min(x, float(R))), R - 1) : 0;
+        cj = y > 0.0f ? std::min<uint32_t>(uint32_t(std::min(y, float(R))), R - 1 - ci) : 0;
+        return ci == 0 || cj == 0 || ci + cj + 2 >= R;
+    }
+
+    // The lattice point nearest to p, rounded (tri_nearest's, nearly always: a prefetch may
+    // guess), clamped to the triangle; true where it is on the border.
+    bool near_point(const FacePoint& p, uint32_t& i, uint32_t& j) const {
+        const uint32_t R = R_;
+        const float x = p.u * float(R) + 0.5f, y = p.v * float(R) + 0.5f;
+        i = x > 0.0f ? std::min<uint32_t>(uint32_t(std::min(x, float(R))), R) : 0;
+        j = y > 0.0f ? std::min<uint32_t>(uint32_t(std::min(y, float(R))), R - i) : 0;
+        return i == 0 || j == 0 || i + j == R;
+    }
+
+    // The vertex or edge color at border lattice point (i, j) of face f, from the topology.
+    uint64_t border_index(uint32_t f, uint32_t i, uint32_t j) const {
+        return corner_border_index(corner_vertices_ + size_t(f) * 3, corner_edges_ + size_t(f) * 3,
+                                   3, edge0_, R_, tri_border_point(R_, i, j));
+    }
+
+    const uint32_t R_, num_faces_;
+    const bool nearest_;
     const uint64_t face0_, face_count_, edge0_;
     const uint32_t* corner_vertices_;
     const uint32_t* corner_edges_;
@@ -957,24 +1142,12 @@ const char* to_string(BatchOrder o) noexcept {
 void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter filter, float* out,
               size_t out_stride, BatchOrder order) {
     const ColorLayout& layout = colors.layout();
-    // Uniform layouts of quads check each point where they reach it (UniformQuads: one pass
-    // over the batch); the others validate the batch first.
-    const bool uniform_quads =
-        layout.uniform_lattice_resolution() != 0 && layout.face_shape(0) == FaceShape::quad;
-    if (uniform_quads) {
-    } else if (layout.uniform_lattice_resolution() != 0) {
-        // Every face is a triangle: a point is valid without looking its face up
-        // (validate_point names the first invalid one).
-        const uint32_t F = layout.topology().num_faces();
-        for (size_t i = 0; i < points.size(); ++i) {
-            const FacePoint& p = points[i];
-            const bool ok = p.face < F && p.sub == 0 && p.u >= 0.0f && p.u <= 1.0f && p.v >= 0.0f &&
-                            p.v <= 1.0f && p.u + p.v <= 1.0f + 1e-6f;
-            if (!ok) validate_point(layout, p, i);
-        }
-    } else {
+    // Uniform layouts check each point where they reach it (UniformQuads, UniformTriangles:
+    // one pass over the batch); the others validate the batch first.
+    const bool uniform = layout.uniform_lattice_resolution() != 0;
+    const bool uniform_quads = uniform && layout.face_shape(0) == FaceShape::quad;
+    if (!uniform)
         for (size_t i = 0; i < points.size(); ++i) validate_point(layout, points[i], i);
-    }
     if (points.empty()) return;
     const ColorBuffer& buf = colors.colors();
     const uint32_t channels = buf.channels();
@@ -985,6 +1158,7 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
     const uint8_t* bytes = buf.data();
     FastPath fast(layout, filter, bytes, buf.bytes_per_color());
     const UniformQuads quads(layout, filter, bytes, buf.bytes_per_color());
+    const UniformTriangles triangles(layout, filter, bytes, buf.bytes_per_color());
     ColorWeights w;
     // Run with the channel count as a constant where it is a common one (1, 3, 4), so the
     // sums unroll; the arithmetic is the same either way.
@@ -994,21 +1168,22 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         const uint32_t ch = kFixed != 0 ? kFixed : channels;
         constexpr size_t D = kPrefetchDistance;
         // Visits m points in order: at(k) is the k-th, out_at(k) where its color goes;
-        // `checked`: validated already (else k names it). Software prefetch for the points
-        // D (and, for the topology of uniform quads, 2D) ahead, unless the point before is
-        // on the same face (dense batches in face order: its colors are on their way or
-        // cached already, and a prefetch per point measured 15-25% slower there).
-        auto visit = [&](auto quads_tag, size_t m, auto at, auto out_at, bool checked) {
+        // `checked`: validated already (else k names it). `kernel`: the one-pass kernel of a
+        // uniform layout, or null for FastPath. Software prefetch for the points D (and, for
+        // the topology of the one-pass kernels, 2D) ahead, unless the point before is on the
+        // same face (dense batches in face order: its colors are on their way or cached
+        // already, and a prefetch per point measured 15-25% slower there).
+        auto visit = [&](const auto* kernel, size_t m, auto at, auto out_at, bool checked) {
             auto new_face = [&](size_t k) { return at(k).face != at(k - 1).face; };
             for (size_t k = 0; k < m; ++k) {
                 const FacePoint& p = at(k);
                 float* o = out_at(k);
-                if constexpr (decltype(quads_tag)::value) {
+                if constexpr (!std::is_same_v<decltype(kernel), const FastPath*>) {
                     if (k + 2 * D < m && new_face(k + 2 * D))
-                        quads.prefetch_topology(at(k + 2 * D));
-                    if (k + D < m && new_face(k + D)) quads.prefetch_colors(at(k + D));
-                    if (!checked && !quads.valid(p)) validate_point(layout, p, k);
-                    if (quads.template eval<kFixed, kU8>(p, ch, read, o)) continue;
+                        kernel->prefetch_topology(at(k + 2 * D));
+                    if (k + D < m && new_face(k + D)) kernel->prefetch_colors(at(k + D));
+                    if (!checked && !kernel->valid(p)) validate_point(layout, p, k);
+                    if (kernel->template eval<kFixed, kU8>(p, ch, read, o)) continue;
                     color_weights(layout, p, filter, w);
                 } else {
                     if (k + D < m && new_face(k + D)) fast.prefetch(at(k + D));
@@ -1017,11 +1192,11 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
                 accumulate(w, ch, read, o);
             }
         };
-        auto run_order = [&](auto quads_tag) {
+        auto run_order = [&](const auto* kernel) {
+            constexpr bool kOnePass = !std::is_same_v<decltype(kernel), const FastPath*>;
             if (order != BatchOrder::by_face) {
                 visit(
-                    quads_tag, points.size(),
-                    [&](size_t k) -> const FacePoint& { return points[k]; },
+                    kernel, points.size(), [&](size_t k) -> const FacePoint& { return points[k]; },
                     [&](size_t k) { return out + k * out_stride; }, false);
                 return;
             }
@@ -1031,20 +1206,22 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
                 const size_t m = std::min(kGroupChunk, points.size() - begin);
                 group_by_face(points.data() + begin, m, layout.topology().num_faces(), start,
                               grouped, [&](const FacePoint& p, size_t i) {
-                                  if (decltype(quads_tag)::value && !quads.valid(p))
-                                      validate_point(layout, p, begin + i);
+                                  if constexpr (kOnePass)
+                                      if (!kernel->valid(p)) validate_point(layout, p, begin + i);
                               });
                 float* chunk_out = out + begin * out_stride;
                 visit(
-                    quads_tag, m, [&](size_t k) -> const FacePoint& { return grouped[k].point; },
+                    kernel, m, [&](size_t k) -> const FacePoint& { return grouped[k].point; },
                     [&](size_t k) { return chunk_out + size_t(grouped[k].index) * out_stride; },
                     true);
             }
         };
         if (uniform_quads)
-            run_order(std::true_type{});
+            run_order(&quads);
+        else if (uniform)
+            run_order(&triangles);
         else
-            run_order(std::false_type{});
+            run_order(static_cast<const FastPath*>(&fast));
     };
     auto run = [&](auto read, auto u8) {
         switch (channels) {

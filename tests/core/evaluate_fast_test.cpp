@@ -103,10 +103,12 @@ void expect_same_bytes(const std::vector<float>& want, const std::vector<float>&
 
 // The fast path against the general path, bit for bit, on every bundled cage: uniform
 // layouts (every cell fast) and mixed ones (interior cells fast), both positionings and
-// divisions, u8 / f16 / f32, 1 and 3 channels, both filters, every batch order.
+// divisions, u8 / f16 / f32, 1 to 5 channels, both filters, every batch order. Uniform
+// layouts of quads and of triangles (loop_* shapes, triangulated cages, the cow) take the
+// one-pass kernels; both are counted.
 TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
     std::mt19937 rng(2026);
-    uint64_t points = 0, uniform_layouts = 0, uniform_quads = 0;
+    uint64_t points = 0, uniform_layouts = 0, uniform_quads = 0, uniform_triangles = 0;
     const uint32_t resolutions[] = {1, 2, 3, 4, 5, 8};
     for (const auto& c : loaded_cages()) {
         SCOPED_TRACE(c.name);
@@ -118,7 +120,8 @@ TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
                           : testing::random_layout(c.topology, rng, 9, false, trial == 5, pos, div);
             if (l.uniform_lattice_resolution() != 0) {
                 ++uniform_layouts;
-                if (l.face_shape(0) == FaceShape::quad) ++uniform_quads;  // one-pass kernel
+                if (l.face_shape(0) == FaceShape::quad) ++uniform_quads;  // one-pass kernels
+                if (l.face_shape(0) == FaceShape::triangle) ++uniform_triangles;
             }
             const std::vector<FacePoint> pts = test_points(l, rng);
             // The same points in face order (runs of points on one face, as dense batches
@@ -130,7 +133,8 @@ TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
             std::vector<FacePoint> sorted(pts.size());
             for (size_t i = 0; i < perm.size(); ++i) sorted[i] = pts[perm[i]];
             for (ColorType type : {ColorType::u8, ColorType::f16, ColorType::f32}) {
-                const uint32_t channels = rng() % 4 == 0 ? 1 : 3;
+                const uint32_t channel_counts[] = {1, 2, 3, 3, 4, 5};
+                const uint32_t channels = channel_counts[rng() % 6];
                 const MeshColors mc = wide_colors(l, channels, type, rng);
                 for (Filter filter : {Filter::linear, Filter::nearest}) {
                     SCOPED_TRACE(std::string(to_string(filter)) + ", " + to_string(pos) + ", " +
@@ -160,12 +164,14 @@ TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
     }
     EXPECT_GT(uniform_layouts, 200u);
     EXPECT_GT(uniform_quads, 50u);
+    EXPECT_GT(uniform_triangles, 30u);
     EXPECT_GT(points, 1000000u);
 }
 
-// Uniform layouts of quads check each point in the pass that evaluates it (and prefetch
-// points they have not checked yet): whatever the order, the error names the first invalid
-// point in input order and says what is wrong with it, on every all-quad cage.
+// Uniform layouts of quads and of triangles check each point in the pass that evaluates it
+// (and prefetch points they have not checked yet): whatever the order, the error names the
+// first invalid point in input order and says what is wrong with it, on every all-quad and
+// all-triangle cage (a triangle's u + v beyond 1 + 1e-6 too).
 TEST(EvaluateFast, OnePassValidationNamesTheFirstInvalidPoint) {
     const float nan = std::nanf("");
     const std::vector<std::pair<FacePoint, std::string>> cases = {
@@ -175,20 +181,27 @@ TEST(EvaluateFast, OnePassValidationNamesTheFirstInvalidPoint) {
         {{0, 0, 0.1f, -INFINITY}, "finite"},
         {{0, 0, -0.5f, 0.1f}, "[0, 1]"},
         {{0, 0, 0.5f, 1.5f}, "[0, 1]"},
+        {{0, 0, 0.7f, 0.7f}, "u + v must be at most 1"},
+        {{0, 0, 0.5f, 0.500003f}, "u + v must be at most 1"},
     };
     std::mt19937 rng(77);
     std::uniform_real_distribution<float> d(0.0f, 1.0f);
-    size_t cages = 0;
+    size_t quad_cages = 0, triangle_cages = 0;
     for (const auto& c : loaded_cages()) {
         const ColorLayout l = ColorLayout::uniform(c.topology, 1 + rng() % 5);
-        if (l.uniform_lattice_resolution() == 0 || l.face_shape(0) != FaceShape::quad) continue;
+        if (l.uniform_lattice_resolution() == 0) continue;
+        const bool tri = l.face_shape(0) == FaceShape::triangle;
         SCOPED_TRACE(c.name);
-        ++cages;
+        ++(tri ? triangle_cages : quad_cages);
         const MeshColors mc(l, 3, ColorType::u8);
         const uint32_t F = c.topology->num_faces();
         for (const auto& [bad, expect] : cases) {
+            if (!tri && bad.u + bad.v > 1.0f && bad.u <= 1.0f && bad.v <= 1.0f) continue;  // valid
             std::vector<FacePoint> pts(3000);
-            for (auto& p : pts) p = {uint32_t(rng() % F), 0, d(rng), d(rng)};
+            for (auto& p : pts) {
+                p = {uint32_t(rng() % F), 0, d(rng), d(rng)};
+                if (tri && p.u + p.v > 1.0f) p = {p.face, 0, 1.0f - p.u, 1.0f - p.v};
+            }
             const size_t first = 1000 + rng() % 1000;
             pts[first] = bad;
             pts[first + 1 + rng() % 500] = {F, 0, 0.5f, 0.5f};  // a later invalid point
@@ -208,7 +221,8 @@ TEST(EvaluateFast, OnePassValidationNamesTheFirstInvalidPoint) {
             }
         }
     }
-    EXPECT_GT(cages, 10u);
+    EXPECT_GT(quad_cages, 10u);
+    EXPECT_GT(triangle_cages, 10u);
 }
 
 // A batch large enough for BatchOrder::automatic to group it (a 256 x 256 quad torus at

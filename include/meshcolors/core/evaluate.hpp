@@ -74,8 +74,8 @@ const char* to_string(BatchOrder o) noexcept;
 
 /// Evaluates `points` into `out`: point i's channel c goes to out[i * out_stride + c]
 /// (out_stride 0 means channels()). Throws invalid_argument naming the first invalid point
-/// (in input order; what `out` holds then is unspecified): uniform layouts of quads check
-/// each point in the pass that evaluates it, other layouts validate the batch first.
+/// (in input order; what `out` holds then is unspecified): uniform layouts (quads, triangles)
+/// check each point in the pass that evaluates it, other layouts validate the batch first.
 /// Evaluates without allocating (BatchOrder::by_face allocates its scratch once per call).
 /// Same bytes as color_weights() followed by the weighted sum in weight order, for every
 /// point, whatever the order: interior cells of quads and triangles (every cell in a
