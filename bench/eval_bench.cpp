@@ -198,17 +198,24 @@ BENCHMARK(BM_Eval)->Apply(EvalArgs);
 
 // ---- a uniform triangle layout: the cow at R = 16 ----
 
-const MeshColors& cow_colors() {
-    static const MeshColors mc = [] {
+// The cow's colors at R = 16 (as the unbake benchmark's) or 64 (36 MB: beyond a core's
+// caches).
+const MeshColors& cow_colors(uint32_t resolution) {
+    static const auto topology = [] {
         const Cage cage = io::read_cage(std::string(MESHCOLORS_DATA_DIR) + "/spot/cow.obj");
-        const auto t = std::make_shared<const Topology>(cage.topology());
-        MeshColors m(ColorLayout::uniform(t, 16), 3, ColorType::u8);
+        return std::make_shared<const Topology>(cage.topology());
+    }();
+    auto make = [&] {
+        MeshColors m(ColorLayout::uniform(topology, resolution), 3, ColorType::u8);
         std::mt19937_64 rng(9);
         uint8_t* bytes = m.colors().data();
         for (size_t i = 0; i < m.colors().size_bytes(); ++i) bytes[i] = uint8_t(rng());
         return m;
-    }();
-    return mc;
+    };
+    static std::unique_ptr<MeshColors> at16, at64;
+    std::unique_ptr<MeshColors>& mc = resolution == 16 ? at16 : at64;
+    if (!mc) mc = std::make_unique<MeshColors>(make());
+    return *mc;
 }
 
 enum CowSet { kTiles = 0, kCowRandom = 1 };
@@ -220,7 +227,7 @@ const std::vector<FacePoint>& cow_points(int set) {
     static std::vector<FacePoint> sets[2];
     std::vector<FacePoint>& pts = sets[set];
     if (!pts.empty()) return pts;
-    const uint32_t F = cow_colors().layout().topology().num_faces();
+    const uint32_t F = cow_colors(16).layout().topology().num_faces();
     if (set == kTiles) {
         for (uint32_t f0 = 0; f0 < F; f0 += kFacesAcross)
             for (uint32_t j = 0; j < kGrid; ++j)
@@ -240,13 +247,14 @@ const std::vector<FacePoint>& cow_points(int set) {
     return pts;
 }
 
-// range(0): method (kGeneral or kAutomatic), range(1): 1 linear / 0 nearest, range(2): set.
+// range(0): method (kGeneral, kAsGiven or kAutomatic), range(1): 1 linear / 0 nearest, range(2):
+// set, range(3): resolution.
 void BM_EvalCow(benchmark::State& state) {
     const int method = int(state.range(0));
     const Filter filter = state.range(1) ? Filter::linear : Filter::nearest;
     const int set = int(state.range(2));
     const std::vector<FacePoint>& pts = cow_points(set);
-    const MeshColors& mc = cow_colors();
+    const MeshColors& mc = cow_colors(uint32_t(state.range(3)));
     const size_t batch = set == kTiles ? size_t(kBatchFaces) * kGrid * (kGrid + 1) / 2 : pts.size();
     std::vector<float> out(pts.size() * 3);
     for (auto _ : state) {
@@ -255,7 +263,8 @@ void BM_EvalCow(benchmark::State& state) {
             if (method == kGeneral)
                 general_path(mc, b, filter, &out[begin * 3]);
             else
-                evaluate(mc, b, filter, &out[begin * 3]);
+                evaluate(mc, b, filter, &out[begin * 3], 0,
+                         method == kAsGiven ? BatchOrder::as_given : BatchOrder::automatic);
         }
         benchmark::DoNotOptimize(out.data());
         benchmark::ClobberMemory();
@@ -265,8 +274,8 @@ void BM_EvalCow(benchmark::State& state) {
         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_EvalCow)
-    ->ArgsProduct({{kGeneral, kAutomatic}, {1, 0}, {kTiles, kCowRandom}})
-    ->ArgNames({"method", "linear", "points"})
+    ->ArgsProduct({{kGeneral, kAsGiven, kAutomatic}, {1, 0}, {kTiles, kCowRandom}, {16, 64}})
+    ->ArgNames({"method", "linear", "points", "R"})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

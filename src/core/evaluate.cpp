@@ -747,6 +747,8 @@ class UniformQuads {
         return p.face < num_faces_ && p.sub == 0 && p.u >= 0.0f && p.u <= 1.0f && p.v >= 0.0f &&
                p.v <= 1.0f;
     }
+    // Whether evaluate() calls the prefetches below (always: measured on the 1M-quad torus).
+    bool prefetches() const { return true; }
 
     // The color at p (a valid point) into out[0 .. channels); false for a point on the
     // face's border (the general path's). kU8: the colors are u8, so every term of the sum
@@ -901,6 +903,10 @@ class UniformQuads {
     const size_t bytes_per_color_;
 };
 
+// Colors of at least this many bytes are beyond a core's caches: BatchOrder::automatic groups
+// by face only then, and UniformTriangles prefetches only then.
+constexpr size_t kGroupMinColorBytes = size_t(4) << 20;
+
 // ---- uniform layouts of triangles -----------------------------------------------------------
 //
 // UniformQuads' counterpart for a triangle cage at one resolution R (ColorLayout::
@@ -916,18 +922,18 @@ class UniformQuads {
 // u + v >= 1) take the general path.
 class UniformTriangles {
   public:
-    UniformTriangles(const ColorLayout& layout, Filter filter, const uint8_t* colors,
-                     size_t bytes_per_color)
+    UniformTriangles(const ColorLayout& layout, Filter filter, const ColorBuffer& colors)
         : R_(layout.uniform_lattice_resolution()),
           num_faces_(layout.topology().num_faces()),
           nearest_(filter == Filter::nearest),
+          prefetch_(colors.size_bytes() >= kGroupMinColorBytes),
           face0_(layout.face_color_offset(0)),
           face_count_(layout.face_color_count(0)),
           edge0_(layout.topology().num_vertices()),
           corner_vertices_(layout.topology().corner_vertices().data()),
           corner_edges_(layout.topology().corner_edges().data()),
-          colors_(colors),
-          bytes_per_color_(bytes_per_color) {}
+          colors_(colors.data()),
+          bytes_per_color_(colors.bytes_per_color()) {}
 
     // validate_point's test for a face of this layout (NaN fails every comparison).
     bool valid(const FacePoint& p) const {
@@ -935,13 +941,20 @@ class UniformTriangles {
                p.v <= 1.0f && p.u + p.v <= 1.0f + 1e-6f;
     }
 
+    // Whether evaluate() calls the prefetches below: only for colors beyond a core's caches.
+    // Below (the cow at R = 16, 2.3 MB, just beyond the dev VM's 2 MiB L2), prefetching
+    // measured up to 2x slower on random batches and 25% slower on the unbake's; at R = 64
+    // (36 MB) it gains 20% on random batches (docs/performance.md).
+    bool prefetches() const { return prefetch_; }
+
     // The color at p (a valid point) into out[0 .. channels); false for a point on the
     // face's border. kU8: zero weights are added, not skipped, as in UniformQuads (every
     // term is then +0 or a finite value and +0 changes no bit of a sum that started at +0);
     // f16 and f32 colors may be -0 or infinite, so there a zero weight is skipped as Acc
     // skips it.
     template <uint32_t kFixed, bool kU8, typename Read>
-    bool eval(const FacePoint& p, uint32_t channels, Read read, float* out) const {
+    __attribute__((always_inline)) bool eval(const FacePoint& p, uint32_t channels, Read read,
+                                             float* out) const {
         const float u = p.u, v = p.v;
         if (v == 0.0f || u == 0.0f || u + v >= 1.0f) return false;
         const uint32_t ch = kFixed != 0 ? kFixed : channels;
@@ -1064,7 +1077,7 @@ class UniformTriangles {
     }
 
     const uint32_t R_, num_faces_;
-    const bool nearest_;
+    const bool nearest_, prefetch_;
     const uint64_t face0_, face_count_, edge0_;
     const uint32_t* corner_vertices_;
     const uint32_t* corner_edges_;
@@ -1079,10 +1092,9 @@ constexpr size_t kPrefetchDistance = 24;
 constexpr size_t kGroupChunk = size_t(1) << 20;
 // BatchOrder::automatic groups a batch by face when it has at least this many points, at
 // least one for every kGroupFacesPerPoint faces (in a chunk), colors beyond a core's
-// caches, and is not in face order already.
+// caches (kGroupMinColorBytes), and is not in face order already.
 constexpr size_t kGroupMinPoints = 1024;
 constexpr uint64_t kGroupFacesPerPoint = 16;
-constexpr size_t kGroupMinColorBytes = size_t(4) << 20;
 
 // True when the points' faces never decrease (stops at the first that does).
 bool in_face_order(Span<const FacePoint> points) {
@@ -1158,7 +1170,7 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
     const uint8_t* bytes = buf.data();
     FastPath fast(layout, filter, bytes, buf.bytes_per_color());
     const UniformQuads quads(layout, filter, bytes, buf.bytes_per_color());
-    const UniformTriangles triangles(layout, filter, bytes, buf.bytes_per_color());
+    const UniformTriangles triangles(layout, filter, buf);
     ColorWeights w;
     // Run with the channel count as a constant where it is a common one (1, 3, 4), so the
     // sums unroll; the arithmetic is the same either way.
@@ -1175,13 +1187,17 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         // already, and a prefetch per point measured 15-25% slower there).
         auto visit = [&](const auto* kernel, size_t m, auto at, auto out_at, bool checked) {
             auto new_face = [&](size_t k) { return at(k).face != at(k - 1).face; };
+            bool prefetch = true;
+            if constexpr (!std::is_same_v<decltype(kernel), const FastPath*>)
+                prefetch = kernel->prefetches();
             for (size_t k = 0; k < m; ++k) {
                 const FacePoint& p = at(k);
                 float* o = out_at(k);
                 if constexpr (!std::is_same_v<decltype(kernel), const FastPath*>) {
-                    if (k + 2 * D < m && new_face(k + 2 * D))
+                    if (prefetch && k + 2 * D < m && new_face(k + 2 * D))
                         kernel->prefetch_topology(at(k + 2 * D));
-                    if (k + D < m && new_face(k + D)) kernel->prefetch_colors(at(k + D));
+                    if (prefetch && k + D < m && new_face(k + D))
+                        kernel->prefetch_colors(at(k + D));
                     if (!checked && !kernel->valid(p)) validate_point(layout, p, k);
                     if (kernel->template eval<kFixed, kU8>(p, ch, read, o)) continue;
                     color_weights(layout, p, filter, w);

@@ -228,25 +228,39 @@ TEST(EvaluateFast, OnePassValidationNamesTheFirstInvalidPoint) {
 // A batch large enough for BatchOrder::automatic to group it (a 256 x 256 quad torus at
 // R = 8: 12.6 MB of u8 RGB colors; more than one chunk of 2^20 points), in random order
 // and with a strided output: the same bytes as the general path, and nothing written
-// between the strided results.
+// between the strided results. Both positionings, and the torus with every quad split in
+// two triangles (12.6 MB too: UniformTriangles prefetches there).
 TEST(EvaluateFast, GroupedBatchesOnALargeCage) {
     constexpr uint32_t n = 256;
-    std::vector<uint32_t> sizes(n * n, 4), verts;
+    std::vector<uint32_t> sizes(n * n, 4), verts, tri_sizes(2 * n * n, 3), tri_verts;
     auto id = [](uint32_t x, uint32_t y) { return (y % n) * n + (x % n); };
     for (uint32_t y = 0; y < n; ++y)
-        for (uint32_t x = 0; x < n; ++x)
+        for (uint32_t x = 0; x < n; ++x) {
             for (uint32_t v : {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)})
                 verts.push_back(v);
+            for (uint32_t v : {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y), id(x + 1, y + 1),
+                               id(x, y + 1)})
+                tri_verts.push_back(v);
+        }
     const auto t = std::make_shared<const Topology>(Topology::build(n * n, sizes, verts));
+    const auto tris =
+        std::make_shared<const Topology>(Topology::build(n * n, tri_sizes, tri_verts));
     std::mt19937 rng(14);
-    for (Positioning pos : {Positioning::quad, Positioning::triangle_pair}) {
-        MeshColors mc(ColorLayout::uniform(t, 8, pos), 3, ColorType::u8);
+    for (int trial = 0; trial < 3; ++trial) {
+        const bool tri = trial == 2;
+        const Positioning pos = trial == 1 ? Positioning::triangle_pair : Positioning::quad;
+        MeshColors mc(ColorLayout::uniform(tri ? tris : t, 8, pos), 3, ColorType::u8);
+        ASSERT_EQ(mc.layout().uniform_lattice_resolution(), 8u);
         for (size_t i = 0; i < mc.colors().size_bytes(); ++i)
             mc.colors().data()[i] = uint8_t(rng());
         ASSERT_GT(mc.colors().size_bytes(), size_t(4) << 20);
         std::uniform_real_distribution<float> d(0.0f, 1.0f);
         std::vector<FacePoint> pts((1 << 20) + 4099);  // two chunks of BatchOrder::by_face
-        for (auto& p : pts) p = {uint32_t(rng() % t->num_faces()), 0, d(rng), d(rng)};
+        const uint32_t F = mc.layout().topology().num_faces();
+        for (auto& p : pts) {
+            p = {uint32_t(rng() % F), 0, d(rng), d(rng)};
+            if (tri && p.u + p.v > 1.0f) p = {p.face, 0, 1.0f - p.u, 1.0f - p.v};
+        }
         for (Filter filter : {Filter::linear, Filter::nearest}) {
             const std::vector<float> want = general_path(mc, pts, filter);
             const size_t stride = 5;
@@ -259,6 +273,8 @@ TEST(EvaluateFast, GroupedBatchesOnALargeCage) {
                 ASSERT_EQ(out[i * stride + 4], 7.0f);
             }
             expect_same_bytes(want, got, pts, 3, "automatic, strided");
+            expect_same_bytes(want, evaluate(mc, pts, filter, BatchOrder::as_given), pts, 3,
+                              "as-given");
         }
     }
 }
