@@ -512,8 +512,8 @@ inline BorderPoint tri_border_point(uint32_t L, uint32_t i, uint32_t j) {
 // resolution L, edge colors from edge0 on), named straight from the face's n corner
 // vertices and edges: b.s == 0 reads one corner vertex, else two (whose order is
 // Topology::face_edge_reversed) and one corner edge. The uniform kernels name border
-// colors through it, where a FaceBorder's full load of the face costs more on batches of
-// one point a face (measured on random and sorted batches).
+// colors through it, where a per-run table of the face's border colors (eval3's FaceBorder)
+// cost more on batches of one point a face (measured on random and sorted batches).
 inline uint64_t corner_border_index(const uint32_t* vertex, const uint32_t* edge, uint32_t n,
                                     uint64_t edge0, uint32_t L, BorderPoint b) {
     if (b.s == 0) return vertex[b.k];
@@ -521,73 +521,20 @@ inline uint64_t corner_border_index(const uint32_t* vertex, const uint32_t* edge
     return edge0 + uint64_t(edge[b.k]) * (L - 1) + (reversed ? L - b.s : b.s) - 1;
 }
 
-// The border colors of one face of a uniform layout (n corners, lattice resolution L), for a
-// run of points on that face: its corner vertices (the vertex colors) and, per edge k, the
-// color at face-direction step s (1 .. L-1) as base[k] + step[k] * s (Topology::
-// face_edge_reversed decides the sign, read from the corners). Loaded once per run of points
-// on one face where a cell reaches the border, so a border cell costs a few table loads
-// more than an interior one. FastPath names border colors through it; UniformQuads reads
-// the two or three corners it needs from the topology instead (cheaper on runs of one point).
-struct FaceBorder {
-    uint32_t face = kInvalidIndex;
-    uint64_t vertex[4] = {};
-    int64_t base[4] = {}, step[4] = {};
-
-    // corners: the face's corner vertices, edges: its corner edges (n of each); edge0: the
-    // first edge color (the vertex count). Out of line: once per run, and the kernels that
-    // call it stay small enough to inline their corner lookups.
-    __attribute__((noinline)) void load(uint32_t f, const uint32_t* corners, const uint32_t* edges,
-                                        uint32_t n, uint64_t edge0, uint32_t L) {
-        face = f;
-        for (uint32_t k = 0; k < n; ++k) {
-            const bool reversed = corners[k] > corners[k + 1 == n ? 0 : k + 1];
-            vertex[k] = corners[k];
-            const int64_t first = int64_t(edge0 + uint64_t(edges[k]) * (L - 1)) - 1;
-            base[k] = reversed ? first + int64_t(L) : first;
-            step[k] = reversed ? -1 : 1;
-        }
-    }
-    uint64_t edge_color(uint32_t k, uint32_t s) const {
-        return uint64_t(base[k] + step[k] * int64_t(s));
-    }
-    // The color at border lattice point (i, j) of a quad.
-    uint64_t quad(uint32_t L, uint32_t i, uint32_t j) const {
-        const BorderPoint b = quad_border_point(L, i, j);
-        return b.s == 0 ? vertex[b.k] : edge_color(b.k, b.s);
-    }
-    // The color at border lattice point (i, j) of a triangle (i + j <= L).
-    uint64_t triangle(uint32_t L, uint32_t i, uint32_t j) const {
-        const BorderPoint b = tri_border_point(L, i, j);
-        return b.s == 0 ? vertex[b.k] : edge_color(b.k, b.s);
-    }
-};
-
 // ---- the fast path --------------------------------------------------------------------------
 //
-// A point of a quad or a triangle (not on its border) whose cell corners are all stored
-// colors that can be named without ColorLayout::lattice_value: the interior cells of every
-// such face, and every cell when the layout is uniform (ColorLayout::uniform_lattice_resolution:
-// then no edge correction applies anywhere and every border lattice point is a vertex or
-// an edge color at its own step). It adds the general path's corners, with the general
-// path's weights, in its order, through the same Acc, so the weights (and so the bytes)
-// are the general path's. Face data is looked up once per run of points on one face.
+// For layouts that are not uniform (uniform ones take UniformQuads or UniformTriangles): a
+// point of a quad or a triangle (not on its border) whose cell corners are all interior
+// colors, named without ColorLayout::lattice_value. It adds the general path's corners,
+// with the general path's weights, in its order, through the same Acc, so the weights (and
+// so the bytes) are the general path's. Face data is looked up once per run of points on
+// one face.
 class FastPath {
   public:
-    FastPath(const ColorLayout& layout, Filter filter, const uint8_t* colors,
-             size_t bytes_per_color)
+    FastPath(const ColorLayout& layout, Filter filter)
         : l_(layout),
-          t_(layout.topology()),
           nearest_(filter == Filter::nearest),
-          tri_pair_(layout.positioning() == Positioning::triangle_pair),
-          uniform_(layout.uniform_lattice_resolution()),
-          colors_(colors),
-          bytes_per_color_(bytes_per_color) {
-        if (uniform_ != 0) {
-            uniform_shape_ = layout.face_shape(0);
-            face0_ = layout.face_color_offset(0);
-            face_count_ = layout.face_color_count(0);
-        }
-    }
+          tri_pair_(layout.positioning() == Positioning::triangle_pair) {}
 
     // The weights of p (a validated point) into w; false where the general path must
     // compute them.
@@ -622,56 +569,18 @@ class FastPath {
         return true;
     }
 
-    // Software prefetch of the colors of a point that comes a few points later, in uniform
-    // layouts (where their address needs no lookup): the two lattice rows of its cell in a
-    // quad (the face's first colors in a triangle), and its corners where the cell reaches
-    // the face's border.
-    void prefetch(const FacePoint& p) const {
-        const uint32_t L = uniform_;
-        if (L < 2) return;
-        const uint8_t* face =
-            colors_ + (face0_ + uint64_t(p.face) * face_count_) * bytes_per_color_;
-        const uint32_t ci = std::min<uint32_t>(uint32_t(p.u * float(L)), L - 1);
-        const uint32_t cj = std::min<uint32_t>(uint32_t(p.v * float(L)), L - 1);
-        uint32_t n = 3;
-        if (uniform_shape_ == FaceShape::quad) {
-            n = 4;
-            const uint64_t i = std::max<uint32_t>(ci, 1) - 1;
-            const uint64_t j0 = std::max<uint32_t>(cj, 1) - 1;
-            const uint64_t j1 = std::min<uint32_t>(cj + 1, L - 1) - 1;
-            __builtin_prefetch(face + (j0 * (L - 1) + i) * bytes_per_color_);
-            __builtin_prefetch(face + (j1 * (L - 1) + i) * bytes_per_color_);
-        } else {
-            __builtin_prefetch(face);
-            __builtin_prefetch(face + 64);
-        }
-        if (ci == 0 || cj == 0 || ci + 1 == L || cj + 1 == L) {
-            // (Uniform layouts have faces of one size, whose offsets the topology
-            // computes instead of storing: only the corner vertices are loaded.)
-            __builtin_prefetch(t_.corner_vertices().data() + size_t(p.face) * n);
-        }
-    }
-
   private:
     void load_face(uint32_t f) {
         face_ = f;
-        if (uniform_ != 0) {
-            shape_ = uniform_shape_;
-            L_ = uniform_;
-            base_ = face0_ + uint64_t(f) * face_count_;
-            return;
-        }
         shape_ = l_.face_shape(f);
         if (shape_ == FaceShape::divided) return;
         L_ = l_.face_resolution(f);
         base_ = l_.face_color_offset(f);
     }
 
-    // Adds the color at lattice point (i, j) (i + j <= L on a triangle) as lattice_value
-    // names it; false for a border point of a layout that is not uniform. The corners of
-    // one cell are distinct colors (interior colors, or in a uniform layout, which has no
-    // degenerate edge, a vertex and edge colors of two different edges), so Acc needs no
-    // search.
+    // Adds the color at interior lattice point (i, j) (i + j < L on a triangle) as
+    // lattice_value names it; false for a border point. The corners of one cell are distinct
+    // interior colors, so Acc needs no search.
     bool add(uint32_t i, uint32_t j, float weight, Acc& acc) {
         const uint32_t L = L_;
         const bool quad = shape_ == FaceShape::quad;
@@ -681,38 +590,16 @@ class FastPath {
                              weight);
             return true;
         }
-        if (uniform_ == 0) return false;
-        acc.add_distinct(border_index(i, j), weight);
-        return true;
-    }
-
-    // The vertex or edge color at border lattice point (i, j) of a uniform layout's face
-    // (whose faces all have n corners: corner offsets f * n).
-    uint64_t border_index(uint32_t i, uint32_t j) {
-        const bool quad = shape_ == FaceShape::quad;
-        if (border_.face != face_) {
-            const size_t n = quad ? 4 : 3;
-            border_.load(face_, t_.corner_vertices().data() + size_t(face_) * n,
-                         t_.corner_edges().data() + size_t(face_) * n, uint32_t(n),
-                         t_.num_vertices(), L_);
-        }
-        return quad ? border_.quad(L_, i, j) : border_.triangle(L_, i, j);
+        return false;
     }
 
     const ColorLayout& l_;
-    const Topology& t_;
     const bool nearest_, tri_pair_;
-    const uint32_t uniform_;
-    const uint8_t* colors_;
-    const size_t bytes_per_color_;
-    FaceShape uniform_shape_ = FaceShape::quad;
-    uint64_t face0_ = 0, face_count_ = 0;
 
     uint32_t face_ = kInvalidIndex;  // the face loaded last
     FaceShape shape_ = FaceShape::divided;
     uint32_t L_ = 0;
     uint64_t base_ = 0;
-    FaceBorder border_;  // of face_, where loaded
 };
 
 // ---- uniform layouts of quads ---------------------------------------------------------------
@@ -754,8 +641,8 @@ class UniformQuads {
     // face's border (the general path's). kU8: the colors are u8, so every term of the sum
     // is +0 or more and a zero weight's term (+0) changes no bit: it is added instead of
     // skipped (Acc skips it), which leaves the bilinear sum without branches.
-    // Border colors are named straight from the topology (border_index): a FaceBorder per
-    // run of points on one face measured 10-30% slower on random and sorted batches, where
+    // Border colors are named straight from the topology (border_index): a per-run table
+    // of the face's border colors measured 10-30% slower on random and sorted batches, where
     // a run is one point (docs/performance.md, "Nearest and dense batches").
     template <uint32_t kFixed, bool kU8, typename Read>
     bool eval(const FacePoint& p, uint32_t channels, Read read, float* out) const {
@@ -915,8 +802,8 @@ constexpr size_t kGroupMinColorBytes = size_t(4) << 20;
 // listed with tri_corners / tri_nearest and summed in that order in registers. Interior
 // corners are named from the face's color offset and the triangular row numbering of
 // ColorLayout::face_color_index (row j holds R - 1 - j colors); border corners (vertex and
-// edge colors) from the face's three corner vertices and edges, as FaceBorder::triangle
-// names them. A uniform layout has no edge correction and no degenerate edge (so a cell's
+// edge colors) from the face's three corner vertices and edges (tri_border_point,
+// corner_border_index). A uniform layout has no edge correction and no degenerate edge (so a cell's
 // corners are three distinct colors and Acc merges none): the same weights in the same
 // order as the general path, so its bytes. Points exactly on the border (u = 0, v = 0,
 // u + v >= 1) take the general path.
@@ -951,7 +838,8 @@ class UniformTriangles {
     // face's border. kU8: zero weights are added, not skipped, as in UniformQuads (every
     // term is then +0 or a finite value and +0 changes no bit of a sum that started at +0);
     // f16 and f32 colors may be -0 or infinite, so there a zero weight is skipped as Acc
-    // skips it.
+    // skips it. Inlined into evaluate's loop: a call per point measured 15% slower on the
+    // unbake's batches.
     template <uint32_t kFixed, bool kU8, typename Read>
     __attribute__((always_inline)) bool eval(const FacePoint& p, uint32_t channels, Read read,
                                              float* out) const {
@@ -1168,7 +1056,7 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         order = !in_face_order(points) && grouping_pays(colors, points) ? BatchOrder::by_face
                                                                         : BatchOrder::as_given;
     const uint8_t* bytes = buf.data();
-    FastPath fast(layout, filter, bytes, buf.bytes_per_color());
+    FastPath fast(layout, filter);
     const UniformQuads quads(layout, filter, bytes, buf.bytes_per_color());
     const UniformTriangles triangles(layout, filter, buf);
     ColorWeights w;
@@ -1181,19 +1069,20 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         constexpr size_t D = kPrefetchDistance;
         // Visits m points in order: at(k) is the k-th, out_at(k) where its color goes;
         // `checked`: validated already (else k names it). `kernel`: the one-pass kernel of a
-        // uniform layout, or null for FastPath. Software prefetch for the points D (and, for
-        // the topology of the one-pass kernels, 2D) ahead, unless the point before is on the
-        // same face (dense batches in face order: its colors are on their way or cached
-        // already, and a prefetch per point measured 15-25% slower there).
+        // uniform layout, or a FastPath pointer standing for `fast` (validated points, the
+        // two-pass path). The kernels prefetch (where they say it pays) for the points D
+        // ahead, and their topology 2D ahead, unless the point before is on the same face
+        // (dense batches in face order: its colors are on their way or cached already, and a
+        // prefetch per point measured 15-25% slower there).
         auto visit = [&](const auto* kernel, size_t m, auto at, auto out_at, bool checked) {
+            constexpr bool kOnePass = !std::is_same_v<decltype(kernel), const FastPath*>;
             auto new_face = [&](size_t k) { return at(k).face != at(k - 1).face; };
-            bool prefetch = true;
-            if constexpr (!std::is_same_v<decltype(kernel), const FastPath*>)
-                prefetch = kernel->prefetches();
+            bool prefetch = false;
+            if constexpr (kOnePass) prefetch = kernel->prefetches();
             for (size_t k = 0; k < m; ++k) {
                 const FacePoint& p = at(k);
                 float* o = out_at(k);
-                if constexpr (!std::is_same_v<decltype(kernel), const FastPath*>) {
+                if constexpr (kOnePass) {
                     if (prefetch && k + 2 * D < m && new_face(k + 2 * D))
                         kernel->prefetch_topology(at(k + 2 * D));
                     if (prefetch && k + D < m && new_face(k + D))
@@ -1202,7 +1091,6 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
                     if (kernel->template eval<kFixed, kU8>(p, ch, read, o)) continue;
                     color_weights(layout, p, filter, w);
                 } else {
-                    if (k + D < m && new_face(k + D)) fast.prefetch(at(k + D));
                     if (!fast.weights(p, w)) color_weights(layout, p, filter, w);
                 }
                 accumulate(w, ch, read, o);
