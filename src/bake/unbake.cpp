@@ -248,7 +248,10 @@ struct Raster {
             std::swap(ub, uc);
             area = -area;
         }
+        // wa + wb + wc is the area at every point, so the blend of the grid points is
+        // ua + (ub - ua) wb / area + (uc - ua) wc / area.
         const double inv = 1.0 / double(area);
+        const glm::dvec2 gb = (ub - ua) * inv, gc = (uc - ua) * inv;
         // The edge functions step exactly (integers) from texel to texel: along a row and
         // from row to row. The top-left rule is a bias of -1 on the edges the triangle does
         // not own (a centre on such an edge, at 0, is then outside), so a texel is covered
@@ -271,9 +274,8 @@ struct Raster {
                     continue;
                 }
                 inside = true;
-                const int64_t wa = ea + bias_a, wb = eb + bias_b, wc = ec + bias_c;
-                const glm::dvec2 uv =
-                    ua * (double(wa) * inv) + ub * (double(wb) * inv) + uc * (double(wc) * inv);
+                const double wb = double(eb + bias_b), wc = double(ec + bias_c);
+                const glm::dvec2 uv = ua + gb * wb + gc * wc;
                 FacePoint q{p.face, p.sub, float(std::clamp(uv.x, 0.0, 1.0)),
                             float(std::clamp(uv.y, 0.0, 1.0))};
                 if (p.triangle && q.u + q.v > 1.0f) {
