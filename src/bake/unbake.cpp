@@ -55,6 +55,7 @@ struct Patch {
     uint32_t sub;
     uint32_t segments;
     bool triangle;              // a triangle face: a triangular grid, face points with u + v <= 1
+    bool affine;                // UvMap::is_affine: one cell (segments = 1), no coarse pass
     uint64_t first_vertex = 0;  // into the vertex array
     uint64_t first_strip = 0;   // into the strip array
 
@@ -400,7 +401,8 @@ struct SampleScratch {
 };
 
 /// Calls body(patch index, samples of its grid at `segments(patch)` segments) for every
-/// patch, on TBB: the patches are sampled a range at a time, one UvMap::sample per range.
+/// patch (but those of 0 segments), on TBB: the patches are sampled a range at a time, one
+/// UvMap::sample per range.
 template <typename Segments, typename Body>
 void for_each_patch_grid(const std::vector<Patch>& patches, const UvMap& uvs,
                          const Segments& segments, const Body& body) {
@@ -410,13 +412,15 @@ void for_each_patch_grid(const std::vector<Patch>& patches, const UvMap& uvs,
                           SampleScratch& own = scratch.local();
                           own.points.clear();
                           for (size_t i = r.begin(); i != r.end(); ++i)
-                              grid_points(patches[i], segments(patches[i]), own.points);
+                              if (segments(patches[i]) != 0)
+                                  grid_points(patches[i], segments(patches[i]), own.points);
                           own.samples.resize(own.points.size());
                           uvs.sample(own.points, own.samples.data());
                           const UvSample* at = own.samples.data();
                           for (size_t i = r.begin(); i != r.end(); ++i) {
-                              body(i, at);
                               const Patch& p = patches[i];
+                              if (segments(p) == 0) continue;
+                              body(i, at);
                               const uint64_t n = uint64_t(segments(p)) + 1;
                               at += p.triangle ? n * (n + 1) / 2 : n * n;
                           }
@@ -620,11 +624,14 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     std::vector<Patch> patches;
     for (uint32_t f = 0; f < t.num_faces(); ++f) {
         const bool triangle = layout.face_shape(f) == FaceShape::triangle;
-        for (uint32_t s = 0; s < layout.num_subfaces(f); ++s)
-            patches.push_back({f, s, kCoarseSegments, triangle});
+        for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
+            // An affine patch is its corners' triangle (two on a quad) exactly.
+            const bool affine = uvs.is_affine(f, s);
+            patches.push_back({f, s, affine ? 1u : kCoarseSegments, triangle, affine});
+        }
     }
     for_each_patch_grid(
-        patches, uvs, [](const Patch&) { return kCoarseSegments; },
+        patches, uvs, [](const Patch& p) { return p.affine ? 0u : kCoarseSegments; },
         [&](size_t i, const UvSample* samples) {
             const uint64_t n = patches[i].num_vertices();
             glm::dvec2 lo(INFINITY), hi(-INFINITY);
@@ -632,11 +639,6 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                 const glm::dvec2 texel = to_texels(samples[v].uv, W, H);
                 lo = glm::min(lo, texel);
                 hi = glm::max(hi, texel);
-            }
-            // An affine patch is its corners' triangle (two on a quad) exactly.
-            if (uvs.is_affine(patches[i].face, patches[i].sub)) {
-                patches[i].segments = 1;
-                return;
             }
             const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
             const double wanted = std::isfinite(extent) ? std::ceil(extent / 2.0) : 0.0;
