@@ -12,6 +12,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
@@ -711,7 +712,11 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     // With one thread, the zeroing runs first (a tile drawn before it would be stashed and
     // copied for nothing). With more, the tiles start at once beside it: those drawn before
     // the image is ready keep their values, written out after the last tile.
-    if (tbb::this_task_arena::max_concurrency() == 1) allocation.wait();
+    const size_t threads =
+        std::min<size_t>(size_t(tbb::this_task_arena::max_concurrency()),
+                         tbb::global_control::active_value(
+                             tbb::global_control::max_allowed_parallelism));
+    if (threads == 1) allocation.wait();
     const Raster raster{colors,
                         options.filter,
                         W,
