@@ -508,18 +508,64 @@ inline BorderPoint tri_border_point(uint32_t L, uint32_t i, uint32_t j) {
     return BorderPoint{2, L - j};
 }
 
-// The vertex or edge color at border point b of a face of a uniform layout (lattice
-// resolution L, edge colors from edge0 on), named straight from the face's n corner
-// vertices and edges: b.s == 0 reads one corner vertex, else two (whose order is
-// Topology::face_edge_reversed) and one corner edge. The uniform kernels name border
-// colors through it, where a per-run table of the face's border colors (eval3's FaceBorder)
-// cost more on batches of one point a face (measured on random and sorted batches).
-inline uint64_t corner_border_index(const uint32_t* vertex, const uint32_t* edge, uint32_t n,
-                                    uint64_t edge0, uint32_t L, BorderPoint b) {
-    if (b.s == 0) return vertex[b.k];
-    const bool reversed = vertex[b.k] > vertex[b.k + 1 == n ? 0 : b.k + 1];
-    return edge0 + uint64_t(edge[b.k]) * (L - 1) + (reversed ? L - b.s : b.s) - 1;
-}
+// The weighted sum of the one-pass kernels, channel by channel in registers, in the order the
+// weights are added: the general path's accumulate() without a ColorWeights. kU8: the
+// colors are u8, so every term is +0 or a finite value and a zero weight's term (+0)
+// changes no bit of a sum that started at +0: it is added (no branch) where Acc skips it;
+// f16 and f32 colors may be -0 or infinite, so there a zero weight is skipped as Acc does.
+template <uint32_t kFixed, bool kU8, typename Read>
+struct RegisterSum {
+    RegisterSum(uint32_t channels, Read read) : ch(kFixed != 0 ? kFixed : channels), read(read) {
+        for (uint32_t c = 0; c < ch; ++c) sum[c] = 0.0f;
+    }
+    void add(uint64_t index, float weight) {
+        if (!kU8 && weight == 0.0f) return;  // as Acc
+        for (uint32_t c = 0; c < ch; ++c) sum[c] += weight * read(index, c);
+    }
+    void store(float* out) const {
+        for (uint32_t c = 0; c < ch; ++c) out[c] = sum[c];
+    }
+
+    const uint32_t ch;
+    Read read;
+    float sum[kFixed != 0 ? kFixed : kMaxChannels];
+};
+
+// What the one-pass kernels of uniform layouts (UniformQuads, UniformTriangles) read of the
+// layout: the lattice resolution, where face and edge colors start, the corner tables and
+// the colors.
+struct UniformFaces {
+    UniformFaces(const ColorLayout& layout, const uint8_t* colors, size_t bytes_per_color)
+        : L_(layout.uniform_lattice_resolution()),
+          num_faces_(layout.topology().num_faces()),
+          face0_(layout.face_color_offset(0)),
+          face_count_(layout.face_color_count(0)),
+          edge0_(layout.topology().num_vertices()),
+          corner_vertices_(layout.topology().corner_vertices().data()),
+          corner_edges_(layout.topology().corner_edges().data()),
+          colors_(colors),
+          bytes_per_color_(bytes_per_color) {}
+
+    // The vertex or edge color at border point b of face f (n corners, every face of the
+    // layout has n), named straight from the face's corner vertices and edges: b.s == 0
+    // reads one corner vertex, else two (whose order is Topology::face_edge_reversed) and
+    // one corner edge. Cheaper than a per-run table of the face's border colors (eval3's
+    // FaceBorder) on batches of one point a face (measured on random and sorted batches).
+    uint64_t border_color(uint32_t f, uint32_t n, BorderPoint b) const {
+        const uint32_t* vertex = corner_vertices_ + size_t(f) * n;
+        if (b.s == 0) return vertex[b.k];
+        const bool reversed = vertex[b.k] > vertex[b.k + 1 == n ? 0 : b.k + 1];
+        return edge0_ + uint64_t(corner_edges_[size_t(f) * n + b.k]) * (L_ - 1) +
+               (reversed ? L_ - b.s : b.s) - 1;
+    }
+
+    const uint32_t L_, num_faces_;
+    const uint64_t face0_, face_count_, edge0_;
+    const uint32_t* corner_vertices_;
+    const uint32_t* corner_edges_;
+    const uint8_t* colors_;
+    const size_t bytes_per_color_;
+};
 
 // ---- the fast path --------------------------------------------------------------------------
 //
@@ -613,21 +659,13 @@ class FastPath {
 // and edge colors) from the face's corner vertices and edges. Points exactly on the border
 // take the general path, as in FastPath. Same weights, same order, so the general path's
 // bytes.
-class UniformQuads {
+class UniformQuads : UniformFaces {
   public:
     UniformQuads(const ColorLayout& layout, Filter filter, const uint8_t* colors,
                  size_t bytes_per_color)
-        : L_(layout.uniform_lattice_resolution()),
-          num_faces_(layout.topology().num_faces()),
+        : UniformFaces(layout, colors, bytes_per_color),
           nearest_(filter == Filter::nearest),
-          tri_pair_(layout.positioning() == Positioning::triangle_pair),
-          face0_(layout.face_color_offset(0)),
-          face_count_(layout.face_color_count(0)),
-          edge0_(layout.topology().num_vertices()),
-          corner_vertices_(layout.topology().corner_vertices().data()),
-          corner_edges_(layout.topology().corner_edges().data()),
-          colors_(colors),
-          bytes_per_color_(bytes_per_color) {}
+          tri_pair_(layout.positioning() == Positioning::triangle_pair) {}
 
     // validate_point's test for a face of this layout (NaN fails every comparison).
     bool valid(const FacePoint& p) const {
@@ -638,9 +676,8 @@ class UniformQuads {
     bool prefetches() const { return true; }
 
     // The color at p (a valid point) into out[0 .. channels); false for a point on the
-    // face's border (the general path's). kU8: the colors are u8, so every term of the sum
-    // is +0 or more and a zero weight's term (+0) changes no bit: it is added instead of
-    // skipped (Acc skips it), which leaves the bilinear sum without branches.
+    // face's border (the general path's). kU8: the colors are u8, so a zero weight's term is
+    // added instead of skipped (RegisterSum), which leaves the bilinear sum without branches.
     // Border colors are named straight from the topology (border_index): a per-run table
     // of the face's border colors measured 10-30% slower on random and sorted batches, where
     // a run is one point (docs/performance.md, "Nearest and dense batches").
@@ -649,12 +686,8 @@ class UniformQuads {
         const float u = p.u, v = p.v;
         if (v == 0.0f || u == 0.0f || u == 1.0f || v == 1.0f) return false;
         const uint32_t ch = kFixed != 0 ? kFixed : channels;
-        float sum[kFixed != 0 ? kFixed : kMaxChannels];
-        for (uint32_t c = 0; c < ch; ++c) sum[c] = 0.0f;
-        auto add = [&](uint64_t index, float weight) {
-            if (!kU8 && weight == 0.0f) return;  // as Acc::add_distinct
-            for (uint32_t c = 0; c < ch; ++c) sum[c] += weight * read(index, c);
-        };
+        RegisterSum<kFixed, kU8, Read> sum(ch, read);
+        auto add = [&](uint64_t index, float weight) { sum.add(index, weight); };
         const uint32_t L = L_;
         const QuadCell c = quad_cell(u, v, L);
         const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
@@ -697,7 +730,7 @@ class UniformQuads {
                 add(index(c.ci + k.di[m], c.cj + k.dj[m]), k.w[m]);
             }
         }
-        for (uint32_t k = 0; k < ch; ++k) out[k] = sum[k];
+        sum.store(out);
         return true;
     }
 
@@ -777,17 +810,10 @@ class UniformQuads {
 
     // The vertex or edge color at border lattice point (i, j) of face f, from the topology.
     uint64_t border_index(uint32_t f, uint32_t i, uint32_t j) const {
-        return corner_border_index(corner_vertices_ + size_t(f) * 4, corner_edges_ + size_t(f) * 4,
-                                   4, edge0_, L_, quad_border_point(L_, i, j));
+        return border_color(f, 4, quad_border_point(L_, i, j));
     }
 
-    const uint32_t L_, num_faces_;
     const bool nearest_, tri_pair_;
-    const uint64_t face0_, face_count_, edge0_;
-    const uint32_t* corner_vertices_;
-    const uint32_t* corner_edges_;
-    const uint8_t* colors_;
-    const size_t bytes_per_color_;
 };
 
 // Colors of at least this many bytes are beyond a core's caches: BatchOrder::automatic groups
@@ -803,24 +829,16 @@ constexpr size_t kGroupMinColorBytes = size_t(4) << 20;
 // corners are named from the face's color offset and the triangular row numbering of
 // ColorLayout::face_color_index (row j holds R - 1 - j colors); border corners (vertex and
 // edge colors) from the face's three corner vertices and edges (tri_border_point,
-// corner_border_index). A uniform layout has no edge correction and no degenerate edge (so a cell's
-// corners are three distinct colors and Acc merges none): the same weights in the same
-// order as the general path, so its bytes. Points exactly on the border (u = 0, v = 0,
-// u + v >= 1) take the general path.
-class UniformTriangles {
+// UniformFaces::border_color). A uniform layout has no edge correction and no degenerate
+// edge (so a cell's corners are three distinct colors and Acc merges none): the same
+// weights in the same order as the general path, so its bytes. Points exactly on the border (u = 0,
+// v = 0, u + v >= 1) take the general path.
+class UniformTriangles : UniformFaces {
   public:
     UniformTriangles(const ColorLayout& layout, Filter filter, const ColorBuffer& colors)
-        : R_(layout.uniform_lattice_resolution()),
-          num_faces_(layout.topology().num_faces()),
+        : UniformFaces(layout, colors.data(), colors.bytes_per_color()),
           nearest_(filter == Filter::nearest),
-          prefetch_(colors.size_bytes() >= kGroupMinColorBytes),
-          face0_(layout.face_color_offset(0)),
-          face_count_(layout.face_color_count(0)),
-          edge0_(layout.topology().num_vertices()),
-          corner_vertices_(layout.topology().corner_vertices().data()),
-          corner_edges_(layout.topology().corner_edges().data()),
-          colors_(colors.data()),
-          bytes_per_color_(colors.bytes_per_color()) {}
+          prefetch_(colors.size_bytes() >= kGroupMinColorBytes) {}
 
     // validate_point's test for a face of this layout (NaN fails every comparison).
     bool valid(const FacePoint& p) const {
@@ -835,10 +853,8 @@ class UniformTriangles {
     bool prefetches() const { return prefetch_; }
 
     // The color at p (a valid point) into out[0 .. channels); false for a point on the
-    // face's border. kU8: zero weights are added, not skipped, as in UniformQuads (every
-    // term is then +0 or a finite value and +0 changes no bit of a sum that started at +0);
-    // f16 and f32 colors may be -0 or infinite, so there a zero weight is skipped as Acc
-    // skips it. Inlined into evaluate's loop: a call per point measured 15% slower on the
+    // face's border. Zero weights as RegisterSum says (added for u8, skipped for f16 and
+    // f32). Inlined into evaluate's loop: a call per point measured 15% slower on the
     // unbake's batches.
     template <uint32_t kFixed, bool kU8, typename Read>
     __attribute__((always_inline)) bool eval(const FacePoint& p, uint32_t channels, Read read,
@@ -846,13 +862,9 @@ class UniformTriangles {
         const float u = p.u, v = p.v;
         if (v == 0.0f || u == 0.0f || u + v >= 1.0f) return false;
         const uint32_t ch = kFixed != 0 ? kFixed : channels;
-        float sum[kFixed != 0 ? kFixed : kMaxChannels];
-        for (uint32_t c = 0; c < ch; ++c) sum[c] = 0.0f;
-        auto add = [&](uint64_t index, float weight) {
-            if (!kU8 && weight == 0.0f) return;  // as Acc::add
-            for (uint32_t c = 0; c < ch; ++c) sum[c] += weight * read(index, c);
-        };
-        const uint32_t R = R_;
+        RegisterSum<kFixed, kU8, Read> sum(ch, read);
+        auto add = [&](uint64_t index, float weight) { sum.add(index, weight); };
+        const uint32_t R = L_;
         const TriCell c = tri_cell(u, v, R);
         const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
         auto index = [&](uint32_t i, uint32_t j) {
@@ -887,7 +899,7 @@ class UniformTriangles {
             add(b, k.w[1]);
             add(d, k.w[2]);
         }
-        for (uint32_t k = 0; k < ch; ++k) out[k] = sum[k];
+        sum.store(out);
         return true;
     }
 
@@ -903,7 +915,7 @@ class UniformTriangles {
         __builtin_prefetch(corner_edges_ + size_t(p.face) * 3);
     }
     void prefetch_colors(const FacePoint& p) const {
-        const uint32_t R = R_;
+        const uint32_t R = L_;
         if (!(p.face < num_faces_)) return;  // (not validated yet)
         const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
         uint32_t i, j;
@@ -935,13 +947,13 @@ class UniformTriangles {
     // (ColorLayout::face_color_index's numbering; below 2^32 for R <= kMaxResolution).
     uint32_t row_offset(uint32_t j) const {
         const uint32_t r = j - 1;
-        return r * (R_ - 1) - r * (r + 1) / 2;
+        return r * (L_ - 1) - r * (r + 1) / 2;
     }
 
     // The upright cell of p as tri_cell finds it, clamped (p may not be validated yet); true
     // where that cell reaches the border (a guess for the inverted cells: a prefetch).
     bool near_cell(const FacePoint& p, uint32_t& ci, uint32_t& cj) const {
-        const uint32_t R = R_;
+        const uint32_t R = L_;
         const float x = p.u * float(R), y = p.v * float(R);
         ci = x > 0.0f ? std::min<uint32_t>(uint32_t(std::min(x, float(R))), R - 1) : 0;
         cj = y > 0.0f ? std::min<uint32_t>(uint32_t(std::min(y, float(R))), R - 1 - ci) : 0;
@@ -951,7 +963,7 @@ class UniformTriangles {
     // The lattice point nearest to p, rounded (tri_nearest's, nearly always: a prefetch may
     // guess), clamped to the triangle; true where it is on the border.
     bool near_point(const FacePoint& p, uint32_t& i, uint32_t& j) const {
-        const uint32_t R = R_;
+        const uint32_t R = L_;
         const float x = p.u * float(R) + 0.5f, y = p.v * float(R) + 0.5f;
         i = x > 0.0f ? std::min<uint32_t>(uint32_t(std::min(x, float(R))), R) : 0;
         j = y > 0.0f ? std::min<uint32_t>(uint32_t(std::min(y, float(R))), R - i) : 0;
@@ -960,17 +972,10 @@ class UniformTriangles {
 
     // The vertex or edge color at border lattice point (i, j) of face f, from the topology.
     uint64_t border_index(uint32_t f, uint32_t i, uint32_t j) const {
-        return corner_border_index(corner_vertices_ + size_t(f) * 3, corner_edges_ + size_t(f) * 3,
-                                   3, edge0_, R_, tri_border_point(R_, i, j));
+        return border_color(f, 3, tri_border_point(L_, i, j));
     }
 
-    const uint32_t R_, num_faces_;
     const bool nearest_, prefetch_;
-    const uint64_t face0_, face_count_, edge0_;
-    const uint32_t* corner_vertices_;
-    const uint32_t* corner_edges_;
-    const uint8_t* colors_;
-    const size_t bytes_per_color_;
 };
 
 // How far ahead the as-given order prefetches (points).
