@@ -508,11 +508,13 @@ inline BorderPoint tri_border_point(uint32_t L, uint32_t i, uint32_t j) {
     return BorderPoint{2, L - j};
 }
 
-// The weighted sum of the one-pass kernels, channel by channel in registers, in the order the
-// weights are added: the general path's accumulate() without a ColorWeights. kU8: the
+// UniformTriangles' weighted sum, channel by channel in registers, in the order the weights
+// are added: the general path's accumulate() without a ColorWeights. kU8: the
 // colors are u8, so every term is +0 or a finite value and a zero weight's term (+0)
 // changes no bit of a sum that started at +0: it is added (no branch) where Acc skips it;
 // f16 and f32 colors may be -0 or infinite, so there a zero weight is skipped as Acc does.
+// (UniformQuads spells the same sum out: through this struct the quad torus measured 5-10%
+// slower, as given and by face, in three alternating rounds.)
 template <uint32_t kFixed, bool kU8, typename Read>
 struct RegisterSum {
     RegisterSum(uint32_t channels, Read read) : ch(kFixed != 0 ? kFixed : channels), read(read) {
@@ -676,8 +678,9 @@ class UniformQuads : UniformFaces {
     bool prefetches() const { return true; }
 
     // The color at p (a valid point) into out[0 .. channels); false for a point on the
-    // face's border (the general path's). kU8: the colors are u8, so a zero weight's term is
-    // added instead of skipped (RegisterSum), which leaves the bilinear sum without branches.
+    // face's border (the general path's). kU8: the colors are u8, so every term of the sum
+    // is +0 or more and a zero weight's term (+0) changes no bit: it is added instead of
+    // skipped (Acc skips it), which leaves the bilinear sum without branches.
     // Border colors are named straight from the topology (border_index): a per-run table
     // of the face's border colors measured 10-30% slower on random and sorted batches, where
     // a run is one point (docs/performance.md, "Nearest and dense batches").
@@ -686,8 +689,12 @@ class UniformQuads : UniformFaces {
         const float u = p.u, v = p.v;
         if (v == 0.0f || u == 0.0f || u == 1.0f || v == 1.0f) return false;
         const uint32_t ch = kFixed != 0 ? kFixed : channels;
-        RegisterSum<kFixed, kU8, Read> sum(ch, read);
-        auto add = [&](uint64_t index, float weight) { sum.add(index, weight); };
+        float sum[kFixed != 0 ? kFixed : kMaxChannels];
+        for (uint32_t c = 0; c < ch; ++c) sum[c] = 0.0f;
+        auto add = [&](uint64_t index, float weight) {
+            if (!kU8 && weight == 0.0f) return;  // as Acc::add_distinct
+            for (uint32_t c = 0; c < ch; ++c) sum[c] += weight * read(index, c);
+        };
         const uint32_t L = L_;
         const QuadCell c = quad_cell(u, v, L);
         const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
@@ -730,7 +737,7 @@ class UniformQuads : UniformFaces {
                 add(index(c.ci + k.di[m], c.cj + k.dj[m]), k.w[m]);
             }
         }
-        sum.store(out);
+        for (uint32_t k = 0; k < ch; ++k) out[k] = sum[k];
         return true;
     }
 
