@@ -164,7 +164,7 @@ TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
     }
     EXPECT_GT(uniform_layouts, 200u);
     EXPECT_GT(uniform_quads, 50u);
-    EXPECT_GT(uniform_triangles, 30u);
+    EXPECT_GT(uniform_triangles, 50u);  // 66
     EXPECT_GT(points, 1000000u);
 }
 
