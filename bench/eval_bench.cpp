@@ -17,8 +17,9 @@
 // methods 0 and 3 only (the general path takes seconds per dense batch).
 //
 // BM_EvalCow: a uniform triangle layout, the spot cow (data/spot/cow.obj, 5,856 triangles)
-// at R = 16, u8 RGB (766,944 colors, 2.3 MB), "general" against evaluate's default
-// ("automatic": the one-pass UniformTriangles kernel). Point sets: the unbake's batches
+// at R = 16 (749,570 u8 RGB colors, 2.25 MB, as bake_bench's unbake) and R = 64 (36 MB),
+// "general" against evaluate ("as_given" and the default "automatic": the one-pass
+// UniformTriangles kernel). Point sets: the unbake's batches
 // (a 12-step grid in every face, 78 points a face, three neighbouring faces drawn row by
 // row as texels of a tile in scanline order are, so runs of 1 to 12 points on one face;
 // evaluated 936 points, twelve faces, a call), and 2^18 random points over all faces in one

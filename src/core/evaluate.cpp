@@ -854,7 +854,7 @@ class UniformTriangles : UniformFaces {
     }
 
     // Whether evaluate() calls the prefetches below: only for colors beyond a core's caches.
-    // Below (the cow at R = 16, 2.3 MB, just beyond the dev VM's 2 MiB L2), prefetching
+    // Below (the cow at R = 16, 2.25 MB, just beyond the dev VM's 2 MiB L2), prefetching
     // measured up to 2x slower on random batches and 25% slower on the unbake's; at R = 64
     // (36 MB) it gains 20% on random batches (docs/performance.md).
     bool prefetches() const { return prefetch_; }
