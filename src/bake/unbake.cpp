@@ -612,13 +612,17 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     result.image.channels = colors.channels();
     std::vector<uint8_t> gutter_state;  // the gutter's coverage, drawn with `covered`
     tbb::task_group allocation;
-    std::atomic<bool> ready{false};
-    allocation.run([&] {
+    std::atomic<bool> claimed{false}, ready{false};
+    // Whoever claims the zeroing first does it: the task, or the calling thread before the
+    // tiles when no other thread has taken the task by then.
+    auto allocate = [&] {
+        if (claimed.exchange(true)) return;
         zeroed(result.image.pixels, size_t(W) * H * colors.channels());
         zeroed(result.covered, size_t(W) * H);
         if (options.gutter > 0) zeroed(gutter_state, size_t(W) * H);
         ready.store(true, std::memory_order_release);
-    });
+    };
+    allocation.run(allocate);
     const WaitOnExit wait_on_exit{allocation};
 
     // Patches, and their tessellation from the footprint of a coarse one.
@@ -709,14 +713,19 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     }
     boxes.reset();
 
-    // With one thread, the zeroing runs first (a tile drawn before it would be stashed and
-    // copied for nothing). With more, the tiles start at once beside it: those drawn before
-    // the image is ready keep their values, written out after the last tile.
+    // With one thread, or when no other thread has started the zeroing yet (all busy, or
+    // descheduled), it runs here first: a tile drawn before it would be stashed and copied
+    // for nothing, or with every thread drawing tiles, the zeroing would wait for the last
+    // of them. Otherwise the tiles start at once beside it: those drawn before the image is
+    // ready keep their values, written out after the last tile.
     const size_t threads =
         std::min<size_t>(size_t(tbb::this_task_arena::max_concurrency()),
                          tbb::global_control::active_value(
                              tbb::global_control::max_allowed_parallelism));
-    if (threads == 1) allocation.wait();
+    if (threads == 1 || !claimed.load()) {
+        allocate();
+        allocation.wait();
+    }
     const Raster raster{colors,
                         options.filter,
                         W,
