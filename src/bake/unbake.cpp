@@ -339,8 +339,7 @@ struct Raster {
     /// evaluates the colors at the face points its texels ended with, in one batch.
     /// Returns the texels covered.
     uint32_t draw_tile(size_t tile_index, uint32_t tiles_x, const uint32_t* tile_strips,
-                       uint64_t count, TilePoints& tile, std::vector<FacePoint>& points,
-                       std::vector<uint32_t>& texels, std::vector<float>& values,
+                       uint64_t count, TilePoints& tile, std::vector<uint32_t>& texels, std::vector<float>& values,
                        std::vector<StashedTile>& stash) const {
         tile.x0 = int64_t(tile_index % tiles_x) * kTile;
         tile.y0 = int64_t(tile_index / tiles_x) * kTile;
@@ -349,13 +348,13 @@ struct Raster {
         std::fill(tile.set, tile.set + kTile * kTile, uint8_t(0));
         for (uint64_t k = 0; k < count; ++k)
             draw_strip(strips[tile_strips[k]], tile.x0, tile.y0, x1, y1, tile);
-        // The covered texels' face points and positions, listed in texel order (buffers of a
-        // whole tile, sized once per worker: no growth or zero-filling per tile).
+        // The covered texels' face points and positions, listed in texel order: the points
+        // in place (the k-th covered texel is at k or later), positions and values in
+        // buffers of a whole tile, sized once per worker (no growth or zero-filling per tile).
         const uint32_t channels = colors.channels();
-        points.resize(kTile * kTile);
         texels.resize(kTile * kTile);
         values.resize(size_t(kTile) * kTile * channels);
-        FacePoint* listed = points.data();
+        FacePoint* listed = tile.point;  // compacted in place: the n-th covered texel is at >= n
         uint32_t* position = texels.data();
         uint32_t n = 0;
         for (uint32_t at = 0; at < kTile * kTile; ++at) {
@@ -740,7 +739,6 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
 
     struct Scratch {  // per worker
         TilePoints tile;
-        std::vector<FacePoint> points;
         std::vector<uint32_t> texels;
         std::vector<float> values;
         std::vector<StashedTile> stash;
@@ -757,8 +755,8 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                               for (size_t tile = r.begin(); tile != r.end(); ++tile)
                                   tile_covered[tile] = raster.draw_tile(
                                       tile, tiles_x, &tile_strips[tile_first[tile]],
-                                      tile_first[tile + 1] - tile_first[tile], own.tile, own.points,
-                                      own.texels, own.values, own.stash);
+                                      tile_first[tile + 1] - tile_first[tile], own.tile, own.texels,
+                                      own.values, own.stash);
                           });
         if (options.progress && !options.progress(end, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
