@@ -30,6 +30,9 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include "cage_uvs.hpp"
 #include "meshcolors/core/error.hpp"
@@ -160,6 +163,22 @@ bool owns_edge(const FixedPoint& from, const FixedPoint& to) {
 /// known only at run time becomes a call to memmove per texel).
 void copy_channels(const float* from, uint32_t channels, float* to) {
     for (uint32_t c = 0; c < channels; ++c) to[c] = from[c];
+}
+
+/// copy_channels with non-temporal stores where the CPU has them (x86's movnti): the image
+/// (50 MB at 2048^2 RGB) is far beyond the caches and its lines were written by the zeroing
+/// already, so ordinary stores read every line back first and evict the colors and the
+/// tile's buffers. The caller fences (_mm_sfence) before the image is read.
+void stream_channels(const float* from, uint32_t channels, float* to) {
+#if defined(__SSE2__)
+    for (uint32_t c = 0; c < channels; ++c) {
+        int bits;
+        std::memcpy(&bits, &from[c], 4);
+        _mm_stream_si32(reinterpret_cast<int*>(to + c), bits);
+    }
+#else
+    copy_channels(from, channels, to);
+#endif
 }
 
 /// True when the 8 state bytes (or flags) from `p` are all filled (1).
@@ -387,10 +406,13 @@ struct Raster {
         for (size_t k = 0; k < n; ++k) {
             const uint32_t x = uint32_t(x0) + texels[k] % kTile;
             const uint32_t y = uint32_t(y0) + texels[k] / kTile;
-            copy_channels(&values[k * channels], channels, &image.at(x, y, 0));
+            stream_channels(&values[k * channels], channels, &image.at(x, y, 0));
             covered[size_t(y) * width + x] = 1;
             if (gutter) state[size_t(y) * width + x] = 1;
         }
+#if defined(__SSE2__)
+        _mm_sfence();  // the streamed stores are seen by whoever reads the image next
+#endif
     }
 };
 
