@@ -476,10 +476,12 @@ void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRo
     tbb::parallel_for(
         tbb::blocked_range<uint32_t>(0, H, 16), [&](const tbb::blocked_range<uint32_t>& r) {
             float sum[kMaxChannels];
+            std::vector<uint32_t> candidates;
             for (uint32_t y = r.begin(); y != r.end(); ++y) {
                 DilatedRow& out = rows[y];
                 out.x.clear();
                 out.value.clear();
+                candidates.clear();
                 const uint8_t* here = &state[size_t(y) * W];
                 const uint8_t* above = y > 0 ? here - W : nullptr;
                 const uint8_t* below = y + 1 < H ? here + W : nullptr;
@@ -546,27 +548,40 @@ void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRo
                         ic += xc == x;
                         const int64_t to = std::min<int64_t>(int64_t(x) + 1, int64_t(W) - 1);
                         for (int64_t v = std::max<int64_t>(last + 1, int64_t(x) - 1); v <= to; ++v)
-                            if (!here[v]) fill(uint32_t(v));  // a new neighbour is filled
+                            if (!here[v]) candidates.push_back(uint32_t(v));  // a new neighbour
                         last = std::max<int64_t>(last, to);
                     }
-                    continue;
-                }
-                for (uint32_t x = 0; x < W; ++x) {
-                    if (x % 8 == 0 && x + 8 <= W) {
-                        if (all_filled(here + x) ||
-                            (all_empty(here + x) && (!above || all_empty(above + x)) &&
-                             (!below || all_empty(below + x)) && (x == 0 || !filled_at(x - 1)) &&
-                             (x + 8 == W || !filled_at(x + 8)))) {
-                            x += 7;
-                            continue;
+                } else {
+                    for (uint32_t x = 0; x < W; ++x) {
+                        if (x % 8 == 0 && x + 8 <= W) {
+                            if (all_filled(here + x) ||
+                                (all_empty(here + x) && (!above || all_empty(above + x)) &&
+                                 (!below || all_empty(below + x)) &&
+                                 (x == 0 || !filled_at(x - 1)) &&
+                                 (x + 8 == W || !filled_at(x + 8)))) {
+                                x += 7;
+                                continue;
+                            }
                         }
+                        if (here[x]) continue;
+                        const uint32_t xa = x > 0 ? x - 1 : x, xb = x + 1 < W ? x + 1 : x;
+                        bool any = false;
+                        for (uint32_t nx = xa; nx <= xb && !any; ++nx) any = filled_at(nx);
+                        if (any) candidates.push_back(x);
                     }
-                    if (here[x]) continue;
-                    const uint32_t xa = x > 0 ? x - 1 : x, xb = x + 1 < W ? x + 1 : x;
-                    bool any = false;
-                    for (uint32_t nx = xa; nx <= xb && !any; ++nx) any = filled_at(nx);
-                    if (any) fill(x);
                 }
+                // The row's texels to fill, found first and their neighbours' pixels fetched
+                // ahead: the image is far beyond the caches, and one texel's 8 neighbours
+                // at a time left the misses in a row one after another.
+                const float* pixels = image.pixels.data();
+                for (const uint32_t x : candidates) {
+                    for (int dy = -1; dy <= 1; ++dy) {
+                        const int64_t ny = int64_t(y) + dy;
+                        if (ny >= 0 && ny < H)
+                            __builtin_prefetch(pixels + (size_t(ny) * W + x) * C);
+                    }
+                }
+                for (const uint32_t x : candidates) fill(x);
             }
         });
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, H, 64),
