@@ -181,11 +181,11 @@ void stream_channels(const float* from, uint32_t channels, float* to) {
 #endif
 }
 
-/// True when the 8 state bytes (or flags) from `p` are all filled (1).
+/// True when none of the 8 state bytes (or flags) from `p` is 0 (empty).
 bool all_filled(const uint8_t* p) {
     uint64_t word;
     std::memcpy(&word, p, 8);
-    return word == 0x0101010101010101ull;
+    return ((word - 0x0101010101010101ull) & ~word & 0x8080808080808080ull) == 0;
 }
 /// True when the 8 state bytes (or flags) from `p` are all empty.
 bool all_empty(const uint8_t* p) {
@@ -244,8 +244,7 @@ struct Raster {
     const Strip* strips;
     io::Image& image;
     std::vector<uint8_t>& covered;
-    std::vector<uint8_t>& state;  ///< the gutter's copy of `covered` (empty: none)
-    /// Set once the image and the masks above are allocated and zeroed; until then a tile
+    /// Set once the image and the coverage above are allocated and zeroed; until then a tile
     /// keeps its texels' values in `stash` (written out after the tiles).
     const std::atomic<bool>& ready;
 
@@ -398,17 +397,15 @@ struct Raster {
     }
 
     /// The values of n covered texels of a tile (numbered within the tile) into the image,
-    /// and the texels into both masks.
+    /// and the texels into the coverage.
     void write(int64_t x0, int64_t y0, const uint32_t* texels, const float* values,
                size_t n) const {
         const uint32_t channels = colors.channels();
-        const bool gutter = !state.empty();
         for (size_t k = 0; k < n; ++k) {
             const uint32_t x = uint32_t(x0) + texels[k] % kTile;
             const uint32_t y = uint32_t(y0) + texels[k] / kTile;
             stream_channels(&values[k * channels], channels, &image.at(x, y, 0));
             covered[size_t(y) * width + x] = 1;
-            if (gutter) state[size_t(y) * width + x] = 1;
         }
 #if defined(__SSE2__)
         _mm_sfence();  // the streamed stores are seen by whoever reads the image next
@@ -457,7 +454,8 @@ struct DilatedRow {
 };
 
 /// One pass of gutter dilation: every empty texel with a non-empty 8-neighbour takes the
-/// mean of those neighbours. `state`: 0 empty, 1 filled. Rows are read in parallel (each
+/// mean of those neighbours. `state`: 0 empty, else filled (unbake's coverage, which the
+/// gutter marks 2 until its last pass). Rows are read in parallel (each
 /// row's new texels kept apart: x and values, no allocation per texel) and written
 /// afterwards, so the pass reads only the previous state whatever the thread count.
 ///
@@ -589,7 +587,7 @@ void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRo
                           for (uint32_t y = r.begin(); y != r.end(); ++y) {
                               const DilatedRow& row = rows[y];
                               for (size_t k = 0; k < row.x.size(); ++k) {
-                                  state[size_t(y) * W + row.x[k]] = 1;
+                                  state[size_t(y) * W + row.x[k]] = 2;
                                   copy_channels(&row.value[k * C], C, &image.at(row.x[k], y, 0));
                               }
                           }
@@ -638,15 +636,14 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     const uint32_t min_segments = std::clamp<uint32_t>(options.min_segments, 1, kMaxSegments);
     const Topology& t = layout.topology();
 
-    // The image, the coverage and the gutter's copy of it, zeroed (first touch of 4 *
-    // channels + 2 bytes per texel: the page faults are most of it) in a task of their own
-    // while the patches' grids and the tile lists are made, instead of between those and
-    // the tiles on one thread; the tiles draw both coverage masks (no copy afterwards).
+    // The image and the coverage, zeroed (first touch of 4 * channels + 1 bytes per texel:
+    // the page faults are most of it) in a task of their own while the patches' grids and
+    // the tile lists are made and the tiles are drawn (below). The gutter marks its texels
+    // in the coverage too (2), and takes them out again after its last pass.
     UnbakeResult result;
     result.image.width = W;
     result.image.height = H;
     result.image.channels = colors.channels();
-    std::vector<uint8_t> gutter_state;  // the gutter's coverage, drawn with `covered`
     tbb::task_group allocation;
     std::atomic<bool> claimed{false}, ready{false};
     // Whoever claims the zeroing first does it: the task, or the calling thread before the
@@ -655,7 +652,6 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
         if (claimed.exchange(true)) return;
         zeroed(result.image.pixels, size_t(W) * H * colors.channels());
         zeroed(result.covered, size_t(W) * H);
-        if (options.gutter > 0) zeroed(gutter_state, size_t(W) * H);
         ready.store(true, std::memory_order_release);
     };
     allocation.run(allocate);
@@ -771,7 +767,6 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                         strips.get(),
                         result.image,
                         result.covered,
-                        gutter_state,
                         ready};
 
     struct Scratch {  // per worker
@@ -813,10 +808,28 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
 
     std::vector<DilatedRow> dilated_rows, previous_rows;
     for (uint32_t pass = 0; pass < options.gutter; ++pass) {
-        dilate(result.image, gutter_state, dilated_rows, previous_rows);
+        dilate(result.image, result.covered, dilated_rows, previous_rows);
         std::swap(dilated_rows, previous_rows);
         if (options.progress && !options.progress(num_tiles + pass + 1, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
+    }
+    // The gutter's texels (2) out of the coverage again (a word without a 2 skipped at once).
+    if (options.gutter > 0) {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, (size_t(W) * H + 7) / 8, 4096),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                              uint8_t* mask = result.covered.data();
+                              const size_t n = result.covered.size();
+                              for (size_t w = r.begin(); w != r.end(); ++w) {
+                                  const size_t at = w * 8;
+                                  if (at + 8 <= n) {
+                                      uint64_t word;
+                                      std::memcpy(&word, mask + at, 8);
+                                      if ((word & 0x0202020202020202ull) == 0) continue;
+                                  }
+                                  for (size_t i = at; i < std::min(n, at + 8); ++i)
+                                      if (mask[i] == 2) mask[i] = 0;
+                              }
+                          });
     }
     return result;
 }
