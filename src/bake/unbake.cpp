@@ -357,8 +357,8 @@ struct Raster {
     /// evaluates the colors at the face points its texels ended with, in one batch.
     /// Returns the texels covered.
     uint32_t draw_tile(size_t tile_index, uint32_t tiles_x, const uint32_t* tile_strips,
-                       uint64_t count, TilePoints& tile, std::vector<uint32_t>& texels, std::vector<float>& values,
-                       std::vector<StashedTile>& stash) const {
+                       uint64_t count, TilePoints& tile, std::vector<uint32_t>& texels,
+                       std::vector<float>& values, std::vector<StashedTile>& stash) const {
         tile.x0 = int64_t(tile_index % tiles_x) * kTile;
         tile.y0 = int64_t(tile_index / tiles_x) * kTile;
         const int64_t x1 = std::min<int64_t>(width, tile.x0 + kTile);
@@ -465,9 +465,10 @@ struct DilatedRow {
 /// borders hold. A later pass reads only the neighbours of the previous pass's new texels
 /// (`previous`, one list per row): an empty texel with a filled neighbour would have been
 /// filled by the previous pass unless that neighbour is new. `rows`: this pass's new texels
-/// on return (any contents before; scratch kept from pass to pass).
+/// on return (any contents before; scratch kept from pass to pass); `filled` (one list per
+/// row) gets them appended.
 void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRow>& rows,
-            const std::vector<DilatedRow>& previous) {
+            const std::vector<DilatedRow>& previous, std::vector<std::vector<uint32_t>>& filled) {
     const uint32_t W = image.width, H = image.height, C = image.channels;
     rows.resize(H);
     const bool every_row = previous.empty();
@@ -586,6 +587,7 @@ void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRo
                       [&](const tbb::blocked_range<uint32_t>& r) {
                           for (uint32_t y = r.begin(); y != r.end(); ++y) {
                               const DilatedRow& row = rows[y];
+                              filled[y].insert(filled[y].end(), row.x.begin(), row.x.end());
                               for (size_t k = 0; k < row.x.size(); ++k) {
                                   state[size_t(y) * W + row.x[k]] = 2;
                                   copy_channels(&row.value[k * C], C, &image.at(row.x[k], y, 0));
@@ -750,24 +752,16 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     // for nothing, or with every thread drawing tiles, the zeroing would wait for the last
     // of them. Otherwise the tiles start at once beside it: those drawn before the image is
     // ready keep their values, written out after the last tile.
-    const size_t threads =
-        std::min<size_t>(size_t(tbb::this_task_arena::max_concurrency()),
-                         tbb::global_control::active_value(
-                             tbb::global_control::max_allowed_parallelism));
+    const size_t threads = std::min<size_t>(
+        size_t(tbb::this_task_arena::max_concurrency()),
+        tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     if (threads == 1 || !claimed.load()) {
         allocate();
         allocation.wait();
     }
-    const Raster raster{colors,
-                        options.filter,
-                        W,
-                        H,
-                        patches,
-                        vertices.get(),
-                        strips.get(),
-                        result.image,
-                        result.covered,
-                        ready};
+    const Raster raster{
+        colors,       options.filter, W,    H, patches, vertices.get(), strips.get(),
+        result.image, result.covered, ready};
 
     struct Scratch {  // per worker
         TilePoints tile;
@@ -798,39 +792,27 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     std::vector<const StashedTile*> stashed;
     for (const Scratch& own : scratch)
         for (const StashedTile& stashed_tile : own.stash) stashed.push_back(&stashed_tile);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, stashed.size(), 4),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                          for (size_t i = r.begin(); i != r.end(); ++i)
-                              raster.write(stashed[i]->x0, stashed[i]->y0,
-                                           stashed[i]->texels.data(), stashed[i]->values.data(),
-                                           stashed[i]->texels.size());
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, stashed.size(), 4), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t i = r.begin(); i != r.end(); ++i)
+                raster.write(stashed[i]->x0, stashed[i]->y0, stashed[i]->texels.data(),
+                             stashed[i]->values.data(), stashed[i]->texels.size());
+        });
 
     std::vector<DilatedRow> dilated_rows, previous_rows;
+    std::vector<std::vector<uint32_t>> filled(options.gutter > 0 ? H : 0);  // per row
     for (uint32_t pass = 0; pass < options.gutter; ++pass) {
-        dilate(result.image, result.covered, dilated_rows, previous_rows);
+        dilate(result.image, result.covered, dilated_rows, previous_rows, filled);
         std::swap(dilated_rows, previous_rows);
         if (options.progress && !options.progress(num_tiles + pass + 1, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
     }
-    // The gutter's texels (2) out of the coverage again (a word without a 2 skipped at once).
-    if (options.gutter > 0) {
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, (size_t(W) * H + 7) / 8, 4096),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                              uint8_t* mask = result.covered.data();
-                              const size_t n = result.covered.size();
-                              for (size_t w = r.begin(); w != r.end(); ++w) {
-                                  const size_t at = w * 8;
-                                  if (at + 8 <= n) {
-                                      uint64_t word;
-                                      std::memcpy(&word, mask + at, 8);
-                                      if ((word & 0x0202020202020202ull) == 0) continue;
-                                  }
-                                  for (size_t i = at; i < std::min(n, at + 8); ++i)
-                                      if (mask[i] == 2) mask[i] = 0;
-                              }
-                          });
-    }
+    // The gutter's texels (2) out of the coverage again.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, filled.size(), 64),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t y = r.begin(); y != r.end(); ++y)
+                              for (const uint32_t x : filled[y]) result.covered[y * W + x] = 0;
+                      });
     return result;
 }
 

@@ -238,8 +238,8 @@ TEST(UvMap, IsAffineExactlyWhereTheMapIs) {
                 continue;
             }
             const UvMap& map = *built;
-            const ColorLayout layout = ColorLayout::uniform(m.cage.topology, 1, Positioning::quad,
-                                                            division);
+            const ColorLayout layout =
+                ColorLayout::uniform(m.cage.topology, 1, Positioning::quad, division);
             for (uint32_t f = 0; f < m.cage.cage.num_faces(); ++f) {
                 for (uint32_t s = 0; s < layout.num_subfaces(f); ++s) {
                     const bool triangle = layout.face_shape(f) == FaceShape::triangle;
@@ -252,7 +252,8 @@ TEST(UvMap, IsAffineExactlyWhereTheMapIs) {
                     if (map.is_affine(f, s)) {
                         ++affine;
                         for (const auto& [u, v] : {std::pair{0.25f, 0.5f}, {0.5f, 0.125f}}) {
-                            const glm::dvec2 expected = a + (b - a) * double(u) + (d - a) * double(v);
+                            const glm::dvec2 expected =
+                                a + (b - a) * double(u) + (d - a) * double(v);
                             ASSERT_LE(glm::length(at(u, v) - expected), 1e-12 * size)
                                 << m.name << " face " << f << " sub-face " << s;
                         }
