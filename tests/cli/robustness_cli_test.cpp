@@ -305,11 +305,14 @@ TEST_F(RobustnessCliTest, EightBitOutputsSayWhatTheyClip) {
 }
 
 // Ctrl-C during a long operation stops it at its next progress check: exit 130, the
-// library's "cancelled" message, and no output file or temporary left behind.
+// library's "cancelled" message, and no output file or temporary left behind. The signal
+// comes 4 s in: the bake (R = 64, about 10 s) has begun by then even on a loaded machine
+// (at 1.5 s, under a CI build beside benchmarks, it was once still reading its inputs,
+// before any progress check, and the signal's default action ended it without a message).
 TEST_F(RobustnessCliTest, InterruptedBakeStopsCleanlyWithStatus130) {
     const std::string out = path("big.mcol");
     const std::string command =
-        "timeout --preserve-status -s INT 1.5 '" MESHCOLORS_CLI_PATH "' bake '" + cow() +
+        "timeout --preserve-status -s INT 4 '" MESHCOLORS_CLI_PATH "' bake '" + cow() +
         "' --texture '" + cow_texture() + "' --resolution 64 --out '" + out + "' --quiet 2>'" +
         path("err.txt") + "'";
     const int raw = std::system(command.c_str());
