@@ -492,24 +492,6 @@ void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRo
                 auto fill = [&](uint32_t x) {
                     std::fill(sum, sum + C, 0.0f);
                     uint32_t n = 0;
-                    if (above && below && x > 0 && x + 1 < W) {  // no neighbour off the image
-                        const uint8_t* rows3[3] = {above, here, below};
-                        const float* pixel = &image.at(x, y, 0);
-                        const ptrdiff_t stride = ptrdiff_t(W) * C;
-                        for (int dy = -1; dy <= 1; ++dy) {
-                            const uint8_t* row = rows3[dy + 1];
-                            for (int dx = -1; dx <= 1; ++dx) {
-                                if (!row[int64_t(x) + dx] || (dx == 0 && dy == 0)) continue;
-                                const float* q = pixel + dy * stride + dx * ptrdiff_t(C);
-                                for (uint32_t c = 0; c < C; ++c) sum[c] += q[c];
-                                ++n;
-                            }
-                        }
-                        for (uint32_t c = 0; c < C; ++c) sum[c] /= float(n);
-                        out.x.push_back(x);
-                        out.value.insert(out.value.end(), sum, sum + C);
-                        return;
-                    }
                     for (int dy = -1; dy <= 1; ++dy) {
                         for (int dx = -1; dx <= 1; ++dx) {
                             const int64_t nx = int64_t(x) + dx, ny = int64_t(y) + dy;
