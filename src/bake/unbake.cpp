@@ -18,6 +18,7 @@
 #include <tbb/task_group.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -159,39 +160,41 @@ bool owns_edge(const FixedPoint& from, const FixedPoint& to) {
     return dy < 0 || (dy == 0 && dx > 0);
 }
 
-/// The `channels` floats of one texel (a plain loop: std::copy of a few floats of a count
-/// known only at run time becomes a call to memmove per texel).
-void copy_channels(const float* from, uint32_t channels, float* to) {
-    for (uint32_t c = 0; c < channels; ++c) to[c] = from[c];
-}
-
-/// copy_channels with non-temporal stores where the CPU has them (x86's movnti): the image
+/// n floats, with non-temporal stores where the CPU has them (x86's movnti for single
+/// floats, movntps for the 16-byte aligned ones between; a plain loop elsewhere: std::copy
+/// of a few floats of a count known only at run time becomes a call to memmove): the image
 /// (50 MB at 2048^2 RGB) is far beyond the caches and its lines were written by the zeroing
 /// already, so ordinary stores read every line back first and evict the colors and the
 /// tile's buffers. The caller fences (_mm_sfence) before the image is read.
-void stream_channels(const float* from, uint32_t channels, float* to) {
+void stream_floats(const float* from, size_t n, float* to) {
 #if defined(__SSE2__)
-    for (uint32_t c = 0; c < channels; ++c) {
+    auto one = [](const float* f, float* t) {
         int bits;
-        std::memcpy(&bits, &from[c], 4);
-        _mm_stream_si32(reinterpret_cast<int*>(to + c), bits);
-    }
+        std::memcpy(&bits, f, 4);
+        _mm_stream_si32(reinterpret_cast<int*>(t), bits);
+    };
+    size_t k = 0;
+    for (; k < n && reinterpret_cast<uintptr_t>(to + k) % 16 != 0; ++k) one(from + k, to + k);
+    for (; k + 4 <= n; k += 4) _mm_stream_ps(to + k, _mm_loadu_ps(from + k));
+    for (; k < n; ++k) one(from + k, to + k);
 #else
-    copy_channels(from, channels, to);
+    for (size_t k = 0; k < n; ++k) to[k] = from[k];
 #endif
 }
 
-/// True when none of the 8 state bytes (or flags) from `p` is 0 (empty).
-bool all_filled(const uint8_t* p) {
-    uint64_t word;
-    std::memcpy(&word, p, 8);
-    return ((word - 0x0101010101010101ull) & ~word & 0x8080808080808080ull) == 0;
-}
-/// True when the 8 state bytes (or flags) from `p` are all empty.
-bool all_empty(const uint8_t* p) {
-    uint64_t word;
-    std::memcpy(&word, p, 8);
-    return word == 0;
+/// The 32 flags (0 or 1) from `set` as the bits of a word, the first flag bit 0.
+uint32_t row_bits(const uint8_t* set) {
+#if defined(__SSE2__)
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(set));
+    const __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(set + 16));
+    return uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(lo, zero))) |
+           (uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(hi, zero))) << 16);
+#else
+    uint32_t bits = 0;
+    for (uint32_t b = 0; b < 32; ++b) bits |= uint32_t(set[b] != 0) << b;
+    return bits;
+#endif
 }
 
 /// Box of fixed-point points, grown by `q` (invalid points ignored).
@@ -227,10 +230,24 @@ struct TilePoints {
     uint8_t set[kTile * kTile];  // 0 or 1
 };
 
-/// A tile drawn before the image was ready: its covered texels and their values.
+/// Coverage as bits, for the gutter: texel (x, y) is bit x % 32 of word y * words + x / 32,
+/// one word per row of a tile (kTile = 32 texels wide), so each tile writes its own words.
+/// 4.2M texels (2048^2) are 512 KB: within a core's cache, where the coverage bytes (4 MB)
+/// are not.
+struct CoverageBits {
+    uint32_t words = 0;  // per row
+    std::unique_ptr<uint32_t[]> bits;
+    bool test(uint32_t x, uint32_t y) const {
+        return (bits[size_t(y) * words + x / 32] >> (x % 32)) & 1u;
+    }
+};
+static_assert(kTile == 32, "CoverageBits holds one 32-bit word per row of a tile");
+
+/// A tile drawn before the image was ready: its rows' covered texels (as bits) and their
+/// values.
 struct StashedTile {
     int64_t x0, y0;
-    std::vector<uint32_t> texels;
+    std::array<uint32_t, kTile> rows;
     std::vector<float> values;
 };
 
@@ -244,6 +261,9 @@ struct Raster {
     const Strip* strips;
     io::Image& image;
     std::vector<uint8_t>& covered;
+    /// The coverage as bits where there is a gutter (else null): every tile writes its rows'
+    /// words.
+    CoverageBits* bits;
     /// Set once the image and the coverage above are allocated and zeroed; until then a tile
     /// keeps its texels' values in `stash` (written out after the tiles).
     const std::atomic<bool>& ready;
@@ -357,8 +377,8 @@ struct Raster {
     /// evaluates the colors at the face points its texels ended with, in one batch.
     /// Returns the texels covered.
     uint32_t draw_tile(size_t tile_index, uint32_t tiles_x, const uint32_t* tile_strips,
-                       uint64_t count, TilePoints& tile, std::vector<uint32_t>& texels,
-                       std::vector<float>& values, std::vector<StashedTile>& stash) const {
+                       uint64_t count, TilePoints& tile, std::vector<float>& values,
+                       std::vector<StashedTile>& stash) const {
         tile.x0 = int64_t(tile_index % tiles_x) * kTile;
         tile.y0 = int64_t(tile_index / tiles_x) * kTile;
         const int64_t x1 = std::min<int64_t>(width, tile.x0 + kTile);
@@ -366,46 +386,61 @@ struct Raster {
         std::fill(tile.set, tile.set + kTile * kTile, uint8_t(0));
         for (uint64_t k = 0; k < count; ++k)
             draw_strip(strips[tile_strips[k]], tile.x0, tile.y0, x1, y1, tile);
-        // The covered texels' face points and positions, listed in texel order: the points
-        // in place (the k-th covered texel is at k or later), positions and values in
-        // buffers of a whole tile, sized once per worker (no growth or zero-filling per tile).
-        const uint32_t channels = colors.channels();
-        texels.resize(kTile * kTile);
-        values.resize(size_t(kTile) * kTile * channels);
-        FacePoint* listed = tile.point;  // compacted in place: the n-th covered texel is at >= n
-        uint32_t* position = texels.data();
+        // The tile's rows as words of bits, then the covered texels' face points listed in
+        // texel order, in place (the n-th covered texel is at n or later); the values into a
+        // buffer of a whole tile, sized once per worker.
+        std::array<uint32_t, kTile> rows;
+        for (uint32_t r = 0; r < kTile; ++r) rows[r] = row_bits(&tile.set[r * kTile]);
+        FacePoint* listed = tile.point;
         uint32_t n = 0;
-        for (uint32_t at = 0; at < kTile * kTile; ++at) {
-            if (at % 8 == 0 && all_empty(&tile.set[at])) {  // 8 texels no patch covers
-                at += 7;
-                continue;
-            }
-            if (!tile.set[at]) continue;
-            listed[n] = tile.point[at];
-            position[n] = at;
-            ++n;
-        }
+        for (uint32_t r = 0; r < kTile; ++r)
+            for (uint32_t m = rows[r]; m != 0; m &= m - 1)
+                listed[n++] = tile.point[r * kTile + uint32_t(__builtin_ctz(m))];
+        if (bits)  // (an empty tile writes its words too)
+            for (int64_t y = tile.y0; y < y1; ++y)
+                bits->bits[size_t(y) * bits->words + size_t(tile.x0 / kTile)] = rows[y - tile.y0];
         if (n == 0) return 0;
+        const uint32_t channels = colors.channels();
+        values.resize(size_t(kTile) * kTile * channels);
         evaluate(colors, Span<const FacePoint>(listed, n), filter, values.data());
         if (ready.load(std::memory_order_acquire)) {
-            write(tile.x0, tile.y0, position, values.data(), n);
+            write(tile.x0, tile.y0, rows.data(), values.data());
         } else {
-            stash.push_back({tile.x0, tile.y0, std::vector<uint32_t>(position, position + n),
+            stash.push_back({tile.x0, tile.y0, rows,
                              std::vector<float>(values.data(), values.data() + n * channels)});
         }
         return n;
     }
 
-    /// The values of n covered texels of a tile (numbered within the tile) into the image,
-    /// and the texels into the coverage.
-    void write(int64_t x0, int64_t y0, const uint32_t* texels, const float* values,
-               size_t n) const {
+    /// A tile's values (its covered texels' in texel order) into the image, and its covered
+    /// texels (`rows`: a word of bits per row of the tile) into the coverage. Where a row's
+    /// covered texels are one run (nearly always: the triangles are convex, and a chart's
+    /// insides are covered without gaps) its values are one stretch of the image, streamed
+    /// 16 bytes at a time.
+    void write(int64_t x0, int64_t y0, const uint32_t* rows, const float* values) const {
         const uint32_t channels = colors.channels();
-        for (size_t k = 0; k < n; ++k) {
-            const uint32_t x = uint32_t(x0) + texels[k] % kTile;
-            const uint32_t y = uint32_t(y0) + texels[k] / kTile;
-            stream_channels(&values[k * channels], channels, &image.at(x, y, 0));
-            covered[size_t(y) * width + x] = 1;
+        const uint32_t tile_rows = uint32_t(std::min<int64_t>(kTile, int64_t(height) - y0));
+        for (uint32_t r = 0; r < tile_rows; ++r) {
+            const uint32_t m = rows[r];
+            if (m == 0) continue;
+            const size_t y = size_t(y0) + r;
+            const uint32_t first = uint32_t(__builtin_ctz(m));
+            const uint32_t run = m >> first;
+            const uint32_t count = uint32_t(__builtin_popcount(m));
+            if ((run & (run + 1)) == 0) {  // bits first .. first + count - 1
+                const size_t x = size_t(x0) + first;
+                stream_floats(values, size_t(count) * channels,
+                              &image.at(uint32_t(x), uint32_t(y), 0));
+                std::memset(&covered[y * width + x], 1, count);
+            } else {
+                const float* from = values;
+                for (uint32_t b = m; b != 0; b &= b - 1, from += channels) {
+                    const size_t x = size_t(x0) + uint32_t(__builtin_ctz(b));
+                    stream_floats(from, channels, &image.at(uint32_t(x), uint32_t(y), 0));
+                    covered[y * width + x] = 1;
+                }
+            }
+            values += size_t(count) * channels;
         }
 #if defined(__SSE2__)
         _mm_sfence();  // the streamed stores are seen by whoever reads the image next
@@ -446,135 +481,90 @@ void for_each_patch_grid(const std::vector<Patch>& patches, const UvMap& uvs,
                       });
 }
 
-/// The new texels of one row in a pass of dilate (kept from pass to pass: cleared, not
-/// freed).
-struct DilatedRow {
-    std::vector<uint32_t> x;
-    std::vector<float> value;  // x.size() x channels
+/// A texel the gutter fills.
+struct GutterTexel {
+    uint32_t x, y;
 };
+/// How many texels ahead dilate fetches the neighbours of the texel it fills.
+constexpr size_t kGutterPrefetch = 16;
 
 /// One pass of gutter dilation: every empty texel with a non-empty 8-neighbour takes the
-/// mean of those neighbours. `state`: 0 empty, else filled (unbake's coverage, which the
-/// gutter marks 2 until its last pass). Rows are read in parallel (each
-/// row's new texels kept apart: x and values, no allocation per texel) and written
-/// afterwards, so the pass reads only the previous state whatever the thread count.
-///
-/// The first pass (`previous` empty) reads every row. Runs of 8 texels that are all filled,
-/// or empty with no filled texel around them (most of the image: the charts' insides and the
-/// empty space between them), are skipped a word at a time: the pass costs what the charts'
-/// borders hold. A later pass reads only the neighbours of the previous pass's new texels
-/// (`previous`, one list per row): an empty texel with a filled neighbour would have been
-/// filled by the previous pass unless that neighbour is new. `rows`: this pass's new texels
-/// on return (any contents before; scratch kept from pass to pass); `filled` (one list per
-/// row) gets them appended.
-void dilate(io::Image& image, std::vector<uint8_t>& state, std::vector<DilatedRow>& rows,
-            const std::vector<DilatedRow>& previous, std::vector<std::vector<uint32_t>>& filled) {
-    const uint32_t W = image.width, H = image.height, C = image.channels;
-    rows.resize(H);
-    const bool every_row = previous.empty();
+/// mean of those neighbours, added in a fixed order. `filled`: the covered texels and those
+/// of the passes before, as bits; `fresh` (as many words): scratch for this pass's. The
+/// texels to fill are found by word (32 texels at a time: the filled bits dilated by one
+/// texel, less the filled ones), then filled in parallel, their values written into the
+/// image directly: a texel of this pass is empty until the pass ends, so no texel of the
+/// pass reads it. `filled` takes them afterwards, so the pass reads only the previous
+/// state whatever the thread count.
+void dilate(io::Image& image, CoverageBits& filled, uint32_t* fresh) {
+    const uint32_t W = image.width, H = image.height, C = image.channels, words = filled.words;
+    // The bits at and beyond W in a row's last word: never set.
+    const uint32_t last_word_bits = W % 32 == 0 ? ~0u : (1u << (W % 32)) - 1u;
+    float* const pixels = image.pixels.data();
     tbb::parallel_for(
         tbb::blocked_range<uint32_t>(0, H, 16), [&](const tbb::blocked_range<uint32_t>& r) {
-            float sum[kMaxChannels];
-            std::vector<uint32_t> candidates;
+            std::vector<GutterTexel> todo;
+            const std::vector<uint32_t> none(words, 0u);  // the rows beyond the image
             for (uint32_t y = r.begin(); y != r.end(); ++y) {
-                DilatedRow& out = rows[y];
-                out.x.clear();
-                out.value.clear();
-                candidates.clear();
-                const uint8_t* here = &state[size_t(y) * W];
-                const uint8_t* above = y > 0 ? here - W : nullptr;
-                const uint8_t* below = y + 1 < H ? here + W : nullptr;
-                auto filled_at = [&](uint32_t x) {
-                    return here[x] || (above && above[x]) || (below && below[x]);
-                };
-                // Texel (x, y), empty, with a filled neighbour: the mean of its filled
-                // neighbours, in a fixed order.
-                auto fill = [&](uint32_t x) {
-                    std::fill(sum, sum + C, 0.0f);
-                    uint32_t n = 0;
-                    for (int dy = -1; dy <= 1; ++dy) {
-                        for (int dx = -1; dx <= 1; ++dx) {
-                            const int64_t nx = int64_t(x) + dx, ny = int64_t(y) + dy;
-                            if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= W || ny >= H)
-                                continue;
-                            if (!state[size_t(ny) * W + size_t(nx)]) continue;
-                            for (uint32_t c = 0; c < C; ++c)
-                                sum[c] += image.at(uint32_t(nx), uint32_t(ny), c);
-                            ++n;
-                        }
-                    }
-                    for (uint32_t c = 0; c < C; ++c) sum[c] /= float(n);
-                    out.x.push_back(x);
-                    out.value.insert(out.value.end(), sum, sum + C);
-                };
-                if (!every_row) {
-                    // The texels next to the previous pass's new ones, in increasing x: the
-                    // three rows' lists (each increasing) merged, each x giving x - 1, x and
-                    // x + 1, those not given already (they increase) visited once.
-                    static const std::vector<uint32_t> none;
-                    const std::vector<uint32_t>& a = y > 0 ? previous[y - 1].x : none;
-                    const std::vector<uint32_t>& b = previous[y].x;
-                    const std::vector<uint32_t>& c = y + 1 < H ? previous[y + 1].x : none;
-                    size_t ia = 0, ib = 0, ic = 0;
-                    int64_t last = -1;  // the last texel visited
-                    constexpr uint32_t kEnd = std::numeric_limits<uint32_t>::max();
-                    while (true) {
-                        const uint32_t xa = ia < a.size() ? a[ia] : kEnd;
-                        const uint32_t xb = ib < b.size() ? b[ib] : kEnd;
-                        const uint32_t xc = ic < c.size() ? c[ic] : kEnd;
-                        const uint32_t x = std::min({xa, xb, xc});
-                        if (x == kEnd) break;
-                        ia += xa == x;
-                        ib += xb == x;
-                        ic += xc == x;
-                        const int64_t to = std::min<int64_t>(int64_t(x) + 1, int64_t(W) - 1);
-                        for (int64_t v = std::max<int64_t>(last + 1, int64_t(x) - 1); v <= to; ++v)
-                            if (!here[v]) candidates.push_back(uint32_t(v));  // a new neighbour
-                        last = std::max<int64_t>(last, to);
-                    }
-                } else {
-                    for (uint32_t x = 0; x < W; ++x) {
-                        if (x % 8 == 0 && x + 8 <= W) {
-                            if (all_filled(here + x) ||
-                                (all_empty(here + x) && (!above || all_empty(above + x)) &&
-                                 (!below || all_empty(below + x)) &&
-                                 (x == 0 || !filled_at(x - 1)) &&
-                                 (x + 8 == W || !filled_at(x + 8)))) {
-                                x += 7;
-                                continue;
-                            }
-                        }
-                        if (here[x]) continue;
-                        const uint32_t xa = x > 0 ? x - 1 : x, xb = x + 1 < W ? x + 1 : x;
-                        bool any = false;
-                        for (uint32_t nx = xa; nx <= xb && !any; ++nx) any = filled_at(nx);
-                        if (any) candidates.push_back(x);
+                const uint32_t* here = &filled.bits[size_t(y) * words];
+                const uint32_t* above = y > 0 ? here - words : none.data();
+                const uint32_t* below = y + 1 < H ? here + words : none.data();
+                uint32_t* out = &fresh[size_t(y) * words];
+                // The texels with a filled texel in the rows y - 1 .. y + 1 at x - 1, x or
+                // x + 1: the three rows' bits ORed, spread by one texel to either side (from
+                // the words before and after), less the filled ones.
+                uint32_t before = 0, word = above[0] | here[0] | below[0];
+                for (uint32_t w = 0; w < words; ++w) {
+                    const uint32_t after =
+                        w + 1 < words ? above[w + 1] | here[w + 1] | below[w + 1] : 0u;
+                    const uint32_t near =
+                        word | (word << 1) | (before >> 31) | (word >> 1) | (after << 31);
+                    uint32_t bits = near & ~here[w];
+                    if (w + 1 == words) bits &= last_word_bits;
+                    out[w] = bits;
+                    for (; bits != 0; bits &= bits - 1)
+                        todo.push_back({w * 32 + uint32_t(__builtin_ctz(bits)), y});
+                    before = word;
+                    word = after;
+                }
+            }
+            // The texels filled in order, the neighbours of the one kGutterPrefetch ahead
+            // fetched meanwhile: the image is far beyond the caches (its covered texels were
+            // streamed past them), and one texel's neighbours at a time left the misses one
+            // after another.
+            auto fetch = [&](const GutterTexel& t) {
+                const uint32_t xa = t.x > 0 ? t.x - 1 : 0, xb = std::min(t.x + 1, W - 1);
+                for (uint32_t ny = t.y > 0 ? t.y - 1 : 0; ny <= std::min(t.y + 1, H - 1); ++ny) {
+                    __builtin_prefetch(pixels + (size_t(ny) * W + xa) * C);
+                    __builtin_prefetch(pixels + (size_t(ny) * W + xb + 1) * C - 1);
+                }
+            };
+            for (size_t k = 0; k < std::min(todo.size(), kGutterPrefetch); ++k) fetch(todo[k]);
+            float sum[kMaxChannels];
+            for (size_t k = 0; k < todo.size(); ++k) {
+                if (k + kGutterPrefetch < todo.size()) fetch(todo[k + kGutterPrefetch]);
+                const uint32_t x = todo[k].x, y = todo[k].y;
+                std::fill(sum, sum + C, 0.0f);
+                uint32_t n = 0;
+                for (int dy = -1; dy <= 1; ++dy) {
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        const int64_t nx = int64_t(x) + dx, ny = int64_t(y) + dy;
+                        if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= W || ny >= H)
+                            continue;
+                        if (!filled.test(uint32_t(nx), uint32_t(ny))) continue;
+                        const float* from = pixels + (size_t(ny) * W + size_t(nx)) * C;
+                        for (uint32_t c = 0; c < C; ++c) sum[c] += from[c];
+                        ++n;
                     }
                 }
-                // The row's texels to fill, found first and their neighbours' pixels fetched
-                // ahead: the image is far beyond the caches, and one texel's 8 neighbours
-                // at a time left the misses in a row one after another.
-                const float* pixels = image.pixels.data();
-                for (const uint32_t x : candidates) {
-                    for (int dy = -1; dy <= 1; ++dy) {
-                        const int64_t ny = int64_t(y) + dy;
-                        if (ny >= 0 && ny < H)
-                            __builtin_prefetch(pixels + (size_t(ny) * W + x) * C);
-                    }
-                }
-                for (const uint32_t x : candidates) fill(x);
+                float* to = pixels + (size_t(y) * W + x) * C;
+                for (uint32_t c = 0; c < C; ++c) to[c] = sum[c] / float(n);
             }
         });
-    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, H, 64),
-                      [&](const tbb::blocked_range<uint32_t>& r) {
-                          for (uint32_t y = r.begin(); y != r.end(); ++y) {
-                              const DilatedRow& row = rows[y];
-                              filled[y].insert(filled[y].end(), row.x.begin(), row.x.end());
-                              for (size_t k = 0; k < row.x.size(); ++k) {
-                                  state[size_t(y) * W + row.x[k]] = 2;
-                                  copy_channels(&row.value[k * C], C, &image.at(row.x[k], y, 0));
-                              }
-                          }
+    const size_t total = size_t(H) * words;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, total, 4096),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i != r.end(); ++i) filled.bits[i] |= fresh[i];
                       });
 }
 
@@ -622,8 +612,7 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
 
     // The image and the coverage, zeroed (first touch of 4 * channels + 1 bytes per texel:
     // the page faults are most of it) in a task of their own while the patches' grids and
-    // the tile lists are made and the tiles are drawn (below). The gutter marks its texels
-    // in the coverage too (2), and takes them out again after its last pass.
+    // the tile lists are made and the tiles are drawn (below).
     UnbakeResult result;
     result.image.width = W;
     result.image.height = H;
@@ -741,13 +730,26 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
         allocate();
         allocation.wait();
     }
-    const Raster raster{
-        colors,       options.filter, W,    H, patches, vertices.get(), strips.get(),
-        result.image, result.covered, ready};
+    // The coverage as bits for the gutter, left uninitialised: every tile writes its words.
+    CoverageBits bits;
+    if (options.gutter > 0) {
+        bits.words = tiles_x;
+        bits.bits.reset(new uint32_t[size_t(H) * tiles_x]);
+    }
+    const Raster raster{colors,
+                        options.filter,
+                        W,
+                        H,
+                        patches,
+                        vertices.get(),
+                        strips.get(),
+                        result.image,
+                        result.covered,
+                        options.gutter > 0 ? &bits : nullptr,
+                        ready};
 
     struct Scratch {  // per worker
         TilePoints tile;
-        std::vector<uint32_t> texels;
         std::vector<float> values;
         std::vector<StashedTile> stash;
     };
@@ -763,8 +765,8 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
                               for (size_t tile = r.begin(); tile != r.end(); ++tile)
                                   tile_covered[tile] = raster.draw_tile(
                                       tile, tiles_x, &tile_strips[tile_first[tile]],
-                                      tile_first[tile + 1] - tile_first[tile], own.tile, own.texels,
-                                      own.values, own.stash);
+                                      tile_first[tile + 1] - tile_first[tile], own.tile, own.values,
+                                      own.stash);
                           });
         if (options.progress && !options.progress(end, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
@@ -777,24 +779,17 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, stashed.size(), 4), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t i = r.begin(); i != r.end(); ++i)
-                raster.write(stashed[i]->x0, stashed[i]->y0, stashed[i]->texels.data(),
-                             stashed[i]->values.data(), stashed[i]->texels.size());
+                raster.write(stashed[i]->x0, stashed[i]->y0, stashed[i]->rows.data(),
+                             stashed[i]->values.data());
         });
 
-    std::vector<DilatedRow> dilated_rows, previous_rows;
-    std::vector<std::vector<uint32_t>> filled(options.gutter > 0 ? H : 0);  // per row
+    const std::unique_ptr<uint32_t[]> fresh(options.gutter > 0 ? new uint32_t[size_t(H) * tiles_x]
+                                                               : nullptr);
     for (uint32_t pass = 0; pass < options.gutter; ++pass) {
-        dilate(result.image, result.covered, dilated_rows, previous_rows, filled);
-        std::swap(dilated_rows, previous_rows);
+        dilate(result.image, bits, fresh.get());
         if (options.progress && !options.progress(num_tiles + pass + 1, total))
             throw Error(ErrorCode::cancelled, "unbake cancelled");
     }
-    // The gutter's texels (2) out of the coverage again.
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, filled.size(), 64),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                          for (size_t y = r.begin(); y != r.end(); ++y)
-                              for (const uint32_t x : filled[y]) result.covered[y * W + x] = 0;
-                      });
     return result;
 }
 
