@@ -5,9 +5,12 @@
 // order. Each point then reads colors far from the previous point's, and on a cage whose
 // colors do not fit in the caches every point waits for memory. evaluate() can visit the
 // batch grouped by face instead (BatchOrder::by_face: a counting sort of the point indices
-// by face, then face after face, each result written back to its input position), and
-// does so by itself (BatchOrder::automatic, the default) when the batch is large and
-// unordered. The order never changes a result: every point gets the same bytes.
+// by face, then face after face, each result written back to its input position). The
+// default (BatchOrder::automatic) keeps the input order, prefetching each point's colors a
+// few points ahead: on the machine the project measures on, that was faster than grouping
+// for every batch tried (docs/performance.md, "Grouping by face on the Intel CPU"), so ask
+// for by_face where it measures faster on yours. The order never changes a result: every
+// point gets the same bytes.
 //
 // On a layout where every face is a quad (or every face a triangle) of one resolution
 // and every edge has it too (ColorLayout::uniform_lattice_resolution() is non-zero), evaluation

@@ -823,9 +823,9 @@ class UniformQuads : UniformFaces {
     const bool nearest_, tri_pair_;
 };
 
-// Colors of at least this many bytes are beyond a core's caches: BatchOrder::automatic groups
-// by face only then, and UniformTriangles prefetches only then.
-constexpr size_t kGroupMinColorBytes = size_t(4) << 20;
+// Colors of at least this many bytes are beyond a core's caches: UniformTriangles prefetches
+// only then.
+constexpr size_t kPrefetchMinColorBytes = size_t(4) << 20;
 
 // ---- uniform layouts of triangles -----------------------------------------------------------
 //
@@ -845,7 +845,7 @@ class UniformTriangles : UniformFaces {
     UniformTriangles(const ColorLayout& layout, Filter filter, const ColorBuffer& colors)
         : UniformFaces(layout, colors.data(), colors.bytes_per_color()),
           nearest_(filter == Filter::nearest),
-          prefetch_(colors.size_bytes() >= kGroupMinColorBytes) {}
+          prefetch_(colors.size_bytes() >= kPrefetchMinColorBytes) {}
 
     // validate_point's test for a face of this layout (NaN fails every comparison).
     bool valid(const FacePoint& p) const {
@@ -990,28 +990,6 @@ constexpr size_t kPrefetchDistance = 24;
 // BatchOrder::by_face groups chunks of this many points at a time (bounded scratch: 20
 // bytes per point of a chunk, and a count per bucket).
 constexpr size_t kGroupChunk = size_t(1) << 20;
-// BatchOrder::automatic groups a batch by face when it has at least this many points, at
-// least one for every kGroupFacesPerPoint faces (in a chunk), colors beyond a core's
-// caches (kGroupMinColorBytes), and is not in face order already.
-constexpr size_t kGroupMinPoints = 1024;
-constexpr uint64_t kGroupFacesPerPoint = 16;
-
-// True when the points' faces never decrease (stops at the first that does).
-bool in_face_order(Span<const FacePoint> points) {
-    for (size_t i = 1; i < points.size(); ++i)
-        if (points[i].face < points[i - 1].face) return false;
-    return true;
-}
-
-// For a batch not in face order: whether BatchOrder::automatic groups it.
-bool grouping_pays(const MeshColors& colors, Span<const FacePoint> points) {
-    const size_t n = points.size();
-    if (n < kGroupMinPoints) return false;
-    if (uint64_t(std::min(n, kGroupChunk)) * kGroupFacesPerPoint < colors.topology().num_faces())
-        return false;
-    return colors.colors().size_bytes() >= kGroupMinColorBytes;
-}
-
 // A point of a grouped chunk and its position in the chunk.
 struct GroupedPoint {
     FacePoint point;
@@ -1064,9 +1042,10 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
     const ColorBuffer& buf = colors.colors();
     const uint32_t channels = buf.channels();
     if (out_stride == 0) out_stride = channels;
-    if (order == BatchOrder::automatic)
-        order = !in_face_order(points) && grouping_pays(colors, points) ? BatchOrder::by_face
-                                                                        : BatchOrder::as_given;
+    // BatchOrder::automatic is the input order: grouping by face measured slower on every
+    // batch tried on the dev VM's current CPU (docs/performance.md, "Grouping by face on the
+    // Intel CPU").
+    if (order == BatchOrder::automatic) order = BatchOrder::as_given;
     const uint8_t* bytes = buf.data();
     FastPath fast(layout, filter);
     const UniformQuads quads(layout, filter, bytes, buf.bytes_per_color());

@@ -44,11 +44,11 @@ nb::ndarray<nb::numpy, float> evaluate(const PyMeshColors& self, nb::handle face
     const uint32_t channels = self.colors.channels();
     auto out = new_array<float>({n, channels}, false);
     {
-        // Batches of up to kBatch points, each one meshcolors::evaluate call with
-        // BatchOrder::automatic (so a large unordered batch is grouped by face, as by the C++
-        // call on the same points: the same bytes whatever the order). kBatch is the chunk
-        // BatchOrder::by_face groups at a time: the packed copy stays 16 MiB at most, the
-        // output array is the only allocation of the call's size.
+        // Batches of up to kBatch points, each one meshcolors::evaluate call in the default
+        // BatchOrder::automatic, as the C++ call on the same points (the same bytes whatever
+        // the order). kBatch is the chunk BatchOrder::by_face
+        // groups at a time: the packed copy stays 16 MiB at most, the output array is the
+        // only allocation of the call's size.
         nb::gil_scoped_release release;
         constexpr size_t kBatch = size_t(1) << 20;
         std::vector<FacePoint> batch(std::min(n, kBatch));

@@ -225,11 +225,12 @@ TEST(EvaluateFast, OnePassValidationNamesTheFirstInvalidPoint) {
     EXPECT_GT(triangle_cages, 10u);
 }
 
-// A batch large enough for BatchOrder::automatic to group it (a 256 x 256 quad torus at
-// R = 8: 12.6 MB of u8 RGB colors; more than one chunk of 2^20 points), in random order
-// and with a strided output: the same bytes as the general path, and nothing written
-// between the strided results. Both positionings, and the torus with every quad split in
-// two triangles (12.6 MB too: UniformTriangles prefetches there).
+// A batch grouped by face (BatchOrder::by_face) on a cage whose colors are beyond a core's
+// caches (a 256 x 256 quad torus at R = 8: 12.6 MB of u8 RGB colors; more than one chunk
+// of 2^20 points), in random order and with a strided output: the same bytes as the
+// general path, and nothing written between the strided results; the other orders too. Both
+// positionings, and the torus with every quad split in two triangles (12.6 MB too: UniformTriangles
+// prefetches there).
 TEST(EvaluateFast, GroupedBatchesOnALargeCage) {
     constexpr uint32_t n = 256;
     std::vector<uint32_t> sizes(n * n, 4), verts, tri_sizes(2 * n * n, 3), tri_verts;
@@ -265,16 +266,17 @@ TEST(EvaluateFast, GroupedBatchesOnALargeCage) {
             const std::vector<float> want = general_path(mc, pts, filter);
             const size_t stride = 5;
             std::vector<float> out(pts.size() * stride, 7.0f);
-            evaluate(mc, pts, filter, out.data(), stride);
+            evaluate(mc, pts, filter, out.data(), stride, BatchOrder::by_face);
             std::vector<float> got(pts.size() * 3);
             for (size_t i = 0; i < pts.size(); ++i) {
                 std::memcpy(&got[i * 3], &out[i * stride], 3 * sizeof(float));
                 ASSERT_EQ(out[i * stride + 3], 7.0f);
                 ASSERT_EQ(out[i * stride + 4], 7.0f);
             }
-            expect_same_bytes(want, got, pts, 3, "automatic, strided");
+            expect_same_bytes(want, got, pts, 3, "by face, strided");
             expect_same_bytes(want, evaluate(mc, pts, filter, BatchOrder::as_given), pts, 3,
                               "as-given");
+            expect_same_bytes(want, evaluate(mc, pts, filter), pts, 3, "automatic");
         }
     }
 }

@@ -56,9 +56,11 @@ void color_weights(const ColorLayout& layout, const FacePoint& p, Filter filter,
 /// The order in which evaluate() visits a batch. Every order gives every point the same
 /// bytes (each point is evaluated on its own); they differ only in speed.
 enum class BatchOrder : uint8_t {
-    /// by_face when it pays: at least 1024 points, at least one point per 16 faces (in a
-    /// chunk of 2^20 points), colors larger than 4 MiB (beyond a core's caches), and the
-    /// points not in face order already; as_given otherwise.
+    /// The order that measured fastest: as_given. Grouping by face (by_face) measured
+    /// slower than the input order on every batch tried on the current dev machine, random
+    /// or dense, linear or nearest, with and without another core streaming memory; it
+    /// had paid on an earlier one under load. by_face stays for callers who measure that it
+    /// pays on theirs.
     automatic = 0,
     /// In input order, prefetching the colors of the points a few places ahead (in uniform
     /// layouts; once per run of points on one face): for small or already coherent
