@@ -28,15 +28,13 @@
 #include <string>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
 
 #include "cage_uvs.hpp"
 #include "meshcolors/core/error.hpp"
+#include "meshcolors/core/memory.hpp"
 
 namespace meshcolors::bake {
 
@@ -568,19 +566,14 @@ void dilate(io::Image& image, CoverageBits& filled, uint32_t* fresh) {
                       });
 }
 
-/// `v` resized to n zeros. Where the system can, the memory is first asked for in huge
-/// pages (2 MB on x86-64) before it is written: zeroing a new allocation is mostly the
-/// kernel's page faults (one per 4 KB page otherwise, 12,800 for a 2048^2 RGB float image).
+/// `v` resized to n zeros, asked for in huge pages (2 MB on x86-64) before it is written:
+/// zeroing a new allocation is mostly the kernel's page faults (one per 4 KB page
+/// otherwise, 12,800 for a 2048^2 RGB float image).
 template <typename T>
 void zeroed(std::vector<T>& v, size_t n) {
     v.clear();
     v.reserve(n);
-#ifdef MADV_HUGEPAGE
-    const uintptr_t huge = uintptr_t(2) << 20;
-    const uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + huge - 1) & ~(huge - 1);
-    const uintptr_t end = (reinterpret_cast<uintptr_t>(v.data() + n)) & ~(huge - 1);
-    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#endif
+    advise_huge_pages(v.data(), n * sizeof(T));
     v.assign(n, T(0));
 }
 

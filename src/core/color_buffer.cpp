@@ -7,6 +7,7 @@
 
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/half.hpp"
+#include "meshcolors/core/memory.hpp"
 
 namespace meshcolors {
 
@@ -36,7 +37,11 @@ ColorBuffer::ColorBuffer(uint64_t count, uint32_t channels, ColorType type)
                         std::to_string(kMaxChannels) + "]");
     if (type != ColorType::u8 && type != ColorType::f16 && type != ColorType::f32)
         throw Error(ErrorCode::invalid_argument, "unknown color type");
-    bytes_.assign(size_t(count) * bytes_per_color(), 0);
+    // Zeroed in huge pages where the system has them: evaluation reads colors at random.
+    const size_t n = size_t(count) * bytes_per_color();
+    bytes_.reserve(n);
+    advise_huge_pages(bytes_.data(), n);
+    bytes_.assign(n, 0);
 }
 
 namespace {

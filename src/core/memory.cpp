@@ -1,7 +1,8 @@
-// What this process may still allocate, and the "cannot fit" check (memory.hpp).
+// What this process may still allocate, the "cannot fit" check, and huge pages (memory.hpp).
 
 #include "meshcolors/core/memory.hpp"
 
+#include <sys/mman.h>
 #include <sys/resource.h>
 
 #include <cstdio>
@@ -145,6 +146,18 @@ MemoryBudget available_memory() {
         }
     }
     return budget;
+}
+
+void advise_huge_pages(const void* data, size_t bytes) noexcept {
+#ifdef MADV_HUGEPAGE
+    const uintptr_t huge = uintptr_t(2) << 20;
+    const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + huge - 1) & ~(huge - 1);
+    const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(huge - 1);
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+    (void)data;
+    (void)bytes;
+#endif
 }
 
 std::string format_bytes(uint64_t bytes) {

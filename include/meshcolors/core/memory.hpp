@@ -4,6 +4,7 @@
 /// and compares them with what this process may still use, so that a request too large
 /// for the machine fails with one clear line instead of being killed by the kernel.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -26,6 +27,14 @@ MemoryBudget available_memory();
 
 /// "3.21 GB" (powers of 1000, three significant digits), "512 bytes" under 1 kB.
 std::string format_bytes(uint64_t bytes);
+
+/// Asks the system to back the whole 2 MB pages within [data, data + bytes) with huge pages
+/// (Linux's madvise(MADV_HUGEPAGE); nothing elsewhere, or where the kernel refuses). Call it
+/// on a new allocation before its first write: a page is faulted in once, as a huge page
+/// or not. Random reads of arrays far beyond the caches (colors of a large cage, an
+/// unbake's image) then miss the TLB far less: with 4 KB pages nearly every such read
+/// walks the page tables.
+void advise_huge_pages(const void* data, size_t bytes) noexcept;
 
 /// Throws Error(unsupported) with one line, "WHAT needs about N GB of memory, but this
 /// process may use M GB (SOURCE)", when `needed` bytes exceed available_memory(). The
