@@ -566,17 +566,6 @@ void dilate(io::Image& image, CoverageBits& filled, uint32_t* fresh) {
                       });
 }
 
-/// `v` resized to n zeros, asked for in huge pages (2 MB on x86-64) before it is written:
-/// zeroing a new allocation is mostly the kernel's page faults (one per 4 KB page
-/// otherwise, 12,800 for a 2048^2 RGB float image).
-template <typename T>
-void zeroed(std::vector<T>& v, size_t n) {
-    v.clear();
-    v.reserve(n);
-    advise_huge_pages(v.data(), n * sizeof(T));
-    v.assign(n, T(0));
-}
-
 /// Waits for a task group on every way out of a scope: an exception thrown before the
 /// group is waited for must not leave its task running on the stack's objects (its own
 /// exception, if any, has been or will be thrown by the explicit wait()).
@@ -616,8 +605,8 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     // tiles when no other thread has taken the task by then.
     auto allocate = [&] {
         if (claimed.exchange(true)) return;
-        zeroed(result.image.pixels, size_t(W) * H * colors.channels());
-        zeroed(result.covered, size_t(W) * H);
+        assign_zeroed(result.image.pixels, size_t(W) * H * colors.channels());
+        assign_zeroed(result.covered, size_t(W) * H);
         ready.store(true, std::memory_order_release);
     };
     allocation.run(allocate);

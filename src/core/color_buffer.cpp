@@ -38,10 +38,7 @@ ColorBuffer::ColorBuffer(uint64_t count, uint32_t channels, ColorType type)
     if (type != ColorType::u8 && type != ColorType::f16 && type != ColorType::f32)
         throw Error(ErrorCode::invalid_argument, "unknown color type");
     // Zeroed in huge pages where the system has them: evaluation reads colors at random.
-    const size_t n = size_t(count) * bytes_per_color();
-    bytes_.reserve(n);
-    advise_huge_pages(bytes_.data(), n);
-    bytes_.assign(n, 0);
+    assign_zeroed(bytes_, size_t(count) * bytes_per_color());
 }
 
 namespace {

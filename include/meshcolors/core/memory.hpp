@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace meshcolors {
 
@@ -35,6 +36,17 @@ std::string format_bytes(uint64_t bytes);
 /// unbake's image) then miss the TLB far less: with 4 KB pages nearly every such read
 /// walks the page tables.
 void advise_huge_pages(const void* data, size_t bytes) noexcept;
+
+/// `v` resized to n zeros, its memory asked for in huge pages (advise_huge_pages) before
+/// the zeros are written: for large arrays read at random (colors) or written once and
+/// mostly by page faults (an unbake's image: one fault per 4 KB page otherwise).
+template <typename T>
+void assign_zeroed(std::vector<T>& v, size_t n) {
+    v.clear();
+    v.reserve(n);
+    advise_huge_pages(v.data(), n * sizeof(T));
+    v.assign(n, T(0));
+}
 
 /// Throws Error(unsupported) with one line, "WHAT needs about N GB of memory, but this
 /// process may use M GB (SOURCE)", when `needed` bytes exceed available_memory(). The
