@@ -605,8 +605,8 @@ UnbakeResult unbake(const MeshColors& colors, const UvMap& uvs, const UnbakeOpti
     // tiles when no other thread has taken the task by then.
     auto allocate = [&] {
         if (claimed.exchange(true)) return;
-        assign_zeroed(result.image.pixels, size_t(W) * H * colors.channels());
-        assign_zeroed(result.covered, size_t(W) * H);
+        assign_in_huge_pages(result.image.pixels, size_t(W) * H * colors.channels());
+        assign_in_huge_pages(result.covered, size_t(W) * H);
         ready.store(true, std::memory_order_release);
     };
     allocation.run(allocate);

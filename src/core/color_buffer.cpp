@@ -38,7 +38,7 @@ ColorBuffer::ColorBuffer(uint64_t count, uint32_t channels, ColorType type)
     if (type != ColorType::u8 && type != ColorType::f16 && type != ColorType::f32)
         throw Error(ErrorCode::invalid_argument, "unknown color type");
     // Zeroed in huge pages where the system has them: evaluation reads colors at random.
-    assign_zeroed(bytes_, size_t(count) * bytes_per_color());
+    assign_in_huge_pages(bytes_, size_t(count) * bytes_per_color());
 }
 
 namespace {

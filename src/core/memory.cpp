@@ -148,12 +148,15 @@ MemoryBudget available_memory() {
     return budget;
 }
 
-void advise_huge_pages(const void* data, size_t bytes) noexcept {
+void advise_huge_pages(void* data, size_t bytes) noexcept {
 #ifdef MADV_HUGEPAGE
     const uintptr_t huge = uintptr_t(2) << 20;
     const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + huge - 1) & ~(huge - 1);
     const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(huge - 1);
-    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+    if (end <= begin) return;
+    // Whole pages inside the caller's block only: nothing of the allocator's is dropped.
+    if (madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0)
+        madvise(reinterpret_cast<void*>(begin), end - begin, MADV_DONTNEED);
 #else
     (void)data;
     (void)bytes;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "meshcolors/core/error.hpp"
+#include "meshcolors/core/memory.hpp"
 
 namespace meshcolors {
 
@@ -95,8 +96,13 @@ Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
         }
         t.face_offsets_[num_faces] = c;
     }
-    t.corner_vertices_ = std::move(face_vertices);
-    t.corner_vertices_.shrink_to_fit();  // a cage read with push_back may hold up to twice
+    // The corner tables in huge pages: evaluation reads them at random (a face's corner
+    // vertices and edges name its border colors), and with 4 KB pages nearly every such
+    // read of a large cage walks the page tables (docs/performance.md, "Corner tables in
+    // huge pages"). Copied rather than taken over: the new array is also the exact size
+    // (a cage read with push_back may hold up to twice).
+    reserve_in_huge_pages(t.corner_vertices_, face_vertices.size());
+    t.corner_vertices_.assign(face_vertices.begin(), face_vertices.end());
     face_vertices = {};
 
     std::vector<uint32_t> scratch;
@@ -186,7 +192,7 @@ Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
     }
     if (num_edges >= kOverflow) fail("too many edges");
     t.num_edges_ = uint32_t(num_edges);
-    t.corner_edges_.assign(corners, kInvalidIndex);
+    assign_in_huge_pages(t.corner_edges_, corners, kInvalidIndex);
     t.edge_corners_.resize(2 * num_edges);
     t.overflow_offsets_.clear();
     uint32_t e = 0;

@@ -6,58 +6,23 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
-#include <string>
 
+#include "fixtures.hpp"
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/core/half.hpp"
 
 namespace meshcolors {
 namespace {
 
-// Kilobytes of anonymous huge pages in the mappings that overlap [p, p + bytes)
-// (/proc/self/smaps: madvise splits a mapping where the advised range begins and ends), or
-// -1 where that cannot be read.
-long huge_page_kb(const void* p, size_t bytes) {
-    std::ifstream smaps("/proc/self/smaps");
-    if (!smaps) return -1;
-    const uintptr_t lo = reinterpret_cast<uintptr_t>(p), hi = lo + bytes;
-    std::string line;
-    bool inside = false, seen = false;
-    long total = 0;
-    while (std::getline(smaps, line)) {
-        unsigned long begin = 0, end = 0;
-        char dash = 0;
-        std::istringstream head(line);
-        // A mapping's first line: "begin-end perms ..." (the field lines are "Name: value").
-        if (line.find(':') > line.find(' ') && head >> std::hex >> begin >> dash >> end &&
-            dash == '-') {
-            inside = begin < hi && end > lo;
-            continue;
-        }
-        long kb = 0;
-        if (inside && std::sscanf(line.c_str(), "AnonHugePages: %ld kB", &kb) == 1) {
-            total += kb;
-            seen = true;
-        }
-    }
-    return seen ? total : -1;
-}
-
 // Colors are zeroed in huge pages where the system gives them (advise_huge_pages): with
 // transparent huge pages on ("always" or "madvise"), most of a 64 MB buffer is backed by
 // them. Where they are off ("never") or smaps cannot be read, there is nothing to check.
 TEST(ColorBuffer, LargeBuffersAreInHugePages) {
-    std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
-    std::string mode;
-    if (!thp || !std::getline(thp, mode) || mode.find("[never]") != std::string::npos)
-        GTEST_SKIP() << "transparent huge pages are off or unknown here";
+    if (!testing::huge_pages_on()) GTEST_SKIP() << "transparent huge pages are off or unknown here";
     ColorBuffer colors(uint64_t(64) << 20, 1, ColorType::u8);
     EXPECT_EQ(colors.data()[12345], 0);
-    const long kb = huge_page_kb(colors.data(), colors.size_bytes());
+    const long kb = testing::huge_page_kb(colors.data(), colors.size_bytes());
     if (kb < 0) GTEST_SKIP() << "no AnonHugePages line in /proc/self/smaps";
     EXPECT_GE(kb, 32 * 1024) << "of the 64 MB buffer's 65,536 kB";
 }

@@ -1,5 +1,10 @@
 #include "fixtures.hpp"
 
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
 #include "meshcolors/core/error.hpp"
 #include "meshcolors/io/mesh_file.hpp"
 #include "test_data.hpp"
@@ -100,6 +105,38 @@ FacePoint point_on_edge(const ColorLayout& l, uint32_t f, uint32_t k, float para
     }
     if (s <= 0.5f) return {f, k, 2.0f * s, 0.0f};
     return {f, (k + 1) % n, 0.0f, 2.0f * (1.0f - s)};
+}
+
+bool huge_pages_on() {
+    std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+    std::string mode;
+    return thp && std::getline(thp, mode) && mode.find("[never]") == std::string::npos;
+}
+
+long huge_page_kb(const void* p, size_t bytes) {
+    std::ifstream smaps("/proc/self/smaps");
+    if (!smaps) return -1;
+    const uintptr_t lo = reinterpret_cast<uintptr_t>(p), hi = lo + bytes;
+    std::string line;
+    bool inside = false, seen = false;
+    long total = 0;
+    while (std::getline(smaps, line)) {
+        unsigned long begin = 0, end = 0;
+        char dash = 0;
+        std::istringstream head(line);
+        // A mapping's first line: "begin-end perms ..." (the field lines are "Name: value").
+        if (line.find(':') > line.find(' ') && head >> std::hex >> begin >> dash >> end &&
+            dash == '-') {
+            inside = begin < hi && end > lo;
+            continue;
+        }
+        long kb = 0;
+        if (inside && std::sscanf(line.c_str(), "AnonHugePages: %ld kB", &kb) == 1) {
+            total += kb;
+            seen = true;
+        }
+    }
+    return seen ? total : -1;
 }
 
 }  // namespace meshcolors::testing

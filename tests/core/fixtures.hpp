@@ -3,6 +3,7 @@
 // colors, and an independent computation of where a canonical edge parameter lies on
 // each face (so the continuity tests do not reuse the code they check).
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -42,5 +43,14 @@ MeshColors random_colors(const ColorLayout& layout, uint32_t channels, ColorType
 /// the face conventions of layout.hpp, with plain float arithmetic (1 - t rounded as a
 /// caller would round it).
 FacePoint point_on_edge(const ColorLayout& l, uint32_t f, uint32_t k, float param);
+
+/// Whether transparent huge pages may be given here (/sys/kernel/mm/transparent_hugepage/
+/// enabled reads "always" or "madvise"; false where it reads "never" or cannot be read).
+bool huge_pages_on();
+
+/// Kilobytes of anonymous huge pages in the mappings that overlap [p, p + bytes)
+/// (/proc/self/smaps: madvise splits a mapping where the advised range begins and ends), or
+/// -1 where that cannot be read.
+long huge_page_kb(const void* p, size_t bytes);
 
 }  // namespace meshcolors::testing

@@ -253,6 +253,31 @@ TEST(CompactTopology, CopiesAndMovesKeepTheirRanges) {
     check_against_reference(moved, c.cage.num_vertices(), c.cage.face_sizes, c.cage.face_vertices);
 }
 
+// Evaluation reads a face's corner vertices and edges at random (they name its border
+// colors), so Topology::build puts both tables in huge pages where the system gives them:
+// on a 512 x 512 torus of quads (1M corners, 4 MB per table) each has at least one whole
+// 2 MB huge page, and holds what it was built from.
+TEST(CompactTopology, CornerTablesOfALargeCageAreInHugePages) {
+    if (!testing::huge_pages_on()) GTEST_SKIP() << "transparent huge pages are off or unknown here";
+    constexpr uint32_t n = 512;
+    std::vector<uint32_t> sizes(n * n, 4), verts;
+    auto id = [](uint32_t x, uint32_t y) { return (y % n) * n + (x % n); };
+    for (uint32_t y = 0; y < n; ++y)
+        for (uint32_t x = 0; x < n; ++x)
+            for (uint32_t v : {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1)})
+                verts.push_back(v);
+    const Topology t = Topology::build(n * n, sizes, verts);
+    EXPECT_EQ(t.corner_vertices(), verts);
+    EXPECT_EQ(t.num_edges(), 2 * n * n);
+    for (const auto* table : {&t.corner_vertices(), &t.corner_edges()}) {
+        const size_t bytes = table->size() * sizeof(uint32_t);
+        const long kb = testing::huge_page_kb(table->data(), bytes);
+        if (kb < 0) GTEST_SKIP() << "no AnonHugePages line in /proc/self/smaps";
+        EXPECT_GE(kb, 2048) << (table == &t.corner_vertices() ? "corner_vertices" : "corner_edges")
+                            << ": of its " << bytes / 1024 << " kB";
+    }
+}
+
 TEST(CompactLayout, UniformLayoutsAreImplicitAndNumberLikeExplicitOnes) {
     for (const auto& c : loaded_cages()) {
         SCOPED_TRACE(c.name);

@@ -30,22 +30,33 @@ MemoryBudget available_memory();
 std::string format_bytes(uint64_t bytes);
 
 /// Asks the system to back the whole 2 MB pages within [data, data + bytes) with huge pages
-/// (Linux's madvise(MADV_HUGEPAGE); nothing elsewhere, or where the kernel refuses). Call it
-/// on a new allocation before its first write: a page is faulted in once, as a huge page
-/// or not. Random reads of arrays far beyond the caches (colors of a large cage, an
+/// (Linux's madvise(MADV_HUGEPAGE); nothing elsewhere, or where the kernel refuses), and
+/// drops what those pages held (MADV_DONTNEED): call it on memory whose contents are not
+/// needed, before its first write. A page is faulted in once, as a huge page or not, and
+/// memory the allocator recycles (a block freed earlier in the process) may already be
+/// faulted in as 4 KB pages: dropping them lets the next writes fault in huge ones. Random
+/// reads of arrays far beyond the caches (colors of a large cage, its corner tables, an
 /// unbake's image) then miss the TLB far less: with 4 KB pages nearly every such read
 /// walks the page tables.
-void advise_huge_pages(const void* data, size_t bytes) noexcept;
+void advise_huge_pages(void* data, size_t bytes) noexcept;
 
-/// `v` resized to n zeros, its memory asked for in huge pages (advise_huge_pages) before
-/// the zeros are written: for large arrays read at random (colors) or written once and
-/// mostly by page faults (an unbake's image: one fault per 4 KB page otherwise).
+/// `v` emptied, with room for n elements asked for in huge pages (advise_huge_pages) before
+/// anything is written there: for large arrays read at random (colors, a cage's corner
+/// tables) or written once and mostly by page faults (an unbake's image: one fault per
+/// 4 KB page otherwise). Fill it with assign, insert or push_back up to n.
 template <typename T>
-void assign_zeroed(std::vector<T>& v, size_t n) {
+void reserve_in_huge_pages(std::vector<T>& v, size_t n) {
     v.clear();
     v.reserve(n);
     advise_huge_pages(v.data(), n * sizeof(T));
-    v.assign(n, T(0));
+}
+
+/// `v` resized to n copies of `value` (zeros by default) in huge pages
+/// (reserve_in_huge_pages).
+template <typename T>
+void assign_in_huge_pages(std::vector<T>& v, size_t n, const T& value = T(0)) {
+    reserve_in_huge_pages(v, n);
+    v.assign(n, value);
 }
 
 /// Throws Error(unsupported) with one line, "WHAT needs about N GB of memory, but this
