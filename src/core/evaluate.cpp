@@ -561,6 +561,27 @@ struct UniformFaces {
                (reversed ? L_ - b.s : b.s) - 1;
     }
 
+    // Nearest in stages (evaluate's visit): a point's plan, its lattice point (i, j) packed
+    // with whether it is on the border, found a few points ahead of its evaluation; then
+    // its color index, named from the plan (and the topology, for a border point) closer
+    // to it. kNoPlan for a point the kernel does not evaluate (not valid, or exactly on
+    // the face's border: the general path's).
+    static constexpr uint64_t kNoPlan = ~uint64_t(0);
+    static uint64_t pack_plan(uint32_t i, uint32_t j, bool border) {
+        return uint64_t(i) | uint64_t(j) << 16 | uint64_t(border) << 32;
+    }
+    void prefetch_color(uint64_t index) const {
+        __builtin_prefetch(colors_ + index * bytes_per_color_);
+    }
+    // The color at `index` (from the plan) into out: 0 + 1 * x, as the general path sums a
+    // single color of weight 1 (that is x itself for u8: no -0 among them).
+    template <uint32_t kFixed, bool kU8, typename Read>
+    void store_nearest(uint64_t index, uint32_t channels, Read read, float* out) const {
+        const uint32_t ch = kFixed != 0 ? kFixed : channels;
+        for (uint32_t k = 0; k < ch; ++k)
+            out[k] = kU8 ? read(index, k) : 0.0f + 1.0f * read(index, k);
+    }
+
     const uint32_t L_, num_faces_;
     const uint64_t face0_, face_count_, edge0_;
     const uint32_t* corner_vertices_;
@@ -655,9 +676,10 @@ class FastPath {
 // The common case (a quad cage at one resolution: ColorLayout::uniform_lattice_resolution()
 // with quad faces) in one pass over the batch: each point is checked as validate_point
 // would (it is called to name the first bad one), its cell found with quad_cell, its corners
-// and weights listed with quad_corners / quad_nearest and summed in that order straight into
-// registers (no ColorWeights). A face's colors start at an offset computed from its index;
-// interior corners are named from it without touching the topology, border corners (vertex
+// and weights listed with quad_corners and summed in that order straight into registers (no
+// ColorWeights); nearest finds its lattice point with quad_nearest, in stages (nearest_plan,
+// nearest_color: evaluate's visit_nearest). A face's colors start at an offset computed from its
+// index; interior corners are named from it without touching the topology, border corners (vertex
 // and edge colors) from the face's corner vertices and edges. Points exactly on the border
 // take the general path, as in FastPath. Same weights, same order, so the general path's
 // bytes.
@@ -676,9 +698,39 @@ class UniformQuads : UniformFaces {
     }
     // Whether evaluate() calls the prefetches below (always: measured on the 1M-quad torus).
     bool prefetches() const { return true; }
+    bool nearest() const { return nearest_; }
+    using UniformFaces::kNoPlan;
+    using UniformFaces::store_nearest;
 
-    // The color at p (a valid point) into out[0 .. channels); false for a point on the
-    // face's border (the general path's). kU8: the colors are u8, so every term of the sum
+    // Nearest in stages (UniformFaces::kNoPlan): the plan of p, its lattice point as
+    // quad_nearest finds it, prefetching the face's corner vertices (and edges) where that
+    // point is a vertex's (an edge's) color; then its color index, prefetching the color.
+    uint64_t nearest_plan(const FacePoint& p, bool prefetch) const {
+        const float u = p.u, v = p.v;
+        if (!valid(p) || v == 0.0f || u == 0.0f || u == 1.0f || v == 1.0f) return kNoPlan;
+        const uint32_t L = L_;
+        uint32_t i, j;
+        quad_nearest(quad_cell(u, v, L), L, tri_pair_, i, j);
+        const bool border = i == 0 || j == 0 || i == L || j == L;
+        if (border && prefetch) {
+            __builtin_prefetch(corner_vertices_ + size_t(p.face) * 4);
+            if (quad_border_point(L, i, j).s != 0)
+                __builtin_prefetch(corner_edges_ + size_t(p.face) * 4);
+        }
+        return pack_plan(i, j, border);
+    }
+    uint64_t nearest_color(const FacePoint& p, uint64_t plan, bool prefetch) const {
+        if (plan == kNoPlan) return kNoPlan;
+        const uint32_t i = uint32_t(plan) & 0xffff, j = uint32_t(plan >> 16) & 0xffff;
+        const uint64_t index = plan >> 32 ? border_index(p.face, i, j)
+                                          : face0_ + uint64_t(p.face) * face_count_ +
+                                                uint64_t(j - 1) * (L_ - 1) + i - 1;
+        if (prefetch) prefetch_color(index);
+        return index;
+    }
+
+    // The linear color at p (a valid point) into out[0 .. channels); false for a point on
+    // the face's border (the general path's). kU8: the colors are u8, so every term of the sum
     // is +0 or more and a zero weight's term (+0) changes no bit: it is added instead of
     // skipped (Acc skips it), which leaves the bilinear sum without branches.
     // Border colors are named straight from the topology (border_index): a per-run table
@@ -702,17 +754,7 @@ class UniformQuads : UniformFaces {
             if (i > 0 && j > 0 && i < L && j < L) return base + uint64_t(j - 1) * (L - 1) + (i - 1);
             return border_index(p.face, i, j);
         };
-        if (nearest_) {
-            uint32_t i, j;
-            quad_nearest(c, L, tri_pair_, i, j);
-            const uint64_t at = index(i, j);
-            // 0 + 1 * x is x for every u8 color (no -0 among them): stored as read.
-            if (kU8) {
-                for (uint32_t k = 0; k < ch; ++k) out[k] = read(at, k);
-                return true;
-            }
-            add(at, 1.0f);
-        } else if (!tri_pair_) {  // corners (0, 0), (1, 0), (0, 1), (1, 1) of the cell
+        if (!tri_pair_) {  // corners (0, 0), (1, 0), (0, 1), (1, 1) of the cell
             const CellCorners k = quad_corners(c, false);
             uint64_t i00, i10, i01, i11;
             if (c.ci > 0 && c.cj > 0 && c.ci + 1 < L && c.cj + 1 < L) {  // an interior cell
@@ -741,22 +783,13 @@ class UniformQuads : UniformFaces {
         return true;
     }
 
-    // Software prefetch, in two stages for a point some places ahead: topology(p) first (the
-    // face's corner vertices and edges, where its cell reaches the border), colors(p) later
-    // (the two lattice rows of its cell in the face's colors, and the vertex and edge colors
-    // of its border corners, named from the topology fetched before).
-    // Nearest reads one color: the topology only where that color is a vertex's (its corner
-    // vertices) or an edge's (corner vertices and edges), and then that one color's line.
+    // Software prefetch for linear, in two stages for a point some places ahead: topology(p)
+    // first (the face's corner vertices and edges, where its cell reaches the border),
+    // colors(p) later (the two lattice rows of its cell in the face's colors, and the vertex
+    // and edge colors of its border corners, named from the topology fetched before).
     void prefetch_topology(const FacePoint& p) const {
         if (!(p.face < num_faces_)) return;  // (not validated yet)
         uint32_t ci, cj;
-        if (nearest_) {
-            if (!border_nearest(p, ci, cj)) return;
-            __builtin_prefetch(corner_vertices_ + size_t(p.face) * 4);
-            if (quad_border_point(L_, ci, cj).s != 0)
-                __builtin_prefetch(corner_edges_ + size_t(p.face) * 4);
-            return;
-        }
         if (!border_cell(p, ci, cj)) return;
         __builtin_prefetch(corner_vertices_ + size_t(p.face) * 4);
         __builtin_prefetch(corner_edges_ + size_t(p.face) * 4);
@@ -765,17 +798,6 @@ class UniformQuads : UniformFaces {
         const uint32_t L = L_;
         if (L < 2 || !(p.face < num_faces_)) return;  // (not validated yet)
         uint32_t ci, cj;
-        if (nearest_) {
-            uint64_t index;
-            if (border_nearest(p, ci, cj)) {
-                index = border_index(p.face, ci, cj);
-            } else {
-                index =
-                    face0_ + uint64_t(p.face) * face_count_ + uint64_t(cj - 1) * (L - 1) + ci - 1;
-            }
-            __builtin_prefetch(colors_ + index * bytes_per_color_);
-            return;
-        }
         const bool on_border = border_cell(p, ci, cj);
         const uint8_t* face =
             colors_ + (face0_ + uint64_t(p.face) * face_count_) * bytes_per_color_;
@@ -804,17 +826,6 @@ class UniformQuads : UniformFaces {
         return ci == 0 || cj == 0 || ci + 1 == L || cj + 1 == L;
     }
 
-    // The lattice point nearest to p, rounded (quad_nearest's for quad positioning, and
-    // nearly always for triangle_pair: a prefetch may guess), clamped as border_cell; true
-    // where it is on the face's border.
-    bool border_nearest(const FacePoint& p, uint32_t& i, uint32_t& j) const {
-        const uint32_t L = L_;
-        const float x = p.u * float(L) + 0.5f, y = p.v * float(L) + 0.5f;
-        i = x > 0.0f ? std::min<uint32_t>(uint32_t(std::min(x, float(L))), L) : 0;
-        j = y > 0.0f ? std::min<uint32_t>(uint32_t(std::min(y, float(L))), L) : 0;
-        return i == 0 || j == 0 || i == L || j == L;
-    }
-
     // The vertex or edge color at border lattice point (i, j) of face f, from the topology.
     uint64_t border_index(uint32_t f, uint32_t i, uint32_t j) const {
         return border_color(f, 4, quad_border_point(L_, i, j));
@@ -832,7 +843,8 @@ constexpr size_t kPrefetchMinColorBytes = size_t(4) << 20;
 // UniformQuads' counterpart for a triangle cage at one resolution R (ColorLayout::
 // uniform_lattice_resolution() with triangle faces, as the cow is): one pass, each point
 // checked as validate_point would, its cell found with tri_cell, its corners and weights
-// listed with tri_corners / tri_nearest and summed in that order in registers. Interior
+// listed with tri_corners and summed in that order in registers (nearest: tri_nearest, in
+// stages as UniformQuads). Interior
 // corners are named from the face's color offset and the triangular row numbering of
 // ColorLayout::face_color_index (row j holds R - 1 - j colors); border corners (vertex and
 // edge colors) from the face's three corner vertices and edges (tri_border_point,
@@ -858,9 +870,38 @@ class UniformTriangles : UniformFaces {
     // measured up to 2x slower on random batches and 25% slower on the unbake's; at R = 64
     // (36 MB) it gains 20% on random batches (docs/performance.md).
     bool prefetches() const { return prefetch_; }
+    bool nearest() const { return nearest_; }
+    using UniformFaces::kNoPlan;
+    using UniformFaces::store_nearest;
 
-    // The color at p (a valid point) into out[0 .. channels); false for a point on the
-    // face's border. Zero weights as RegisterSum says (added for u8, skipped for f16 and
+    // Nearest in stages, as UniformQuads: the lattice point as tri_nearest finds it
+    // (prefetching the face's corner vertices and edges where it is on the border), then
+    // its color index (prefetching the color).
+    uint64_t nearest_plan(const FacePoint& p, bool prefetch) const {
+        const float u = p.u, v = p.v;
+        if (!valid(p) || v == 0.0f || u == 0.0f || u + v >= 1.0f) return kNoPlan;
+        const uint32_t R = L_;
+        uint32_t i, j;
+        tri_nearest(tri_cell(u, v, R), i, j);
+        const bool border = i == 0 || j == 0 || i + j == R;
+        if (border && prefetch) {
+            __builtin_prefetch(corner_vertices_ + size_t(p.face) * 3);
+            __builtin_prefetch(corner_edges_ + size_t(p.face) * 3);
+        }
+        return pack_plan(i, j, border);
+    }
+    uint64_t nearest_color(const FacePoint& p, uint64_t plan, bool prefetch) const {
+        if (plan == kNoPlan) return kNoPlan;
+        const uint32_t i = uint32_t(plan) & 0xffff, j = uint32_t(plan >> 16) & 0xffff;
+        const uint64_t index =
+            plan >> 32 ? border_index(p.face, i, j)
+                       : face0_ + uint64_t(p.face) * face_count_ + row_offset(j) + (i - 1);
+        if (prefetch) prefetch_color(index);
+        return index;
+    }
+
+    // The linear color at p (a valid point) into out[0 .. channels); false for a point on
+    // the face's border. Zero weights as RegisterSum says (added for u8, skipped for f16 and
     // f32). Inlined into evaluate's loop: a call per point measured 15% slower on the
     // unbake's batches.
     template <uint32_t kFixed, bool kU8, typename Read>
@@ -878,16 +919,7 @@ class UniformTriangles : UniformFaces {
             if (i > 0 && j > 0 && i + j < R) return base + row_offset(j) + (i - 1);
             return border_index(p.face, i, j);
         };
-        if (nearest_) {
-            uint32_t i, j;
-            tri_nearest(c, i, j);
-            const uint64_t at = index(i, j);
-            if (kU8) {  // 0 + 1 * x is x for every u8 color
-                for (uint32_t k = 0; k < ch; ++k) out[k] = read(at, k);
-                return true;
-            }
-            add(at, 1.0f);
-        } else {
+        {
             const CellCorners k = tri_corners(c);
             uint64_t a, b, d;  // the corners in k's order
             const bool interior = c.ci > 0 && c.cj > 0 && c.ci + c.cj + (c.upright ? 1 : 2) < R;
@@ -910,14 +942,13 @@ class UniformTriangles : UniformFaces {
         return true;
     }
 
-    // Software prefetch in two stages, as UniformQuads: the face's corner vertices and edges
-    // where p's cell (or nearest lattice point) reaches the border, then its colors: the two
-    // interior rows around its cell, and the border corners named from the topology.
+    // Software prefetch for linear in two stages, as UniformQuads: the face's corner vertices
+    // and edges where p's cell reaches the border, then its colors: the two interior rows
+    // around its cell, and the border corners named from the topology.
     void prefetch_topology(const FacePoint& p) const {
         if (!(p.face < num_faces_)) return;  // (not validated yet)
         uint32_t ci, cj;
-        const bool border = nearest_ ? near_point(p, ci, cj) : near_cell(p, ci, cj);
-        if (!border) return;
+        if (!near_cell(p, ci, cj)) return;
         __builtin_prefetch(corner_vertices_ + size_t(p.face) * 3);
         __builtin_prefetch(corner_edges_ + size_t(p.face) * 3);
     }
@@ -926,12 +957,6 @@ class UniformTriangles : UniformFaces {
         if (!(p.face < num_faces_)) return;  // (not validated yet)
         const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
         uint32_t i, j;
-        if (nearest_) {
-            const uint64_t index =
-                near_point(p, i, j) ? border_index(p.face, i, j) : base + row_offset(j) + (i - 1);
-            __builtin_prefetch(colors_ + index * bytes_per_color_);
-            return;
-        }
         const bool border = near_cell(p, i, j);
         if (R >= 3) {
             const uint32_t j0 = std::min<uint32_t>(std::max<uint32_t>(j, 1), R - 2);
@@ -965,16 +990,6 @@ class UniformTriangles : UniformFaces {
         ci = x > 0.0f ? std::min<uint32_t>(uint32_t(std::min(x, float(R))), R - 1) : 0;
         cj = y > 0.0f ? std::min<uint32_t>(uint32_t(std::min(y, float(R))), R - 1 - ci) : 0;
         return ci == 0 || cj == 0 || ci + cj + 2 >= R;
-    }
-
-    // The lattice point nearest to p, rounded (tri_nearest's, nearly always: a prefetch may
-    // guess), clamped to the triangle; true where it is on the border.
-    bool near_point(const FacePoint& p, uint32_t& i, uint32_t& j) const {
-        const uint32_t R = L_;
-        const float x = p.u * float(R) + 0.5f, y = p.v * float(R) + 0.5f;
-        i = x > 0.0f ? std::min<uint32_t>(uint32_t(std::min(x, float(R))), R) : 0;
-        j = y > 0.0f ? std::min<uint32_t>(uint32_t(std::min(y, float(R))), R - i) : 0;
-        return i == 0 || j == 0 || i + j == R;
     }
 
     // The vertex or edge color at border lattice point (i, j) of face f, from the topology.
@@ -1058,18 +1073,58 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         constexpr bool kU8 = decltype(u8)::value;
         const uint32_t ch = kFixed != 0 ? kFixed : channels;
         constexpr size_t D = kPrefetchDistance;
+        // visit (below) for nearest on a one-pass kernel, in three stages D points apart:
+        // each point's lattice point is found once, 2D ahead (its plan, prefetching the
+        // topology it needs), its color index D ahead (prefetching that color), and the
+        // color stored when the point is reached; the ring holds plans and indices in
+        // between. Every point prefetches: its index is found anyway, and skipping the
+        // points on the face before measured slower on batches sorted by face (a face's 49
+        // interior colors span two or three lines; docs/performance.md, "Nearest in
+        // stages"). A point without a plan (invalid, or on its face's border) is checked
+        // and takes the general path where it is reached.
+        auto visit_nearest = [&](const auto* kernel, size_t m, auto at, auto out_at, bool checked) {
+            const bool prefetch = kernel->prefetches();
+            constexpr size_t kRing = 64;
+            static_assert(kRing > 2 * D, "a ring slot per point in flight");
+            uint64_t ring[kRing];
+            auto plan = [&](size_t k) { ring[k % kRing] = kernel->nearest_plan(at(k), prefetch); };
+            auto color = [&](size_t k) {
+                uint64_t& slot = ring[k % kRing];
+                slot = kernel->nearest_color(at(k), slot, prefetch);
+            };
+            for (size_t k = 0; k < std::min(2 * D, m); ++k) plan(k);
+            for (size_t k = 0; k < std::min(D, m); ++k) color(k);
+            for (size_t k = 0; k < m; ++k) {
+                if (k + 2 * D < m) plan(k + 2 * D);
+                if (k + D < m) color(k + D);
+                const uint64_t index = ring[k % kRing];
+                float* o = out_at(k);
+                if (index != kernel->kNoPlan) {
+                    kernel->template store_nearest<kFixed, kU8>(index, ch, read, o);
+                    continue;
+                }
+                const FacePoint& p = at(k);
+                if (!checked && !kernel->valid(p)) validate_point(layout, p, k);
+                color_weights(layout, p, filter, w);
+                accumulate(w, ch, read, o);
+            }
+        };
         // Visits m points in order: at(k) is the k-th, out_at(k) where its color goes;
         // `checked`: validated already (else k names it). `kernel`: the one-pass kernel of a
         // uniform layout, or a FastPath pointer standing for `fast` (validated points, the
         // two-pass path). The kernels prefetch (where they say it pays) for the points D
-        // ahead, and their topology 2D ahead, unless the point before is on the same face
-        // (dense batches in face order: its colors are on their way or cached already, and a
-        // prefetch per point measured 15-25% slower there).
+        // ahead, and their topology 2D ahead; for linear, unless the point before is on the
+        // same face (dense batches in face order: its colors are on their way or cached
+        // already, and a prefetch per point, its cell found once more, measured 15-25%
+        // slower there).
         auto visit = [&](const auto* kernel, size_t m, auto at, auto out_at, bool checked) {
             constexpr bool kOnePass = !std::is_same_v<decltype(kernel), const FastPath*>;
             auto new_face = [&](size_t k) { return at(k).face != at(k - 1).face; };
             bool prefetch = false;
-            if constexpr (kOnePass) prefetch = kernel->prefetches();
+            if constexpr (kOnePass) {
+                prefetch = kernel->prefetches();
+                if (kernel->nearest()) return visit_nearest(kernel, m, at, out_at, checked);
+            }
             for (size_t k = 0; k < m; ++k) {
                 const FacePoint& p = at(k);
                 float* o = out_at(k);

@@ -169,7 +169,8 @@ TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
 }
 
 // Uniform layouts of quads and of triangles check each point in the pass that evaluates it
-// (and prefetch points they have not checked yet): whatever the order, the error names the
+// (and plan or prefetch points they have not checked yet): whatever the order and the
+// filter, the error names the
 // first invalid point in input order and says what is wrong with it, on every all-quad and
 // all-triangle cage (a triangle's u + v beyond 1 + 1e-6 too).
 TEST(EvaluateFast, OnePassValidationNamesTheFirstInvalidPoint) {
@@ -205,20 +206,24 @@ TEST(EvaluateFast, OnePassValidationNamesTheFirstInvalidPoint) {
             const size_t first = 1000 + rng() % 1000;
             pts[first] = bad;
             pts[first + 1 + rng() % 500] = {F, 0, 0.5f, 0.5f};  // a later invalid point
-            for (BatchOrder order :
-                 {BatchOrder::automatic, BatchOrder::as_given, BatchOrder::by_face}) {
-                std::vector<float> out(pts.size() * 3);
-                try {
-                    evaluate(mc, pts, Filter::linear, out.data(), 0, order);
-                    ADD_FAILURE() << expect << ", " << to_string(order);
-                } catch (const Error& e) {
-                    EXPECT_EQ(e.code(), ErrorCode::invalid_argument);
-                    const std::string what = e.what();
-                    EXPECT_NE(what.find(expect), std::string::npos) << what;
-                    EXPECT_NE(what.find("point " + std::to_string(first) + " ("), std::string::npos)
-                        << to_string(order) << ": " << what;
+            for (Filter filter : {Filter::linear, Filter::nearest})
+                for (BatchOrder order :
+                     {BatchOrder::automatic, BatchOrder::as_given, BatchOrder::by_face}) {
+                    const std::string where =
+                        std::string(to_string(filter)) + ", " + to_string(order);
+                    std::vector<float> out(pts.size() * 3);
+                    try {
+                        evaluate(mc, pts, filter, out.data(), 0, order);
+                        ADD_FAILURE() << expect << ", " << where;
+                    } catch (const Error& e) {
+                        EXPECT_EQ(e.code(), ErrorCode::invalid_argument);
+                        const std::string what = e.what();
+                        EXPECT_NE(what.find(expect), std::string::npos) << where << ": " << what;
+                        EXPECT_NE(what.find("point " + std::to_string(first) + " ("),
+                                  std::string::npos)
+                            << where << ": " << what;
+                    }
                 }
-            }
         }
     }
     EXPECT_GT(quad_cages, 10u);
