@@ -197,6 +197,130 @@ void EvalArgs(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_Eval)->Apply(EvalArgs);
 
+// ---- the memory traffic alone ----
+//
+// BM_EvalTraffic replays, for each point of a 2^18 set, what evaluate's one-pass kernel for
+// uniform quads (UniformQuads, BatchOrder::as_given) reads and writes, with none of its
+// arithmetic: the colors it reads (color_weights names them, found before the timing), the
+// face's corner-vertex line where one is a vertex or an edge color and its corner-edge line
+// where one is an edge color, and the 3 floats it writes. Prefetched as evaluate does it
+// (the topology 2 * 24 points ahead, the colors 24 ahead), and the colors' addresses wait
+// on the topology's loads where evaluate's do (a dependency on the loaded words, masked to
+// nothing by a zero the compiler cannot see). Per point it streams one record in place of
+// the FacePoint: 16 bytes for nearest (the face, which topology, one color index, padding:
+// a FacePoint's size) and 20 for linear (four color indices). Its time is what the
+// kernel's memory traffic costs on this machine; evaluate's time over it, what its
+// per-point work adds.
+//
+//   taskset -c 1 build/bench/eval_bench --benchmark_filter='BM_Eval(Traffic)?/.*points:0'
+
+// Words per record (K colors, S words) and the records of one set: word 0 is the face with
+// the topology it needs in bits 30 (corner vertices) and 31 (corner edges).
+template <uint32_t K>
+constexpr uint32_t kTraceWords = K == 1 ? 4 : 1 + K;
+
+template <uint32_t K>
+const std::vector<uint32_t>& trace(int set) {
+    static std::vector<uint32_t> traces[2];
+    std::vector<uint32_t>& t = traces[set];
+    if (!t.empty()) return t;
+    const ColorLayout& layout = mesh_colors().layout();
+    const uint64_t vertex_colors = layout.num_vertex_colors(), face0 = layout.face_color_offset(0);
+    const std::vector<FacePoint>& pts = points(set);
+    t.assign(pts.size() * kTraceWords<K>, 0);
+    ColorWeights w;
+    for (size_t i = 0; i < pts.size(); ++i) {
+        color_weights(layout, pts[i], K == 1 ? Filter::nearest : Filter::linear, w);
+        uint32_t* r = t.data() + i * kTraceWords<K>;
+        uint32_t topo = 0;
+        for (uint32_t k = 0; k < K; ++k) {
+            const uint64_t index = w.index[k < w.count ? k : 0];  // (a zero weight: skipped)
+            r[1 + k] = uint32_t(index);
+            if (index < vertex_colors)
+                topo |= 1;
+            else if (index < face0)
+                topo |= 3;
+        }
+        r[0] = pts[i].face | (topo << 30);
+    }
+    return t;
+}
+
+template <uint32_t K>
+void replay(const std::vector<uint32_t>& t, const uint32_t* corner_vertices,
+            const uint32_t* corner_edges, const uint8_t* colors, uint32_t zero, float* out) {
+    constexpr uint32_t S = kTraceWords<K>;
+    constexpr size_t D = 24;  // evaluate's prefetch distance
+    const size_t n = t.size() / S;
+    const uint32_t* rec = t.data();
+    auto face = [](const uint32_t* r) { return size_t(r[0] & 0x3fffffffu) * 4; };
+    auto depend = [&](const uint32_t* r) {  // 0, after the topology's loads where needed
+        uint32_t d = 0;
+        if (r[0] & (1u << 30)) d ^= corner_vertices[face(r)];
+        if (r[0] & (1u << 31)) d ^= corner_edges[face(r)];
+        return d & zero;
+    };
+    for (size_t k = 0; k < n; ++k) {
+        if (k + 2 * D < n) {
+            const uint32_t* r = rec + (k + 2 * D) * S;
+            if (r[0] & (1u << 30)) __builtin_prefetch(corner_vertices + face(r));
+            if (r[0] & (1u << 31)) __builtin_prefetch(corner_edges + face(r));
+        }
+        if (k + D < n) {
+            const uint32_t* r = rec + (k + D) * S;
+            const uint32_t d = depend(r);
+            for (uint32_t c = 0; c < K; ++c) __builtin_prefetch(colors + size_t(r[1 + c] ^ d) * 3);
+        }
+        const uint32_t* r = rec + k * S;
+        const uint32_t d = depend(r);
+        float* o = out + k * 3;
+        for (uint32_t ch = 0; ch < 3; ++ch) {
+            float sum = 0.0f;
+            for (uint32_t c = 0; c < K; ++c)
+                sum += (K == 1 ? 1.0f : 0.25f) *
+                       ColorBuffer::u8_to_float(colors[size_t(r[1 + c] ^ d) * 3 + ch]);
+            o[ch] = sum;
+        }
+    }
+}
+
+// range(0): 1 linear / 0 nearest, range(1): point set (kRandom or kSorted).
+void BM_EvalTraffic(benchmark::State& state) {
+    const bool linear = state.range(0) != 0;
+    const int set = int(state.range(1));
+    const MeshColors& mc = mesh_colors();
+    const Topology& topo = mc.layout().topology();
+    const std::vector<uint32_t>& t = linear ? trace<4>(set) : trace<1>(set);
+    std::vector<float> out(points(set).size() * 3);
+    volatile uint32_t zero = 0;
+    auto run = [&] {
+        if (linear)
+            replay<4>(t, topo.corner_vertices().data(), topo.corner_edges().data(),
+                      mc.colors().data(), zero, out.data());
+        else
+            replay<1>(t, topo.corner_vertices().data(), topo.corner_edges().data(),
+                      mc.colors().data(), zero, out.data());
+    };
+    if (!linear) {  // the replay reads the colors evaluate reads: the same results
+        std::vector<float> expected(out.size());
+        evaluate(mc, points(set), Filter::nearest, expected.data());
+        run();
+        if (out != expected) state.SkipWithError("the replay read other colors than evaluate");
+    }
+    for (auto _ : state) {
+        run();
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["ns/point"] = benchmark::Counter(
+        double(points(set).size()) * 1e-9,
+        benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_EvalTraffic)
+    ->ArgsProduct({{1, 0}, {kRandom, kSorted}})
+    ->ArgNames({"linear", "points"})
+    ->Unit(benchmark::kMillisecond);
+
 // ---- a uniform triangle layout: the cow at R = 16 ----
 
 // The cow's colors at R = 16 (as the unbake benchmark's) or 64 (36 MB: beyond a core's
