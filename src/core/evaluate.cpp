@@ -705,7 +705,7 @@ class UniformQuads : UniformFaces {
     // Nearest in stages (UniformFaces::kNoPlan): the plan of p, its lattice point as
     // quad_nearest finds it, prefetching the face's corner vertices (and edges) where that
     // point is a vertex's (an edge's) color; then its color index, prefetching the color.
-    uint64_t nearest_plan(const FacePoint& p, bool prefetch) const {
+    __attribute__((always_inline)) uint64_t nearest_plan(const FacePoint& p, bool prefetch) const {
         const float u = p.u, v = p.v;
         if (!valid(p) || v == 0.0f || u == 0.0f || u == 1.0f || v == 1.0f) return kNoPlan;
         const uint32_t L = L_;
@@ -719,7 +719,8 @@ class UniformQuads : UniformFaces {
         }
         return pack_plan(i, j, border);
     }
-    uint64_t nearest_color(const FacePoint& p, uint64_t plan, bool prefetch) const {
+    __attribute__((always_inline)) uint64_t nearest_color(const FacePoint& p, uint64_t plan,
+                                                          bool prefetch) const {
         if (plan == kNoPlan) return kNoPlan;
         const uint32_t i = uint32_t(plan) & 0xffff, j = uint32_t(plan >> 16) & 0xffff;
         const uint64_t index = plan >> 32 ? border_index(p.face, i, j)
@@ -877,7 +878,7 @@ class UniformTriangles : UniformFaces {
     // Nearest in stages, as UniformQuads: the lattice point as tri_nearest finds it
     // (prefetching the face's corner vertices and edges where it is on the border), then
     // its color index (prefetching the color).
-    uint64_t nearest_plan(const FacePoint& p, bool prefetch) const {
+    __attribute__((always_inline)) uint64_t nearest_plan(const FacePoint& p, bool prefetch) const {
         const float u = p.u, v = p.v;
         if (!valid(p) || v == 0.0f || u == 0.0f || u + v >= 1.0f) return kNoPlan;
         const uint32_t R = L_;
@@ -890,7 +891,8 @@ class UniformTriangles : UniformFaces {
         }
         return pack_plan(i, j, border);
     }
-    uint64_t nearest_color(const FacePoint& p, uint64_t plan, bool prefetch) const {
+    __attribute__((always_inline)) uint64_t nearest_color(const FacePoint& p, uint64_t plan,
+                                                          bool prefetch) const {
         if (plan == kNoPlan) return kNoPlan;
         const uint32_t i = uint32_t(plan) & 0xffff, j = uint32_t(plan >> 16) & 0xffff;
         const uint64_t index =
@@ -1083,30 +1085,37 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         // stages"). A point without a plan (invalid, or on its face's border) is checked
         // and takes the general path where it is reached.
         auto visit_nearest = [&](const auto* kernel, size_t m, auto at, auto out_at, bool checked) {
-            const bool prefetch = kernel->prefetches();
+            auto store = [&](size_t k, uint64_t index) {
+                float* o = out_at(k);
+                if (index != kernel->kNoPlan) {
+                    kernel->template store_nearest<kFixed, kU8>(index, ch, read, o);
+                    return;
+                }
+                const FacePoint& p = at(k);
+                if (!checked && !kernel->valid(p)) validate_point(layout, p, k);
+                color_weights(layout, p, filter, w);
+                accumulate(w, ch, read, o);
+            };
+            if (!kernel->prefetches()) {  // colors within the caches: no stages
+                for (size_t k = 0; k < m; ++k)
+                    store(k,
+                          kernel->nearest_color(at(k), kernel->nearest_plan(at(k), false), false));
+                return;
+            }
             constexpr size_t kRing = 64;
             static_assert(kRing > 2 * D, "a ring slot per point in flight");
             uint64_t ring[kRing];
-            auto plan = [&](size_t k) { ring[k % kRing] = kernel->nearest_plan(at(k), prefetch); };
+            auto plan = [&](size_t k) { ring[k % kRing] = kernel->nearest_plan(at(k), true); };
             auto color = [&](size_t k) {
                 uint64_t& slot = ring[k % kRing];
-                slot = kernel->nearest_color(at(k), slot, prefetch);
+                slot = kernel->nearest_color(at(k), slot, true);
             };
             for (size_t k = 0; k < std::min(2 * D, m); ++k) plan(k);
             for (size_t k = 0; k < std::min(D, m); ++k) color(k);
             for (size_t k = 0; k < m; ++k) {
                 if (k + 2 * D < m) plan(k + 2 * D);
                 if (k + D < m) color(k + D);
-                const uint64_t index = ring[k % kRing];
-                float* o = out_at(k);
-                if (index != kernel->kNoPlan) {
-                    kernel->template store_nearest<kFixed, kU8>(index, ch, read, o);
-                    continue;
-                }
-                const FacePoint& p = at(k);
-                if (!checked && !kernel->valid(p)) validate_point(layout, p, k);
-                color_weights(layout, p, filter, w);
-                accumulate(w, ch, read, o);
+                store(k, ring[k % kRing]);
             }
         };
         // Visits m points in order: at(k) is the k-th, out_at(k) where its color goes;
