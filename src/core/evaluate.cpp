@@ -755,7 +755,16 @@ class UniformQuads : UniformFaces {
             if (i > 0 && j > 0 && i < L && j < L) return base + uint64_t(j - 1) * (L - 1) + (i - 1);
             return border_index(p.face, i, j);
         };
-        if (!tri_pair_) {  // corners (0, 0), (1, 0), (0, 1), (1, 1) of the cell
+        if (nearest_) {  // (where visit_nearest's stages do not run)
+            uint32_t i, j;
+            quad_nearest(c, L, tri_pair_, i, j);
+            const uint64_t at = index(i, j);
+            if (kU8) {  // 0 + 1 * x is x for every u8 color (no -0 among them)
+                for (uint32_t k = 0; k < ch; ++k) out[k] = read(at, k);
+                return true;
+            }
+            add(at, 1.0f);
+        } else if (!tri_pair_) {  // corners (0, 0), (1, 0), (0, 1), (1, 1) of the cell
             const CellCorners k = quad_corners(c, false);
             uint64_t i00, i10, i01, i11;
             if (c.ci > 0 && c.cj > 0 && c.ci + 1 < L && c.cj + 1 < L) {  // an interior cell
@@ -921,7 +930,16 @@ class UniformTriangles : UniformFaces {
             if (i > 0 && j > 0 && i + j < R) return base + row_offset(j) + (i - 1);
             return border_index(p.face, i, j);
         };
-        {
+        if (nearest_) {  // (where visit_nearest's stages do not run)
+            uint32_t i, j;
+            tri_nearest(c, i, j);
+            const uint64_t at = index(i, j);
+            if (kU8) {  // 0 + 1 * x is x for every u8 color
+                for (uint32_t k = 0; k < ch; ++k) out[k] = read(at, k);
+                return true;
+            }
+            add(at, 1.0f);
+        } else {
             const CellCorners k = tri_corners(c);
             uint64_t a, b, d;  // the corners in k's order
             const bool interior = c.ci > 0 && c.cj > 0 && c.ci + c.cj + (c.upright ? 1 : 2) < R;
@@ -1075,13 +1093,15 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
         constexpr bool kU8 = decltype(u8)::value;
         const uint32_t ch = kFixed != 0 ? kFixed : channels;
         constexpr size_t D = kPrefetchDistance;
-        // visit (below) for nearest on a one-pass kernel, in three stages D points apart:
-        // each point's lattice point is found once, 2D ahead (its plan, prefetching the
-        // topology it needs), its color index D ahead (prefetching that color), and the
-        // color stored when the point is reached; the ring holds plans and indices in
-        // between. Every point prefetches: its index is found anyway, and skipping the
-        // points on the face before measured slower on batches sorted by face (a face's 49
-        // interior colors span two or three lines; docs/performance.md, "Nearest in
+        // visit (below) for nearest on a one-pass kernel that prefetches (colors beyond a
+        // core's caches), in three stages D points apart: each point's lattice point is
+        // found once, 2D ahead (its plan, prefetching the topology it needs), its color
+        // index D ahead (prefetching that color), and the color stored when the point is
+        // reached; a ring holds plans and indices in between. The first two points of a run
+        // on one face take the stages too (skipping the point after a new face measured
+        // slower on batches sorted by face: a face's 49 interior colors span two or three
+        // lines); the rest of a run is evaluated where it is reached, as linear is (its
+        // face's colors are cached or on their way; docs/performance.md, "Nearest in
         // stages"). A point without a plan (invalid, or on its face's border) is checked
         // and takes the general path where it is reached.
         auto visit_nearest = [&](const auto* kernel, size_t m, auto at, auto out_at, bool checked) {
@@ -1096,26 +1116,39 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
                 color_weights(layout, p, filter, w);
                 accumulate(w, ch, read, o);
             };
-            if (!kernel->prefetches()) {  // colors within the caches: no stages
-                for (size_t k = 0; k < m; ++k)
-                    store(k,
-                          kernel->nearest_color(at(k), kernel->nearest_plan(at(k), false), false));
-                return;
-            }
             constexpr size_t kRing = 64;
             static_assert(kRing > 2 * D, "a ring slot per point in flight");
+            constexpr uint64_t kDirect = ~uint64_t(1);  // evaluated where it is reached
             uint64_t ring[kRing];
-            auto plan = [&](size_t k) { ring[k % kRing] = kernel->nearest_plan(at(k), true); };
+            // The third point of a run on one face and the ones after it: its face's
+            // colors are cached or on their way, and the stages only cost (dense batches
+            // in face order).
+            auto in_run = [&](size_t k) {
+                return k >= 2 && at(k).face == at(k - 1).face && at(k - 1).face == at(k - 2).face;
+            };
+            auto plan = [&](size_t k) {
+                ring[k % kRing] = in_run(k) ? kDirect : kernel->nearest_plan(at(k), true);
+            };
             auto color = [&](size_t k) {
                 uint64_t& slot = ring[k % kRing];
-                slot = kernel->nearest_color(at(k), slot, true);
+                if (slot != kDirect) slot = kernel->nearest_color(at(k), slot, true);
             };
             for (size_t k = 0; k < std::min(2 * D, m); ++k) plan(k);
             for (size_t k = 0; k < std::min(D, m); ++k) color(k);
             for (size_t k = 0; k < m; ++k) {
                 if (k + 2 * D < m) plan(k + 2 * D);
                 if (k + D < m) color(k + D);
-                store(k, ring[k % kRing]);
+                const uint64_t slot = ring[k % kRing];
+                if (slot != kDirect) {
+                    store(k, slot);
+                    continue;
+                }
+                const FacePoint& p = at(k);
+                float* o = out_at(k);
+                if (!checked && !kernel->valid(p)) validate_point(layout, p, k);
+                if (kernel->template eval<kFixed, kU8>(p, ch, read, o)) continue;
+                color_weights(layout, p, filter, w);
+                accumulate(w, ch, read, o);
             }
         };
         // Visits m points in order: at(k) is the k-th, out_at(k) where its color goes;
@@ -1132,7 +1165,8 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
             bool prefetch = false;
             if constexpr (kOnePass) {
                 prefetch = kernel->prefetches();
-                if (kernel->nearest()) return visit_nearest(kernel, m, at, out_at, checked);
+                if (kernel->nearest() && prefetch)
+                    return visit_nearest(kernel, m, at, out_at, checked);
             }
             for (size_t k = 0; k < m; ++k) {
                 const FacePoint& p = at(k);
