@@ -16,6 +16,12 @@
 // (--benchmark_repetitions=5 --benchmark_report_aggregates_only=true), and dense sets on
 // methods 0 and 3 only (the general path takes seconds per dense batch).
 //
+// BM_EvalTraffic: the memory traffic of evaluate's kernel on those 2^18 sets alone (the same
+// colors and topology lines, prefetched the same way, none of the arithmetic; below), the
+// yardstick for "no slower than its memory traffic allows":
+//
+//   taskset -c 1 build/bench/eval_bench --benchmark_filter='BM_Eval(Traffic)?/.*points:0'
+//
 // BM_EvalCow: a uniform triangle layout, the spot cow (data/spot/cow.obj, 5,856 triangles)
 // at R = 16 (749,570 u8 RGB colors, 2.25 MB, as bake_bench's unbake) and R = 64 (36 MB),
 // "general" against evaluate ("as_given" and the default "automatic": the one-pass
