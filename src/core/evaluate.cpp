@@ -561,14 +561,15 @@ struct UniformFaces {
                (reversed ? L_ - b.s : b.s) - 1;
     }
 
-    // Nearest in stages (evaluate's visit): a point's plan, its lattice point (i, j) packed
-    // with whether it is on the border, found a few points ahead of its evaluation; then
-    // its color index, named from the plan (and the topology, for a border point) closer
-    // to it. kNoPlan for a point the kernel does not evaluate (not valid, or exactly on
-    // the face's border: the general path's).
+    // Nearest in stages (evaluate's visit_nearest): a point's plan, its lattice point (i, j),
+    // found a few points ahead of its evaluation; then its color index (color_index),
+    // closer to it. kNoPlan for a point the kernel does not evaluate (not valid, or
+    // exactly on the face's border: the general path's).
     static constexpr uint64_t kNoPlan = ~uint64_t(0);
-    static uint64_t pack_plan(uint32_t i, uint32_t j, bool border) {
-        return uint64_t(i) | uint64_t(j) << 16 | uint64_t(border) << 32;
+    static uint64_t pack_plan(uint32_t i, uint32_t j) { return uint64_t(i) | uint64_t(j) << 32; }
+    static void unpack_plan(uint64_t plan, uint32_t& i, uint32_t& j) {
+        i = uint32_t(plan);
+        j = uint32_t(plan >> 32);
     }
     void prefetch_color(uint64_t index) const {
         __builtin_prefetch(colors_ + index * bytes_per_color_);
@@ -677,13 +678,13 @@ class FastPath {
 // with quad faces) in one pass over the batch: each point is checked as validate_point
 // would (it is called to name the first bad one), its cell found with quad_cell, its corners
 // and weights listed with quad_corners and summed in that order straight into registers (no
-// ColorWeights); nearest finds its lattice point with quad_nearest, in stages (nearest_plan,
-// nearest_color: evaluate's visit_nearest). A face's colors start at an offset computed from its
-// index; interior corners are named from it without touching the topology, border corners (vertex
-// and edge colors) from the face's corner vertices and edges. Points exactly on the border
-// take the general path, as in FastPath. Same weights, same order, so the general path's
-// bytes.
-class UniformQuads : UniformFaces {
+// ColorWeights); nearest finds its lattice point with quad_nearest (in stages where it
+// prefetches: nearest_plan, color_index, evaluate's visit_nearest). A face's colors start at
+// an offset computed from its index; interior corners are named from it without touching the
+// topology, border corners (vertex and edge colors) from the face's corner vertices and edges.
+// Points exactly on the border take the general path, as in FastPath. Same weights, same order, so
+// the general path's bytes.
+class UniformQuads : public UniformFaces {  // (public: visit_nearest reads its plans)
   public:
     UniformQuads(const ColorLayout& layout, Filter filter, const uint8_t* colors,
                  size_t bytes_per_color)
@@ -699,12 +700,10 @@ class UniformQuads : UniformFaces {
     // Whether evaluate() calls the prefetches below (always: measured on the 1M-quad torus).
     bool prefetches() const { return true; }
     bool nearest() const { return nearest_; }
-    using UniformFaces::kNoPlan;
-    using UniformFaces::store_nearest;
 
     // Nearest in stages (UniformFaces::kNoPlan): the plan of p, its lattice point as
     // quad_nearest finds it, prefetching the face's corner vertices (and edges) where that
-    // point is a vertex's (an edge's) color; then its color index, prefetching the color.
+    // point is a vertex's (an edge's) color; color_index (below) names its color later.
     __attribute__((always_inline)) uint64_t nearest_plan(const FacePoint& p, bool prefetch) const {
         const float u = p.u, v = p.v;
         if (!valid(p) || v == 0.0f || u == 0.0f || u == 1.0f || v == 1.0f) return kNoPlan;
@@ -717,17 +716,15 @@ class UniformQuads : UniformFaces {
             if (quad_border_point(L, i, j).s != 0)
                 __builtin_prefetch(corner_edges_ + size_t(p.face) * 4);
         }
-        return pack_plan(i, j, border);
+        return pack_plan(i, j);
     }
-    __attribute__((always_inline)) uint64_t nearest_color(const FacePoint& p, uint64_t plan,
-                                                          bool prefetch) const {
-        if (plan == kNoPlan) return kNoPlan;
-        const uint32_t i = uint32_t(plan) & 0xffff, j = uint32_t(plan >> 16) & 0xffff;
-        const uint64_t index = plan >> 32 ? border_index(p.face, i, j)
-                                          : face0_ + uint64_t(p.face) * face_count_ +
-                                                uint64_t(j - 1) * (L_ - 1) + i - 1;
-        if (prefetch) prefetch_color(index);
-        return index;
+    // The color at lattice point (i, j) of face f: an interior one from the face's offset,
+    // a border one from the topology.
+    uint64_t color_index(uint32_t f, uint32_t i, uint32_t j) const {
+        const uint32_t L = L_;
+        if (i > 0 && j > 0 && i < L && j < L)
+            return face0_ + uint64_t(f) * face_count_ + uint64_t(j - 1) * (L - 1) + (i - 1);
+        return border_index(f, i, j);
     }
 
     // The linear color at p (a valid point) into out[0 .. channels); false for a point on
@@ -751,10 +748,7 @@ class UniformQuads : UniformFaces {
         const uint32_t L = L_;
         const QuadCell c = quad_cell(u, v, L);
         const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
-        auto index = [&](uint32_t i, uint32_t j) {
-            if (i > 0 && j > 0 && i < L && j < L) return base + uint64_t(j - 1) * (L - 1) + (i - 1);
-            return border_index(p.face, i, j);
-        };
+        auto index = [&](uint32_t i, uint32_t j) { return color_index(p.face, i, j); };
         if (nearest_) {  // (where visit_nearest's stages do not run)
             uint32_t i, j;
             quad_nearest(c, L, tri_pair_, i, j);
@@ -862,7 +856,7 @@ constexpr size_t kPrefetchMinColorBytes = size_t(4) << 20;
 // edge (so a cell's corners are three distinct colors and Acc merges none): the same
 // weights in the same order as the general path, so its bytes. Points exactly on the border (u = 0,
 // v = 0, u + v >= 1) take the general path.
-class UniformTriangles : UniformFaces {
+class UniformTriangles : public UniformFaces {
   public:
     UniformTriangles(const ColorLayout& layout, Filter filter, const ColorBuffer& colors)
         : UniformFaces(layout, colors.data(), colors.bytes_per_color()),
@@ -881,12 +875,9 @@ class UniformTriangles : UniformFaces {
     // (36 MB) it gains 20% on random batches (docs/performance.md).
     bool prefetches() const { return prefetch_; }
     bool nearest() const { return nearest_; }
-    using UniformFaces::kNoPlan;
-    using UniformFaces::store_nearest;
 
-    // Nearest in stages, as UniformQuads: the lattice point as tri_nearest finds it
-    // (prefetching the face's corner vertices and edges where it is on the border), then
-    // its color index (prefetching the color).
+    // Nearest in stages, as UniformQuads: the lattice point as tri_nearest finds it,
+    // prefetching the face's corner vertices and edges where it is on the border.
     __attribute__((always_inline)) uint64_t nearest_plan(const FacePoint& p, bool prefetch) const {
         const float u = p.u, v = p.v;
         if (!valid(p) || v == 0.0f || u == 0.0f || u + v >= 1.0f) return kNoPlan;
@@ -898,17 +889,13 @@ class UniformTriangles : UniformFaces {
             __builtin_prefetch(corner_vertices_ + size_t(p.face) * 3);
             __builtin_prefetch(corner_edges_ + size_t(p.face) * 3);
         }
-        return pack_plan(i, j, border);
+        return pack_plan(i, j);
     }
-    __attribute__((always_inline)) uint64_t nearest_color(const FacePoint& p, uint64_t plan,
-                                                          bool prefetch) const {
-        if (plan == kNoPlan) return kNoPlan;
-        const uint32_t i = uint32_t(plan) & 0xffff, j = uint32_t(plan >> 16) & 0xffff;
-        const uint64_t index =
-            plan >> 32 ? border_index(p.face, i, j)
-                       : face0_ + uint64_t(p.face) * face_count_ + row_offset(j) + (i - 1);
-        if (prefetch) prefetch_color(index);
-        return index;
+    // The color at lattice point (i, j) of face f, as UniformQuads::color_index.
+    uint64_t color_index(uint32_t f, uint32_t i, uint32_t j) const {
+        if (i > 0 && j > 0 && i + j < L_)
+            return face0_ + uint64_t(f) * face_count_ + row_offset(j) + (i - 1);
+        return border_index(f, i, j);
     }
 
     // The linear color at p (a valid point) into out[0 .. channels); false for a point on
@@ -926,10 +913,7 @@ class UniformTriangles : UniformFaces {
         const uint32_t R = L_;
         const TriCell c = tri_cell(u, v, R);
         const uint64_t base = face0_ + uint64_t(p.face) * face_count_;
-        auto index = [&](uint32_t i, uint32_t j) {
-            if (i > 0 && j > 0 && i + j < R) return base + row_offset(j) + (i - 1);
-            return border_index(p.face, i, j);
-        };
+        auto index = [&](uint32_t i, uint32_t j) { return color_index(p.face, i, j); };
         if (nearest_) {  // (where visit_nearest's stages do not run)
             uint32_t i, j;
             tri_nearest(c, i, j);
@@ -1131,7 +1115,11 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
             };
             auto color = [&](size_t k) {
                 uint64_t& slot = ring[k % kRing];
-                if (slot != kDirect) slot = kernel->nearest_color(at(k), slot, true);
+                if (slot == kernel->kNoPlan || slot == kDirect) return;
+                uint32_t i, j;
+                kernel->unpack_plan(slot, i, j);
+                slot = kernel->color_index(at(k).face, i, j);
+                kernel->prefetch_color(slot);
             };
             for (size_t k = 0; k < std::min(2 * D, m); ++k) plan(k);
             for (size_t k = 0; k < std::min(D, m); ++k) color(k);
