@@ -98,9 +98,9 @@ Topology Topology::build(uint32_t num_vertices, Span<const uint32_t> face_sizes,
     }
     // The corner tables in huge pages: evaluation reads them at random (a face's corner
     // vertices and edges name its border colors), and with 4 KB pages nearly every such
-    // read of a large cage walks the page tables (docs/performance.md, "Corner tables in
-    // huge pages"). Copied rather than taken over: the new array is also the exact size
-    // (a cage read with push_back may hold up to twice).
+    // read of a large cage walks the page tables (docs/performance.md, "Nearest in
+    // stages"). Copied rather than taken over: the new array is also the exact size (a
+    // cage read with push_back may hold up to twice).
     reserve_in_huge_pages(t.corner_vertices_, face_vertices.size());
     t.corner_vertices_.assign(face_vertices.begin(), face_vertices.end());
     face_vertices = {};
