@@ -704,14 +704,14 @@ class UniformQuads : public UniformFaces {  // (public: visit_nearest reads its 
     // Nearest in stages (UniformFaces::kNoPlan): the plan of p, its lattice point as
     // quad_nearest finds it, prefetching the face's corner vertices (and edges) where that
     // point is a vertex's (an edge's) color; color_index (below) names its color later.
-    __attribute__((always_inline)) uint64_t nearest_plan(const FacePoint& p, bool prefetch) const {
+    __attribute__((always_inline)) uint64_t nearest_plan(const FacePoint& p) const {
         const float u = p.u, v = p.v;
         if (!valid(p) || v == 0.0f || u == 0.0f || u == 1.0f || v == 1.0f) return kNoPlan;
         const uint32_t L = L_;
         uint32_t i, j;
         quad_nearest(quad_cell(u, v, L), L, tri_pair_, i, j);
         const bool border = i == 0 || j == 0 || i == L || j == L;
-        if (border && prefetch) {
+        if (border) {
             __builtin_prefetch(corner_vertices_ + size_t(p.face) * 4);
             if (quad_border_point(L, i, j).s != 0)
                 __builtin_prefetch(corner_edges_ + size_t(p.face) * 4);
@@ -883,14 +883,14 @@ class UniformTriangles : public UniformFaces {
 
     // Nearest in stages, as UniformQuads: the lattice point as tri_nearest finds it,
     // prefetching the face's corner vertices and edges where it is on the border.
-    __attribute__((always_inline)) uint64_t nearest_plan(const FacePoint& p, bool prefetch) const {
+    __attribute__((always_inline)) uint64_t nearest_plan(const FacePoint& p) const {
         const float u = p.u, v = p.v;
         if (!valid(p) || v == 0.0f || u == 0.0f || u + v >= 1.0f) return kNoPlan;
         const uint32_t R = L_;
         uint32_t i, j;
         tri_nearest(tri_cell(u, v, R), i, j);
         const bool border = i == 0 || j == 0 || i + j == R;
-        if (border && prefetch) {
+        if (border) {
             __builtin_prefetch(corner_vertices_ + size_t(p.face) * 3);
             __builtin_prefetch(corner_edges_ + size_t(p.face) * 3);
         }
@@ -1119,7 +1119,7 @@ void evaluate(const MeshColors& colors, Span<const FacePoint> points, Filter fil
                 return k >= 2 && at(k).face == at(k - 1).face && at(k - 1).face == at(k - 2).face;
             };
             auto plan = [&](size_t k) {
-                ring[k % kRing] = in_run(k) ? kDirect : kernel->nearest_plan(at(k), true);
+                ring[k % kRing] = in_run(k) ? kDirect : kernel->nearest_plan(at(k));
             };
             auto color = [&](size_t k) {
                 uint64_t& slot = ring[k % kRing];
