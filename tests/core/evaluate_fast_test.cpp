@@ -170,9 +170,9 @@ TEST(EvaluateFast, SameBytesAsTheGeneralPathOnEveryCage) {
 
 // Uniform layouts of quads and of triangles check each point in the pass that evaluates it
 // (and plan or prefetch points they have not checked yet): whatever the order and the
-// filter, the error names the
-// first invalid point in input order and says what is wrong with it, on every all-quad and
-// all-triangle cage (a triangle's u + v beyond 1 + 1e-6 too).
+// filter, the error names the first invalid point in input order and says what is wrong
+// with it, on every all-quad and all-triangle cage (a triangle's u + v beyond 1 + 1e-6
+// too).
 TEST(EvaluateFast, OnePassValidationNamesTheFirstInvalidPoint) {
     const float nan = std::nanf("");
     const std::vector<std::pair<FacePoint, std::string>> cases = {
